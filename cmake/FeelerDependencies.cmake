@@ -1,0 +1,25 @@
+# Dependency lookup: everything comes from Debian packages that ship CMake config files.
+include(GNUInstallDirs)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nanoflann 1.4 REQUIRED)
+
+if(FEELER_BUILD_TESTS)
+  find_package(doctest REQUIRED)
+endif()
+if(FEELER_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+endif()
+
+# PCL is optional and only ever reaches examples/ and the comparison benchmark.
+set(FEELER_HAVE_PCL OFF)
+if(NOT FEELER_WITH_PCL STREQUAL "OFF")
+  if(FEELER_WITH_PCL STREQUAL "ON")
+    find_package(PCL REQUIRED COMPONENTS common io filters kdtree sample_consensus segmentation registration octree)
+  else()
+    find_package(PCL QUIET COMPONENTS common io filters kdtree sample_consensus segmentation registration octree)
+  endif()
+  if(PCL_FOUND)
+    set(FEELER_HAVE_PCL ON)
+  endif()
+endif()
+message(STATUS "feeler: PCL adapter and parity tests: ${FEELER_HAVE_PCL}")

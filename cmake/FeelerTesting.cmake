@@ -1,0 +1,47 @@
+# Test helpers: doctest executables, one translation unit per public header, and tests that a
+# type which is not a PointCloud is rejected at compile time with a readable message.
+
+# feeler_add_doctest(name sources...): a doctest binary registered as one ctest test.
+# Tests that need ../shared/data find it through FEELER_SHARED_DIR (they skip when absent).
+function(feeler_add_doctest name)
+  add_executable(${name} ${ARGN} $<TARGET_OBJECTS:feeler_doctest_main>)
+  target_link_libraries(${name} PRIVATE doctest::doctest)
+  feeler_project_target(${name})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  get_filename_component(_shared ${PROJECT_SOURCE_DIR}/../shared ABSOLUTE)
+  target_compile_definitions(${name} PRIVATE FEELER_SHARED_DIR="${_shared}")
+  add_test(NAME ${name} COMMAND ${name})
+endfunction()
+
+# Every public header compiles on its own: one generated .cpp per header, all in one library.
+function(feeler_add_header_tests)
+  file(GLOB_RECURSE _headers CONFIGURE_DEPENDS RELATIVE ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/include/feeler/*.hpp)
+  set(_sources)
+  foreach(_h IN LISTS _headers)
+    string(MAKE_C_IDENTIFIER ${_h} _id)
+    set(_src ${CMAKE_CURRENT_BINARY_DIR}/headers/${_id}.cpp)
+    file(CONFIGURE OUTPUT ${_src} CONTENT "#include <${_h}>\n#include <${_h}>  // twice: include guards hold\n")
+    list(APPEND _sources ${_src})
+  endforeach()
+  add_library(feeler_header_selfcontained OBJECT ${_sources})
+  feeler_project_target(feeler_header_selfcontained)
+endfunction()
+
+# Each tests/compile_fail/*.cpp must fail to compile and name the concept in the diagnostic;
+# compile_fail/ok_*.cpp are positive controls that must compile (so the harness itself can fail).
+function(feeler_add_compile_fail_tests)
+  file(GLOB _cases CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/compile_fail/*.cpp)
+  foreach(_case IN LISTS _cases)
+    get_filename_component(_name ${_case} NAME_WE)
+    if(_name MATCHES "^ok_")
+      set(_expect compiles)
+    else()
+      set(_expect "fails:PointCloud")
+    endif()
+    add_test(NAME compile_fail.${_name}
+      COMMAND ${CMAKE_COMMAND}
+        -DCXX=${CMAKE_CXX_COMPILER} -DSOURCE=${_case} -DEXPECT=${_expect}
+        -DINCLUDES=${PROJECT_SOURCE_DIR}/include$<SEMICOLON>${EIGEN3_INCLUDE_DIR}
+        -P ${PROJECT_SOURCE_DIR}/cmake/FeelerCompileCheck.cmake)
+  endforeach()
+endfunction()

@@ -1,0 +1,6 @@
+add_executable(feeler_quickstart quickstart.cpp)
+feeler_project_target(feeler_quickstart)
+if(FEELER_BUILD_TESTS)
+  add_test(NAME example.quickstart COMMAND feeler_quickstart)
+  set_tests_properties(example.quickstart PROPERTIES PASS_REGULAR_EXPRESSION "voxel centroids")
+endif()

@@ -1,0 +1,67 @@
+// Radius neighbour counts for every point (the density parcel C_rho of paper II.E), by a
+// nanoflann kd-tree over the cloud itself, counting without storing neighbour lists.
+#pragma once
+
+#include <algorithm>
+#include <cstdint>
+#include <vector>
+
+#include "feeler/cloud/filter.hpp"
+#include "feeler/cloud/kdtree.hpp"
+
+namespace feeler {
+
+struct NeighborCounts {
+  /// counts[i]: finite points p with |p - p_i| < radius (p_i itself included, as PCL's
+  /// radiusSearch reports it); 0 for a non-finite p_i.
+  std::vector<std::uint32_t> counts;
+  std::uint32_t max_count = 0;
+  FilterCounts points;  ///< kept = finite points, non_finite = those skipped
+};
+
+namespace detail {
+template <class D>
+struct CountingResultSet {  // nanoflann's result-set interface, keeping only a count
+  D radius2;
+  std::uint32_t count = 0;
+  void init() { count = 0; }
+  std::size_t size() const { return count; }
+  bool full() const { return true; }
+  bool addPoint(D d2, std::uint32_t) {
+    count += d2 < radius2;
+    return true;
+  }
+  D worstDist() const { return radius2; }
+};
+}  // namespace detail
+
+template <PointCloud C>
+NeighborCounts radius_neighbor_counts(const C& cloud, scalar_t<C> radius_m) {
+  using S = scalar_t<C>;
+  FEELER_CHECK(std::isfinite(radius_m) && radius_m > 0, "radius_neighbor_counts", "radius_m must be finite and > 0");
+  NeighborCounts out;
+  const std::size_t n = feeler::size(cloud);
+  out.counts.assign(n, 0);
+  FilteredIndices finite_points = crop_indices(cloud);
+  out.points = finite_points.counts;
+  if (finite_points.indices.empty()) return out;
+
+  // Index the finite subset only when there is something to skip: otherwise no copy at all.
+  const bool all_finite = finite_points.counts.non_finite == 0;
+  NanoflannAdaptor<C> adaptor(cloud, all_finite ? nullptr : &finite_points.indices);
+  KdTree3<C> tree(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(16));
+  tree.buildIndex();
+
+  detail::CountingResultSet<S> result{radius_m * radius_m};
+  const nanoflann::SearchParams params(32, 0, false);
+  for (std::uint32_t i : finite_points.indices) {
+    const Point3<S> q = feeler::point(cloud, i);
+    result.init();
+    tree.findNeighbors(result, q.data(), params);
+    out.counts[i] = result.count;
+    out.max_count = std::max(out.max_count, result.count);
+  }
+  return out;
+}
+
+}  // namespace feeler

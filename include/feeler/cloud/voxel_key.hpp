@@ -1,0 +1,40 @@
+// Integer voxel coordinates of a point. Each axis index is a 32-bit signed integer (exact up to
+// +-2^31 leaves: +-2,147 km at 1 mm), and the key hashes to 64 bits for the voxel table.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <optional>
+
+#include "feeler/cloud/traits.hpp"
+
+namespace feeler {
+
+struct VoxelKey {
+  std::int32_t x = 0, y = 0, z = 0;
+  friend bool operator==(const VoxelKey&, const VoxelKey&) = default;
+
+  /// 64-bit mix of the three indices (multiply-xorshift; low bits stay well spread).
+  std::uint64_t hash() const {
+    std::uint64_t h = static_cast<std::uint32_t>(x) * 0x9E3779B97F4A7C15ull;
+    h ^= static_cast<std::uint32_t>(y) * 0xC2B2AE3D27D4EB4Full;
+    h ^= static_cast<std::uint32_t>(z) * 0x165667B19E3779F9ull;
+    return h ^ (h >> 29);
+  }
+};
+
+/// Voxel i on an axis covers [i * leaf, (i + 1) * leaf), computed as floor(x * inverse_leaf)
+/// like PCL's VoxelGrid; nullopt when the point is not finite or its index leaves 32 bits.
+template <class S>
+std::optional<VoxelKey> voxel_key(const Point3<S>& p, S inverse_leaf) {
+  const Point3<S> v = p * inverse_leaf;
+  constexpr S limit = S(2147483520);  // below 2^31 and exactly representable in float
+  if (!(std::abs(v.x()) < limit && std::abs(v.y()) < limit && std::abs(v.z()) < limit)) return std::nullopt;
+  auto floor_to_int = [](S a) {
+    const auto i = static_cast<std::int32_t>(a);  // truncation toward zero, in range by the check
+    return i - static_cast<std::int32_t>(a < static_cast<S>(i));
+  };
+  return VoxelKey{floor_to_int(v.x()), floor_to_int(v.y()), floor_to_int(v.z())};
+}
+
+}  // namespace feeler

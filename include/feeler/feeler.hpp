@@ -1,0 +1,5 @@
+// Umbrella header: all of feeler. Each component header is usable on its own.
+#pragma once
+
+#include "feeler/version.hpp"
+#include "feeler/cloud.hpp"

@@ -1,0 +1,20 @@
+# One doctest executable per component folder (tests/<component>/*.cpp), so a change to one
+# component rebuilds one binary; plus per-header self-containment and concept-rejection tests.
+include(${PROJECT_SOURCE_DIR}/cmake/FeelerTesting.cmake)
+
+add_library(feeler_doctest_main OBJECT doctest_main.cpp)
+target_link_libraries(feeler_doctest_main PUBLIC doctest::doctest)
+feeler_project_target(feeler_doctest_main)
+
+file(GLOB _feeler_test_dirs LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(_dir IN LISTS _feeler_test_dirs)
+  if(IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${_dir} AND NOT _dir STREQUAL "compile_fail")
+    file(GLOB _sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${_dir}/*.cpp)
+    if(_sources)
+      feeler_add_doctest(test_${_dir} ${_sources})
+    endif()
+  endif()
+endforeach()
+
+feeler_add_header_tests()
+feeler_add_compile_fail_tests()
