@@ -28,7 +28,8 @@ class VoxelGrid {
     S leaf_size_m = S(0.01);  ///< paper II.C: 1 cm
   };
 
-  explicit VoxelGrid(Settings settings = {}) : settings_(settings) {
+  VoxelGrid() : VoxelGrid(Settings{}) {}
+  explicit VoxelGrid(const Settings& settings) : settings_(settings) {
     FEELER_CHECK(std::isfinite(settings.leaf_size_m) && settings.leaf_size_m > 0, "VoxelGrid::Settings",
                  "leaf_size_m must be finite and > 0");
     inverse_leaf_ = S(1) / settings.leaf_size_m;

@@ -1,0 +1,115 @@
+// Pan-tilt-extension kinematics of the telescopic antenna (paper II.B: "a simple tridimensional
+// transformation from cartesian to polar coordinates"), with the joint and reach limits.
+//
+// Antenna frame A: origin at the pan-tilt joint, x right, y down, z forward (camera convention
+// at pan = tilt = 0). Pan turns about -y (positive pan points the antenna to the right, +x);
+// tilt raises it (positive tilt points up, -y). The tip sits `extension_m` from the joint:
+//   tip = extension * (sin(pan) cos(tilt), -sin(tilt), cos(pan) cos(tilt)).
+#pragma once
+
+#include <cmath>
+#include <numbers>
+#include <optional>
+
+#include <Eigen/Core>
+
+#include "feeler/core/check.hpp"
+
+namespace feeler {
+
+/// A joint-space command for the antenna. Double: it goes to hardware, not through the hot loops.
+struct JointTarget {
+  double pan_rad = 0;
+  double tilt_rad = 0;
+  double extension_m = 0;  ///< joint to tip
+};
+
+/// Why a cartesian point has no joint target.
+enum class Reach { Ok, TooClose, TooFar, PanLimit, TiltLimit, NonFinite };
+
+inline const char* to_string(Reach r) {
+  switch (r) {
+    case Reach::Ok: return "reachable";
+    case Reach::TooClose: return "closer than the retracted antenna";
+    case Reach::TooFar: return "beyond the maximum extension";
+    case Reach::PanLimit: return "outside the pan range";
+    case Reach::TiltLimit: return "outside the tilt range";
+    case Reach::NonFinite: return "not a finite point";
+  }
+  return "unknown";
+}
+
+struct IkResult {
+  JointTarget target;  ///< meaningful only when reach == Reach::Ok
+  Reach reach = Reach::NonFinite;
+  bool ok() const { return reach == Reach::Ok; }
+};
+
+class AntennaKinematics {
+ public:
+  /// Paper robot (II, Fig. 2): 180 degrees of pan and of tilt, up to 1 m of extension.
+  struct Settings {
+    double pan_min_rad = -std::numbers::pi / 2;
+    double pan_max_rad = std::numbers::pi / 2;
+    double tilt_min_rad = -std::numbers::pi / 2;
+    double tilt_max_rad = std::numbers::pi / 2;
+    double extension_min_m = 0.05;  ///< retracted length; not in the paper (documented default)
+    double extension_max_m = 1.0;   ///< paper: "capable of stretching up to 1 m"
+  };
+
+  AntennaKinematics() : AntennaKinematics(Settings{}) {}
+  explicit AntennaKinematics(const Settings& s) : s_(s) {
+    const char* where = "AntennaKinematics::Settings";
+    FEELER_CHECK(std::isfinite(s.pan_min_rad) && std::isfinite(s.pan_max_rad) && s.pan_min_rad <= s.pan_max_rad, where,
+                 "pan range must be finite with pan_min_rad <= pan_max_rad");
+    FEELER_CHECK(s.pan_min_rad >= -std::numbers::pi && s.pan_max_rad <= std::numbers::pi, where, "pan range must lie in [-pi, pi]");
+    FEELER_CHECK(std::isfinite(s.tilt_min_rad) && std::isfinite(s.tilt_max_rad) && s.tilt_min_rad <= s.tilt_max_rad, where,
+                 "tilt range must be finite with tilt_min_rad <= tilt_max_rad");
+    FEELER_CHECK(s.tilt_min_rad >= -std::numbers::pi / 2 && s.tilt_max_rad <= std::numbers::pi / 2, where,
+                 "tilt range must lie in [-pi/2, pi/2]");
+    FEELER_CHECK(std::isfinite(s.extension_max_m) && s.extension_min_m >= 0 && s.extension_min_m < s.extension_max_m, where,
+                 "need 0 <= extension_min_m < extension_max_m, finite");
+  }
+
+  const Settings& settings() const { return s_; }
+
+  /// Tip position in A for a joint target (no limit check: forward kinematics of any command).
+  static Eigen::Vector3d forward(const JointTarget& t) {
+    const double c = std::cos(t.tilt_rad);
+    return t.extension_m * Eigen::Vector3d(std::sin(t.pan_rad) * c, -std::sin(t.tilt_rad), std::cos(t.pan_rad) * c);
+  }
+
+  /// Joint target that puts the tip at p (in A), or why none exists within the limits.
+  /// Never clamps: an unreachable point is reported, not moved.
+  template <class Derived>
+  IkResult inverse(const Eigen::MatrixBase<Derived>& p_in) const {
+    const Eigen::Vector3d p = p_in.template cast<double>();
+    IkResult r;
+    if (!p.allFinite()) return r;
+    const double range = p.norm();
+    const double horizontal = std::hypot(p.x(), p.z());
+    r.target = {std::atan2(p.x(), p.z()), std::atan2(-p.y(), horizontal), range};
+    if (horizontal == 0) r.target.pan_rad = 0;  // straight up or down: pan is free, pick 0
+    r.reach = range < s_.extension_min_m                                           ? Reach::TooClose
+              : range > s_.extension_max_m                                         ? Reach::TooFar
+              : !within(r.target.pan_rad, s_.pan_min_rad, s_.pan_max_rad)          ? Reach::PanLimit
+              : !within(r.target.tilt_rad, s_.tilt_min_rad, s_.tilt_max_rad)       ? Reach::TiltLimit
+                                                                                   : Reach::Ok;
+    return r;
+  }
+
+  /// Whether a joint target respects every limit.
+  bool within_limits(const JointTarget& t) const {
+    return within(t.pan_rad, s_.pan_min_rad, s_.pan_max_rad) && within(t.tilt_rad, s_.tilt_min_rad, s_.tilt_max_rad) &&
+           within(t.extension_m, s_.extension_min_m, s_.extension_max_m);
+  }
+
+ private:
+  static bool within(double v, double lo, double hi) {
+    constexpr double eps = 1e-12;  // tolerate rounding at the limit itself
+    return std::isfinite(v) && v >= lo - eps && v <= hi + eps;
+  }
+  Settings s_;
+};
+
+}  // namespace feeler
