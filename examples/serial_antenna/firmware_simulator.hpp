@@ -1,0 +1,216 @@
+// Reference firmware side of the antenna line protocol (README.md), on a pseudo-terminal: what
+// the microcontroller must do, and a scriptable misbehaving device for the driver's tests.
+#pragma once
+
+#include <poll.h>
+#include <pty.h>
+#include <termios.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <deque>
+#include <functional>
+#include <limits>
+#include <mutex>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "protocol.hpp"
+
+namespace feeler::serial {
+
+/// A pseudo-terminal pair in raw mode: the driver opens `slave_path`, the simulator owns `master_fd`.
+struct PtyPair {
+  int master_fd = -1;
+  std::string slave_path;
+};
+
+/// Opens a raw pty pair (throws std::runtime_error). The slave side is closed again: the driver
+/// opens it by path, as it would open /dev/ttyACM0, and the line settings stay raw from the start
+/// so nothing echoes back before the driver has configured it.
+inline PtyPair open_pty_pair() {
+  termios raw{};
+  ::cfmakeraw(&raw);
+  int master = -1, slave = -1;
+  char name[128] = {};
+  if (::openpty(&master, &slave, name, &raw, nullptr) != 0) {
+    throw std::runtime_error(std::string("openpty: ") + std::strerror(errno));
+  }
+  ::close(slave);  // the pty lives as long as the master is open
+  return {master, name};
+}
+
+/// One scripted reaction of the device to the next command it receives.
+struct Step {
+  enum class Kind {
+    Model,   ///< answer as the reference firmware does (obstacle model below)
+    Send,    ///< send `text` verbatim, with every "{seq}" replaced by the command's sequence number
+    Silent,  ///< say nothing
+    Vanish,  ///< close the device side: USB unplugged, power lost
+  };
+  Kind kind = Kind::Model;
+  std::string text;
+  double delay_s = 0;  ///< before reacting: a move takes time
+
+  static Step model(double delay_s = 0) { return {Kind::Model, {}, delay_s}; }
+  static Step send(std::string text, double delay_s = 0) { return {Kind::Send, std::move(text), delay_s}; }
+  static Step reached() { return send("REACHED {seq}\n"); }
+  static Step blocked(double extension_m) {
+    std::string line = "BLOCKED {seq} ";
+    detail::append_number(line, extension_m);
+    return send(line + "\n");
+  }
+  static Step error(const std::string& reason) { return send("ERROR {seq} " + reason + "\n"); }
+  static Step silent() { return {Kind::Silent, {}, 0}; }
+  static Step vanish() { return {Kind::Vanish, {}, 0}; }
+};
+
+/// Serves the device side of a pty master on its own thread until destroyed.
+class FirmwareSimulator {
+ public:
+  struct Settings {
+    std::string firmware = "feeler-antenna-sim/1.0";  ///< identification in the VERSION reply
+    int protocol = kProtocolVersion;
+    /// The model's world: the extension at which a move towards `target` hits something, or
+    /// nullopt when the way is free. Default: free space.
+    std::function<std::optional<double>(const JointTarget&)> obstacle_at_m = nullptr;
+  };
+
+  explicit FirmwareSimulator(int master_fd) : FirmwareSimulator(master_fd, Settings{}) {}
+  FirmwareSimulator(int master_fd, Settings s) : s_(std::move(s)), fd_(master_fd) {
+    if (::pipe(stop_pipe_) != 0) throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
+    thread_ = std::thread([this] { serve(); });
+  }
+  FirmwareSimulator(const FirmwareSimulator&) = delete;
+  FirmwareSimulator& operator=(const FirmwareSimulator&) = delete;
+  ~FirmwareSimulator() {
+    const char stop = 1;
+    [[maybe_unused]] const auto n = ::write(stop_pipe_[1], &stop, 1);
+    thread_.join();
+    if (fd_ >= 0) ::close(fd_);
+    ::close(stop_pipe_[0]);
+    ::close(stop_pipe_[1]);
+  }
+
+  /// Queues reactions for the next commands, in order; once used up, the model answers.
+  void script(std::vector<Step> steps) {
+    std::lock_guard lock(mutex_);
+    for (auto& s : steps) script_.push_back(std::move(s));
+  }
+
+  /// Commands received and parsed so far (malformed ones are answered with ERROR, not listed).
+  std::vector<Command> received() const {
+    std::lock_guard lock(mutex_);
+    return received_;
+  }
+
+  /// The reference firmware's answer to a command line: what a real microcontroller sends.
+  std::string model_reply(const std::optional<Command>& c) const {
+    if (!c) return format_reply({ReplyKind::Error, 0, 0, 0, "malformed command"});
+    if (c->kind == Command::Kind::Version)
+      return format_reply({ReplyKind::Version, c->seq, 0, s_.protocol, s_.firmware});
+    const auto hit = s_.obstacle_at_m ? s_.obstacle_at_m(c->target) : std::nullopt;
+    if (hit && *hit < c->target.extension_m) return format_reply({ReplyKind::Blocked, c->seq, *hit, 0, {}});
+    return format_reply({ReplyKind::Reached, c->seq, 0, 0, {}});
+  }
+
+ private:
+  void serve() {
+    std::string pending;
+    for (;;) {
+      pollfd p[2] = {{fd_, POLLIN, 0}, {stop_pipe_[0], POLLIN, 0}};
+      if (::poll(p, 2, -1) < 0) {
+        if (errno == EINTR) continue;
+        return;
+      }
+      if (p[1].revents) return;
+      char buf[256];
+      const ssize_t n = ::read(fd_, buf, sizeof buf);
+      if (n < 0 && (errno == EINTR || errno == EAGAIN)) continue;
+      // EIO: no process has the slave open (before the driver opens it, or after it closed).
+      if (n <= 0) {
+        if (wait_s(0.005)) return;  // poll reports POLLHUP continuously then: do not spin
+        continue;
+      }
+      pending.append(buf, static_cast<std::size_t>(n));
+      for (auto nl = pending.find('\n'); nl != std::string::npos; nl = pending.find('\n')) {
+        const std::string line = pending.substr(0, nl);
+        pending.erase(0, nl + 1);
+        if (!react(line)) return;
+      }
+      if (pending.size() >= kMaxLineBytes) {  // the firmware's own guard against an endless line
+        pending.clear();
+        send(format_reply({ReplyKind::Error, 0, 0, 0, "command line too long"}));
+      }
+    }
+  }
+
+  /// Handles one command line; false once the device has vanished.
+  bool react(const std::string& line) {
+    const auto command = parse_command(line);
+    Step step;
+    {
+      std::lock_guard lock(mutex_);
+      if (command) received_.push_back(*command);
+      if (!script_.empty()) {
+        step = std::move(script_.front());
+        script_.pop_front();
+      }
+    }
+    if (step.delay_s > 0 && wait_s(step.delay_s)) return false;
+    switch (step.kind) {
+      case Step::Kind::Model:
+        send(model_reply(command));
+        return true;
+      case Step::Kind::Send:
+        send(substitute_seq(step.text, command ? command->seq : 0));
+        return true;
+      case Step::Kind::Silent:
+        return true;
+      case Step::Kind::Vanish:
+        ::close(fd_);
+        fd_ = -1;
+        return false;
+    }
+    return true;
+  }
+
+  static std::string substitute_seq(std::string text, std::uint32_t seq) {
+    const std::string tag = "{seq}", value = std::to_string(seq);
+    for (auto at = text.find(tag); at != std::string::npos; at = text.find(tag, at + value.size())) {
+      text.replace(at, tag.size(), value);
+    }
+    return text;
+  }
+
+  void send(const std::string& bytes) {
+    std::size_t done = 0;
+    while (done < bytes.size()) {
+      const ssize_t n = ::write(fd_, bytes.data() + done, bytes.size() - done);
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) return;  // nobody listening: a real device would not care either
+      done += static_cast<std::size_t>(n);
+    }
+  }
+
+  /// Waits `seconds` unless asked to stop; true when asked to stop.
+  bool wait_s(double seconds) {
+    pollfd p{stop_pipe_[0], POLLIN, 0};
+    return ::poll(&p, 1, static_cast<int>(std::ceil(seconds * 1000))) > 0;
+  }
+
+  Settings s_;
+  int fd_;
+  int stop_pipe_[2] = {-1, -1};
+  mutable std::mutex mutex_;
+  std::deque<Step> script_;
+  std::vector<Command> received_;
+  std::thread thread_;
+};
+
+}  // namespace feeler::serial

@@ -1,0 +1,219 @@
+// The serial antenna driver against the reference firmware simulator over a pty pair: every
+// reply the device can give, and every way a device can fail, ends in a verdict or a Fault.
+#include <doctest/doctest.h>
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <string>
+
+#include "firmware_simulator.hpp"
+#include "protocol.hpp"
+#include "serial_antenna.hpp"
+
+using namespace feeler::serial;
+using feeler::JointTarget;
+using feeler::MoveStatus;
+
+namespace {
+
+constexpr double kTimeout_s = 0.15;  // short, so the silence cases stay fast
+
+struct Rig {
+  PtyPair pty = open_pty_pair();
+  std::unique_ptr<FirmwareSimulator> device;
+  std::unique_ptr<SerialAntenna> driver;
+
+  explicit Rig(FirmwareSimulator::Settings device_settings = {}) {
+    device = std::make_unique<FirmwareSimulator>(pty.master_fd, std::move(device_settings));
+    driver = std::make_unique<SerialAntenna>(SerialAntenna::Settings{
+        .device_path = pty.slave_path, .reply_timeout_s = kTimeout_s, .move_timeout_s = kTimeout_s});
+  }
+};
+
+const JointTarget kTarget{0.25, -0.125, 0.6};
+
+double elapsed_s(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+
+}  // namespace
+
+TEST_CASE("protocol lines round-trip and reject anything else") {
+  const auto move = parse_command(format_move(7, kTarget).substr(0, format_move(7, kTarget).size() - 1));
+  REQUIRE(move);
+  CHECK(move->kind == Command::Kind::Move);
+  CHECK(move->seq == 7);
+  CHECK(move->target.pan_rad == doctest::Approx(0.25).epsilon(1e-9));
+  CHECK(move->target.tilt_rad == doctest::Approx(-0.125).epsilon(1e-9));
+  CHECK(move->target.extension_m == doctest::Approx(0.6).epsilon(1e-9));
+  CHECK(format_move(7, kTarget) == "MOVE 7 0.250000 -0.125000 0.600000\n");
+
+  const auto blocked = parse_reply("BLOCKED 12 0.4125\r");  // CRLF firmware is fine
+  REQUIRE(blocked);
+  CHECK(blocked->kind == ReplyKind::Blocked);
+  CHECK(blocked->blocked_at_extension_m == doctest::Approx(0.4125));
+  const auto version = parse_reply("VERSION 3 1 antenna-fw 2.1");
+  REQUIRE(version);
+  CHECK(version->protocol == 1);
+  CHECK(version->text == "antenna-fw 2.1");
+  const auto error = parse_reply("ERROR 4 tilt motor stalled");
+  REQUIRE(error);
+  CHECK(error->text == "tilt motor stalled");
+
+  for (const char* bad :
+       {"", "REACHED", "REACHED x", "REACHED 1 extra", "reached 1", "REACHED  1", "BLOCKED 1", "BLOCKED 1 nan",
+        "BLOCKED 1 0.4m", "ERROR 1", "VERSION 1 x fw", "REACH\x01 1", "REACHED -1", "REACHED 99999999999"}) {
+    CHECK_MESSAGE(!parse_reply(bad), bad);
+  }
+  CHECK(!parse_command("MOVE 1 0.1 0.2"));
+  CHECK(!parse_command("MOVE 1 0.1 0.2 inf"));
+}
+
+TEST_CASE("reached: the device confirms the move and receives exactly the target") {
+  Rig rig;
+  const auto r = rig.driver->move_to(kTarget);
+  CHECK(r.status == MoveStatus::Reached);
+  CHECK(r.message.empty());
+  const auto got = rig.device->received();
+  REQUIRE(got.size() == 1);
+  CHECK(got[0].kind == Command::Kind::Move);
+  CHECK(got[0].target.pan_rad == doctest::Approx(kTarget.pan_rad).epsilon(1e-9));
+  CHECK(got[0].target.tilt_rad == doctest::Approx(kTarget.tilt_rad).epsilon(1e-9));
+  CHECK(got[0].target.extension_m == doctest::Approx(kTarget.extension_m).epsilon(1e-9));
+}
+
+TEST_CASE("blocked: the model's obstacle stops the tip, and the extension comes back") {
+  Rig rig({.obstacle_at_m = [](const JointTarget& t) -> std::optional<double> {
+    return t.pan_rad > 0 ? std::optional(0.375) : std::nullopt;  // something on the right only
+  }});
+  const auto right = rig.driver->move_to(kTarget);
+  CHECK(right.status == MoveStatus::Blocked);
+  CHECK(right.blocked_at_extension_m == doctest::Approx(0.375).epsilon(1e-9));
+  CHECK(rig.driver->move_to({-0.25, 0, 0.6}).status == MoveStatus::Reached);
+  CHECK(rig.driver->move_to({0.25, 0, 0.3}).status == MoveStatus::Reached);  // stops short of the obstacle
+}
+
+TEST_CASE("heartbeat: VERSION names the firmware and checks the protocol") {
+  Rig rig({.firmware = "antenna-fw 2.1"});
+  const auto v = rig.driver->query_version();
+  CHECK(v.ok);
+  CHECK(v.protocol == kProtocolVersion);
+  CHECK(v.firmware == "antenna-fw 2.1");
+
+  Rig old({.protocol = kProtocolVersion + 1});
+  const auto w = old.driver->query_version();
+  CHECK_FALSE(w.ok);
+  CHECK(w.message.find("protocol") != std::string::npos);
+}
+
+TEST_CASE("device ERROR and an impossible BLOCKED are faults that carry the reason") {
+  Rig rig;
+  rig.device->script({Step::error("pan motor overcurrent"), Step::blocked(0.9), Step::blocked(-0.1)});
+  const auto e = rig.driver->move_to(kTarget);
+  CHECK(e.status == MoveStatus::Fault);
+  CHECK(e.message.find("pan motor overcurrent") != std::string::npos);
+  CHECK(rig.driver->move_to(kTarget).status == MoveStatus::Fault);    // 0.9 m > target 0.6 m
+  CHECK(rig.driver->move_to(kTarget).status == MoveStatus::Fault);    // negative
+  CHECK(rig.driver->move_to(kTarget).status == MoveStatus::Reached);  // the link itself is fine
+}
+
+TEST_CASE("garbage, wrong-baud noise and an over-long line are faults, and the next move works") {
+  Rig rig;
+  rig.device->script({Step::send("OK DONE\n"), Step::send("\xf0\x0f\xaa\x55\n"),
+                      Step::send(std::string(300, 'R') + "\n"), Step::reached()});
+  const auto garbage = rig.driver->move_to(kTarget);
+  CHECK(garbage.status == MoveStatus::Fault);
+  CHECK(garbage.message.find("garbage") != std::string::npos);
+  CHECK(garbage.message.find("OK DONE") != std::string::npos);
+  const auto noise = rig.driver->move_to(kTarget);
+  CHECK(noise.status == MoveStatus::Fault);
+  CHECK(noise.message.find("\\xf0") != std::string::npos);  // shown escaped, never raw
+  const auto long_line = rig.driver->move_to(kTarget);
+  CHECK(long_line.status == MoveStatus::Fault);
+  CHECK(long_line.message.find("longer than") != std::string::npos);  // decided on the length, not a timeout
+  CHECK(rig.driver->move_to(kTarget).status == MoveStatus::Reached);
+}
+
+TEST_CASE("an over-long line arriving in pieces is dropped up to its end") {
+  Rig rig;
+  rig.device->script({Step::send(std::string(200, 'x')), Step::send(std::string(200, 'y') + "\n")});
+  const auto first = rig.driver->move_to(kTarget);
+  CHECK(first.status == MoveStatus::Fault);
+  CHECK(first.message.find("longer than") != std::string::npos);
+  // The tail of the long line arrives with the next command's exchange and must not be read as a reply.
+  const auto second = rig.driver->move_to(kTarget);
+  CHECK(second.status == MoveStatus::Fault);
+  CHECK(second.message.find("no reply") != std::string::npos);
+  CHECK(rig.driver->move_to(kTarget).status == MoveStatus::Reached);
+}
+
+TEST_CASE("silence and a partial line time out as faults, within the timeout") {
+  Rig rig;
+  rig.device->script({Step::silent(), Step::send("REACHED {seq}"), Step::silent()});
+  const auto start = std::chrono::steady_clock::now();
+  const auto silent = rig.driver->move_to(kTarget);
+  const double silent_s = elapsed_s(start);
+  CHECK(silent.status == MoveStatus::Fault);
+  CHECK(silent.message.find("no reply") != std::string::npos);
+  CHECK(silent_s >= kTimeout_s * 0.99);
+  CHECK(silent_s < kTimeout_s + 5.0);  // only "never a hang": a loaded CI machine is slow
+
+  const auto partial = rig.driver->move_to(kTarget);
+  CHECK(partial.status == MoveStatus::Fault);
+  CHECK(partial.message.find("partial reply 'REACHED") != std::string::npos);
+
+  const auto v = rig.driver->query_version();
+  CHECK_FALSE(v.ok);
+  CHECK(v.message.find("no reply") != std::string::npos);
+  CHECK(rig.driver->move_to(kTarget).status == MoveStatus::Reached);
+}
+
+TEST_CASE("a late reply to a timed-out command is skipped, not taken as the answer") {
+  Rig rig;
+  // Move 1 times out; the device then answers move 2 with its late reply to move 1 first.
+  rig.device->script({Step::silent(), Step::send("BLOCKED 1 0.2\nREACHED {seq}\n")});
+  CHECK(rig.driver->move_to(kTarget).status == MoveStatus::Fault);
+  const auto second = rig.driver->move_to(kTarget);
+  CHECK(second.status == MoveStatus::Reached);
+  CHECK(rig.driver->stale_replies_skipped() == 1);
+}
+
+TEST_CASE("the device vanishing mid-plan: Fault at once, and for every later move") {
+  Rig rig;
+  rig.device->script({Step::reached(), Step::blocked(0.3), Step::vanish()});
+  CHECK(rig.driver->move_to(kTarget).status == MoveStatus::Reached);
+  CHECK(rig.driver->move_to(kTarget).status == MoveStatus::Blocked);
+  const auto gone = rig.driver->move_to(kTarget);
+  CHECK(gone.status == MoveStatus::Fault);
+  CHECK(gone.message.find("disconnected") != std::string::npos);  // the hang-up is seen, not waited out
+  for (int i = 0; i < 3; ++i) {
+    const auto later = rig.driver->move_to(kTarget);
+    CHECK(later.status == MoveStatus::Fault);
+    CHECK(later.message.find("disconnected") != std::string::npos);
+  }
+  CHECK_FALSE(rig.driver->query_version().ok);
+}
+
+TEST_CASE("targets the hardware must not get are refused before anything is sent") {
+  Rig rig;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (const JointTarget& bad :
+       {JointTarget{nan, 0, 0.5}, JointTarget{0, 0, 1.5}, JointTarget{2.0, 0, 0.5}, JointTarget{0, 0, 0.0}}) {
+    const auto r = rig.driver->move_to(bad);
+    CHECK(r.status == MoveStatus::Fault);
+    CHECK(r.message.find("not sent") != std::string::npos);
+  }
+  CHECK(rig.driver->move_to(kTarget).status == MoveStatus::Reached);
+  CHECK(rig.device->received().size() == 1);
+}
+
+TEST_CASE("settings are validated, and a missing device is a clear error") {
+  using S = SerialAntenna::Settings;
+  CHECK_THROWS_AS(SerialAntenna(S{}), feeler::InvalidArgument);
+  CHECK_THROWS_AS(SerialAntenna(S{.device_path = "/dev/null", .baud = 12345}), feeler::InvalidArgument);
+  CHECK_THROWS_AS(SerialAntenna(S{.device_path = "/dev/null", .reply_timeout_s = 0}), feeler::InvalidArgument);
+  CHECK_THROWS_WITH_AS(SerialAntenna(S{.device_path = "/nonexistent/ttyACM9"}),
+                       doctest::Contains("/nonexistent/ttyACM9"), std::runtime_error);
+}
