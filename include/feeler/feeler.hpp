@@ -3,3 +3,5 @@
 
 #include "feeler/version.hpp"
 #include "feeler/cloud.hpp"
+#include "feeler/memory.hpp"
+#include "feeler/planner.hpp"

@@ -1,0 +1,145 @@
+// The haptic interaction planner (paper II.E-F, DESIGN.md item 4): score the object's points,
+// keep the good ones at least 5 cm apart, cut below max(floor, alpha c), order them rightmost
+// first then nearest, shift each 5 cm toward the centroid, and convert to joint targets.
+#pragma once
+
+#include <algorithm>
+#include <concepts>
+#include <cstdint>
+#include <vector>
+
+#include "feeler/antenna/kinematics.hpp"
+#include "feeler/cloud/transform.hpp"
+#include "feeler/planner/detail/spacing_grid.hpp"
+#include "feeler/planner/ordering.hpp"
+#include "feeler/planner/plan.hpp"
+#include "feeler/planner/scoring.hpp"
+
+namespace feeler {
+
+template <std::floating_point S = float>
+class HapticPlanner {
+ public:
+  using Settings = PlannerSettings<S>;
+
+  HapticPlanner() : HapticPlanner(Settings{}) {}
+  explicit HapticPlanner(const Settings& settings, const AntennaKinematics& kinematics = AntennaKinematics{})
+      : settings_(settings), kinematics_(kinematics) {
+    validate(settings_);
+    // Reachable points lie within extension_max_m + shift_m of the joint; their spacing cells
+    // must fit 32-bit indices.
+    const double reach_m = kinematics_.settings().extension_max_m + double(settings_.shift_m);
+    FEELER_CHECK(settings_.spacing_m == 0 || reach_m / double(settings_.spacing_m) < 1e9, "HapticPlanner",
+                 "extension_max_m / spacing_m is too large for the spacing grid");
+  }
+
+  const Settings& settings() const { return settings_; }
+  const AntennaKinematics& kinematics() const { return kinematics_; }
+
+  /// Plan for an object given in the antenna frame A, with the memory's recall confidence c in
+  /// [0, 1] (0: probe everything above the floor). Non-finite points are dropped and counted.
+  /// Ties in score, x or distance go to the smaller input index.
+  template <PointCloud C>
+  requires std::same_as<scalar_t<C>, S> Plan<S> plan(const C& object_A, S confidence)
+  const {
+    FEELER_CHECK(std::isfinite(confidence) && confidence >= 0 && confidence <= 1, "HapticPlanner::plan",
+                 "confidence must lie in [0, 1]");
+    FEELER_CHECK(feeler::size(object_A) < no_index, "HapticPlanner::plan", "object has 2^32-1 points or more");
+    Plan<S> out;
+    out.confidence = confidence;
+    out.cutoff = std::max(settings_.score_floor, settings_.alpha * confidence);
+
+    Cloud<S> points;
+    std::vector<std::uint32_t> input_index;
+    points.reserve(feeler::size(object_A));
+    input_index.reserve(feeler::size(object_A));
+    out.points = detail::visit_inside(object_A, Everywhere{}, [&](std::size_t i, const Point3<S>& p) {
+      points.push_back(p);
+      input_index.push_back(static_cast<std::uint32_t>(i));
+    });
+    if (points.empty()) return out;
+
+    const PointScores<S> scores = score_points(points, settings_);
+    out.centroid_A = scores.centroid_A;
+
+    std::vector<std::uint32_t> candidates;  // into `points`, best first
+    for (std::uint32_t j = 0; j < points.size(); ++j) {
+      if (scores.total[j] >= out.cutoff) {
+        candidates.push_back(j);
+      } else {
+        out.cut.push_back({input_index[j], points[j], scores.total[j], CutReason::BelowCutoff, Reach::Ok, no_index});
+      }
+    }
+    std::sort(candidates.begin(), candidates.end(), [&](std::uint32_t a, std::uint32_t b) {
+      return scores.total[a] != scores.total[b] ? scores.total[a] > scores.total[b] : input_index[a] < input_index[b];
+    });
+
+    // Greedy in score order. Reachability first, so an unreachable point never crowds out a
+    // reachable neighbour; then the spacing against the targets accepted so far.
+    detail::SpacingGrid<S> spacing(settings_.spacing_m);
+    std::vector<ProbeTarget<S>> accepted;
+    std::uint32_t at_centroid = no_index;
+    for (std::uint32_t j : candidates) {
+      const Point3<S>& p = points[j];
+      auto cut = [&](CutReason reason, Reach reach, std::uint32_t conflict) {
+        out.cut.push_back({input_index[j], p, scores.total[j], reason, reach, conflict});
+      };
+      const Point3<S> shifted = shift_toward(p, scores.centroid_A, settings_.shift_m);
+      const IkResult ik = kinematics_.inverse(shifted);
+      if (!ik.ok()) {
+        cut(CutReason::Unreachable, ik.reach, no_index);
+        continue;
+      }
+      if (const std::uint32_t c = spacing.conflict(p); c != detail::VoxelTable::npos) {
+        cut(CutReason::TooClose, Reach::Ok, accepted[c].index);
+        continue;
+      }
+      const bool lands_on_centroid = shifted == scores.centroid_A;
+      if (lands_on_centroid && at_centroid != no_index) {
+        cut(CutReason::SameTarget, Reach::Ok, at_centroid);
+        continue;
+      }
+      if (lands_on_centroid) at_centroid = input_index[j];
+      spacing.insert(p);
+      accepted.push_back({input_index[j], p, shifted, ik.target, scores.total[j], scores.height[j], scores.centroid[j],
+                          scores.density[j]});
+    }
+
+    std::vector<Point3<S>> positions;
+    std::vector<std::uint32_t> keys;
+    for (const auto& t : accepted) {
+      positions.push_back(t.position_A);
+      keys.push_back(t.index);
+    }
+    for (std::uint32_t k : rightmost_then_nearest(positions, keys)) out.targets.push_back(accepted[k]);
+    if (!out.targets.empty()) {
+      // Paper Fig. 5: "the antenna stretches to the distance of the furthest interaction point
+      // then follows the plan"; it stretches pointing at the first target.
+      JointTarget approach = out.targets.front().joints;
+      for (const auto& t : out.targets) approach.extension_m = std::max(approach.extension_m, t.joints.extension_m);
+      out.approach = approach;
+    }
+    std::sort(out.cut.begin(), out.cut.end(), [](const CutCandidate<S>& a, const CutCandidate<S>& b) {
+      return a.score != b.score ? a.score > b.score : a.index < b.index;
+    });
+    return out;
+  }
+
+  /// Plan for an object given in the camera frame C; indices still refer to `object_C`.
+  template <PointCloud C>
+  requires std::same_as<scalar_t<C>, S> Plan<S> plan(const C& object_C, const Isometry3<S>& T_antenna_camera,
+                                                     S confidence)
+  const {
+    FEELER_CHECK(T_antenna_camera.matrix().allFinite(), "HapticPlanner::plan",
+                 "T_antenna_camera has non-finite entries");
+    Cloud<S> object_A(feeler::size(object_C));
+    for (std::size_t i = 0; i < object_A.size(); ++i) object_A[i] = T_antenna_camera * feeler::point(object_C, i);
+    return plan(object_A, confidence);  // non-finite points stay non-finite, dropped there
+  }
+
+ private:
+  Settings settings_;
+  AntennaKinematics kinematics_;
+};
+
+}  // namespace feeler
