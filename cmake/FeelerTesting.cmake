@@ -27,7 +27,8 @@ function(feeler_add_header_tests)
   feeler_project_target(feeler_header_selfcontained)
 endfunction()
 
-# Each tests/compile_fail/*.cpp must fail to compile and name the concept in the diagnostic;
+# Each tests/compile_fail/*.cpp must fail to compile and name the concept in the diagnostic
+# (PointCloud, or the text of a first-line "// expect: <text>" comment);
 # compile_fail/ok_*.cpp are positive controls that must compile (so the harness itself can fail).
 function(feeler_add_compile_fail_tests)
   file(GLOB _cases CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/compile_fail/*.cpp)
@@ -36,7 +37,13 @@ function(feeler_add_compile_fail_tests)
     if(_name MATCHES "^ok_")
       set(_expect compiles)
     else()
-      set(_expect "fails:PointCloud")
+      # A first line "// expect: <text>" names the text the diagnostic must contain (default: PointCloud).
+      file(STRINGS ${_case} _first LIMIT_COUNT 1)
+      if(_first MATCHES "^// expect: (.+)$")
+        set(_expect "fails:${CMAKE_MATCH_1}")
+      else()
+        set(_expect "fails:PointCloud")
+      endif()
     endif()
     add_test(NAME compile_fail.${_name}
       COMMAND ${CMAKE_COMMAND}

@@ -1,0 +1,14 @@
+// Umbrella header for the experience memory: records, metrics, indices, recall, evaluation, persistence (paper II.D).
+#pragma once
+
+#include "feeler/memory/brute_force_index.hpp"
+#include "feeler/memory/evaluation.hpp"
+#include "feeler/memory/kdtree_index.hpp"
+#include "feeler/memory/layout.hpp"
+#include "feeler/memory/memory.hpp"
+#include "feeler/memory/metric.hpp"
+#include "feeler/memory/metrics.hpp"
+#include "feeler/memory/recall.hpp"
+#include "feeler/memory/record.hpp"
+#include "feeler/memory/store.hpp"
+#include "feeler/memory/weight_tuning.hpp"

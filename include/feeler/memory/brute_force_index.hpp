@@ -1,0 +1,52 @@
+// Exact k-nearest-neighbour search by one pass over the contiguous descriptors, the default index (paper II.D).
+#pragma once
+
+#include <cstddef>
+#include <limits>
+
+#include "feeler/memory/detail/rank.hpp"
+#include "feeler/memory/detail/top_k.hpp"
+#include "feeler/memory/metric.hpp"
+#include "feeler/memory/store.hpp"
+
+namespace feeler {
+
+/// Works with any Metric. At 56 dimensions it is as fast as the kd-tree or faster (see bench/memory.cpp):
+/// the pass is bound by memory bandwidth, so a recall costs about one streaming read of the descriptors.
+template <Metric M>
+class BruteForceIndex {
+ public:
+  static constexpr const char* name = "brute_force";
+  struct Settings {};
+  static constexpr std::size_t no_slot = std::numeric_limits<std::size_t>::max();
+
+  BruteForceIndex() = default;
+  BruteForceIndex(const RecordStore&, const M&, const Settings&) {}
+
+  /// Called after every change to the store; nothing to maintain.
+  void sync() {}
+
+  /// Offers every live record except `skip_slot` to `top`.
+  void search(const RecordStore& store, const M& metric, const float* query, detail::TopK& top,
+              std::size_t skip_slot = no_slot) const {
+    search_range(store, metric, query, top, 0, store.slots(), skip_slot);
+  }
+
+  /// The same over slots [first, last); the kd-tree index uses it for its unindexed tail.
+  static void search_range(const RecordStore& store, const M& metric, const float* query, detail::TopK& top,
+                           std::size_t first, std::size_t last, std::size_t skip_slot = no_slot) {
+    const std::size_t dim = store.dim();
+    const float* row = store.data() + first * dim;
+    float threshold = top.threshold();
+    for (std::size_t s = first; s < last; ++s, row += dim) {
+      const float r = detail::rank_value(metric, query, row, dim);
+      // Rare path: only candidates that can enter the k best touch the side arrays.
+      if (r <= threshold && store.alive(s) && s != skip_slot) {
+        top.offer(r, store.id(s), s);
+        threshold = top.threshold();
+      }
+    }
+  }
+};
+
+}  // namespace feeler

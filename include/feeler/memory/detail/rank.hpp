@@ -1,0 +1,27 @@
+// How indices rank records under any Metric (paper II.D): separable metrics by their accumulated sum
+// (the map to [0,1] is applied to the k winners only), others by the distance itself.
+#pragma once
+
+#include <cstddef>
+
+#include "feeler/memory/metric.hpp"
+
+namespace feeler::detail {
+
+template <Metric M>
+float rank_value(const M& m, const float* a, const float* b, std::size_t dim) {
+  if constexpr (SeparableMetric<M>)
+    return m.accumulate(a, b, dim);
+  else
+    return m.distance(a, b, dim);
+}
+
+template <Metric M>
+float rank_to_distance(const M& m, float rank) {
+  if constexpr (SeparableMetric<M>)
+    return m.to_distance(rank);
+  else
+    return rank;
+}
+
+}  // namespace feeler::detail

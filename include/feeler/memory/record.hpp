@@ -1,0 +1,47 @@
+// What the memory keeps per encounter: descriptor, label and provenance (paper II.D, DESIGN.md item 3).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "feeler/core/label.hpp"
+
+namespace feeler {
+
+/// Monotonic record identifier; never reused, kept across relabels, compaction and reloads.
+using RecordId = std::uint64_t;
+
+/// Where a label came from.
+enum class Source : unsigned char {
+  Probe = 0,     ///< the antenna probed the object (paper II.E-G)
+  Stuck = 1,     ///< the robot got stuck while traversing (paper Fig. 3)
+  External = 2,  ///< given by the user or another system
+};
+
+inline const char* to_string(Source s) {
+  switch (s) {
+    case Source::Probe:
+      return "probe";
+    case Source::Stuck:
+      return "stuck";
+    case Source::External:
+      return "external";
+  }
+  return "invalid";
+}
+
+struct Provenance {
+  RecordId id = 0;
+  double timestamp_s = 0.0;  ///< caller's clock when the record was added
+  Source source = Source::Probe;
+  std::uint32_t relabels = 0;  ///< corrections applied since (the journal keeps each one)
+};
+
+/// A copy of one stored record (the memory itself stores descriptors contiguously).
+struct Record {
+  std::vector<float> descriptor;
+  Label label = Label::NotTraversable;
+  Provenance provenance;
+};
+
+}  // namespace feeler
