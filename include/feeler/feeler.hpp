@@ -5,3 +5,4 @@
 #include "feeler/cloud.hpp"
 #include "feeler/memory.hpp"
 #include "feeler/planner.hpp"
+#include "feeler/antenna.hpp"
