@@ -6,3 +6,4 @@
 #include "feeler/memory.hpp"
 #include "feeler/planner.hpp"
 #include "feeler/antenna.hpp"
+#include "feeler/gist.hpp"

@@ -1,0 +1,52 @@
+// The scene gist of paper II.G: "the ratio of points obtained from a down-sampled version of the
+// point cloud over the number of points in the original point cloud", over the whole finite frame.
+#pragma once
+
+#include <concepts>
+#include <cstddef>
+
+#include "feeler/cloud/voxel_grid.hpp"
+
+namespace feeler {
+
+struct Gist {
+  double value = 0;             ///< voxel_count / point_count; 0 for a frame with no finite point
+  std::size_t voxel_count = 0;  ///< occupied voxels
+  std::size_t point_count = 0;  ///< finite points that reached a voxel
+  FilterCounts points;          ///< the frame: kept, non_finite, and voxel indices out of range
+};
+
+/// Measures the gist of successive frames, reusing one voxel grid's memory.
+template <std::floating_point S = float>
+class GistMeter {
+ public:
+  struct Settings {
+    /// The paper does not give the gist's leaf; 1 cm is its voxel size elsewhere (II.C).
+    S leaf_size_m = S(0.01);
+  };
+
+  GistMeter() : GistMeter(Settings{}) {}
+  explicit GistMeter(const Settings& settings) : settings_(settings), grid_({.leaf_size_m = settings.leaf_size_m}) {}
+
+  const Settings& settings() const { return settings_; }
+
+  /// The gist of a whole frame. A frame with no finite point (a blinded sensor) has gist 0, so
+  /// against any real reference it reads as a change: the robot should look again.
+  template <PointCloud C>
+  requires std::same_as<scalar_t<C>, S> Gist measure(const C& frame) {
+    grid_.downsample_into(frame, Everywhere{}, scratch_);
+    Gist g;
+    g.points = scratch_.counts;
+    g.point_count = scratch_.counts.kept;
+    g.voxel_count = scratch_.centroids.size();
+    g.value = g.point_count ? double(g.voxel_count) / double(g.point_count) : 0.0;
+    return g;
+  }
+
+ private:
+  Settings settings_;
+  VoxelGrid<S> grid_;
+  VoxelResult<S> scratch_;
+};
+
+}  // namespace feeler
