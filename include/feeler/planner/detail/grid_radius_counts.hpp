@@ -1,6 +1,7 @@
 // Exact radius neighbour counts by a cell grid (the density parcel C_rho of paper II.E). Written
-// by hand because nanoflann's per-point tree search costs ~10 ms on a 5,000-point object and the
-// planner's budget is 3 ms: cells of one radius, each adjacent cell pair visited once.
+// by hand because nanoflann's per-point tree search took 7-8 ms (CPU) on a 5,000-point object here
+// and the whole planner's budget is 3 ms; this takes 0.6-0.8 ms (bench/planner.cpp): cells of one
+// radius, points sorted by cell into contiguous x, y, z runs, each adjacent cell pair visited once.
 #pragma once
 
 #include <cstdint>
