@@ -13,6 +13,8 @@ endif()
 # PCL is optional and only ever reaches examples/ and the comparison benchmark.
 set(FEELER_HAVE_PCL OFF)
 if(NOT FEELER_WITH_PCL STREQUAL "OFF")
+  # PCL's io component brings VTK, whose VTK::mpi target needs MPI::MPI_C: found only with C enabled.
+  enable_language(C)
   if(FEELER_WITH_PCL STREQUAL "ON")
     find_package(PCL REQUIRED COMPONENTS common io filters kdtree sample_consensus segmentation registration octree)
   else()
