@@ -1,0 +1,13 @@
+// Everything in feeler/sim/: the simulated world, depth camera, antenna and robot used by tests,
+// benchmarks, the demo and the examples (DESIGN.md item 9; paper III objects).
+#pragma once
+
+#include "feeler/sim/antenna.hpp"
+#include "feeler/sim/depth_camera.hpp"
+#include "feeler/sim/object_kind.hpp"
+#include "feeler/sim/objects.hpp"
+#include "feeler/sim/ray.hpp"
+#include "feeler/sim/robot.hpp"
+#include "feeler/sim/scene.hpp"
+#include "feeler/sim/shapes.hpp"
+#include "feeler/sim/world.hpp"

@@ -1,0 +1,214 @@
+// One seeded generator per object kind of paper III (Figs. 6, 8, 11). Sizes and counts are not in
+// the paper: chosen to look like the photographs at ~0.7 m and to keep each object under ~200
+// primitives so a frame renders fast.
+#pragma once
+
+#include <cmath>
+#include <numbers>
+
+#include "feeler/sim/detail/builder.hpp"
+#include "feeler/sim/object_kind.hpp"
+
+namespace feeler::sim::detail {
+
+constexpr double kPi = std::numbers::pi;
+
+inline void make_wall(Builder& b) {
+  const double w = b.u(1.2, 2.0), h = b.u(0.5, 0.9), t = b.u(0.08, 0.2);
+  b.bodies.push_back({Box{at(0, h / 2, 0), Eigen::Matrix3d::Identity(), {w / 2, h / 2, t / 2}}, Material::Rigid});
+}
+
+inline void make_rock(Builder& b) {
+  const Eigen::Vector3d r(b.u(0.18, 0.3), b.u(0.12, 0.22), b.u(0.15, 0.26));
+  const Eigen::Vector3d c = at(0, r.y() * b.u(0.5, 0.8), 0);  // partly buried
+  b.bodies.push_back({Ellipsoid{c, yaw(b.angle()), r}, Material::Rigid});
+  const int lumps = b.rng.integer(1, 3);
+  for (int i = 0; i < lumps; ++i) {
+    const double a = b.angle();
+    const Eigen::Vector3d lr = r * b.u(0.35, 0.6);
+    const Eigen::Vector3d lc = at(std::cos(a) * r.x() * 0.7, lr.y() * 0.6, std::sin(a) * r.z() * 0.7);
+    b.bodies.push_back({Ellipsoid{lc, yaw(b.angle()), lr}, Material::Rigid});
+  }
+}
+
+inline void make_big_plant(Builder& b) {
+  // Dense and rigid at the base (trunk, root ball, branches); foliage bends.
+  const double trunk_h = b.u(0.35, 0.55), trunk_r = b.u(0.05, 0.08);
+  b.cylinder(at(0, 0, 0), upward(b.u(0, 0.08), b.angle()), trunk_h, trunk_r, Material::Rigid);
+  b.bodies.push_back(
+      {Ellipsoid{at(0, 0.02, 0), Eigen::Matrix3d::Identity(), {b.u(0.15, 0.22), b.u(0.08, 0.12), b.u(0.15, 0.22)}},
+       Material::Rigid});
+  const Eigen::Vector3d crown = at(0, trunk_h, 0);
+  const int branches = b.rng.integer(4, 6);
+  for (int i = 0; i < branches; ++i) {
+    b.stem(crown + at(0, -0.05, 0), upward(b.u(0.7, 1.2), b.angle()), b.u(0.2, 0.35), b.u(0.015, 0.025),
+           Material::Rigid);
+  }
+  const double crown_r = b.u(0.28, 0.38);
+  const int leaves = b.rng.integer(50, 70);
+  for (int i = 0; i < leaves; ++i) {
+    const double a = b.angle(), e = b.u(-0.3, 1.2), rr = crown_r * std::cbrt(b.u(0.2, 1.0));
+    const Eigen::Vector3d p =
+        crown + rr * Eigen::Vector3d(std::cos(a) * std::cos(e), -std::sin(e), std::sin(a) * std::cos(e));
+    b.leaf(p, b.u(0.08, 0.14), b.u(0.05, 0.08), 0.006);
+  }
+}
+
+inline void make_shrub(Builder& b, bool small) {
+  const int stems = small ? b.rng.integer(8, 13) : b.rng.integer(14, 22);
+  const double height = small ? b.u(0.15, 0.3) : b.u(0.3, 0.5);
+  b.bush(at(0, 0, 0), stems, height, small ? b.u(0.025, 0.04) : b.u(0.035, 0.055), small ? 3 : 4);
+}
+
+inline void tall_plant(Builder& b, const Eigen::Vector3d& base, double height_m, int side_stems, int leaves) {
+  const Eigen::Vector3d dir = upward(b.u(0, 0.2), b.angle());
+  const Eigen::Vector3d top = b.stem(base, dir, height_m, b.u(0.005, 0.008));
+  b.leaves_along(base, top, leaves, b.u(0.06, 0.09), 0.025);
+  for (int i = 0; i < side_stems; ++i) {
+    const Eigen::Vector3d from = base + (top - base) * b.u(0.3, 0.7);
+    const Eigen::Vector3d side_top = b.stem(from, upward(b.u(0.4, 0.9), b.angle()), height_m * b.u(0.2, 0.4), 0.004);
+    b.leaves_along(from, side_top, 2, 0.06, 0.02);
+  }
+}
+
+inline void make_tall_plants(Builder& b) {
+  const int plants = b.rng.integer(3, 5);
+  for (int i = 0; i < plants; ++i) {
+    const double x = -0.25 + 0.5 * (i + b.u(0.2, 0.8)) / plants;
+    tall_plant(b, at(x, 0, b.u(-0.1, 0.1)), b.u(0.55, 0.9), b.rng.integer(0, 2), b.rng.integer(6, 10));
+  }
+}
+
+inline void make_tall_plant(Builder& b) {
+  tall_plant(b, at(0, 0, 0), b.u(0.7, 1.0), b.rng.integer(2, 4), b.rng.integer(12, 18));
+}
+
+inline void make_vertical_logs(Builder& b) {
+  const int logs = b.rng.integer(3, 6);
+  for (int i = 0; i < logs; ++i) {
+    const double x = -0.25 + 0.5 * (i + 0.5) / logs + b.u(-0.03, 0.03);
+    b.cylinder(at(x, 0, b.u(-0.08, 0.08)), upward(b.u(0, 0.09), b.angle()), b.u(0.3, 0.6), b.u(0.04, 0.08),
+               Material::Rigid);
+  }
+}
+
+inline void make_horizontal_logs(Builder& b) {
+  const int bottom = b.rng.integer(2, 3), top = b.rng.integer(1, bottom - 1 + 1);
+  const double r = b.u(0.05, 0.08);
+  for (int row = 0; row < 2; ++row) {
+    const int n = row == 0 ? bottom : top;
+    for (int i = 0; i < n; ++i) {
+      const double z = (i - 0.5 * (n - 1)) * 2.05 * r;  // side by side toward the robot
+      const double ri = r * b.u(0.85, 1.15);
+      const double len = b.u(0.6, 1.0);
+      const Eigen::Vector3d axis = yaw(b.u(-0.15, 0.15)) * Eigen::Vector3d::UnitX();
+      const Eigen::Vector3d c = at(b.u(-0.05, 0.05), ri + row * 1.7 * r, z);
+      b.bodies.push_back({Cylinder{c, axis, ri, len / 2}, Material::Rigid});
+    }
+  }
+}
+
+inline void make_grass_tuft(Builder& b) {
+  const int blades = b.rng.integer(25, 40);
+  for (int i = 0; i < blades; ++i) {
+    const Eigen::Vector3d dir = upward(b.u(0.15, 0.7), b.angle());
+    const double len = b.u(0.25, 0.45);
+    const Eigen::Vector3d base = at(b.u(-0.06, 0.06), 0, b.u(-0.06, 0.06));
+    b.bodies.push_back(
+        {Ellipsoid{base + dir * (0.5 * len), y_onto(dir), {b.u(0.004, 0.008), 0.5 * len, 0.002}}, Material::Bendable});
+  }
+}
+
+inline void make_stump(Builder& b) {
+  const double r = b.u(0.12, 0.2), h = b.u(0.25, 0.45);
+  b.cylinder(at(0, 0, 0), upward(b.u(0, 0.06), b.angle()), h, r, Material::Rigid);
+  const int roots = b.rng.integer(2, 4);
+  for (int i = 0; i < roots; ++i) {
+    const double a = b.angle();
+    b.bodies.push_back({Ellipsoid{at(std::cos(a) * r, 0.02, std::sin(a) * r), yaw(-a), {b.u(0.1, 0.18), 0.05, 0.05}},
+                        Material::Rigid});
+  }
+  const int sprouts = b.rng.integer(3, 6);
+  for (int i = 0; i < sprouts; ++i) {
+    const double a = b.angle();
+    const Eigen::Vector3d base = at(std::cos(a) * r * 0.6, h, std::sin(a) * r * 0.6);
+    const Eigen::Vector3d top = b.stem(base, upward(b.u(0.1, 0.6), b.angle()), b.u(0.1, 0.25), 0.003);
+    b.leaves_along(base, top, 2, 0.04, 0.025);
+  }
+}
+
+inline void make_shrub_patch(Builder& b) {
+  // An extended patch of small shrubs, about as wide as the robot and 0.5 m deep, to drive through.
+  const int bushes = b.rng.integer(4, 6);
+  for (int i = 0; i < bushes; ++i) {
+    b.bush(at(b.u(-0.3, 0.3), 0, b.u(-0.25, 0.25)), b.rng.integer(5, 8), b.u(0.15, 0.3), 0.035, 2);
+  }
+}
+
+inline void make_flimsy_canes(Builder& b) {
+  const int canes = b.rng.integer(25, 40);
+  for (int i = 0; i < canes; ++i) {
+    const Eigen::Vector3d base = at(b.u(-0.3, 0.3), 0, b.u(-0.25, 0.25));
+    const Eigen::Vector3d top =
+        b.stem(base, upward(b.u(0, 0.25), b.angle()), b.u(0.6, 1.0), b.u(0.006, 0.01), Material::DenseBendable);
+    if (b.rng.chance(0.5)) b.leaves_along(base, top, 1, 0.06, 0.02);
+  }
+}
+
+inline void make_twigs(Builder& b) {
+  const int twigs = b.rng.integer(15, 25);
+  for (int i = 0; i < twigs; ++i) {
+    const Eigen::Vector3d base = at(b.u(-0.3, 0.3), 0, b.u(-0.2, 0.2));
+    const Eigen::Vector3d top = b.stem(base, upward(b.u(0.1, 0.6), b.angle()), b.u(0.3, 0.6), b.u(0.002, 0.004));
+    b.leaves_along(base, top, 3, 0.02, 0.008);
+  }
+}
+
+inline void generate(ObjectKind kind, Builder& b) {
+  switch (kind) {
+    case ObjectKind::Wall:
+      return make_wall(b);
+    case ObjectKind::Rock:
+      return make_rock(b);
+    case ObjectKind::BigPlant:
+      return make_big_plant(b);
+    case ObjectKind::Shrub:
+      return make_shrub(b, false);
+    case ObjectKind::SmallShrub:
+      return make_shrub(b, true);
+    case ObjectKind::TallPlants:
+      return make_tall_plants(b);
+    case ObjectKind::TallPlant:
+      return make_tall_plant(b);
+    case ObjectKind::VerticalLogs:
+      return make_vertical_logs(b);
+    case ObjectKind::HorizontalLogs:
+      return make_horizontal_logs(b);
+    case ObjectKind::NovelTraversable:
+      return make_grass_tuft(b);
+    case ObjectKind::NovelNonTraversable:
+      return make_stump(b);
+    case ObjectKind::ShrubPatch:
+      return make_shrub_patch(b);
+    case ObjectKind::FlimsyCanes:
+      return make_flimsy_canes(b);
+    case ObjectKind::Twigs:
+      return make_twigs(b);
+  }
+}
+
+/// How far the generator may turn the object about the vertical: walls and logs keep roughly
+/// facing the robot (as in Fig. 6), round objects turn freely.
+inline double yaw_jitter_rad(ObjectKind kind) {
+  switch (kind) {
+    case ObjectKind::Wall:
+    case ObjectKind::HorizontalLogs:
+      return 0.3;
+    case ObjectKind::VerticalLogs:
+      return 0.5;
+    default:
+      return kPi;
+  }
+}
+
+}  // namespace feeler::sim::detail

@@ -1,0 +1,104 @@
+// The object kinds of the paper's experiments (III): data set 1 (Fig. 6), data set 2 (Fig. 8) and
+// the change-detection objects (Fig. 11), with their ground-truth traversability.
+#pragma once
+
+#include <array>
+
+namespace feeler::sim {
+
+enum class ObjectKind : unsigned char {
+  // data set 1, Fig. 6 (a)-(i)
+  Wall,
+  Rock,
+  BigPlant,
+  Shrub,
+  SmallShrub,
+  TallPlants,
+  TallPlant,
+  VerticalLogs,
+  HorizontalLogs,
+  // data set 2, Fig. 8: the two novel objects (the paper does not describe them; ours: a grass
+  // tuft and a tree stump with sprouts)
+  NovelTraversable,
+  NovelNonTraversable,
+  // change detection, Fig. 11: A small shrub (a patch to drive through), B flimsy canes (the
+  // antenna passes, the robot gets stuck), C twigs with thin leaves
+  ShrubPatch,
+  FlimsyCanes,
+  Twigs,
+};
+
+inline constexpr std::array<ObjectKind, 9> kDataSet1 = {
+    ObjectKind::Wall,      ObjectKind::Rock,         ObjectKind::BigPlant,
+    ObjectKind::Shrub,     ObjectKind::SmallShrub,   ObjectKind::TallPlants,
+    ObjectKind::TallPlant, ObjectKind::VerticalLogs, ObjectKind::HorizontalLogs};
+inline constexpr std::array<ObjectKind, 2> kDataSet2 = {ObjectKind::NovelTraversable, ObjectKind::NovelNonTraversable};
+inline constexpr std::array<ObjectKind, 3> kChangeDetection = {ObjectKind::ShrubPatch, ObjectKind::FlimsyCanes,
+                                                               ObjectKind::Twigs};
+inline constexpr std::array<ObjectKind, 14> kAllObjectKinds = {ObjectKind::Wall,
+                                                               ObjectKind::Rock,
+                                                               ObjectKind::BigPlant,
+                                                               ObjectKind::Shrub,
+                                                               ObjectKind::SmallShrub,
+                                                               ObjectKind::TallPlants,
+                                                               ObjectKind::TallPlant,
+                                                               ObjectKind::VerticalLogs,
+                                                               ObjectKind::HorizontalLogs,
+                                                               ObjectKind::NovelTraversable,
+                                                               ObjectKind::NovelNonTraversable,
+                                                               ObjectKind::ShrubPatch,
+                                                               ObjectKind::FlimsyCanes,
+                                                               ObjectKind::Twigs};
+
+inline const char* to_string(ObjectKind k) {
+  switch (k) {
+    case ObjectKind::Wall:
+      return "wall";
+    case ObjectKind::Rock:
+      return "rock";
+    case ObjectKind::BigPlant:
+      return "big plant";
+    case ObjectKind::Shrub:
+      return "shrub";
+    case ObjectKind::SmallShrub:
+      return "small shrub";
+    case ObjectKind::TallPlants:
+      return "tall plants";
+    case ObjectKind::TallPlant:
+      return "tall plant";
+    case ObjectKind::VerticalLogs:
+      return "vertical logs";
+    case ObjectKind::HorizontalLogs:
+      return "horizontal logs";
+    case ObjectKind::NovelTraversable:
+      return "novel traversable (grass tuft)";
+    case ObjectKind::NovelNonTraversable:
+      return "novel non-traversable (stump)";
+    case ObjectKind::ShrubPatch:
+      return "A: small shrub patch";
+    case ObjectKind::FlimsyCanes:
+      return "B: flimsy canes";
+    case ObjectKind::Twigs:
+      return "C: twigs with thin leaves";
+  }
+  return "unknown";
+}
+
+/// Ground truth: can the robot drive through it? Flimsy canes are not (the robot gets stuck)
+/// although the antenna passes them, as in the paper.
+inline constexpr bool is_traversable(ObjectKind k) {
+  switch (k) {
+    case ObjectKind::Shrub:
+    case ObjectKind::SmallShrub:
+    case ObjectKind::TallPlants:
+    case ObjectKind::TallPlant:
+    case ObjectKind::NovelTraversable:
+    case ObjectKind::ShrubPatch:
+    case ObjectKind::Twigs:
+      return true;
+    default:
+      return false;
+  }
+}
+
+}  // namespace feeler::sim

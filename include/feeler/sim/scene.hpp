@@ -1,0 +1,64 @@
+// Ready-made encounters for the paper's experiments (III): one object on the ground in front of
+// the robot at a typical approach distance, with open space or a wall behind it (Table III ).
+#pragma once
+
+#include <cstdint>
+
+#include <Eigen/Geometry>
+
+#include "feeler/core/check.hpp"
+#include "feeler/sim/detail/rng.hpp"
+#include "feeler/sim/objects.hpp"
+#include "feeler/sim/world.hpp"
+
+namespace feeler::sim {
+
+enum class Backdrop { Open, Wall };
+
+struct Scene {
+  World world;                       ///< ground, the object, and the backdrop wall if any
+  SimObject object;                  ///< the object alone (ground truth), bodies in the world frame
+  Eigen::Isometry3d T_world_camera;  ///< the robot's starting camera pose (level, 0.3 m high)
+};
+
+struct SceneSettings {
+  double camera_height_m = 0.3;  ///< paper III: Kinect about 0.3 m above the ground
+  /// Distance from the camera to the object's nearest point, drawn per seed in this range: within
+  /// the antenna's 1 m reach (paper II), as when the robot stops at a found object. Not in the paper.
+  double front_min_m = 0.6;
+  double front_max_m = 0.75;
+  double lateral_max_m = 0.05;  ///< object offset to either side of the heading
+  /// Backdrop::Wall: a rigid wall this far beyond the object's far side (Table III A-2).
+  double wall_gap_m = 0.5;
+  double wall_width_m = 3.0;
+  double wall_height_m = 1.0;
+};
+
+/// The encounter `seed` with an object of `kind`; the same arguments give the same scene.
+inline Scene make_scene(ObjectKind kind, std::uint64_t seed, Backdrop backdrop = Backdrop::Open,
+                        const SceneSettings& s = {}) {
+  FEELER_CHECK(s.camera_height_m > 0 && 0 < s.front_min_m && s.front_min_m <= s.front_max_m && s.lateral_max_m >= 0 &&
+                   s.wall_gap_m >= 0 && s.wall_width_m > 0 && s.wall_height_m > 0,
+               "sim::SceneSettings", "need positive heights and sizes, 0 < front_min_m <= front_max_m");
+  detail::Rng rng = detail::Rng::derived(seed, 1000 + static_cast<std::uint64_t>(kind));
+  const double front = rng.uniform(s.front_min_m, s.front_max_m);
+  const double lateral = rng.uniform(-s.lateral_max_m, s.lateral_max_m);
+
+  // Generate at the origin, then slide it so its nearest point is `front` ahead of the camera.
+  const SimObject at_origin = make_object(kind, seed);
+  const Aabb box = at_origin.bounds();
+  const Placement placement{lateral, front - box.min.z(), 0};
+  Scene scene{World{}, make_object(kind, seed, placement), Eigen::Isometry3d::Identity()};
+  scene.T_world_camera.translation() = Eigen::Vector3d(0, -s.camera_height_m, 0);
+  scene.world.add(make_ground());
+  scene.world.add(scene.object.bodies);
+  if (backdrop == Backdrop::Wall) {
+    const double far_z = scene.object.bounds().max.z() + s.wall_gap_m;
+    const Eigen::Vector3d half(0.5 * s.wall_width_m, 0.5 * s.wall_height_m, 0.1);
+    scene.world.add(
+        {Box{Eigen::Vector3d(0, -half.y(), far_z + half.z()), Eigen::Matrix3d::Identity(), half}, Material::Rigid});
+  }
+  return scene;
+}
+
+}  // namespace feeler::sim

@@ -1,0 +1,108 @@
+// The simulator's primitives (DESIGN.md item 9; paper III objects are built from them): box,
+// finite cylinder, ellipsoid and plane, with their bounds and rigid transforms.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <type_traits>
+#include <variant>
+
+#include <Eigen/Geometry>
+
+namespace feeler::sim {
+
+/// Oriented box: `rotation` maps box axes to the parent frame.
+struct Box {
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d half_extents_m = Eigen::Vector3d::Constant(0.5);
+};
+
+/// Finite solid cylinder with flat caps; `axis` is a unit vector.
+struct Cylinder {
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitY();
+  double radius_m = 0.05;
+  double half_length_m = 0.5;
+};
+
+/// Ellipsoid: `rotation` maps its principal axes (radii x, y, z) to the parent frame.
+struct Ellipsoid {
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d radii_m = Eigen::Vector3d::Constant(0.1);
+};
+
+/// Infinite plane through `point` with unit `normal` (the ground; a plane has no bounds).
+struct Plane {
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();
+  Eigen::Vector3d normal = -Eigen::Vector3d::UnitY();
+};
+
+using Shape = std::variant<Box, Cylinder, Ellipsoid, Plane>;
+
+/// Axis-aligned bounds; `bounded == false` for a plane.
+struct Aabb {
+  Eigen::Vector3d min = Eigen::Vector3d::Zero();
+  Eigen::Vector3d max = Eigen::Vector3d::Zero();
+  bool bounded = true;
+
+  void extend(const Aabb& o) {
+    min = min.cwiseMin(o.min);
+    max = max.cwiseMax(o.max);
+    bounded = bounded && o.bounded;
+  }
+  bool overlaps(const Aabb& o) const {
+    if (!bounded || !o.bounded) return true;
+    return (min.array() <= o.max.array()).all() && (o.min.array() <= max.array()).all();
+  }
+};
+
+/// Tight axis-aligned bounds of a shape.
+inline Aabb bounds(const Shape& shape) {
+  return std::visit(
+      [](const auto& s) -> Aabb {
+        using T = std::decay_t<decltype(s)>;
+        if constexpr (std::is_same_v<T, Plane>) {
+          const double inf = std::numeric_limits<double>::infinity();
+          return {Eigen::Vector3d::Constant(-inf), Eigen::Vector3d::Constant(inf), false};
+        } else {
+          Eigen::Vector3d e;
+          if constexpr (std::is_same_v<T, Box>) {
+            e = s.rotation.cwiseAbs() * s.half_extents_m;
+          } else if constexpr (std::is_same_v<T, Cylinder>) {
+            // The axis contributes h |a_i| along axis i, the cap discs r sqrt(1 - a_i^2).
+            e = s.axis.cwiseAbs() * s.half_length_m +
+                ((1.0 - s.axis.array().square()).max(0.0).sqrt() * s.radius_m).matrix();
+          } else {
+            e = (s.rotation * s.radii_m.asDiagonal()).rowwise().norm();
+          }
+          return {s.center - e, s.center + e, true};
+        }
+      },
+      shape);
+}
+
+/// The shape moved by a rigid transform.
+inline Shape transformed(const Shape& shape, const Eigen::Isometry3d& T) {
+  const Eigen::Matrix3d R = T.linear();
+  return std::visit(
+      [&](auto s) -> Shape {
+        using T_ = std::decay_t<decltype(s)>;
+        if constexpr (std::is_same_v<T_, Plane>) {
+          s.point = T * s.point;
+          s.normal = R * s.normal;
+        } else if constexpr (std::is_same_v<T_, Cylinder>) {
+          s.center = T * s.center;
+          s.axis = R * s.axis;
+        } else {
+          s.center = T * s.center;
+          s.rotation = R * s.rotation;
+        }
+        return s;
+      },
+      shape);
+}
+
+}  // namespace feeler::sim
