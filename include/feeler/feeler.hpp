@@ -3,6 +3,7 @@
 
 #include "feeler/version.hpp"
 #include "feeler/cloud.hpp"
+#include "feeler/descriptor.hpp"
 #include "feeler/memory.hpp"
 #include "feeler/planner.hpp"
 #include "feeler/antenna.hpp"
