@@ -46,3 +46,18 @@ TEST_CASE_TEMPLATE("metric distances stay in [0,1] and reach both ends", M, Weig
     REQUIRE(d == m.distance(b.data(), a.data(), dim));
   }
 }
+
+TEST_CASE_TEMPLATE("paired accumulation is bit-identical to single accumulation", M, WeightedL1, L1, L2) {
+  test::SplitMix g{8};
+  for (std::size_t dim : {4u, 8u, 12u, 56u, 60u}) {
+    const M m(dim);
+    for (int t = 0; t < 50; ++t) {
+      const auto q = test::random_descriptor(g, dim), a = test::random_descriptor(g, dim),
+                 b = test::random_descriptor(g, dim);
+      float r0 = -1.0f, r1 = -1.0f;
+      m.accumulate_pair(q.data(), a.data(), b.data(), dim, r0, r1);
+      REQUIRE(r0 == m.accumulate(q.data(), a.data(), dim));
+      REQUIRE(r1 == m.accumulate(q.data(), b.data(), dim));
+    }
+  }
+}

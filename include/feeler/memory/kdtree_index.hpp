@@ -102,6 +102,8 @@ class KdTreeIndex {
 
   std::size_t indexed() const { return tree_->source.count; }
   std::size_t rebuilds() const { return rebuilds_; }
+  /// Heap bytes of the tree itself (nodes and index permutation); the descriptors stay in the store.
+  std::size_t tree_bytes() const { return tree_->kd ? tree_->kd->usedMemory(*tree_->kd) : 0; }
 
   /// Called after every change to the store: rebuilds when slots moved or the tail grew too long.
   void sync() {

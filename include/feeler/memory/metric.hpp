@@ -34,4 +34,12 @@ concept SeparableMetric = Metric<M> &&
   { m.to_distance(x) } -> std::same_as<float>;
 };
 
+/// Optional speed-up a SeparableMetric may offer: `m.accumulate_pair(q, x0, x1, dim, r0, r1)` sets r0 and r1 to
+/// exactly `accumulate(q, x0, dim)` and `accumulate(q, x1, dim)` (bit for bit), sharing the query loads.
+/// The brute-force index then scans two records per step.
+template <class M>
+concept PairedMetric = SeparableMetric<M> && requires(const M& m, const float* q, std::size_t dim, float& r) {
+  m.accumulate_pair(q, q, q, dim, r, r);
+};
+
 }  // namespace feeler

@@ -61,7 +61,11 @@ class WeightedL1 {
   float term(float x, float y, std::size_t i) const { return per_dim_[i] * std::fabs(x - y); }
   float accumulate(const float* a, const float* b, std::size_t dim) const {
     FEELER_CHECK(dim == per_dim_.size(), "WeightedL1", "dimension differs from the one the metric was built for");
-    return detail::weighted_abs_sum(a, b, per_dim_.data(), dim);
+    return detail::reduce<detail::Term::WeightedAbs>(a, b, per_dim_.data(), dim);
+  }
+  void accumulate_pair(const float* q, const float* x0, const float* x1, std::size_t dim, float& r0, float& r1) const {
+    FEELER_CHECK(dim == per_dim_.size(), "WeightedL1", "dimension differs from the one the metric was built for");
+    detail::reduce_pair<detail::Term::WeightedAbs>(q, x0, x1, per_dim_.data(), dim, r0, r1);
   }
   float to_distance(float acc) const { return std::clamp(acc, 0.0f, 1.0f); }
   float distance(const float* a, const float* b, std::size_t dim) const { return to_distance(accumulate(a, b, dim)); }
@@ -79,7 +83,12 @@ class L1 {
 
   std::size_t dim() const { return dim_; }
   float term(float x, float y, std::size_t) const { return std::fabs(x - y); }
-  float accumulate(const float* a, const float* b, std::size_t dim) const { return detail::abs_sum(a, b, dim); }
+  float accumulate(const float* a, const float* b, std::size_t dim) const {
+    return detail::reduce<detail::Term::Abs>(a, b, nullptr, dim);
+  }
+  void accumulate_pair(const float* q, const float* x0, const float* x1, std::size_t dim, float& r0, float& r1) const {
+    detail::reduce_pair<detail::Term::Abs>(q, x0, x1, nullptr, dim, r0, r1);
+  }
   float to_distance(float acc) const { return std::clamp(acc / static_cast<float>(dim_), 0.0f, 1.0f); }
   float distance(const float* a, const float* b, std::size_t dim) const {
     FEELER_CHECK(dim == dim_, "L1", "dimension differs from the one the metric was built for");
@@ -99,7 +108,12 @@ class L2 {
 
   std::size_t dim() const { return dim_; }
   float term(float x, float y, std::size_t) const { return (x - y) * (x - y); }
-  float accumulate(const float* a, const float* b, std::size_t dim) const { return detail::squared_sum(a, b, dim); }
+  float accumulate(const float* a, const float* b, std::size_t dim) const {
+    return detail::reduce<detail::Term::Square>(a, b, nullptr, dim);
+  }
+  void accumulate_pair(const float* q, const float* x0, const float* x1, std::size_t dim, float& r0, float& r1) const {
+    detail::reduce_pair<detail::Term::Square>(q, x0, x1, nullptr, dim, r0, r1);
+  }
   float to_distance(float acc) const {
     return std::clamp(std::sqrt(std::max(acc, 0.0f) / static_cast<float>(dim_)), 0.0f, 1.0f);
   }

@@ -1,0 +1,157 @@
+// Recall cost of the memory (paper II.D) against its size, for each index and metric, k = 1, 3, 5, next to a
+// plain streaming read of the same descriptors (the bound a brute-force recall should approach).
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdint>
+#include <ctime>
+#include <feeler/memory.hpp>
+#include <map>
+#include <memory>
+#include <vector>
+
+namespace {
+
+using namespace feeler;
+constexpr std::size_t kDim = 56;
+
+struct Rng {  // splitmix64, seeded
+  std::uint64_t s;
+  std::uint64_t next() {
+    std::uint64_t z = (s += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+  }
+  float unit() { return static_cast<float>(next() >> 40) / static_cast<float>(1ull << 24); }
+};
+
+// Uniform descriptors are the kd-tree's worst case; "clustered" ones (20 tight object classes) resemble a
+// robot's memory of a few kinds of objects seen many times.
+std::vector<float> draw(Rng& g, bool clustered) {
+  std::vector<float> d(kDim);
+  if (!clustered) {
+    for (float& v : d) v = g.unit();
+    return d;
+  }
+  Rng centre{1000 + g.next() % 20};
+  for (float& v : d) v = std::min(1.0f, std::max(0.0f, 0.1f + 0.8f * centre.unit() + 0.04f * (g.unit() - 0.5f)));
+  return d;
+}
+
+const RecordStore& store_of(std::size_t n, bool clustered) {
+  static std::map<std::pair<std::size_t, bool>, std::unique_ptr<RecordStore>> cache;
+  auto& slot = cache[{n, clustered}];
+  if (!slot) {
+    slot = std::make_unique<RecordStore>(kDim);
+    Rng g{n * 2 + clustered};
+    for (std::size_t i = 0; i < n; ++i)
+      slot->append(draw(g, clustered), i % 2 ? Label::Traversable : Label::NotTraversable,
+                   Provenance{i + 1, 0.0, Source::Probe, 0});
+  }
+  return *slot;
+}
+
+std::vector<std::vector<float>> queries(bool clustered) {
+  Rng g{777};
+  std::vector<std::vector<float>> q;
+  for (int i = 0; i < 64; ++i) q.push_back(draw(g, clustered));
+  return q;
+}
+
+/// This thread's CPU time: the machine is shared, so wall time would count other people's work.
+double cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+template <class M>
+M metric() {
+  return M(kDim);
+}
+
+void BM_StreamRead(benchmark::State& state) {
+  const RecordStore& st = store_of(static_cast<std::size_t>(state.range(0)), false);
+  for (auto _ : state) benchmark::DoNotOptimize(detail::plain_sum(st.data(), st.slots() * kDim));
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * st.slots() * kDim * sizeof(float)));
+  state.counters["records"] = static_cast<double>(st.slots());
+}
+
+// range(0) = records, range(1) = k, range(2) = clustered (0/1).
+template <class M, template <class> class Index>
+void BM_Recall(benchmark::State& state) {
+  const auto n = static_cast<std::size_t>(state.range(0));
+  const auto k = static_cast<std::size_t>(state.range(1));
+  const bool clustered = state.range(2) != 0;
+  const RecordStore& st = store_of(n, clustered);
+  // One index per (size, data set) and metric, shared by the k = 1, 3, 5 runs; the index keeps a pointer to
+  // the metric, so the metric lives as long as the cache.
+  static const M m = metric<M>();
+  static std::map<std::pair<std::size_t, bool>, std::pair<std::unique_ptr<Index<M>>, double>> indices;
+  auto& entry = indices[{n, clustered}];
+  if (!entry.first) {
+    const auto t0 = std::chrono::steady_clock::now();
+    entry.first = std::make_unique<Index<M>>(st, m, typename Index<M>::Settings{});
+    entry.second = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+  const Index<M>& index = *entry.first;
+  const double build_s = entry.second;
+  const auto qs = queries(clustered);
+  // Each iteration also streams the descriptors once, alternating which goes first, and both are timed on
+  // this thread's CPU clock: on a shared machine the ratio then compares like with like.
+  double recall_s = 0.0, read_s = 0.0;
+  std::size_t it = 0;
+  for (auto _ : state) {
+    const bool read_first = it % 2 == 0;
+    double t = cpu_seconds();
+    if (read_first) {
+      benchmark::DoNotOptimize(detail::plain_sum(st.data(), st.slots() * kDim));
+      read_s += cpu_seconds() - t;
+      t = cpu_seconds();
+    }
+    detail::TopK top(k);
+    index.search(st, m, qs[it++ % qs.size()].data(), top);
+    benchmark::DoNotOptimize(top.sorted().data());
+    const double recall_t = cpu_seconds() - t;
+    recall_s += recall_t;
+    if (!read_first) {
+      t = cpu_seconds();
+      benchmark::DoNotOptimize(detail::plain_sum(st.data(), st.slots() * kDim));
+      read_s += cpu_seconds() - t;
+    }
+    state.SetIterationTime(recall_t);
+  }
+  const auto iters = static_cast<double>(state.iterations());
+  state.counters["ns_per_record"] = recall_s / iters * 1e9 / static_cast<double>(n);
+  state.counters["ratio_vs_read"] = recall_s / read_s;
+  state.counters["read_us"] = read_s / iters * 1e6;
+  state.counters["build_s"] = build_s;
+  std::size_t extra = 0;
+  if constexpr (requires { index.tree_bytes(); }) extra = index.tree_bytes();
+  state.counters["bytes_per_record"] =
+      static_cast<double>(st.bytes_per_record()) + static_cast<double>(extra) / static_cast<double>(n);
+}
+
+void sizes_brute(benchmark::internal::Benchmark* b) {
+  for (std::int64_t n : {100, 1000, 10000, 100000, 1000000})
+    for (std::int64_t k : {1, 3, 5}) b->Args({n, k, 0});
+  b->Args({100000, 5, 1});
+}
+void sizes_tree(benchmark::internal::Benchmark* b) {
+  for (std::int64_t n : {100, 1000, 10000, 100000, 1000000})
+    for (std::int64_t k : {1, 3, 5}) b->Args({n, k, 0});
+  for (std::int64_t n : {10000, 100000}) b->Args({n, 5, 1});
+}
+
+}  // namespace
+
+BENCHMARK(BM_StreamRead)->Arg(100)->Arg(1000)->Arg(10000)->Arg(100000)->Arg(1000000)->MinTime(0.05);
+BENCHMARK(BM_Recall<WeightedL1, BruteForceIndex>)->Apply(sizes_brute)->UseManualTime()->MinTime(0.05);
+BENCHMARK(BM_Recall<L1, BruteForceIndex>)->Apply(sizes_brute)->UseManualTime()->MinTime(0.05);
+BENCHMARK(BM_Recall<L2, BruteForceIndex>)->Apply(sizes_brute)->UseManualTime()->MinTime(0.05);
+BENCHMARK(BM_Recall<WeightedL1, KdTreeIndex>)->Apply(sizes_tree)->UseManualTime()->MinTime(0.05);
+BENCHMARK(BM_Recall<L1, KdTreeIndex>)->Apply(sizes_tree)->UseManualTime()->MinTime(0.05);
+BENCHMARK(BM_Recall<L2, KdTreeIndex>)->Apply(sizes_tree)->UseManualTime()->MinTime(0.05);
+BENCHMARK_MAIN();
