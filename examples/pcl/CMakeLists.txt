@@ -20,5 +20,6 @@ if(FEELER_BUILD_TESTS)
   target_link_libraries(test_pcl PRIVATE feeler_pcl)
   add_test(NAME example.pcl_decide COMMAND feeler_pcl_decide
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-  set_tests_properties(example.pcl_decide PROPERTIES PASS_REGULAR_EXPRESSION "decision: ")
+  # The simulated encounter is a rock: data set 1 holds rocks and walls, so the answer is known.
+  set_tests_properties(example.pcl_decide PROPERTIES PASS_REGULAR_EXPRESSION "decision: not traversable")
 endif()

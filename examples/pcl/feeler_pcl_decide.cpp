@@ -1,15 +1,22 @@
 // From a PCD file to a traversability decision, with PCL doing only the file I/O: load, crop to
-// the antenna's reach above the ground, 1 cm voxels, describe, recall (paper II.C-D).
-//   feeler_pcl_decide                                  writes feeler_pcl_demo_frame.pcd, then decides on it
-//   feeler_pcl_decide frame.pcd [memory.txt [ground_y_m]]
+// the antenna's reach above the ground, 1 cm voxels, line histogram, recall (paper II.C-D).
+//   feeler_pcl_decide                                   simulate: write a memory file and a frame, then decide
+//   feeler_pcl_decide frame.pcd memory.txt [ground_y_m]  decide on a real frame against a stored memory
+//
+// Memory file (text, one record per line, '#' starts a comment):
+//   traversable|not_traversable <56 descriptor values in [0,1]>
 #include <pcl/io/pcd_io.h>
 
-#include <cmath>
 #include <cstdio>
-#include <limits>
+#include <fstream>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include <feeler/cloud.hpp>
+#include <feeler/descriptor.hpp>
+#include <feeler/memory.hpp>
+#include <feeler/sim.hpp>
 
 #include "feeler_pcl.hpp"
 
@@ -17,75 +24,135 @@ namespace {
 
 /// Where the antenna can reach (paper II.C: drop what is out of reach) and what is not ground.
 struct ReachAboveGround {
-  feeler::Sphere<float> reach{.center = {0, 0, 0}, .radius_m = 1.0f};  ///< joint at the camera, 1 m (paper)
-  float ground_y_m = 0.3f;    ///< camera frame y of the ground (y down): the camera height; not in the paper
-  float clearance_m = 0.01f;  ///< points closer to the ground are ground; not in the paper
+  /// The antenna's 1 m reach (paper II), centred on the camera: the joint sits next to it.
+  feeler::Sphere<float> reach{.center = {0, 0, 0}, .radius_m = 1.0f};
+  float ground_y_m = 0.3f;    ///< camera-frame y of the ground (y down): the camera height (paper III: ~0.3 m)
+  float clearance_m = 0.02f;  ///< nearer the ground than this is ground (sensor noise); not in the paper
   bool contains(const feeler::Point3<float>& p) const { return reach.contains(p) && p.y() < ground_y_m - clearance_m; }
 };
 
-/// A 640x480 organised frame of a 0.2 m box 0.8 m ahead on the ground, a 1.2 m wall at 3 m, the camera
-/// 0.3 m above the ground; NaN where a ray hits nothing within 4 m (as a Kinect reports it).
-pcl::PointCloud<pcl::PointXYZ> demo_frame() {
-  pcl::PointCloud<pcl::PointXYZ> frame(640, 480);
-  const float f = 525, cx = 319.5f, cy = 239.5f, ground_y = 0.3f;
-  for (int v = 0; v < 480; ++v) {
-    for (int u = 0; u < 640; ++u) {
-      const float dx = (static_cast<float>(u) - cx) / f, dy = (static_cast<float>(v) - cy) / f;
-      float t = std::numeric_limits<float>::infinity();
-      auto hit = [&](float tt, bool inside) {
-        if (inside && tt > 0 && tt < t) t = tt;
-      };
-      hit(0.8f, std::abs(0.8f * dx) <= 0.1f && 0.8f * dy >= ground_y - 0.2f && 0.8f * dy <= ground_y);  // box front
-      if (dy > 0) {
-        const float top = (ground_y - 0.2f) / dy;  // box top face
-        hit(top, top >= 0.8f && top <= 1.0f && std::abs(top * dx) <= 0.1f);
-        hit(ground_y / dy, true);  // ground
-      }
-      hit(3.0f, 3.0f * dy <= ground_y && 3.0f * dy >= ground_y - 1.2f);  // wall, 1.2 m high
-      pcl::PointXYZ& p = frame.at(u, v);
-      if (t <= 4.0f) {
-        p = {t * dx, t * dy, t};
-      } else {
-        p.x = p.y = p.z = std::numeric_limits<float>::quiet_NaN();
-      }
+using Histogram = feeler::LineHistogram<>;  // paper: 16 x 14 bins, 56 values
+
+struct Described {
+  feeler::VoxelResult<float> voxels;
+  Histogram::Result histogram;
+};
+
+template <feeler::PointCloud C>
+Described describe(const C& frame, const ReachAboveGround& region) {
+  feeler::VoxelGrid<float> grid({.leaf_size_m = 0.01f});  // paper II.C: 1 cm
+  Described d{grid.downsample(frame, region), {}};
+  d.histogram = Histogram().compute(d.voxels.centroids);
+  return d;
+}
+
+bool save_memory(const std::string& path, const std::vector<std::pair<feeler::Label, Histogram::Result>>& records) {
+  std::ofstream out(path);
+  out << "# feeler memory: label, then " << Histogram::kDimension << " line-histogram values\n";
+  for (const auto& [label, h] : records) {
+    out << (label == feeler::Label::Traversable ? "traversable" : "not_traversable");
+    for (const float v : h.values()) out << ' ' << v;
+    out << '\n';
+  }
+  return static_cast<bool>(out);
+}
+
+/// Reads a memory file; throws std::runtime_error naming the line that is wrong.
+feeler::Memory<> load_memory(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot read memory file " + path);
+  feeler::Memory<> memory({.dim = Histogram::kDimension});
+  std::string line;
+  for (int number = 1; std::getline(in, line); ++number) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream fields(line);
+    std::string label;
+    std::vector<float> values;
+    fields >> label;
+    for (float v; fields >> v;) values.push_back(v);
+    const std::string where = path + ":" + std::to_string(number);
+    if (label != "traversable" && label != "not_traversable") throw std::runtime_error(where + ": unknown label");
+    if (!fields.eof()) throw std::runtime_error(where + ": not a number");
+    try {
+      memory.add(values, label == "traversable" ? feeler::Label::Traversable : feeler::Label::NotTraversable, number);
+    } catch (const feeler::InvalidArgument& e) {
+      throw std::runtime_error(where + ": " + e.what());
     }
   }
-  frame.is_dense = false;
-  return frame;
+  return memory;
+}
+
+/// No arguments: what a robot would have learnt by probing data set 1 (paper Fig. 6), with the
+/// simulator's ground truth standing in for the probes, and a new encounter to decide on.
+void simulate(const std::string& frame_path, const std::string& memory_path) {
+  const feeler::sim::DepthCamera camera;
+  std::vector<std::pair<feeler::Label, Histogram::Result>> records;
+  for (const feeler::sim::ObjectKind kind : feeler::sim::kDataSet1) {
+    for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+      const auto scene = feeler::sim::make_scene(kind, seed);
+      const Described d = describe(camera.render(scene.world, scene.T_world_camera, seed), ReachAboveGround{});
+      records.emplace_back(is_traversable(kind) ? feeler::Label::Traversable : feeler::Label::NotTraversable,
+                           d.histogram);
+    }
+  }
+  if (!save_memory(memory_path, records)) throw std::runtime_error("cannot write " + memory_path);
+  std::printf("simulated: %zu probed encounters (data set 1, 3 approaches each) -> %s\n", records.size(),
+              memory_path.c_str());
+
+  const auto kind = feeler::sim::ObjectKind::Rock;
+  const auto scene = feeler::sim::make_scene(kind, 42);  // a rock not seen before
+  auto frame = feeler::pcl_adapter::to_pcl(camera.render(scene.world, scene.T_world_camera, 42));
+  frame.width = static_cast<std::uint32_t>(camera.settings().width_px);  // organised, row-major, as a Kinect gives it
+  frame.height = static_cast<std::uint32_t>(camera.settings().height_px);
+  if (pcl::io::savePCDFileBinaryCompressed(frame_path, frame) != 0) {
+    throw std::runtime_error("cannot write " + frame_path);
+  }
+  std::printf("simulated: a new encounter with a %s (ground truth: %s) -> %s\n", to_string(kind),
+              is_traversable(kind) ? "traversable" : "not traversable", frame_path.c_str());
 }
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  std::string path = argc > 1 ? argv[1] : "feeler_pcl_demo_frame.pcd";
+int main(int argc, char** argv) try {
+  std::string frame_path = "feeler_pcl_demo_frame.pcd", memory_path = "feeler_pcl_demo_memory.txt";
   ReachAboveGround region;
-  if (argc > 3) region.ground_y_m = std::stof(argv[3]);
   if (argc == 1) {
-    if (pcl::io::savePCDFileBinaryCompressed(path, demo_frame()) != 0) {
-      std::printf("cannot write %s\n", path.c_str());
-      return 1;
-    }
-    std::printf("wrote a simulated 640x480 frame to %s\n", path.c_str());
+    simulate(frame_path, memory_path);
+  } else if (argc == 3 || argc == 4) {
+    frame_path = argv[1];
+    memory_path = argv[2];
+    if (argc == 4) region.ground_y_m = std::stof(argv[3]);
+  } else {
+    std::printf("usage: %s [frame.pcd memory.txt [ground_y_m]]\n", argv[0]);
+    return 2;
   }
 
   pcl::PointCloud<pcl::PointXYZ> frame;
-  if (pcl::io::loadPCDFile(path, frame) != 0) {
-    std::printf("cannot read %s\n", path.c_str());
+  if (pcl::io::loadPCDFile(frame_path, frame) != 0) {
+    std::printf("cannot read %s\n", frame_path.c_str());
     return 1;
   }
-  std::printf("frame: %u x %u = %zu points from %s\n", frame.width, frame.height, frame.size(), path.c_str());
+  const feeler::Memory<> memory = load_memory(memory_path);
+  std::printf("frame: %u x %u = %zu points from %s; memory: %zu records (%zu traversable) from %s\n", frame.width,
+              frame.height, frame.size(), frame_path.c_str(), memory.size(), memory.count(feeler::Label::Traversable),
+              memory_path.c_str());
 
-  // feeler reads the PCL cloud in place (feeler_pcl.hpp): crop and voxelise in one pass.
-  feeler::VoxelGrid<float> grid({.leaf_size_m = 0.01f});  // paper II.C: 1 cm
-  const feeler::VoxelResult<float> object = grid.downsample(frame, region);
+  // feeler reads the PCL cloud in place (feeler_pcl.hpp): crop and voxelise in one pass, then describe.
+  const Described object = describe(frame, region);
   std::printf("invalid (NaN): %zu, out of reach or ground: %zu, object: %zu points -> %zu voxels of 1 cm\n",
-              object.counts.non_finite, object.counts.outside, object.counts.kept, object.centroids.size());
-  if (object.centroids.empty()) {
-    std::printf("decision: nothing to probe (no object within reach)\n");
+              object.voxels.counts.non_finite, object.voxels.counts.outside, object.voxels.counts.kept,
+              object.voxels.centroids.size());
+  if (object.voxels.centroids.empty()) {
+    std::printf("decision: nothing to decide (no object within reach)\n");
     return 0;
   }
-
-  // TODO(adapters): describe (line histogram) and recall against the memory file when
-  // include/feeler/descriptor and the memory file format are in place.
-  std::printf("decision: unknown (descriptor and recall not wired in this build)\n");
+  const feeler::Recall recall = memory.recall(object.histogram.values());
+  std::printf("nearest records:");
+  for (const feeler::Neighbor& n : recall.neighbors)
+    std::printf(" #%llu %s (d %.3f)", static_cast<unsigned long long>(n.id), to_string(n.label), n.distance);
+  std::printf("\ndecision: %s (confidence %.2f, novelty %.3f)\n", to_string(recall.label), recall.confidence,
+              recall.novelty);
+} catch (const std::exception& e) {
+  std::printf("error: %s\n", e.what());
+  return 1;
 }
