@@ -7,6 +7,9 @@
 #include <limits>
 #include <memory>
 #include <string>
+#include <vector>
+
+#include <feeler/antenna/executor.hpp>
 
 #include "firmware_simulator.hpp"
 #include "protocol.hpp"
@@ -194,6 +197,36 @@ TEST_CASE("the device vanishing mid-plan: Fault at once, and for every later mov
     CHECK(later.message.find("disconnected") != std::string::npos);
   }
   CHECK_FALSE(rig.driver->query_version().ok);
+}
+
+TEST_CASE("the plan executor over the serial link: a label only from real answers") {
+  const std::vector<JointTarget> plan = {{-0.2, -0.1, 0.5}, {0.0, -0.1, 0.5}, {0.2, -0.1, 0.5}, {0.4, -0.1, 0.5}};
+  const feeler::PlanExecutor<> executor({.approach_first = false});
+  {
+    Rig rig;
+    const auto probe = executor.execute(*rig.driver, plan);
+    CHECK(probe.outcome == feeler::ProbeOutcome::Traversable);
+    CHECK(probe.label == feeler::Label::Traversable);
+    CHECK(rig.device->received().size() == plan.size());
+  }
+  {
+    Rig rig(
+        {.obstacle_at_m = [](const JointTarget& t) { return t.pan_rad > 0.1 ? std::optional(0.3) : std::nullopt; }});
+    const auto probe = executor.execute(*rig.driver, plan);
+    CHECK(probe.outcome == feeler::ProbeOutcome::NotTraversable);
+    CHECK(probe.label == feeler::Label::NotTraversable);
+    CHECK(probe.final_step == 2);
+    CHECK(probe.trace.back().result.blocked_at_extension_m == doctest::Approx(0.3));
+  }
+  {
+    Rig rig;  // the antenna loses power after two targets
+    rig.device->script({Step::reached(), Step::reached(), Step::vanish()});
+    const auto probe = executor.execute(*rig.driver, plan);
+    CHECK(probe.outcome == feeler::ProbeOutcome::Fault);
+    CHECK_FALSE(probe.labelled());
+    CHECK(probe.trace.size() == 3);
+    CHECK(probe.message.find("disconnected") != std::string::npos);
+  }
 }
 
 TEST_CASE("targets the hardware must not get are refused before anything is sent") {
