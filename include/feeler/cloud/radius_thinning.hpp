@@ -29,14 +29,16 @@ ThinningResult<scalar_t<C>> radius_thin(const C& cloud, scalar_t<C> radius_m) {
   detail::VoxelTable cells;
   std::vector<std::uint32_t> head;  // cell -> first kept point (index into out.points), or npos
   std::vector<std::uint32_t> next;  // kept point -> next kept point in the same cell
-  const S inverse = S(1) / radius_m;
+  // Cells 1e-5 wider than r, keyed in double: with float keys (or cells exactly 1/r), rounding in
+  // x / r made some cells narrower than r, hiding a kept point closer than r two cells away.
+  const double inverse = 1.0 / (static_cast<double>(radius_m) * (1 + 1e-5));
   const S r2 = radius_m * radius_m;
   constexpr auto npos = detail::VoxelTable::npos;
 
   out.counts.input = feeler::size(cloud);
   detail::for_each_point(cloud, [&](std::size_t i, const Point3<S>& p) {
     if (!p.allFinite()) return void(++out.counts.non_finite);
-    const auto key = voxel_key(p, inverse);
+    const auto key = voxel_key(Point3<double>(p.template cast<double>()), inverse);
     // A neighbour cell index must fit too, hence the one-cell margin.
     if (!key || key->x == INT32_MIN || key->x == INT32_MAX || key->y == INT32_MIN || key->y == INT32_MAX ||
         key->z == INT32_MIN || key->z == INT32_MAX)
