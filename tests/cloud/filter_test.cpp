@@ -102,8 +102,13 @@ TEST_CASE_TEMPLATE("finite, crop and crop_indices match a brute-force filter on 
 }
 
 TEST_CASE_TEMPLATE("sphere and box are closed: points exactly on the surface are kept", S, float, double) {
-  const Ref<S> ref = {P3<S>(S(0.5), 0, 0), P3<S>(0, 0, S(-0.5)), P3<S>(S(0.5), S(1e-3), 0), P3<S>(0, 0, 0),
-                      P3<S>(1, 1, 1),      P3<S>(-1, -1, -1),    P3<S>(1, 1, std::nextafter(S(1), S(2)))};
+  const Ref<S> ref = {P3<S>(S(0.5), 0, 0),
+                      P3<S>(0, 0, S(-0.5)),
+                      P3<S>(S(0.5), S(1e-3), 0),
+                      P3<S>(0, 0, 0),
+                      P3<S>(1, 1, 1),
+                      P3<S>(-1, -1, -1),
+                      P3<S>(1, 1, std::nextafter(S(1), S(2)))};
   const auto in_sphere = feeler::crop_indices(ref, feeler::Sphere<S>{.radius_m = S(0.5)});
   CHECK(in_sphere.indices == std::vector<std::uint32_t>{0, 1, 3});
   CHECK(in_sphere.counts.outside == 4);

@@ -233,7 +233,7 @@ TEST_CASE_TEMPLATE("voxelising empty, single-point, all-NaN, Inf and duplicate c
 
 TEST_CASE_TEMPLATE("voxel output order is first occurrence, and deterministic", S, float, double) {
   // Input visits voxels 3, 1, 3, 2, 1, 0: output must be 3, 1, 2, 0.
-  const Ref<S> ref = {P3<S>(S(3.5), 0, 0), P3<S>(S(1.5), 0, 0), P3<S>(S(3.25), 0, 0),
+  const Ref<S> ref = {P3<S>(S(3.5), 0, 0), P3<S>(S(1.5), 0, 0),  P3<S>(S(3.25), 0, 0),
                       P3<S>(S(2.5), 0, 0), P3<S>(S(1.75), 0, 0), P3<S>(S(0.5), 0, 0)};
   feeler::VoxelGrid<S> grid({.leaf_size_m = 1});
   const auto out = grid.downsample(ref);
@@ -270,10 +270,10 @@ TEST_CASE_TEMPLATE("a reused VoxelGrid gives the same results as a fresh one (no
   const feeler::Sphere<S> sphere{.radius_m = S(0.5)};
   grid.downsample_into(other, sphere, reused);
   CHECK(same_result(reused, feeler::VoxelGrid<S>(settings).downsample(other, sphere)));
-  check_against_reference(reused, grid.keys(),
-                          feeler::test::ref_voxels<S>(other, settings.leaf_size_m,
-                                                      [&](const P3<S>& p) { return sphere.contains(p); }),
-                          other.size());
+  check_against_reference(
+      reused, grid.keys(),
+      feeler::test::ref_voxels<S>(other, settings.leaf_size_m, [&](const P3<S>& p) { return sphere.contains(p); }),
+      other.size());
 }
 
 TEST_CASE_TEMPLATE("VoxelGrid::Settings validation: leaf_size_m must be finite and > 0", S, float, double) {

@@ -108,10 +108,10 @@ struct BytesModel {
 }  // namespace feeler::test
 
 // Every built-in model, float and double, for TEST_CASE_TEMPLATE.
-#define FEELER_ALL_CLOUD_MODELS                                                                              \
-  feeler::test::VectorModel<float>, feeler::test::VectorModel<double>, feeler::test::MatrixModel<float>,     \
+#define FEELER_ALL_CLOUD_MODELS                                                                                   \
+  feeler::test::VectorModel<float>, feeler::test::VectorModel<double>, feeler::test::MatrixModel<float>,          \
       feeler::test::MatrixModel<double>, feeler::test::RowMajorModel<float>, feeler::test::RowMajorModel<double>, \
-      feeler::test::ArrayModel<float>, feeler::test::ArrayModel<double>, feeler::test::PclLikeModel<float>,  \
+      feeler::test::ArrayModel<float>, feeler::test::ArrayModel<double>, feeler::test::PclLikeModel<float>,       \
       feeler::test::PclLikeModel<double>, feeler::test::BytesModel<float>, feeler::test::BytesModel<double>
 
 TYPE_TO_STRING(feeler::test::VectorModel<float>);
@@ -244,11 +244,11 @@ RefVoxels<S> ref_voxels(const Ref<S>& cloud, S leaf_m, Inside inside) {
   }
   std::vector<std::pair<std::size_t, typename RefVoxels<S>::Voxel>> ordered;
   for (const auto& [key, a] : map)
-    ordered.push_back({a.first,
-                       {std::get<0>(key), std::get<1>(key), std::get<2>(key),
-                        Eigen::Matrix<S, 3, 1>(static_cast<S>(a.x / a.n), static_cast<S>(a.y / a.n),
-                                               static_cast<S>(a.z / a.n)),
-                        a.n}});
+    ordered.push_back(
+        {a.first,
+         {std::get<0>(key), std::get<1>(key), std::get<2>(key),
+          Eigen::Matrix<S, 3, 1>(static_cast<S>(a.x / a.n), static_cast<S>(a.y / a.n), static_cast<S>(a.z / a.n)),
+          a.n}});
   std::sort(ordered.begin(), ordered.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   for (auto& o : ordered) out.voxels.push_back(o.second);
   return out;
