@@ -235,3 +235,12 @@ TEST_CASE("camera-frame input goes through T_antenna_camera and keeps indices") 
   }
   CHECK(a.points.non_finite == 1);
 }
+
+TEST_CASE("spacing 0 keeps every reachable point above the cutoff") {
+  const Cloud<double> c = {{0.0, 0.3, 0.6}, {0.001, 0.3, 0.6}, {0.2, 0.25, 0.6}, {0.0, 0.3, 1.5}};
+  const Plan<double> plan = HapticPlanner<double>({.spacing_m = 0.0, .score_floor = 0.0}).plan(c, 0.0);
+  CHECK(plan.targets.size() == 3);  // the 1 mm neighbour is kept; only the far point goes
+  REQUIRE(plan.cut.size() == 1);
+  CHECK(plan.cut[0].index == 3);
+  CHECK(plan.cut[0].reason == CutReason::Unreachable);
+}
