@@ -71,17 +71,14 @@ class Memory {
   std::optional<RecordId> eviction_victim(Label label) const {
     const RecordStore& st = core_->store;
     if (settings_.capacity == 0 || st.size() < settings_.capacity) return std::nullopt;
-    const std::size_t t = st.count(Label::Traversable) + (label == Label::Traversable);
-    const std::size_t n = st.count(Label::NotTraversable) + (label == Label::NotTraversable);
-    std::optional<std::size_t> slot;
-    if (t != n) {
-      slot = st.oldest(t > n ? Label::Traversable : Label::NotTraversable);
-    } else {
-      const auto a = st.oldest(Label::Traversable), b = st.oldest(Label::NotTraversable);
-      slot = !a ? b : !b ? a : (st.id(*a) < st.id(*b) ? a : b);
-    }
-    FEELER_ASSERT(slot.has_value());
-    return st.id(*slot);
+    return victim_for(st.count(Label::Traversable) + (label == Label::Traversable),
+                      st.count(Label::NotTraversable) + (label == Label::NotTraversable));
+  }
+  /// The record the eviction rule drops first from the records as they are (used to trim a reloaded memory
+  /// whose capacity shrank); nullopt when empty.
+  std::optional<RecordId> surplus_victim() const {
+    if (empty()) return std::nullopt;
+    return victim_for(count(Label::Traversable), count(Label::NotTraversable));
   }
 
   /// Stores a checked descriptor (dim values in [0,1]) with a label that is not Unknown.
@@ -161,6 +158,20 @@ class Memory {
     FEELER_CHECK(s.capacity == 0 || s.capacity >= 2, "Memory",
                  "capacity must be 0 (keep everything) or >= 2 (room for both labels)");
     return s;
+  }
+
+  // Oldest record of the label with more records (t traversable, n not); equal counts: the older of the two.
+  RecordId victim_for(std::size_t t, std::size_t n) const {
+    const RecordStore& st = core_->store;
+    std::optional<std::size_t> slot;
+    if (t != n) {
+      slot = st.oldest(t > n ? Label::Traversable : Label::NotTraversable);
+    } else {
+      const auto a = st.oldest(Label::Traversable), b = st.oldest(Label::NotTraversable);
+      slot = !a ? b : !b ? a : (st.id(*a) < st.id(*b) ? a : b);
+    }
+    FEELER_ASSERT(slot.has_value());
+    return st.id(*slot);
   }
 
   void remove_slot(std::size_t slot) {
