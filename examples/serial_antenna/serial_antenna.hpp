@@ -169,6 +169,8 @@ class SerialAntenna {
       }
       const auto reply = parse_reply(got.line);
       if (!reply) return "garbage reply " + quoted(got.line) + " to " + name;
+      // ERROR 0: the device could not parse our line (noise on the way out): that is the answer.
+      if (reply->kind == ReplyKind::Error && reply->seq == 0) return *reply;
       if (reply->seq != seq) {  // a late answer to a command that already timed out
         ++stale_skipped_;
         continue;
