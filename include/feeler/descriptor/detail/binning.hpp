@@ -47,23 +47,62 @@ bool finite3(const P& p) {
   return std::isfinite(p.x()) && std::isfinite(p.y()) && std::isfinite(p.z());
 }
 
-/// xy bounding box of the finite points; false when there is none.
+/// xy bounding box of the finite points; false when there is none. Four interleaved min/max accumulators: one
+/// chain is bound by the min/max latency (about 4 cycles a point), four chains are not.
 template <PointCloud C>
 bool finite_xy_bounds(const C& cloud, XyRect& out) {
   using S = scalar_t<C>;
-  S x_min = std::numeric_limits<S>::infinity(), y_min = x_min;
-  S x_max = -x_min, y_max = -x_min;
-  bool any = false;
-  for_each_point(cloud, [&](std::size_t, const auto& p) {
+  constexpr std::size_t kLanes = 4;
+  constexpr S inf = std::numeric_limits<S>::infinity();
+  S x_min[kLanes], x_max[kLanes], y_min[kLanes], y_max[kLanes];
+  for (std::size_t k = 0; k < kLanes; ++k) x_min[k] = y_min[k] = inf, x_max[k] = y_max[k] = -inf;
+  const auto update = [&](std::size_t k, const auto& p) {
     if (!finite3(p)) return;
-    any = true;
-    x_min = std::min(x_min, p.x());
-    x_max = std::max(x_max, p.x());
-    y_min = std::min(y_min, p.y());
-    y_max = std::max(y_max, p.y());
+    x_min[k] = std::min(x_min[k], S(p.x()));
+    x_max[k] = std::max(x_max[k], S(p.x()));
+    y_min[k] = std::min(y_min[k], S(p.y()));
+    y_max[k] = std::max(y_max[k], S(p.y()));
+  };
+  const std::size_t n = feeler::size(cloud);
+  std::size_t i = 0;
+  for (; i + kLanes <= n; i += kLanes) {
+    for (std::size_t k = 0; k < kLanes; ++k) update(k, feeler::point(cloud, i + k));
+  }
+  for (; i < n; ++i) update(0, feeler::point(cloud, i));
+  for (std::size_t k = 1; k < kLanes; ++k) {
+    x_min[0] = std::min(x_min[0], x_min[k]), x_max[0] = std::max(x_max[0], x_max[k]);
+    y_min[0] = std::min(y_min[0], y_min[k]), y_max[0] = std::max(y_max[0], y_max[k]);
+  }
+  if (!(x_min[0] <= x_max[0])) return false;  // no finite point: the accumulators never moved
+  out = {double(x_min[0]), double(x_max[0]), double(y_min[0]), double(y_max[0])};
+  return true;
+}
+
+/// The binning pass. Clip = false when the window is known to hold every finite point (the bounding box), which
+/// takes the four compares per point off the hot loop.
+template <bool Clip, PointCloud C>
+void count_points(const C& cloud, const XyRect& w, std::size_t columns, std::size_t lines, std::uint32_t* counts,
+                  std::size_t& non_finite, std::size_t& outside) {
+  const AxisBinner column_of(w.x_min_m, w.x_max_m, columns);
+  const AxisBinner line_of(w.y_min_m, w.y_max_m, lines);
+  const double x0 = w.x_min_m, x1 = w.x_max_m, y0 = w.y_min_m, y1 = w.y_max_m;
+  std::size_t skipped = 0, clipped = 0;
+  for_each_point(cloud, [&](std::size_t, const auto& p) {
+    if (!finite3(p)) {
+      ++skipped;
+      return;
+    }
+    const double x = p.x(), y = p.y();
+    if constexpr (Clip) {
+      if (!(x >= x0 && x <= x1 && y >= y0 && y <= y1)) {
+        ++clipped;
+        return;
+      }
+    }
+    ++counts[std::size_t{line_of(y)} * columns + column_of(x)];
   });
-  if (any) out = {double(x_min), double(x_max), double(y_min), double(y_max)};
-  return any;
+  non_finite = skipped;
+  outside = clipped;
 }
 
 struct BinningOutcome {
@@ -91,22 +130,15 @@ BinningOutcome bin_points(const C& cloud, const W& window, std::size_t columns, 
     }
   }
   out.window = window.rect(bounds);
-  const AxisBinner column_of(out.window.x_min_m, out.window.x_max_m, columns);
-  const AxisBinner line_of(out.window.y_min_m, out.window.y_max_m, lines);
-  std::uint32_t* const counts = bins.data();
+  const XyRect& w = out.window;
+  const bool holds_bounds =
+      W::needs_point_bounds && w.contains(bounds.x_min_m, bounds.y_min_m) && w.contains(bounds.x_max_m, bounds.y_max_m);
   std::size_t non_finite = 0, outside = 0;
-  for_each_point(cloud, [&](std::size_t, const auto& p) {
-    if (!finite3(p)) {
-      ++non_finite;
-      return;
-    }
-    const double x = p.x(), y = p.y();
-    if (!out.window.contains(x, y)) {
-      ++outside;
-      return;
-    }
-    ++counts[std::size_t{line_of(y)} * columns + column_of(x)];
-  });
+  if (holds_bounds) {
+    count_points<false>(cloud, w, columns, lines, bins.data(), non_finite, outside);
+  } else {
+    count_points<true>(cloud, w, columns, lines, bins.data(), non_finite, outside);
+  }
   out.counts.non_finite = non_finite;
   out.counts.outside_window = outside;
   out.counts.used = out.counts.input - non_finite - outside;
