@@ -113,12 +113,16 @@ TEST_CASE("heartbeat: VERSION names the firmware and checks the protocol") {
 
 TEST_CASE("device ERROR and an impossible BLOCKED are faults that carry the reason") {
   Rig rig;
-  rig.device->script({Step::error("pan motor overcurrent"), Step::blocked(0.9), Step::blocked(-0.1)});
+  rig.device->script({Step::error("pan motor overcurrent"), Step::blocked(0.9), Step::blocked(-0.1),
+                      Step::send("ERROR 0 malformed command\n")});
   const auto e = rig.driver->move_to(kTarget);
   CHECK(e.status == MoveStatus::Fault);
   CHECK(e.message.find("pan motor overcurrent") != std::string::npos);
-  CHECK(rig.driver->move_to(kTarget).status == MoveStatus::Fault);    // 0.9 m > target 0.6 m
-  CHECK(rig.driver->move_to(kTarget).status == MoveStatus::Fault);    // negative
+  CHECK(rig.driver->move_to(kTarget).status == MoveStatus::Fault);  // 0.9 m > target 0.6 m
+  CHECK(rig.driver->move_to(kTarget).status == MoveStatus::Fault);  // negative
+  const auto unparsed = rig.driver->move_to(kTarget);               // our line reached the device garbled
+  CHECK(unparsed.status == MoveStatus::Fault);
+  CHECK(unparsed.message.find("malformed command") != std::string::npos);
   CHECK(rig.driver->move_to(kTarget).status == MoveStatus::Reached);  // the link itself is fine
 }
 
