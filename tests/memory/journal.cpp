@@ -12,7 +12,7 @@ using PM = PersistentMemory<>;
 
 namespace {
 constexpr std::size_t kDim = 56;
-constexpr std::size_t kHeader = 64;
+constexpr std::size_t kHeader = 128;
 constexpr std::size_t kAddFrame = 12 + 24 + 4 * kDim;  // frame overhead + fixed payload + floats
 
 PM::Settings settings(std::size_t capacity = 0, FsyncPolicy fsync = FsyncPolicy::Never) {
@@ -195,7 +195,16 @@ TEST_CASE("a journal for another layout or metric, or not a journal, is refused"
   other.memory.dim = 48;
   CHECK_THROWS_WITH_AS(PM::open(path, other), doctest::Contains("56-value descriptors"), JournalError);
   CHECK_THROWS_WITH_AS(PersistentMemory<L1>::open(path, {}), doctest::Contains("metric 'weighted_l1'"), JournalError);
-  test::write_bytes(dir.file("text"), std::vector<unsigned char>(100, 'x'));
+  PM::Settings tagged = settings();
+  tagged.layout_tag = "feeler.line-histogram.v1:metric-major:N,W,P,rho";
+  CHECK_THROWS_WITH_AS(PM::open(path, tagged), doctest::Contains("tagged ''"), JournalError);
+  {
+    PM pm = PM::open(dir.file("tagged"), tagged);
+    pm.add(test::descriptor_for(1, kDim), Label::Traversable, 0.0);
+  }
+  CHECK(PM::open(dir.file("tagged"), tagged).size() == 1);
+  CHECK_THROWS_AS(PM::open(dir.file("tagged"), settings()), JournalError);
+  test::write_bytes(dir.file("text"), std::vector<unsigned char>(200, 'x'));
   CHECK_THROWS_WITH_AS(PM::open(dir.file("text"), settings()), doctest::Contains("not a feeler memory journal"),
                        JournalError);
   test::write_bytes(dir.file("short"), std::vector<unsigned char>(10, 0));

@@ -34,7 +34,10 @@ enum class FsyncPolicy : unsigned char {
 struct JournalFormat {
   std::size_t dim = 56;
   unsigned layout_code = DescriptorLayout::layout_code;
-  std::string metric = "weighted_l1";  ///< a Metric's `name`
+  std::string metric = "weighted_l1";  ///< a Metric's `name` (at most 32 characters)
+  /// Free text naming how descriptors were made (e.g. the descriptor component's layout string), at most 64
+  /// characters; not interpreted, only compared, so a memory never mixes descriptors built differently.
+  std::string layout_tag{};
 };
 
 /// One decoded frame.
@@ -98,7 +101,8 @@ inline JournalLoad scan_journal(const std::string& path, const JournalFormat& fo
   const unsigned char* h = bytes.data();
   if (!std::equal(kJournalMagic, kJournalMagic + 8, h))
     throw JournalError("'" + path + "' is not a feeler memory journal (bad magic)", 0);
-  if (crc32(h, 56) != get_u32(h + 56)) throw JournalError("memory journal header is damaged (CRC mismatch)", 0);
+  if (crc32(h, kHeaderCrcAt) != get_u32(h + kHeaderCrcAt))
+    throw JournalError("memory journal header is damaged (CRC mismatch)", 0);
   const std::uint32_t version = get_u32(h + 8), dim = get_u32(h + 12), layout = get_u32(h + 16);
   if (version != kJournalVersion)
     throw JournalError("memory journal format version " + std::to_string(version) +
@@ -106,6 +110,8 @@ inline JournalLoad scan_journal(const std::string& path, const JournalFormat& fo
                        8);
   const unsigned char* name = h + 24;
   const std::string metric(name, std::find(name, name + kMetricNameBytes, 0));
+  const unsigned char* tag = name + kMetricNameBytes;
+  const std::string layout_tag(tag, std::find(tag, tag + kLayoutTagBytes, 0));
   if (dim != format.dim || layout != format.layout_code)
     throw JournalError("memory journal '" + path + "' holds " + std::to_string(dim) + "-value descriptors in layout " +
                        std::to_string(layout) + "; this memory expects " + std::to_string(format.dim) +
@@ -113,6 +119,9 @@ inline JournalLoad scan_journal(const std::string& path, const JournalFormat& fo
   if (metric != format.metric)
     throw JournalError("memory journal '" + path + "' was written for metric '" + metric + "', this memory uses '" +
                        format.metric + "' (refusing to load it)");
+  if (layout_tag != format.layout_tag)
+    throw JournalError("memory journal '" + path + "' holds descriptors tagged '" + layout_tag +
+                       "', this memory expects '" + format.layout_tag + "' (refusing to load it)");
 
   JournalLoad r;
   const std::size_t add_len = kPayloadFixedBytes + 4 * static_cast<std::size_t>(dim);
@@ -237,12 +246,14 @@ class JournalWriter {
                                const std::vector<JournalEvent>& events) {
     FEELER_CHECK(format.metric.size() <= detail::kMetricNameBytes, "JournalWriter",
                  "metric name longer than 32 characters");
+    FEELER_CHECK(format.layout_tag.size() <= detail::kLayoutTagBytes, "JournalWriter",
+                 "layout_tag longer than 64 characters");
     const std::string tmp = path + ".tmp";
     {
       detail::File f = detail::File::create(tmp);
       try {
-        const auto header =
-            detail::encode_header(static_cast<std::uint32_t>(format.dim), format.layout_code, format.metric);
+        const auto header = detail::encode_header(static_cast<std::uint32_t>(format.dim), format.layout_code,
+                                                  format.metric, format.layout_tag);
         f.write_all(header.data(), header.size());
         std::vector<unsigned char> buf;
         for (const JournalEvent& e : events) {

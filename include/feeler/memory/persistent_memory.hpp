@@ -25,6 +25,9 @@ class PersistentMemory {
   struct Settings {
     typename MemoryType::Settings memory{};
     JournalWriter::Settings journal{};
+    /// Written into the journal header and compared on load (e.g. feeler::kLineDescriptorLayout from
+    /// descriptor/layout.hpp); empty by default. Not in the paper.
+    std::string layout_tag{};
   };
 
   /// Opens the journal at `path`, creating it when absent, and replays it. A torn final frame is cut off the
@@ -36,7 +39,7 @@ class PersistentMemory {
   }
   static PersistentMemory open(const std::string& path, const Settings& s, M metric) {
     MemoryType memory(s.memory, std::move(metric));
-    const JournalFormat format{s.memory.dim, DescriptorLayout::layout_code, std::string(M::name)};
+    const JournalFormat format{s.memory.dim, DescriptorLayout::layout_code, std::string(M::name), s.layout_tag};
     if (!detail::file_exists(path)) JournalWriter::create(path, format);
     const JournalLoad load = scan_journal(path, format, [&](const JournalEvent& e) { replay(memory, e); });
     detail::File file = detail::File::open_existing(path);
@@ -77,12 +80,12 @@ class PersistentMemory {
     return r;
   }
 
-  /// A correction, journalled with its time; the record keeps its id.
-  void relabel(RecordId id, Label label, double timestamp_s) {
+  /// A correction, journalled with its time and cause (by default the robot got stuck); the record keeps its id.
+  void relabel(RecordId id, Label label, double timestamp_s, Source source = Source::Stuck) {
     FEELER_CHECK(label != Label::Unknown, "PersistentMemory::relabel", "cannot relabel to Unknown");
     FEELER_CHECK(memory_.find(id).has_value(), "PersistentMemory::relabel", "no record with id " + std::to_string(id));
-    writer_.append(
-        JournalEvent{.kind = JournalEvent::Kind::Relabel, .id = id, .label = label, .timestamp_s = timestamp_s});
+    writer_.append(JournalEvent{
+        .kind = JournalEvent::Kind::Relabel, .id = id, .label = label, .source = source, .timestamp_s = timestamp_s});
     memory_.relabel(id, label);
   }
 

@@ -11,12 +11,14 @@
 
 namespace feeler::detail {
 
-// Header, 64 bytes: magic[8] "FEELERMJ", u32 version, u32 dim, u32 layout code, u32 reserved (0),
-// char metric[32] (NUL padded), u32 crc32 of bytes [0,56), u32 reserved (0).
+// Header, 128 bytes: magic[8] "FEELERMJ", u32 version, u32 dim, u32 layout code, u32 reserved (0),
+// char metric[32], char layout_tag[64] (both NUL padded), u32 crc32 of bytes [0,120), u32 reserved (0).
 inline constexpr unsigned char kJournalMagic[8] = {'F', 'E', 'E', 'L', 'E', 'R', 'M', 'J'};
 inline constexpr std::uint32_t kJournalVersion = 1;
-inline constexpr std::size_t kHeaderBytes = 64;
+inline constexpr std::size_t kHeaderBytes = 128;
 inline constexpr std::size_t kMetricNameBytes = 32;
+inline constexpr std::size_t kLayoutTagBytes = 64;
+inline constexpr std::size_t kHeaderCrcAt = 120;
 
 // Frame: u32 payload length, u32 crc32 of those 4 bytes, payload, u32 crc32 of the payload.
 // A separate CRC on the length lets a damaged length be told apart from a torn tail.
@@ -66,7 +68,8 @@ inline double get_f64(const unsigned char* p) {
   return f;
 }
 
-inline std::vector<unsigned char> encode_header(std::uint32_t dim, std::uint32_t layout, const std::string& metric) {
+inline std::vector<unsigned char> encode_header(std::uint32_t dim, std::uint32_t layout, const std::string& metric,
+                                                const std::string& layout_tag) {
   std::vector<unsigned char> h(kJournalMagic, kJournalMagic + 8);
   put_u32(h, kJournalVersion);
   put_u32(h, dim);
@@ -74,6 +77,8 @@ inline std::vector<unsigned char> encode_header(std::uint32_t dim, std::uint32_t
   put_u32(h, 0);
   for (std::size_t i = 0; i < kMetricNameBytes; ++i)
     h.push_back(i < metric.size() ? static_cast<unsigned char>(metric[i]) : 0);
+  for (std::size_t i = 0; i < kLayoutTagBytes; ++i)
+    h.push_back(i < layout_tag.size() ? static_cast<unsigned char>(layout_tag[i]) : 0);
   put_u32(h, crc32(h.data(), h.size()));
   put_u32(h, 0);
   return h;
