@@ -8,3 +8,4 @@
 #include "feeler/planner.hpp"
 #include "feeler/antenna.hpp"
 #include "feeler/gist.hpp"
+#include "feeler/sim.hpp"

@@ -152,8 +152,10 @@ TEST_CASE("extra bodies are drawn: a tip sphere shows at its projection") {
   const Body tip{Ellipsoid{{0.1, 0.05, 0.8}, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Constant(0.02)}};
   const Body extra[] = {tip};
   const auto cloud = cam.render(plane_at(2.0), kIdentity, 1, extra);
-  const int u = static_cast<int>(std::lround(525 * 0.1 / 0.8 + 319.5)), v = static_cast<int>(std::lround(525 * 0.05 / 0.8 + 239.5));
-  CHECK(cloud[static_cast<std::size_t>(v) * 640 + static_cast<std::size_t>(u)].z() == doctest::Approx(0.78).epsilon(2e-3));
+  const int u = static_cast<int>(std::lround(525 * 0.1 / 0.8 + 319.5)),
+            v = static_cast<int>(std::lround(525 * 0.05 / 0.8 + 239.5));
+  CHECK(cloud[static_cast<std::size_t>(v) * 640 + static_cast<std::size_t>(u)].z() ==
+        doctest::Approx(0.78).epsilon(2e-3));
 }
 
 TEST_CASE("settings are validated") {

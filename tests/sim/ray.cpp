@@ -111,9 +111,9 @@ TEST_CASE("cylinder: side, caps, tilted axis, miss") {
   const Cylinder c{{0, 0, 5}, {0, 1, 0}, 0.5, 1.0};
   CHECK(*intersect(Ray{{0, 0, 0}, {0, 0, 1}}, c) == doctest::Approx(4.5));
   CHECK(*intersect(Ray{{0.3, 0.9, 0}, {0, 0, 1}}, c) == doctest::Approx(5 - std::sqrt(0.25 - 0.09)));
-  CHECK_FALSE(intersect(Ray{{0, 1.01, 0}, {0, 0, 1}}, c).has_value());  // passes beyond the cap
+  CHECK_FALSE(intersect(Ray{{0, 1.01, 0}, {0, 0, 1}}, c).has_value());         // passes beyond the cap
   CHECK(*intersect(Ray{{0.2, -5, 5}, {0, 1, 0}}, c) == doctest::Approx(4.0));  // hits the top cap
-  CHECK(*intersect(Ray{{0, 0, 5}, {0, 1, 0}}, c) == doctest::Approx(1.0));    // inside: exits a cap
+  CHECK(*intersect(Ray{{0, 0, 5}, {0, 1, 0}}, c) == doctest::Approx(1.0));     // inside: exits a cap
   const Cylinder lying{{0, 0, 5}, {1, 0, 0}, 0.5, 1.0};
   CHECK(*intersect(Ray{{0.9, 0, 0}, {0, 0, 1}}, lying) == doctest::Approx(4.5));
   CHECK_FALSE(intersect(Ray{{1.1, 0, 0}, {0, 0, 1}}, lying).has_value());

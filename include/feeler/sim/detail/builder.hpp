@@ -46,11 +46,12 @@ struct Builder {
     return base + dir * length_m;
   }
 
-  /// A flat leaf (ellipsoid, thin along its local y) at `center`, randomly oriented.
+  /// A flat leaf (ellipsoid, thin along its local y) at `center`, turned every way a leaf hangs.
   void leaf(const Eigen::Vector3d& center, double length_m, double width_m, double thickness_m,
             Material m = Material::Bendable) {
-    const Eigen::Matrix3d R =
-        yaw(angle()) * Eigen::AngleAxisd(u(-0.9, 0.9), Eigen::Vector3d::UnitX()).toRotationMatrix();
+    const Eigen::Matrix3d R = yaw(angle()) *
+                              Eigen::AngleAxisd(u(-1.4, 1.4), Eigen::Vector3d::UnitX()).toRotationMatrix() *
+                              Eigen::AngleAxisd(u(-0.6, 0.6), Eigen::Vector3d::UnitZ()).toRotationMatrix();
     bodies.push_back({Ellipsoid{center, R, {0.5 * length_m, 0.5 * thickness_m, 0.5 * width_m}}, m});
   }
 

@@ -57,7 +57,7 @@ inline void make_big_plant(Builder& b) {
 inline void make_shrub(Builder& b, bool small) {
   const int stems = small ? b.rng.integer(8, 13) : b.rng.integer(14, 22);
   const double height = small ? b.u(0.15, 0.3) : b.u(0.3, 0.5);
-  b.bush(at(0, 0, 0), stems, height, small ? b.u(0.025, 0.04) : b.u(0.035, 0.055), small ? 3 : 4);
+  b.bush(at(0, 0, 0), stems, height, small ? b.u(0.04, 0.06) : b.u(0.05, 0.08), small ? 3 : 5);
 }
 
 inline void tall_plant(Builder& b, const Eigen::Vector3d& base, double height_m, int side_stems, int leaves) {
@@ -141,7 +141,7 @@ inline void make_shrub_patch(Builder& b) {
   // An extended patch of small shrubs, about as wide as the robot and 0.5 m deep, to drive through.
   const int bushes = b.rng.integer(4, 6);
   for (int i = 0; i < bushes; ++i) {
-    b.bush(at(b.u(-0.3, 0.3), 0, b.u(-0.25, 0.25)), b.rng.integer(5, 8), b.u(0.15, 0.3), 0.035, 2);
+    b.bush(at(b.u(-0.3, 0.3), 0, b.u(-0.25, 0.25)), b.rng.integer(5, 8), b.u(0.15, 0.3), 0.05, 3);
   }
 }
 

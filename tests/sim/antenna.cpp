@@ -1,0 +1,120 @@
+// The simulated antenna: Blocked by rigid primitives at the right extension, never by bendable
+// ones or the ground; Fault outside the limits; it models the AntennaDriver concept.
+#include <doctest/doctest.h>
+
+#include <cmath>
+
+#include "feeler/sim/antenna.hpp"
+#include "feeler/sim/scene.hpp"
+
+using namespace feeler;
+using namespace feeler::sim;
+
+namespace {
+
+// World frame = camera frame here (identity pose), so the joint sits at (0.05, 0.10, 0).
+World slab(Material m) {
+  World w;
+  w.add({Box{{0.05, 0.10, 0.55}, Eigen::Matrix3d::Identity(), {0.5, 0.5, 0.05}}, m});
+  return w;
+}
+
+const Eigen::Isometry3d kIdentity = Eigen::Isometry3d::Identity();
+
+}  // namespace
+
+static_assert(AntennaDriver<SimAntenna>);
+
+TEST_CASE("a rigid slab blocks the antenna where the slab begins") {
+  const World w = slab(Material::Rigid);
+  SimAntenna antenna(w, kIdentity);
+  const MoveResult r = antenna.move_to({0, 0, 0.9});
+  CHECK(r.status == MoveStatus::Blocked);
+  CHECK(r.blocked_at_extension_m == doctest::Approx(0.5));
+  // Tilted 30 degrees: the slab face is crossed at 0.5 / cos(30 deg).
+  const MoveResult tilted = antenna.move_to({0, 0.5235987755982988, 0.9});
+  CHECK(tilted.status == MoveStatus::Blocked);
+  CHECK(tilted.blocked_at_extension_m == doctest::Approx(0.5 / std::cos(0.5235987755982988)));
+  CHECK(antenna.move_to({0, 0, 0.45}).status == MoveStatus::Reached);   // stops short of the slab
+  CHECK(antenna.move_to({1.2, 0, 0.9}).status == MoveStatus::Reached);  // swings past its edge
+  CHECK(antenna.moves() == 4);
+}
+
+TEST_CASE("bendable and dense-bendable primitives and the ground never block the antenna") {
+  for (Material m : {Material::Bendable, Material::DenseBendable}) {
+    const World w = slab(m);
+    SimAntenna antenna(w, kIdentity);
+    CHECK(antenna.move_to({0, 0, 0.9}).status == MoveStatus::Reached);
+  }
+  World ground;
+  ground.add(make_ground());
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.translation().y() = -0.3;
+  SimAntenna antenna(ground, T);
+  CHECK(antenna.move_to({0, -1.2, 0.9}).status == MoveStatus::Reached);  // points into the ground
+}
+
+TEST_CASE("targets outside the joint or reach limits are a Fault, not a label") {
+  const World w = slab(Material::Rigid);
+  SimAntenna antenna(w, kIdentity);
+  for (const JointTarget t : {JointTarget{0, 0, 1.2}, JointTarget{2.0, 0, 0.5}, JointTarget{0, -1.8, 0.5},
+                              JointTarget{0, 0, 0.01}, JointTarget{std::nan(""), 0, 0.5}}) {
+    const MoveResult r = antenna.move_to(t);
+    CHECK(r.status == MoveStatus::Fault);
+    CHECK_FALSE(r.message.empty());
+  }
+}
+
+TEST_CASE("the camera pose moves the joint: the robot 0.2 m nearer blocks 0.2 m sooner") {
+  const World w = slab(Material::Rigid);
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.translation().z() = 0.2;
+  SimAntenna antenna(w, kIdentity);
+  antenna.set_camera_pose(T);
+  CHECK(antenna.move_to({0, 0, 0.9}).blocked_at_extension_m == doctest::Approx(0.3));
+}
+
+TEST_CASE("tip geometry: forward kinematics through the mount, and a tip body in the world") {
+  const World w;
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.translation() = Eigen::Vector3d(1, -0.3, 2);
+  SimAntenna antenna(w, T);
+  const JointTarget t{0.3, 0.2, 0.7};
+  const Eigen::Vector3d expected =
+      Eigen::Vector3d(0.05, 0.10, 0) +
+      0.7 * Eigen::Vector3d(std::sin(0.3) * std::cos(0.2), -std::sin(0.2), std::cos(0.3) * std::cos(0.2));
+  CHECK((antenna.tip_in_camera(t) - expected).norm() < 1e-12);
+  const Body tip = antenna.tip_body(t);
+  const auto& e = std::get<Ellipsoid>(tip.shape);
+  CHECK((e.center - (T * expected)).norm() < 1e-12);
+  CHECK(e.radii_m.x() == doctest::Approx(antenna.settings().tip_radius_m));
+  CHECK((antenna.T_camera_antenna().translation() - Eigen::Vector3d(0.05, 0.10, 0)).norm() < 1e-12);
+}
+
+TEST_CASE("in scenes: probes at rigid parts block, probes into traversable objects reach") {
+  for (ObjectKind kind : kAllObjectKinds) {
+    CAPTURE(to_string(kind));
+    for (std::uint64_t seed : {1u, 2u}) {
+      const Scene scene = make_scene(kind, seed);
+      SimAntenna antenna(scene.world, scene.T_world_camera);
+      const Eigen::Isometry3d T_antenna_world = (scene.T_world_camera * antenna.T_camera_antenna()).inverse();
+      int blocked = 0, probes = 0;
+      for (const Body& b : scene.object.bodies) {
+        const Aabb box = bounds(b.shape);
+        const IkResult ik = antenna.kinematics().inverse(T_antenna_world * (0.5 * (box.min + box.max)));
+        if (!ik.ok()) continue;
+        ++probes;
+        const MoveResult r = antenna.move_to(ik.target);
+        REQUIRE(r.status != MoveStatus::Fault);
+        if (r.status == MoveStatus::Blocked) ++blocked;
+      }
+      REQUIRE(probes > 0);
+      const bool has_rigid = kind != ObjectKind::FlimsyCanes && !scene.object.traversable;
+      if (has_rigid) {
+        CHECK(blocked > 0);
+      } else {
+        CHECK(blocked == 0);
+      }
+    }
+  }
+}
