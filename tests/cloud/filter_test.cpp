@@ -153,6 +153,31 @@ TEST_CASE_TEMPLATE("filters on empty, single-point, all-NaN and Inf-containing c
   }
 }
 
+TEST_CASE_TEMPLATE("huge finite coordinates are outside, never non-finite (squared distance may overflow)", M,
+                   FEELER_ALL_CLOUD_MODELS) {
+  using S = typename M::Scalar;
+  const S big = std::numeric_limits<S>::max() / 2, inf = std::numeric_limits<S>::infinity();
+  const Ref<S> ref = {P3<S>(big, 0, 0),
+                      P3<S>(0, -big, big),
+                      P3<S>(S(1e5), S(-1e5), S(1e5)),
+                      P3<S>(0, 0, 0),
+                      P3<S>(inf, 0, 0),
+                      P3<S>(S(1e30), 0, 0),
+                      P3<S>(std::numeric_limits<S>::quiet_NaN(), 0, 0),
+                      P3<S>(S(0.5), 0, 0)};
+  const M model(ref);
+  for (S radius : {S(1), S(2e5)}) {
+    CAPTURE(radius);
+    const feeler::Sphere<S> sphere{.radius_m = radius};
+    check_region<M>(ref, sphere,
+                    [&](const P3<S>& p) { return feeler::test::dist2(p, sphere.center) <= radius * radius; });
+    const auto f = feeler::crop_indices(model.cloud(), sphere);
+    CHECK(f.counts.non_finite == 2);
+    CHECK(f.counts.outside == (radius == 1 ? 4u : 3u));
+  }
+  check_region<M>(ref, feeler::Box<S>{}, [](const P3<S>& p) { return p.cwiseAbs().maxCoeff() <= 1; });
+}
+
 TEST_CASE_TEMPLATE("region validation: bad spheres and boxes throw", S, float, double) {
   const Ref<S> ref = {P3<S>(0, 0, 0)};
   const S nan = std::numeric_limits<S>::quiet_NaN();
