@@ -6,9 +6,9 @@
 #include <concepts>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
-#include "feeler/cloud/detail/for_each_point.hpp"
 #include "feeler/cloud/traits.hpp"
 #include "feeler/core/check.hpp"
 
@@ -75,23 +75,84 @@ inline void validate_region(const Everywhere&) {}
 template <class R>
 void validate_region(const R&) {}  // user regions validate themselves
 
-/// Visits every finite point inside the region and fills counts.
+/// Classifies points against a region one at a time and keeps the counts. A local object in each
+/// hot loop (no callbacks capturing state), so its counters and constants stay in registers.
+template <class R, class S>
+class RegionScan {
+ public:
+  explicit RegionScan(const R& region) : region_(region) { validate_region(region); }
+
+  /// True for a finite point inside the region; otherwise counts why it was cut.
+  bool inside(const Point3<S>& p) {
+    if (!p.allFinite()) return ++non_finite_, false;
+    if (!region_.contains(p)) return ++outside_, false;
+    return ++kept_, true;
+  }
+
+  template <PointCloud C>
+  FilterCounts counts(const C&) const {
+    return {.input = kept_ + non_finite_ + outside_, .kept = kept_, .non_finite = non_finite_, .outside = outside_};
+  }
+
+ private:
+  const R& region_;
+  std::size_t kept_ = 0, non_finite_ = 0, outside_ = 0;
+};
+
+/// The front end of every frame: one squared distance decides. It is <= r^2 only for finite
+/// points (NaN never compares true), so points inside need no separate finite test, and the
+/// rest are split into outside / non-finite without a branch.
+template <class S>
+class RegionScan<Sphere<S>, S> {
+ public:
+  explicit RegionScan(const Sphere<S>& sphere)
+      : sphere_(sphere), cx_(sphere.center.x()), cy_(sphere.center.y()), cz_(sphere.center.z()),
+        r2_(sphere.radius_m * sphere.radius_m) {
+    validate_region(sphere);
+  }
+
+  bool inside(const Point3<S>& p) {
+    constexpr S max = std::numeric_limits<S>::max();
+    // Scalar arithmetic: Eigen's (p - c).squaredNorm() on a 3-vector measured slower here.
+    const S dx = p.x() - cx_, dy = p.y() - cy_, dz = p.z() - cz_;
+    const S d2 = dx * dx + dy * dy + dz * dz;
+    if (d2 <= r2_) return ++kept_, true;
+    outside_ += d2 <= max;           // finite and outside
+    infinite_distance_ += d2 > max;  // Inf somewhere, or finite but so far out that d2 overflows
+    ++rejected_;                     // NaN lands in neither: it is what remains
+    return false;
+  }
+
+  template <PointCloud C>
+  FilterCounts counts(const C& cloud) const {
+    FilterCounts c{.input = kept_ + rejected_, .kept = kept_, .non_finite = rejected_ - outside_, .outside = outside_};
+    if (infinite_distance_ > 0) {  // rare: split those exactly in a second pass
+      c.non_finite = c.outside = 0;
+      for (std::size_t i = 0; i < feeler::size(cloud); ++i) {
+        const Point3<S> p = feeler::point(cloud, i);
+        if (!p.allFinite()) ++c.non_finite;
+        else if (!sphere_.contains(p)) ++c.outside;
+      }
+    }
+    return c;
+  }
+
+ private:
+  const Sphere<S>& sphere_;
+  S cx_, cy_, cz_, r2_;
+  std::size_t kept_ = 0, outside_ = 0, infinite_distance_ = 0, rejected_ = 0;
+};
+
+/// Calls keep(i, p) for every finite point inside the region, in index order, and fills counts.
 template <PointCloud C, class R, class F>
 FilterCounts visit_inside(const C& cloud, const R& region, F&& keep) {
-  validate_region(region);
-  FilterCounts counts;
-  counts.input = feeler::size(cloud);
-  for_each_point(cloud, [&](std::size_t i, const Point3<scalar_t<C>>& p) {
-    if (!p.allFinite()) {
-      ++counts.non_finite;
-    } else if (!region.contains(p)) {
-      ++counts.outside;
-    } else {
-      ++counts.kept;
-      keep(i, p);
-    }
-  });
-  return counts;
+  RegionScan<R, scalar_t<C>> scan(region);
+  const std::size_t n = feeler::size(cloud);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Point3<scalar_t<C>>& p = feeler::point(cloud, i);
+    if (scan.inside(p)) keep(i, p);
+  }
+  return scan.counts(cloud);
 }
 }  // namespace detail
 

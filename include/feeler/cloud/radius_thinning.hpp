@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "feeler/cloud/detail/for_each_point.hpp"
 #include "feeler/cloud/detail/voxel_table.hpp"
 #include "feeler/cloud/filter.hpp"
 

@@ -24,7 +24,8 @@ using Cloud = std::vector<Point3<S>>;
 /// Specialise for a cloud type to make it a PointCloud. Required members:
 ///   using Scalar = float or double;
 ///   static std::size_t size(const T&);
-///   static Point3<Scalar> point(const T&, std::size_t i);   // i < size, O(1)
+///   static Point3<Scalar> point(const T&, std::size_t i);   // i < size, O(1); may return a const
+///                                                           // reference or an Eigen expression
 /// Optional (models ContiguousCloud, enables pointer fast paths):
 ///   static const Scalar* data(const T&);                    // x of point 0; y, z follow x
 ///   static std::size_t stride_bytes(const T&);              // from one point's x to the next
@@ -57,8 +58,9 @@ std::size_t size(const C& cloud) {
   return cloud_traits_t<C>::size(cloud);
 }
 
+/// The i-th point: a reference or a light view where the model allows, else a value.
 template <PointCloud C>
-Point3<scalar_t<C>> point(const C& cloud, std::size_t i) {
+decltype(auto) point(const C& cloud, std::size_t i) {
   return cloud_traits_t<C>::point(cloud, i);
 }
 
@@ -69,7 +71,7 @@ struct CloudTraits<std::vector<Point3<S>, Alloc>> {
   using Scalar = S;
   using Type = std::vector<Point3<S>, Alloc>;
   static std::size_t size(const Type& c) { return c.size(); }
-  static Point3<S> point(const Type& c, std::size_t i) { return c[i]; }
+  static const Point3<S>& point(const Type& c, std::size_t i) { return c[i]; }
   static const S* data(const Type& c) { return c.empty() ? nullptr : c.front().data(); }
   static constexpr std::size_t stride_bytes(const Type&) { return sizeof(Point3<S>); }
 };
@@ -79,7 +81,7 @@ struct CloudTraits<Eigen::Matrix<S, 3, Eigen::Dynamic, Options, 3, MaxCols>> {
   using Scalar = S;
   using Type = Eigen::Matrix<S, 3, Eigen::Dynamic, Options, 3, MaxCols>;
   static std::size_t size(const Type& c) { return static_cast<std::size_t>(c.cols()); }
-  static Point3<S> point(const Type& c, std::size_t i) { return c.col(static_cast<Eigen::Index>(i)); }
+  static auto point(const Type& c, std::size_t i) { return c.col(static_cast<Eigen::Index>(i)); }  // a view, no copy
   // Column-major storage keeps each point's x, y, z adjacent; row-major does not.
   static const S* data(const Type& c) requires(!(Options & Eigen::RowMajor)) { return c.data(); }
   static constexpr std::size_t stride_bytes(const Type&) requires(!(Options & Eigen::RowMajor)) {

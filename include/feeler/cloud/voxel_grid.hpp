@@ -52,16 +52,21 @@ class VoxelGrid {
   void downsample_into(const C& cloud, const R& region, VoxelResult<S>& out) {
     table_.clear();
     sums_.clear();
-    out.out_of_range = 0;
+    std::size_t out_of_range = 0;
     // Neighbouring pixels of a depth image mostly share a voxel: remembering the last voxel
     // skips the hash probe for most points of an organised frame.
     VoxelKey last_key{};
     std::uint32_t last = detail::VoxelTable::npos;
-    out.counts = detail::visit_inside(cloud, region, [&](std::size_t, const Point3<S>& p) {
-      const auto key = voxel_key(p, inverse_leaf_);
+    detail::RegionScan<R, S> scan(region);
+    const S inverse_leaf = inverse_leaf_;
+    const std::size_t n = feeler::size(cloud);
+    for (std::size_t i = 0; i < n; ++i) {  // a plain loop: state in locals, not in captures
+      const Point3<S>& p = feeler::point(cloud, i);
+      if (!scan.inside(p)) continue;
+      const auto key = voxel_key(p, inverse_leaf);
       if (!key) {
-        ++out.out_of_range;
-        return;
+        ++out_of_range;
+        continue;
       }
       if (last == detail::VoxelTable::npos || !(*key == last_key)) {
         const auto [index, inserted] = table_.insert(*key);
@@ -74,8 +79,10 @@ class VoxelGrid {
       sum.y += p.y();
       sum.z += p.z();
       ++sum.n;
-    });
-    out.counts.kept -= out.out_of_range;
+    }
+    out.counts = scan.counts(cloud);
+    out.counts.kept -= out_of_range;
+    out.out_of_range = out_of_range;
     out.centroids.resize(sums_.size());
     out.points_per_voxel.resize(sums_.size());
     for (std::size_t v = 0; v < sums_.size(); ++v) {

@@ -14,12 +14,16 @@ struct VoxelKey {
   std::int32_t x = 0, y = 0, z = 0;
   friend bool operator==(const VoxelKey&, const VoxelKey&) = default;
 
-  /// 64-bit mix of the three indices (multiply-xorshift; low bits stay well spread).
+  /// 64-bit hash of the three indices: per-axis odd multipliers, then a murmur3 finaliser so
+  /// every output bit depends on every input bit (the table masks the low bits).
   std::uint64_t hash() const {
     std::uint64_t h = static_cast<std::uint32_t>(x) * 0x9E3779B97F4A7C15ull;
     h ^= static_cast<std::uint32_t>(y) * 0xC2B2AE3D27D4EB4Full;
     h ^= static_cast<std::uint32_t>(z) * 0x165667B19E3779F9ull;
-    return h ^ (h >> 29);
+    h ^= h >> 33;
+    h *= 0xFF51AFD7ED558CCDull;
+    h ^= h >> 33;
+    return h;
   }
 };
 
@@ -27,14 +31,14 @@ struct VoxelKey {
 /// like PCL's VoxelGrid; nullopt when the point is not finite or its index leaves 32 bits.
 template <class S>
 std::optional<VoxelKey> voxel_key(const Point3<S>& p, S inverse_leaf) {
-  const Point3<S> v = p * inverse_leaf;
+  const S vx = p.x() * inverse_leaf, vy = p.y() * inverse_leaf, vz = p.z() * inverse_leaf;
   constexpr S limit = S(2147483520);  // below 2^31 and exactly representable in float
-  if (!(std::abs(v.x()) < limit && std::abs(v.y()) < limit && std::abs(v.z()) < limit)) return std::nullopt;
+  if (!(std::abs(vx) < limit && std::abs(vy) < limit && std::abs(vz) < limit)) return std::nullopt;
   auto floor_to_int = [](S a) {
     const auto i = static_cast<std::int32_t>(a);  // truncation toward zero, in range by the check
     return i - static_cast<std::int32_t>(a < static_cast<S>(i));
   };
-  return VoxelKey{floor_to_int(v.x()), floor_to_int(v.y()), floor_to_int(v.z())};
+  return VoxelKey{floor_to_int(vx), floor_to_int(vy), floor_to_int(vz)};
 }
 
 }  // namespace feeler
