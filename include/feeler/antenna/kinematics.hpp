@@ -90,8 +90,9 @@ class AntennaKinematics {
     const double horizontal = std::hypot(p.x(), p.z());
     r.target = {std::atan2(p.x(), p.z()), std::atan2(-p.y(), horizontal), range};
     if (horizontal == 0) r.target.pan_rad = 0;  // straight up or down: pan is free, pick 0
-    r.reach = range < s_.extension_min_m                                           ? Reach::TooClose
-              : range > s_.extension_max_m                                         ? Reach::TooFar
+    constexpr double eps = limit_tolerance;
+    r.reach = range < s_.extension_min_m - eps                                     ? Reach::TooClose
+              : range > s_.extension_max_m + eps                                   ? Reach::TooFar
               : !within(r.target.pan_rad, s_.pan_min_rad, s_.pan_max_rad)          ? Reach::PanLimit
               : !within(r.target.tilt_rad, s_.tilt_min_rad, s_.tilt_max_rad)       ? Reach::TiltLimit
                                                                                    : Reach::Ok;
@@ -105,9 +106,9 @@ class AntennaKinematics {
   }
 
  private:
+  static constexpr double limit_tolerance = 1e-12;  // IK of FK at a limit must stay reachable
   static bool within(double v, double lo, double hi) {
-    constexpr double eps = 1e-12;  // tolerate rounding at the limit itself
-    return std::isfinite(v) && v >= lo - eps && v <= hi + eps;
+    return std::isfinite(v) && v >= lo - limit_tolerance && v <= hi + limit_tolerance;
   }
   Settings s_;
 };
