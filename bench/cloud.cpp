@@ -88,6 +88,13 @@ void BM_radius_counts_5cm_object(benchmark::State& state) {
 }
 BENCHMARK(BM_radius_counts_5cm_object)->Unit(benchmark::kMillisecond);
 
+void BM_radius_counts_5cm_object_kdtree(benchmark::State& state) {
+  static const feeler::Cloud<float> object = feeler::voxel_downsample(cropped(), 0.01f).centroids;
+  for (auto _ : state) benchmark::DoNotOptimize(feeler::radius_neighbor_counts_kdtree(object, 0.05f));
+  per_point(state, object.size());
+}
+BENCHMARK(BM_radius_counts_5cm_object_kdtree)->Unit(benchmark::kMillisecond);
+
 }  // namespace
 
 BENCHMARK_MAIN();

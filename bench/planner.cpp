@@ -86,7 +86,7 @@ BENCHMARK_TEMPLATE(BM_density_grid, bush_volume)->Unit(benchmark::kMillisecond);
 template <feeler::Cloud<float> (*Object)(std::size_t)>
 void BM_density_nanoflann(benchmark::State& state) {
   const feeler::Cloud<float> object = Object(5000);
-  for (auto _ : state) benchmark::DoNotOptimize(feeler::radius_neighbor_counts(object, 0.05f));
+  for (auto _ : state) benchmark::DoNotOptimize(feeler::radius_neighbor_counts_kdtree(object, 0.05f));
   per_point(state, object.size());
 }
 BENCHMARK_TEMPLATE(BM_density_nanoflann, shrub_surface)->Unit(benchmark::kMillisecond);

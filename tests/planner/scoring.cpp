@@ -36,6 +36,7 @@ TEST_CASE_TEMPLATE("grid radius counts equal brute force and nanoflann", S, floa
     const auto grid = detail::grid_radius_counts(c, r);
     REQUIRE(grid.has_value());
     CHECK(*grid == brute_counts(c, r));
+    CHECK(*grid == radius_neighbor_counts_kdtree(c, r).counts);
     CHECK(*grid == radius_neighbor_counts(c, r).counts);
   }
 }

@@ -1,11 +1,13 @@
-// Radius neighbour counts for every point (the density parcel C_rho of paper II.E), by a
-// nanoflann kd-tree over the cloud itself, counting without storing neighbour lists.
+// Radius neighbour counts for every point (the density parcel C_rho of paper II.E). Two engines
+// with one contract: an exact cell grid (the default: about 10x faster than a tree on object
+// clouds, bench/planner.cpp) and a nanoflann kd-tree over the cloud itself, without a copy.
 #pragma once
 
 #include <algorithm>
 #include <cstdint>
 #include <vector>
 
+#include "feeler/cloud/detail/grid_radius_counts.hpp"
 #include "feeler/cloud/filter.hpp"
 #include "feeler/cloud/kdtree.hpp"
 
@@ -35,8 +37,9 @@ struct CountingResultSet {  // nanoflann's result-set interface, keeping only a 
 };
 }  // namespace detail
 
+/// The kd-tree engine: nanoflann over the finite points, counting without neighbour lists.
 template <PointCloud C>
-NeighborCounts radius_neighbor_counts(const C& cloud, scalar_t<C> radius_m) {
+NeighborCounts radius_neighbor_counts_kdtree(const C& cloud, scalar_t<C> radius_m) {
   using S = scalar_t<C>;
   FEELER_CHECK(std::isfinite(radius_m) && radius_m > 0, "radius_neighbor_counts", "radius_m must be finite and > 0");
   NeighborCounts out;
@@ -60,6 +63,28 @@ NeighborCounts radius_neighbor_counts(const C& cloud, scalar_t<C> radius_m) {
     tree.findNeighbors(result, q.data(), params);
     out.counts[i] = result.count;
     out.max_count = std::max(out.max_count, result.count);
+  }
+  return out;
+}
+
+/// counts[i] for every point (see NeighborCounts), by the cell grid; the kd-tree takes over only
+/// when coordinates are so large that a cell index would leave 32 bits.
+template <PointCloud C>
+NeighborCounts radius_neighbor_counts(const C& cloud, scalar_t<C> radius_m) {
+  using S = scalar_t<C>;
+  FEELER_CHECK(std::isfinite(radius_m) && radius_m > 0, "radius_neighbor_counts", "radius_m must be finite and > 0");
+  NeighborCounts out;
+  out.counts.assign(feeler::size(cloud), 0);
+  FilteredIndices finite_points = crop_indices(cloud);
+  out.points = finite_points.counts;
+  Cloud<S> compact;  // the grid sorts points by cell anyway; a compact finite copy costs little more
+  compact.reserve(finite_points.indices.size());
+  for (std::uint32_t i : finite_points.indices) compact.push_back(feeler::point(cloud, i));
+  auto grid = detail::grid_radius_counts(compact, radius_m);
+  if (!grid) return radius_neighbor_counts_kdtree(cloud, radius_m);
+  for (std::size_t k = 0; k < compact.size(); ++k) {
+    out.counts[finite_points.indices[k]] = (*grid)[k];
+    out.max_count = std::max(out.max_count, (*grid)[k]);
   }
   return out;
 }

@@ -7,7 +7,6 @@
 #include <vector>
 
 #include "feeler/cloud/neighbor_count.hpp"
-#include "feeler/planner/detail/grid_radius_counts.hpp"
 #include "feeler/planner/settings.hpp"
 
 namespace feeler {
@@ -48,8 +47,7 @@ PointScores<S> score_points(const Cloud<S>& points, const PlannerSettings<S>& s)
     out.max_centroid_distance_m = std::max(out.max_centroid_distance_m, out.centroid[i]);
   }
 
-  auto grid = detail::grid_radius_counts(points, s.neighbor_radius_m);
-  out.neighbors = grid ? std::move(*grid) : radius_neighbor_counts(points, s.neighbor_radius_m).counts;
+  out.neighbors = radius_neighbor_counts(points, s.neighbor_radius_m).counts;
   out.max_neighbors = *std::max_element(out.neighbors.begin(), out.neighbors.end());
 
   const S inv_h = out.max_height_m > 0 ? S(1) / out.max_height_m : S(0);

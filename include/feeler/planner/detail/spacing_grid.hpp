@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "feeler/cloud/detail/voxel_table.hpp"
-#include "feeler/planner/detail/cell_grid.hpp"
+#include "feeler/cloud/detail/cell_grid.hpp"
 
 namespace feeler::detail {
 

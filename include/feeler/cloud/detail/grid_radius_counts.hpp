@@ -2,20 +2,22 @@
 // by hand because nanoflann's per-point tree search took 7-8 ms (CPU) on a 5,000-point object here
 // and the whole planner's budget is 3 ms; this takes 0.6-0.8 ms (bench/planner.cpp): cells of one
 // radius, points sorted by cell into contiguous x, y, z runs, each adjacent cell pair visited once.
+// Use it through radius_neighbor_counts (cloud/neighbor_count.hpp).
 #pragma once
 
 #include <cstdint>
 #include <optional>
 #include <vector>
 
+#include "feeler/cloud/detail/cell_grid.hpp"
 #include "feeler/cloud/detail/voxel_table.hpp"
-#include "feeler/planner/detail/cell_grid.hpp"
+#include "feeler/cloud/traits.hpp"
 
 namespace feeler::detail {
 
 /// counts[i] = number of points p with |p - p_i|^2 < radius^2, p_i itself included: the same
-/// float expression ((dx^2 + dy^2) + dz^2) and test as radius_neighbor_counts (nanoflann), so the
-/// two agree exactly. Points must be finite; nullopt when a cell index would leave 32 bits.
+/// float expression ((dx^2 + dy^2) + dz^2) and test as nanoflann's L2_Simple, so the two engines
+/// agree exactly. Points must be finite; nullopt when a cell index would leave 32 bits.
 template <class S>
 std::optional<std::vector<std::uint32_t>> grid_radius_counts(const Cloud<S>& points, S radius_m) {
   const std::size_t n = points.size();
