@@ -1,6 +1,7 @@
-// Append-only, CRC-checked journal of a memory's records and corrections, and its loader (paper II.D persistence;
-// DESIGN.md: a persistent memory never loses an acknowledged record).
+// Append-only, CRC-checked journal of a memory's records and corrections, and its loader (paper II.D persistence).
 #pragma once
+
+// DESIGN.md: a persistent memory never loses an acknowledged record.
 
 #include <algorithm>
 #include <cmath>

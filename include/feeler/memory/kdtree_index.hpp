@@ -1,6 +1,8 @@
-// A nanoflann kd-tree over the memory that accepts records as they arrive: the tree covers a prefix of
-// the slots, newer records form a brute-forced tail, and the tree is rebuilt when the tail grows (paper II.D).
+// A nanoflann kd-tree index over the memory that accepts records as they arrive (paper II.D).
 #pragma once
+
+// The tree covers a prefix of the slots, newer records form a brute-forced tail, and the tree is rebuilt
+// when the tail grows.
 
 #include <cmath>
 #include <cstddef>

@@ -1,5 +1,4 @@
-// The experience memory: records of (descriptor, label, provenance), k-NN recall by the paper's vote,
-// corrections and an optional capacity with balanced eviction (paper II.D, Fig. 3).
+// The experience memory: records, k-NN recall by the paper's vote, corrections, bounded capacity (paper II.D).
 #pragma once
 
 #include <algorithm>

@@ -1,6 +1,7 @@
-// A Memory backed by its journal: every change is written before it is applied, loading replays the file
-// (paper II.D; DESIGN.md: a persistent memory never loses an acknowledged record).
+// A Memory backed by its journal: changes are written before they are applied, open replays (paper II.D).
 #pragma once
+
+// DESIGN.md: a persistent memory never loses an acknowledged record.
 
 #include <concepts>
 #include <optional>

@@ -1,6 +1,7 @@
-// Picks the four metric weights (N, W, P, rho) by leave-one-out accuracy on a memory; the paper says
-// the weights "ideally would be learned from data" (paper II.D).
+// Picks the metric weights (N, W, P, rho) by leave-one-out accuracy on a memory (paper II.D).
 #pragma once
+
+// The paper: the weights "ideally would be learned from data".
 
 #include <cmath>
 #include <cstddef>

@@ -1,8 +1,9 @@
-// Hot loops of the built-in metrics (paper II.D). Hand-written SSE2 (the x86-64 baseline, no -march needed)
-// because GCC 12 does not vectorise the two-records-at-once loop that shares the query and weight loads;
-// other targets get a portable loop. Single and paired versions add in exactly the same order, so every
-// index sees bit-identical distances.
+// Hot loops of the built-in metrics: weighted L1, L1, squared L2 sums over a descriptor (paper II.D).
 #pragma once
+
+// Hand-written SSE2 (the x86-64 baseline, no -march needed) because GCC 12 does not vectorise the
+// two-records-at-once loop that shares the query and weight loads; other targets get a portable loop.
+// Single and paired versions add in exactly the same order, so every index sees bit-identical distances.
 
 #include <cmath>
 #include <cstddef>

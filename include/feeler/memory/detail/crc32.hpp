@@ -1,6 +1,7 @@
-// CRC-32 (IEEE 802.3, reflected 0xEDB88320) for journal frames (paper II.D persistence); written here because
-// none of feeler's dependencies provides one (zlib is not a dependency).
+// CRC-32 (IEEE 802.3, reflected 0xEDB88320) for the memory journal's frames (paper II.D persistence).
 #pragma once
+
+// Written here because none of feeler's dependencies provides one (zlib is not a dependency).
 
 #include <array>
 #include <cstddef>

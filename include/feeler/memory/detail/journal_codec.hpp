@@ -1,5 +1,4 @@
-// Byte layout of the memory journal (paper II.D persistence): little-endian fields, a fixed header and
-// length-prefixed frames whose length and payload each carry a CRC-32.
+// Byte layout of the memory journal: header and CRC-checked, length-prefixed frames (paper II.D persistence).
 #pragma once
 
 #include <cstdint>

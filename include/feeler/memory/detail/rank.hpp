@@ -1,6 +1,7 @@
-// How indices rank records under any Metric (paper II.D): separable metrics by their accumulated sum
-// (the map to [0,1] is applied to the k winners only), others by the distance itself.
+// How indices rank records under any Metric: accumulated sum if separable, else the distance (paper II.D).
 #pragma once
+
+// For separable metrics the map to [0,1] is applied to the k winners only.
 
 #include <cstddef>
 

@@ -1,5 +1,4 @@
-// The k best candidates of a recall (paper II.D): a small sorted buffer, ordered by (accumulated
-// distance, id) so ties go to the lowest id whatever the index visits first.
+// The k best candidates of a recall, ordered by (distance, id) so ties go to the lowest id (paper II.D).
 #pragma once
 
 #include <cstddef>
