@@ -8,4 +8,6 @@
 #include "feeler/planner.hpp"
 #include "feeler/antenna.hpp"
 #include "feeler/gist.hpp"
+#include "feeler/calibration.hpp"
 #include "feeler/sim.hpp"
+#include "feeler/agent.hpp"

@@ -1,0 +1,162 @@
+// Background model: foreground against a brute-force reference, the noise rules, the depth limit,
+// and a rendered scene where only the new ball comes out.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <map>
+#include <set>
+#include <tuple>
+#include <vector>
+
+#include "calibration/synthetic_scene.hpp"
+#include "feeler/calibration/background_model.hpp"
+
+using feeler::BackgroundModel;
+using feeler::Cloud;
+using feeler::Point3;
+using feeler::test::Rng;
+
+namespace {
+
+using Key = std::tuple<long, long, long>;
+Key key_of(const Point3<float>& p, double leaf) {
+  return {long(std::floor(double(p.x()) / leaf)), long(std::floor(double(p.y()) / leaf)),
+          long(std::floor(double(p.z()) / leaf))};
+}
+
+/// The rule written out the slow way, with std::set and std::map.
+Cloud<float> reference_foreground(const Cloud<float>& bg, const Cloud<float>& frame, double leaf, double max_depth,
+                                  unsigned min_points, bool border) {
+  auto usable = [&](const Point3<float>& p) { return p.allFinite() && p.z() > 0 && p.z() <= float(max_depth); };
+  std::set<Key> background;
+  for (const auto& p : bg)
+    if (usable(p)) background.insert(key_of(p, leaf));
+  std::map<Key, unsigned> count;
+  for (const auto& p : frame)
+    if (usable(p) && !background.count(key_of(p, leaf))) ++count[key_of(p, leaf)];
+  auto touches = [&](const Key& k) {
+    for (long dx = -1; dx <= 1; ++dx)
+      for (long dy = -1; dy <= 1; ++dy)
+        for (long dz = -1; dz <= 1; ++dz)
+          if (background.count({std::get<0>(k) + dx, std::get<1>(k) + dy, std::get<2>(k) + dz})) return true;
+    return false;
+  };
+  Cloud<float> out;
+  for (const auto& p : frame) {
+    if (!usable(p)) continue;
+    const Key k = key_of(p, leaf);
+    if (background.count(k) || count[k] < min_points || (border && touches(k))) continue;
+    out.push_back(p);
+  }
+  return out;
+}
+
+Cloud<float> clustered(Rng& rng, std::size_t clusters, std::size_t per_cluster) {
+  Cloud<float> out;
+  for (std::size_t c = 0; c < clusters; ++c) {
+    const Eigen::Vector3d centre(rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3), rng.uniform(0.2, 1.7));
+    const std::size_t n = 1 + rng.next() % per_cluster;
+    for (std::size_t i = 0; i < n; ++i)
+      out.push_back((centre + 0.015 * Eigen::Vector3d(rng.normal(), rng.normal(), rng.normal())).cast<float>());
+  }
+  out.push_back(Point3<float>::Constant(std::nanf("")));
+  out.push_back(Point3<float>(0, 0, -1));
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("foreground matches a brute-force reference") {
+  Rng rng{9};
+  for (int trial = 0; trial < 20; ++trial) {
+    const Cloud<float> bg = clustered(rng, 60, 40), frame = clustered(rng, 60, 40);
+    for (bool border : {false, true})
+      for (unsigned min_points : {1u, 3u, 8u}) {
+        BackgroundModel<float> model({.leaf_size_m = 0.01f,
+                                      .max_depth_m = 1.5f,
+                                      .min_points_per_voxel = min_points,
+                                      .reject_border_voxels = border});
+        model.learn(bg);
+        const auto fg = model.foreground(frame);
+        const Cloud<float> expected = reference_foreground(bg, frame, 0.01, 1.5, min_points, border);
+        REQUIRE(fg.points.size() == expected.size());
+        CHECK(fg.points == expected);
+        const auto& c = fg.counts;
+        CHECK(c.input == frame.size());
+        CHECK(c.input == c.non_finite + c.beyond_depth + c.out_of_range + c.background + c.border + c.sparse + c.kept);
+        CHECK(c.non_finite == 1);
+        if (!border) CHECK(c.border == 0);
+      }
+  }
+}
+
+TEST_CASE("background noise rules on hand-placed voxels") {
+  // Background: one point in voxel (10, 10, 50) of 1 cm.
+  const Cloud<float> bg = {Point3<float>(0.105f, 0.105f, 0.505f)};
+  Cloud<float> frame;
+  for (int i = 0; i < 5; ++i) frame.push_back(Point3<float>(0.115f, 0.105f, 0.5051f + 0.0001f * i));  // neighbour
+  for (int i = 0; i < 5; ++i) frame.push_back(Point3<float>(0.305f, 0.105f, 0.5051f + 0.0001f * i));  // far, dense
+  frame.push_back(Point3<float>(0.405f, 0.105f, 0.505f));                                             // far, alone
+  frame.push_back(Point3<float>(0.105f, 0.105f, 0.509f));                                             // background
+  frame.push_back(Point3<float>(0.0f, 0.0f, 2.0f));                                                   // too deep
+
+  BackgroundModel<float> with_border;
+  with_border.learn(bg);
+  auto fg = with_border.foreground(frame);
+  CHECK(fg.counts.border == 5);
+  CHECK(fg.counts.sparse == 1);
+  CHECK(fg.counts.background == 1);
+  CHECK(fg.counts.beyond_depth == 1);
+  CHECK(fg.counts.kept == 5);
+  CHECK(fg.voxels == 1);
+  CHECK(fg.voxels_cut == 2);
+
+  BackgroundModel<float> without_border({.reject_border_voxels = false});
+  without_border.learn(bg);
+  fg = without_border.foreground(frame);
+  CHECK(fg.counts.border == 0);
+  CHECK(fg.counts.kept == 10);
+
+  // learn() replaces, add() accumulates.
+  without_border.add(Cloud<float>{Point3<float>(0.305f, 0.105f, 0.505f)});
+  CHECK(without_border.foreground(frame).counts.kept == 5);
+  without_border.learn(Cloud<float>{});
+  CHECK(without_border.empty());
+  CHECK(without_border.foreground(frame).counts.kept == 10);  // the alone one is still sparse
+}
+
+TEST_CASE("on a rendered scene only the new ball is foreground") {
+  using namespace feeler::test;
+  StaticScene scene;
+  scene.planes.push_back({Eigen::Vector3d(0, 1, 0), 0.30});  // ground on a voxel face: the worst case
+  scene.planes.push_back({Eigen::Vector3d(0, 0, 1), 1.20});  // wall
+  scene.boxes.push_back({{-0.4, 0.1, 0.8}, {-0.2, 0.3, 1.0}});
+  Camera cam{.width = 320, .height = 240, .fx = 262.5, .fy = 262.5, .cx = 159.5, .cy = 119.5};
+  Rng rng{1};
+  BackgroundModel<float> model;
+  for (int f = 0; f < 3; ++f) model.add(render(scene, cam, rng));
+
+  const Eigen::Vector3d centre(0.1, 0.0, 0.8);
+  StaticScene with_ball = scene;
+  with_ball.balls.push_back({centre, 0.03});
+  for (int f = 0; f < 5; ++f) {
+    const auto fg = model.foreground(render(with_ball, cam, rng));
+    std::size_t near_ball = 0;
+    for (const auto& p : fg.points) near_ball += (p.cast<double>() - centre).norm() < 0.04;
+    CHECK(fg.points.size() > 150);         // the visible cap: about 290 pixels
+    CHECK(near_ball == fg.points.size());  // nothing from the noisy ground, wall or box
+  }
+  // Without the border rule the noisy ground leaks through.
+  BackgroundModel<float> no_border({.reject_border_voxels = false});
+  no_border.learn(render(scene, cam, rng));
+  std::size_t leaked = 0;
+  for (const auto& p : no_border.foreground(render(with_ball, cam, rng)).points)
+    leaked += (p.cast<double>() - centre).norm() >= 0.04;
+  CHECK(leaked > 0);
+}
+
+TEST_CASE("background settings are validated") {
+  CHECK_THROWS_AS(BackgroundModel<float>({.leaf_size_m = 0}), feeler::InvalidArgument);
+  CHECK_THROWS_AS(BackgroundModel<float>({.max_depth_m = -1}), feeler::InvalidArgument);
+  CHECK_THROWS_AS(BackgroundModel<float>({.min_points_per_voxel = 0}), feeler::InvalidArgument);
+}
