@@ -1,24 +1,26 @@
-// Quickstart: a depth frame in, the object points the antenna can reach out, in five calls.
+// Quickstart: depth frames in, "can I drive through this?" out. Two simulated encounters are
+// probed (their labels stored), then a third object is judged from depth alone.
 #include <cstdio>
-#include <limits>
-#include <random>
 
 #include <feeler/feeler.hpp>
 
 int main() {
-  // A stand-in for a sensor frame: 20,000 points, some invalid (NaN), in the camera frame.
-  std::mt19937 rng(7);
-  std::uniform_real_distribution<float> u(-1.5f, 1.5f);
-  feeler::Cloud<float> frame;
-  for (int i = 0; i < 20000; ++i) frame.push_back({u(rng), u(rng), 1.5f + u(rng)});
-  frame[42].x() = std::numeric_limits<float>::quiet_NaN();
+  using namespace feeler;
+  sim::DepthCamera camera;
+  VoxelGrid<float> voxels({.leaf_size_m = 0.01f});                  // paper II.C: 1 cm
+  const Sphere<float> reach{.center = {0, 0.1f, 0}, .radius_m = 1};  // what the antenna can touch
+  LineHistogram<16, 14> histogram;                                   // paper II.C: 16 x 14 bins
+  Memory<> memory;                                                   // weighted L1, brute force, k = 5
 
-  // Keep what the antenna can reach (1 m around it), then one centroid per 1 cm voxel.
-  const feeler::Sphere<float> reach{.center = {0.0f, 0.0f, 0.3f}, .radius_m = 1.0f};
-  feeler::VoxelGrid<float> grid({.leaf_size_m = 0.01f});
-  const auto voxels = grid.downsample(frame, reach);
+  auto describe = [&](sim::ObjectKind kind, std::uint64_t seed) {
+    const sim::Scene scene = sim::make_scene(kind, seed);
+    const Cloud<float> frame = camera.render(scene.world, scene.T_world_camera, seed);
+    return histogram.compute(voxels.downsample(frame, reach).centroids);
+  };
+  memory.add(describe(sim::ObjectKind::Shrub, 1).values(), Label::Traversable, 0.0);  // antenna got through
+  memory.add(describe(sim::ObjectKind::Rock, 2).values(), Label::NotTraversable, 1.0);  // antenna was blocked
 
-  std::printf("frame: %zu points, %zu invalid, %zu out of reach\n", voxels.counts.input,
-              voxels.counts.non_finite, voxels.counts.outside);
-  std::printf("object: %zu points -> %zu voxel centroids\n", voxels.counts.kept, voxels.centroids.size());
+  const Recall r = memory.recall(describe(sim::ObjectKind::Shrub, 3).values());
+  std::printf("new shrub: %s (confidence %.2f from %zu neighbours)\n", to_string(r.label), r.confidence,
+              r.neighbors.size());
 }
