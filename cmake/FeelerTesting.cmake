@@ -25,6 +25,8 @@ function(feeler_add_header_tests)
   endforeach()
   add_library(feeler_header_selfcontained OBJECT ${_sources})
   feeler_project_target(feeler_header_selfcontained)
+  # Compiling is the test: no optimiser needed, and -O0 keeps this ~70-file target cheap.
+  target_compile_options(feeler_header_selfcontained PRIVATE -O0)
 endfunction()
 
 # Each tests/compile_fail/*.cpp must fail to compile and name the concept in the diagnostic

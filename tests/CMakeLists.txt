@@ -16,5 +16,7 @@ foreach(_dir IN LISTS _feeler_test_dirs)
   endif()
 endforeach()
 
-feeler_add_header_tests()
+if(FEELER_HEADER_TESTS)
+  feeler_add_header_tests()
+endif()
 feeler_add_compile_fail_tests()
