@@ -1,15 +1,13 @@
 // From a PCD file to a traversability decision, with PCL doing only the file I/O: load, crop to
 // the antenna's reach above the ground, 1 cm voxels, line histogram, recall (paper II.C-D).
 //   feeler_pcl_decide                                   simulate: write a memory file and a frame, then decide
-//   feeler_pcl_decide frame.pcd memory.txt [ground_y_m]  decide on a real frame against a stored memory
-//
-// Memory file (text, one record per line, '#' starts a comment):
-//   traversable|not_traversable <56 descriptor values in [0,1]>
+//   feeler_pcl_decide frame.pcd memory.journal [ground_y_m]  decide on a frame against a stored memory
+// The memory file is feeler's memory journal (feeler/memory/journal.hpp), as a robot keeps it.
 #include <pcl/io/pcd_io.h>
 
 #include <cstdio>
-#include <fstream>
-#include <sstream>
+#include <filesystem>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -46,57 +44,30 @@ Described describe(const C& frame, const ReachAboveGround& region) {
   return d;
 }
 
-bool save_memory(const std::string& path, const std::vector<std::pair<feeler::Label, Histogram::Result>>& records) {
-  std::ofstream out(path);
-  out << "# feeler memory: label, then " << Histogram::kDimension << " line-histogram values\n";
-  for (const auto& [label, h] : records) {
-    out << (label == feeler::Label::Traversable ? "traversable" : "not_traversable");
-    for (const float v : h.values()) out << ' ' << v;
-    out << '\n';
-  }
-  return static_cast<bool>(out);
-}
+using Memory = feeler::PersistentMemory<>;  // the memory file is feeler's own journal
 
-/// Reads a memory file; throws std::runtime_error naming the line that is wrong.
-feeler::Memory<> load_memory(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error("cannot read memory file " + path);
-  feeler::Memory<> memory({.dim = Histogram::kDimension});
-  std::string line;
-  for (int number = 1; std::getline(in, line); ++number) {
-    if (line.empty() || line[0] == '#') continue;
-    std::istringstream fields(line);
-    std::string label;
-    std::vector<float> values;
-    fields >> label;
-    for (float v; fields >> v;) values.push_back(v);
-    const std::string where = path + ":" + std::to_string(number);
-    if (label != "traversable" && label != "not_traversable") throw std::runtime_error(where + ": unknown label");
-    if (!fields.eof()) throw std::runtime_error(where + ": not a number");
-    try {
-      memory.add(values, label == "traversable" ? feeler::Label::Traversable : feeler::Label::NotTraversable, number);
-    } catch (const feeler::InvalidArgument& e) {
-      throw std::runtime_error(where + ": " + e.what());
-    }
-  }
-  return memory;
+/// Opens an existing memory journal (opening a missing path would create an empty one).
+Memory open_memory(const std::string& path) {
+  if (!std::filesystem::exists(path)) throw std::runtime_error("no memory file " + path);
+  return Memory::open(path, {.memory = {.dim = Histogram::kDimension}});
 }
 
 /// No arguments: what a robot would have learnt by probing data set 1 (paper Fig. 6), with the
 /// simulator's ground truth standing in for the probes, and a new encounter to decide on.
 void simulate(const std::string& frame_path, const std::string& memory_path) {
   const feeler::sim::DepthCamera camera;
-  std::vector<std::pair<feeler::Label, Histogram::Result>> records;
+  std::filesystem::remove(memory_path);  // start the demo memory afresh
+  Memory memory = Memory::open(memory_path, {.memory = {.dim = Histogram::kDimension}});
+  double time_s = 0;
   for (const feeler::sim::ObjectKind kind : feeler::sim::kDataSet1) {
     for (std::uint64_t seed = 1; seed <= 3; ++seed) {
       const auto scene = feeler::sim::make_scene(kind, seed);
       const Described d = describe(camera.render(scene.world, scene.T_world_camera, seed), ReachAboveGround{});
-      records.emplace_back(is_traversable(kind) ? feeler::Label::Traversable : feeler::Label::NotTraversable,
-                           d.histogram);
+      memory.add(d.histogram.values(),
+                 is_traversable(kind) ? feeler::Label::Traversable : feeler::Label::NotTraversable, time_s += 60);
     }
   }
-  if (!save_memory(memory_path, records)) throw std::runtime_error("cannot write " + memory_path);
-  std::printf("simulated: %zu probed encounters (data set 1, 3 approaches each) -> %s\n", records.size(),
+  std::printf("simulated: %zu probed encounters (data set 1, 3 approaches each) -> %s\n", memory.size(),
               memory_path.c_str());
 
   const auto kind = feeler::sim::ObjectKind::Rock;
@@ -114,7 +85,7 @@ void simulate(const std::string& frame_path, const std::string& memory_path) {
 }  // namespace
 
 int main(int argc, char** argv) try {
-  std::string frame_path = "feeler_pcl_demo_frame.pcd", memory_path = "feeler_pcl_demo_memory.txt";
+  std::string frame_path = "feeler_pcl_demo_frame.pcd", memory_path = "feeler_pcl_demo_memory.journal";
   ReachAboveGround region;
   if (argc == 1) {
     simulate(frame_path, memory_path);
@@ -123,7 +94,7 @@ int main(int argc, char** argv) try {
     memory_path = argv[2];
     if (argc == 4) region.ground_y_m = std::stof(argv[3]);
   } else {
-    std::printf("usage: %s [frame.pcd memory.txt [ground_y_m]]\n", argv[0]);
+    std::printf("usage: %s [frame.pcd memory.journal [ground_y_m]]\n", argv[0]);
     return 2;
   }
 
@@ -132,10 +103,10 @@ int main(int argc, char** argv) try {
     std::printf("cannot read %s\n", frame_path.c_str());
     return 1;
   }
-  const feeler::Memory<> memory = load_memory(memory_path);
+  const Memory memory = open_memory(memory_path);
   std::printf("frame: %u x %u = %zu points from %s; memory: %zu records (%zu traversable) from %s\n", frame.width,
-              frame.height, frame.size(), frame_path.c_str(), memory.size(), memory.count(feeler::Label::Traversable),
-              memory_path.c_str());
+              frame.height, frame.size(), frame_path.c_str(), memory.size(),
+              memory.memory().count(feeler::Label::Traversable), memory_path.c_str());
 
   // feeler reads the PCL cloud in place (feeler_pcl.hpp): crop and voxelise in one pass, then describe.
   const Described object = describe(frame, region);
