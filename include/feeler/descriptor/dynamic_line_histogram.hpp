@@ -17,7 +17,8 @@
 
 namespace feeler {
 
-/// Same descriptor as LineHistogram<columns, lines, Window> (same code underneath), grid size in Settings.
+/// Same descriptor as LineHistogram<columns, lines, Window> (same code underneath, same bin-edge rules), grid
+/// size in Settings. counts.used == 0 means "no object" (all-zero descriptor).
 template <GridWindow Window = BoundingBoxWindow>
 class DynamicLineHistogram {
  public:

@@ -22,6 +22,8 @@ inline constexpr std::size_t kPaperLines = 14;
 
 /// Projects an object's points on the camera xy-plane, counts them in a Columns x Lines grid over the window,
 /// and describes each line by N, W, P, rho (see write_line_descriptor for the normalisation). No allocation.
+/// Bins are half-open [lo, hi) along each axis except the last, which also takes the max edge; an axis of zero
+/// width puts every point in its first bin. counts.used == 0 means "no object" (all-zero descriptor).
 template <std::size_t Columns = kPaperColumns, std::size_t Lines = kPaperLines, GridWindow Window = BoundingBoxWindow>
 class LineHistogram {
   static_assert(Columns >= 1 && Lines >= 1, "LineHistogram needs at least one column and one line");
