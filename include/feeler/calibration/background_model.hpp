@@ -46,6 +46,10 @@ struct BackgroundCounts {
 /// Occupancy of the scene without the antenna, in voxels of leaf_size_m, after the depth filter.
 /// Learning and extraction are one pass each over the points, with buffers reused across frames
 /// (no per-point allocation). Not thread-safe: foreground() uses member scratch buffers.
+///
+/// Storage: one bit per voxel in 8 x 8 x 8 bricks (64 bytes, one cache line), the bricks found
+/// through the voxel table. Neighbouring pixels mostly fall in the same brick, so a full frame's
+/// 150,000 background voxels cost ~20,000 cache lines instead of a table far larger than cache.
 template <std::floating_point S = float>
 class BackgroundModel {
  public:
@@ -78,11 +82,21 @@ class BackgroundModel {
   }
 
   const Settings& settings() const { return s_; }
-  std::size_t voxels() const { return background_.size(); }
-  bool empty() const { return background_.size() == 0; }
+  std::size_t voxels() const { return voxels_; }
+  bool empty() const { return voxels_ == 0; }
 
   /// Forgets the background.
-  void clear() { background_.clear(); }
+  void clear() {
+    bricks_.clear();
+    masks_.clear();
+    voxels_ = 0;
+  }
+
+  /// Whether the background holds voxel `key`.
+  bool contains(const VoxelKey& key) const {
+    const std::uint32_t b = bricks_.find(brick_of(key));
+    return b != detail::VoxelTable::npos && masks_[b].test(bit_of(key));
+  }
 
   /// Replaces the background with the occupancy of `cloud`.
   template <PointCloud C>
@@ -97,21 +111,29 @@ class BackgroundModel {
   requires std::same_as<scalar_t<C>, S> BackgroundCounts add(const C& cloud) {
     BackgroundCounts counts;
     counts.input = feeler::size(cloud);
-    background_.reserve(background_.size() + counts.input / 8);
     VoxelKey last{};
     bool have_last = false;
+    Brick* brick = nullptr;
+    VoxelKey brick_key{};
     detail::for_each_point(cloud, [&](std::size_t, const Point3<S>& p) {
       if (!(p.z() > 0 && p.z() <= s_.max_depth_m) || !std::isfinite(p.x()) || !std::isfinite(p.y())) return;
       const auto key = voxel_key(p, inverse_leaf_);
       if (!key) return;
       ++counts.used;
-      // Neighbouring pixels mostly share a voxel: skip the probe when the voxel repeats.
+      // Neighbouring pixels mostly share a voxel, and more often a brick: skip the probes.
       if (have_last && *key == last) return;
-      background_.insert(*key);
       last = *key;
+      const VoxelKey bk = brick_of(*key);
+      if (!have_last || !(bk == brick_key)) {
+        const auto [index, inserted] = bricks_.insert(bk);
+        if (inserted) masks_.push_back({});
+        brick = &masks_[index];
+        brick_key = bk;
+      }
       have_last = true;
+      voxels_ += brick->set(bit_of(*key));
     });
-    counts.voxels = background_.size();
+    counts.voxels = voxels_;
     return counts;
   }
 
@@ -141,6 +163,8 @@ class BackgroundModel {
     VoxelKey last{};
     std::uint32_t last_index = npos;  // candidate voxel of `last`, or npos when `last` is background
     bool have_last = false;
+    const Brick* brick = nullptr;  // brick of `last`, nullptr when the background has none
+    VoxelKey brick_key{};
     detail::for_each_point(cloud, [&](std::size_t, const Point3<S>& p) {
       if (!p.allFinite()) {
         ++counts.non_finite;
@@ -157,8 +181,14 @@ class BackgroundModel {
       }
       if (!have_last || !(*key == last)) {
         last = *key;
+        const VoxelKey bk = brick_of(*key);
+        if (!have_last || !(bk == brick_key)) {
+          const std::uint32_t b = bricks_.find(bk);
+          brick = b == npos ? nullptr : &masks_[b];
+          brick_key = bk;
+        }
         have_last = true;
-        if (background_.find(*key) != npos) {
+        if (brick && brick->test(bit_of(*key))) {
           last_index = npos;
         } else {
           const auto [index, inserted] = table_.insert(*key);
@@ -193,12 +223,33 @@ class BackgroundModel {
   }
 
  private:
+  /// 8 x 8 x 8 occupancy bits.
+  struct Brick {
+    std::uint64_t words[8] = {};
+    bool test(unsigned bit) const { return (words[bit >> 6] >> (bit & 63)) & 1u; }
+    bool set(unsigned bit) {  // true if newly set
+      const std::uint64_t m = std::uint64_t{1} << (bit & 63);
+      const bool fresh = !(words[bit >> 6] & m);
+      words[bit >> 6] |= m;
+      return fresh;
+    }
+  };
+  // Arithmetic shift (C++20) floors negative indices too.
+  static VoxelKey brick_of(const VoxelKey& k) { return {k.x >> 3, k.y >> 3, k.z >> 3}; }
+  static unsigned bit_of(const VoxelKey& k) {
+    return unsigned(k.x & 7) | unsigned(k.y & 7) << 3 | unsigned(k.z & 7) << 6;
+  }
+
   struct Candidate {
     Point3<S> point;
     std::uint32_t voxel;
   };
 
   bool touches_background(const VoxelKey& k) const {
+    // The 26 neighbours lie in at most 8 bricks: look each brick up once.
+    VoxelKey cached_key{};
+    const Brick* cached = nullptr;
+    bool have_cached = false;
     for (std::int32_t dx = -1; dx <= 1; ++dx)
       for (std::int32_t dy = -1; dy <= 1; ++dy)
         for (std::int32_t dz = -1; dz <= 1; ++dz) {
@@ -207,14 +258,23 @@ class BackgroundModel {
           const VoxelKey n{static_cast<std::int32_t>(static_cast<std::uint32_t>(k.x) + static_cast<std::uint32_t>(dx)),
                            static_cast<std::int32_t>(static_cast<std::uint32_t>(k.y) + static_cast<std::uint32_t>(dy)),
                            static_cast<std::int32_t>(static_cast<std::uint32_t>(k.z) + static_cast<std::uint32_t>(dz))};
-          if (background_.find(n) != detail::VoxelTable::npos) return true;
+          const VoxelKey bk = brick_of(n);
+          if (!have_cached || !(bk == cached_key)) {
+            const std::uint32_t b = bricks_.find(bk);
+            cached = b == detail::VoxelTable::npos ? nullptr : &masks_[b];
+            cached_key = bk;
+            have_cached = true;
+          }
+          if (cached && cached->test(bit_of(n))) return true;
         }
     return false;
   }
 
   Settings s_;
   S inverse_leaf_;
-  detail::VoxelTable background_;
+  detail::VoxelTable bricks_;  // brick key -> index into masks_
+  std::vector<Brick> masks_;
+  std::size_t voxels_ = 0;
   detail::VoxelTable table_;  // new voxels of the current frame
   std::vector<std::uint32_t> per_voxel_;
   std::vector<Candidate> candidates_;
