@@ -1,5 +1,4 @@
-// Everything in feeler/sim/: the simulated world, depth camera, antenna and robot used by tests,
-// benchmarks, the demo and the examples (DESIGN.md item 9; paper III objects).
+// Everything in feeler/sim/: simulated world, depth camera, antenna, robot (DESIGN.md 9, paper III).
 #pragma once
 
 #include "feeler/sim/antenna.hpp"

@@ -99,3 +99,16 @@ TEST_CASE("scene settings are validated") {
   s.front_max_m = 0.5;
   CHECK_THROWS_AS(make_scene(ObjectKind::Wall, 1, Backdrop::Open, s), feeler::InvalidArgument);
 }
+
+TEST_CASE("bad bodies and kinds are rejected with a clear error") {
+  World w;
+  CHECK_THROWS_AS(w.add({Ellipsoid{{0, 0, 1}, Eigen::Matrix3d::Identity(), {0.1, 0, 0.1}}}), feeler::InvalidArgument);
+  CHECK_THROWS_AS(w.add({Cylinder{{0, 0, 1}, {0, 2, 0}, 0.1, 0.5}}), feeler::InvalidArgument);  // axis not unit
+  CHECK_THROWS_AS(w.add({Box{{0, 0, 1}, 2 * Eigen::Matrix3d::Identity(), {0.1, 0.1, 0.1}}}), feeler::InvalidArgument);
+  CHECK_THROWS_AS(w.add({Plane{{0, std::nan(""), 0}, {0, -1, 0}}}), feeler::InvalidArgument);
+  CHECK(w.bodies.empty());
+  w.add(make_ground());
+  CHECK(w.bodies.size() == 1);
+  CHECK_THROWS_AS(make_object(static_cast<ObjectKind>(200), 1), feeler::InvalidArgument);
+  CHECK_THROWS_AS(make_object(ObjectKind::Rock, 1, {std::nan(""), 0, 0}), feeler::InvalidArgument);
+}

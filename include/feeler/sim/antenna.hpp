@@ -1,6 +1,6 @@
-// A simulated pan-tilt telescopic antenna (paper II.B, II.F; DESIGN.md items 5, 9) that models
-// feeler::AntennaDriver: the tip extends along the straight line from the joint to the target and
-// is Blocked by the first rigid primitive on that line, never by bendable ones.
+// Simulated telescopic antenna modelling feeler::AntennaDriver (paper II.B, II.F; DESIGN.md 5, 9).
+// The tip extends along the straight line from the joint to the target and is Blocked by the first
+// rigid primitive on that line, never by bendable ones.
 //
 // Frames: the joint pose in the camera frame is T_camera_antenna (p_C = T_camera_antenna * p_A),
 // the camera pose in the world is T_world_camera (from the robot or the scene).

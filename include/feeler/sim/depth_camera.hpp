@@ -1,5 +1,5 @@
-// A simulated Kinect (paper II: the robot's depth sensor; DESIGN.md item 9): ray-cast 640x480
-// pinhole camera with depth-dependent axial noise, disparity quantisation and invalid pixels
+// Simulated Kinect depth camera, ray-cast, noisy, organised (paper II sensor; DESIGN.md item 9).
+// 640x480 pinhole with depth-dependent axial noise, disparity quantisation and invalid pixels
 // (out of range, depth edges, random blobs). Output: an organised cloud in the camera frame C.
 #pragma once
 
@@ -85,6 +85,7 @@ class DepthCamera {
   /// `extra` bodies (e.g. the antenna tip) are drawn as if part of the world.
   std::vector<double> render_ideal_depth(const World& world, const Eigen::Isometry3d& T_world_camera,
                                          std::span<const Body> extra = {}) const {
+    FEELER_CHECK(T_world_camera.matrix().allFinite(), "sim::DepthCamera::render", "T_world_camera must be finite");
     std::vector<double> depth(pixel_count(), std::numeric_limits<double>::infinity());
     const Eigen::Isometry3d T_camera_world = T_world_camera.inverse();
     for (const auto& b : world.bodies) draw(transformed(b.shape, T_camera_world), depth);

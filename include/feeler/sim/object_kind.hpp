@@ -1,5 +1,4 @@
-// The object kinds of the paper's experiments (III): data set 1 (Fig. 6), data set 2 (Fig. 8) and
-// the change-detection objects (Fig. 11), with their ground-truth traversability.
+// Object kinds of the paper's experiments with ground-truth traversability (III, Figs. 6, 8, 11).
 #pragma once
 
 #include <array>

@@ -1,10 +1,14 @@
-// Seeded procedural objects for the paper's experiments (III, Figs. 6, 8, 11): the same kind with
-// another seed is "the same object from another approach": size, density and pose vary.
+// Seeded procedural objects for the paper's experiments (III, Figs. 6, 8, 11).
+// The same kind with another seed is "the same object from another approach": size, density and
+// pose vary.
 #pragma once
 
+#include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
+#include "feeler/core/check.hpp"
 #include "feeler/sim/detail/generators.hpp"
 #include "feeler/sim/object_kind.hpp"
 #include "feeler/sim/world.hpp"
@@ -34,6 +38,9 @@ struct SimObject {
 
 /// Object `kind` from `seed`; the same (kind, seed, placement) gives the same object.
 inline SimObject make_object(ObjectKind kind, std::uint64_t seed, const Placement& placement = {}) {
+  FEELER_CHECK(static_cast<std::size_t>(kind) < kAllObjectKinds.size(), "sim::make_object", "unknown ObjectKind");
+  FEELER_CHECK(std::isfinite(placement.x_m) && std::isfinite(placement.z_m) && std::isfinite(placement.yaw_rad),
+               "sim::make_object", "placement must be finite");
   detail::Builder b{detail::Rng::derived(seed, static_cast<std::uint64_t>(kind) + 1), {}};
   const double jitter = detail::yaw_jitter_rad(kind);
   const double turn = placement.yaw_rad + b.u(-jitter, jitter);

@@ -1,6 +1,6 @@
-// Analytic ray-primitive intersection for the simulated depth camera, antenna and robot
-// (DESIGN.md item 9). Written by hand: Eigen has only ray-plane (ParametrizedLine), and no
-// dependency we use offers boxes, finite cylinders and ellipsoids.
+// Analytic ray-primitive intersection for the simulated camera, antenna and robot (DESIGN.md 9).
+// Written by hand: Eigen has only ray-plane (ParametrizedLine), and no dependency we use offers
+// boxes, finite cylinders and ellipsoids.
 #pragma once
 
 #include <algorithm>

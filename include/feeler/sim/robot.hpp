@@ -1,5 +1,5 @@
-// A simulated ground robot (paper II.G, III traversal tests): drives forward in small steps,
-// carrying the camera, and gets stuck on a rigid or dense-bendable primitive in its path.
+// Simulated ground robot that drives forward and gets stuck (paper II.G, III traversal tests).
+// It carries the camera in small steps and stops at a rigid or dense-bendable primitive in its path.
 #pragma once
 
 #include <cmath>

@@ -1,5 +1,5 @@
-// Ready-made encounters for the paper's experiments (III): one object on the ground in front of
-// the robot at a typical approach distance, with open space or a wall behind it (Table III ).
+// Ready-made encounters for the paper's experiments: one object ahead of the robot (III, Table III).
+// The object stands at a typical approach distance, with open space or a wall behind.
 #pragma once
 
 #include <cstdint>

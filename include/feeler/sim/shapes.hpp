@@ -1,5 +1,4 @@
-// The simulator's primitives (DESIGN.md item 9; paper III objects are built from them): box,
-// finite cylinder, ellipsoid and plane, with their bounds and rigid transforms.
+// Simulator primitives (box, cylinder, ellipsoid, plane) with bounds and transforms (DESIGN.md 9).
 #pragma once
 
 #include <algorithm>
@@ -58,6 +57,32 @@ struct Aabb {
     return (min.array() <= o.max.array()).all() && (o.min.array() <= max.array()).all();
   }
 };
+
+/// Finite, with positive sizes, unit axes and normals, orthonormal rotations: what the intersection
+/// code assumes.
+inline bool is_valid(const Shape& shape) {
+  constexpr double tol = 1e-6;
+  auto unit = [&](const Eigen::Vector3d& v) { return v.allFinite() && std::abs(v.norm() - 1.0) < tol; };
+  auto rotation = [&](const Eigen::Matrix3d& R) {
+    return R.allFinite() && (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() < tol;
+  };
+  auto positive = [](const Eigen::Vector3d& v) { return v.allFinite() && (v.array() > 0).all(); };
+  return std::visit(
+      [&](const auto& s) {
+        using T = std::decay_t<decltype(s)>;
+        if constexpr (std::is_same_v<T, Plane>) {
+          return s.point.allFinite() && unit(s.normal);
+        } else if constexpr (std::is_same_v<T, Cylinder>) {
+          return s.center.allFinite() && unit(s.axis) && s.radius_m > 0 && s.half_length_m > 0 &&
+                 std::isfinite(s.radius_m) && std::isfinite(s.half_length_m);
+        } else if constexpr (std::is_same_v<T, Box>) {
+          return s.center.allFinite() && rotation(s.rotation) && positive(s.half_extents_m);
+        } else {
+          return s.center.allFinite() && rotation(s.rotation) && positive(s.radii_m);
+        }
+      },
+      shape);
+}
 
 /// Tight axis-aligned bounds of a shape.
 inline Aabb bounds(const Shape& shape) {

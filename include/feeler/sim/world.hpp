@@ -1,6 +1,6 @@
-// The simulated world (DESIGN.md item 9): primitives that are rigid (they stop the antenna and the
-// robot), bendable (both pass) or dense-bendable (the antenna passes, the robot gets stuck: the
-// paper's flimsy canes, object B of Fig. 11), on a ground plane.
+// The simulated world: rigid, bendable or dense-bendable primitives on a ground (DESIGN.md item 9).
+// Rigid stops the antenna and the robot, bendable stops neither, dense-bendable stops only the
+// robot (the paper's flimsy canes, object B of Fig. 11).
 //
 // World frame W: x right, y down, z forward (the camera convention), origin on the ground below
 // the robot's starting camera position; the ground is the plane y = 0 and height is -y.
@@ -12,6 +12,7 @@
 #include <utility>
 #include <vector>
 
+#include "feeler/core/check.hpp"
 #include "feeler/sim/ray.hpp"
 #include "feeler/sim/shapes.hpp"
 
@@ -60,8 +61,15 @@ struct Hit {
 struct World {
   std::vector<Body> bodies;
 
-  void add(Body b) { bodies.push_back(std::move(b)); }
-  void add(const std::vector<Body>& bs) { bodies.insert(bodies.end(), bs.begin(), bs.end()); }
+  /// Adds bodies after checking their shapes (is_valid); push to `bodies` directly to skip the check.
+  void add(Body b) {
+    FEELER_CHECK(is_valid(b.shape), "sim::World::add",
+                 "shape must be finite with positive sizes, unit axis or normal and an orthonormal rotation");
+    bodies.push_back(std::move(b));
+  }
+  void add(const std::vector<Body>& bs) {
+    for (const auto& b : bs) add(b);
+  }
 
   /// First crossing with t in [t_min, t_max] among the bodies `accept(body)` keeps.
   template <class Accept>

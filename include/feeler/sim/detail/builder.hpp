@@ -1,5 +1,5 @@
-// Helpers the object generators share (paper III objects): stems, leaves, logs in an object's
-// local frame (x right, y down, z away from the robot, origin at the base centre on the ground).
+// Building blocks the object generators share: stems, leaves, bushes (paper III objects).
+// In an object's local frame: x right, y down, z away from the robot, origin at the base centre.
 #pragma once
 
 #include <cmath>

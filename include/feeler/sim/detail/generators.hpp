@@ -1,6 +1,6 @@
-// One seeded generator per object kind of paper III (Figs. 6, 8, 11). Sizes and counts are not in
-// the paper: chosen to look like the photographs at ~0.7 m and to keep each object under ~200
-// primitives so a frame renders fast.
+// One seeded generator per object kind of paper III (Figs. 6, 8, 11).
+// Sizes and counts are not in the paper: chosen to look like the photographs at ~0.7 m and to keep
+// each object under ~200 primitives so a frame renders fast.
 #pragma once
 
 #include <cmath>

@@ -1,5 +1,5 @@
-// A tiny seeded generator for the simulator (DESIGN.md item 9): splitmix64 with our own mapping
-// to uniform and normal values, so a seed gives the same world and frame with any standard library.
+// Tiny seeded random generator for the simulator: splitmix64 plus our own mappings (DESIGN.md 9).
+// Own uniform and normal mappings, so a seed gives the same world and frame with any standard library.
 #pragma once
 
 #include <cmath>
