@@ -10,6 +10,11 @@ target_include_directories(feeler_pcl INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(feeler_pcl SYSTEM INTERFACE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(feeler_pcl INTERFACE ${PCL_DEFINITIONS})
 target_link_libraries(feeler_pcl INTERFACE feeler::feeler ${PCL_LIBRARIES})
+if(FEELER_SANITIZE)
+  # Eigen switches to its offset "handmade" aligned malloc under ASan, while the distribution's PCL was
+  # built with plain malloc: Eigen buffers crossing into libpcl would then be freed by the wrong function.
+  target_compile_definitions(feeler_pcl INTERFACE EIGEN_MALLOC_ALREADY_ALIGNED=1)
+endif()
 
 add_executable(feeler_pcl_decide feeler_pcl_decide.cpp)
 target_link_libraries(feeler_pcl_decide PRIVATE feeler_pcl)
