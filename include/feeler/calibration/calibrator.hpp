@@ -125,7 +125,8 @@ class Calibrator {
     /// +-25% for the 4-point hypotheses. A free radius is possible (known_radius_m = nullopt) but
     /// fragile: a large sphere grazing the antenna rod can collect more inliers than the tip.
     /// The camera sits at the origin of its frame: only the tip's camera-facing half counts and
-    /// the inliers must cover it; samples are drawn within a tip diameter of each other.
+    /// the inliers must cover it; samples are drawn within a tip diameter of each other (change
+    /// sample_radius_m with known_radius_m).
     typename SphereModel<S>::Settings tip{.radius_min_m = S(0.015),
                                           .radius_max_m = S(0.025),
                                           .known_radius_m = S(0.02),

@@ -46,7 +46,7 @@ std::optional<SphereD> sphere_through(const Point3<S>& p0, const Point3<S>& p1, 
 template <class S>
 std::optional<SphereD> sphere_least_squares(std::span<const Point3<S>> points, std::span<const std::uint32_t> idx,
                                             std::optional<double> known_radius, const SphereD& start,
-                                            int gauss_newton_steps = 10) {
+                                            int gauss_newton_steps = 6) {
   if (idx.size() < (known_radius ? 3u : 4u)) return std::nullopt;
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   for (std::uint32_t i : idx) mean += points[i].template cast<double>();
@@ -93,7 +93,7 @@ std::optional<SphereD> sphere_least_squares(std::span<const Point3<S>> points, s
     if (!delta.allFinite()) return std::nullopt;
     sphere.center += delta.head<3>();
     sphere.radius_m += delta[3];
-    if (delta.norm() < 1e-10) break;  // converged (0.1 nm)
+    if (delta.norm() < 1e-6) break;  // converged: 1 um, far below any depth sensor's noise
   }
   if (!sphere.center.allFinite() || !(sphere.radius_m > 0)) return std::nullopt;
   return sphere;
