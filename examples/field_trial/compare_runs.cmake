@@ -1,0 +1,11 @@
+# Runs the demo twice in --quick mode with the same seed and fails unless results.json is identical.
+foreach(run a b)
+  execute_process(COMMAND ${DEMO} --quick --seed 7 --out ${OUT}/${run} RESULT_VARIABLE rc OUTPUT_QUIET)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "feeler_demo run ${run} failed (${rc})")
+  endif()
+endforeach()
+execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files ${OUT}/a/results.json ${OUT}/b/results.json RESULT_VARIABLE diff)
+if(NOT diff EQUAL 0)
+  message(FATAL_ERROR "results.json differs between two runs with the same seed")
+endif()

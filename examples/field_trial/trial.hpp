@@ -1,0 +1,74 @@
+// The simulated field trial's set-up: camera, antenna mount, the agent configured for the
+// simulated robot, and one encounter (scene, frame, object voxels, descriptor).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "feeler/agent.hpp"
+#include "feeler/memory/evaluation.hpp"
+#include "feeler/sim.hpp"
+
+namespace field_trial {
+
+using namespace feeler;
+
+inline Isometry3<float> T_antenna_camera() {
+  Isometry3<float> T_camera_antenna = Isometry3<float>::Identity();
+  T_camera_antenna.translation() = sim::SimAntenna::Settings{}.joint_in_camera_m.cast<float>();
+  return T_camera_antenna.inverse();
+}
+
+inline HapticPlanner<float>::Settings planner_settings(float alpha) {
+  HapticPlanner<float>::Settings p;
+  p.joint_height_m = 0.2f;  // the simulated joint is 10 cm below the camera, 0.3 m above the ground
+  p.alpha = alpha;
+  return p;
+}
+
+inline Agent<> make_agent(float skip_confidence, float alpha, std::size_t k = 5) {
+  AgentSettings s;
+  s.skip_confidence = skip_confidence;
+  s.T_antenna_camera = T_antenna_camera();
+  Memory<>::Settings m;
+  m.k = k;
+  return Agent<>(s, {}, Memory<>(m), HapticPlanner<float>(planner_settings(alpha)));
+}
+
+/// One approach to one object: the scene, what the camera saw and what the agent made of it.
+struct Encounter {
+  sim::ObjectKind kind{};
+  std::uint64_t seed = 0;
+  sim::Scene scene;
+  Cloud<float> frame;
+  Cloud<float> object;  ///< voxel centroids in reach above the ground (camera frame)
+  std::vector<float> descriptor;
+  bool traversable() const { return scene.object.traversable; }
+  Label truth() const { return traversable() ? Label::Traversable : Label::NotTraversable; }
+};
+
+inline Encounter encounter(Agent<>& agent, const sim::DepthCamera& camera, sim::ObjectKind kind, std::uint64_t seed,
+                           sim::Backdrop backdrop = sim::Backdrop::Open) {
+  Encounter e{kind, seed, sim::make_scene(kind, seed, backdrop), {}, {}, {}};
+  e.frame = camera.render(e.scene.world, e.scene.T_world_camera, seed * 7919 + 1);
+  e.object = agent.perceive(e.frame).centroids;
+  const auto d = agent.descriptor.compute(e.object);
+  e.descriptor.assign(d.values().begin(), d.values().end());
+  return e;
+}
+
+/// Least-squares line y = a + b x.
+struct LineFit {
+  double intercept = 0, slope = 0;
+};
+inline LineFit fit_line(const std::vector<double>& x, const std::vector<double>& y) {
+  const double n = double(x.size());
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) sx += x[i], sy += y[i], sxx += x[i] * x[i], sxy += x[i] * y[i];
+  const double den = n * sxx - sx * sx;
+  if (n < 2 || den == 0) return {n ? sy / n : 0, 0};
+  const double b = (n * sxy - sx * sy) / den;
+  return {(sy - b * sx) / n, b};
+}
+
+}  // namespace field_trial
