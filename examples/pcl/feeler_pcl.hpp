@@ -1,5 +1,4 @@
-// PCL adapter (DESIGN.md item 1): pcl::PointCloud<PointT> models feeler::PointCloud with no copy,
-// for any PointT with x, y, z, and ContiguousCloud when x, y, z are adjacent in the struct.
+// PCL adapter (paper II.C clouds, DESIGN.md item 1): pcl::PointCloud<PointT> as a feeler::PointCloud, no copy.
 #pragma once
 
 #include <pcl/point_cloud.h>

@@ -1,5 +1,4 @@
-// Reference firmware side of the antenna line protocol (README.md), on a pseudo-terminal: what
-// the microcontroller must do, and a scriptable misbehaving device for the driver's tests.
+// Reference firmware side of the antenna line protocol (paper II.B; README.md) on a pty, scriptable to misbehave.
 #pragma once
 
 #include <poll.h>

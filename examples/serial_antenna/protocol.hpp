@@ -1,5 +1,4 @@
-// The antenna line protocol (README.md in this folder): formatting and strict parsing of the
-// ASCII lines host and microcontroller exchange; shared by the driver and the firmware simulator.
+// The antenna line protocol (paper II.B antenna; README.md): formatting and strict parsing of every line.
 #pragma once
 
 #include <charconv>

@@ -1,5 +1,4 @@
-// The antenna driver over a serial port (DESIGN.md item 5, paper II.B's telescopic antenna on a
-// microcontroller): models feeler::AntennaDriver, one MOVE per call, every reply deadline-bounded.
+// feeler::AntennaDriver over a serial port (paper II.B antenna, DESIGN.md item 5): one MOVE per call, replies timed.
 #pragma once
 
 #include <cmath>

@@ -1,5 +1,4 @@
-// A POSIX serial port in raw mode (termios) with deadline-bounded line I/O through poll(): the
-// transport under the serial antenna driver. Never blocks past a deadline, never throws on I/O.
+// A raw-mode POSIX serial port with poll()-bounded line I/O: the transport under the antenna driver (paper II.B).
 #pragma once
 
 #include <fcntl.h>
