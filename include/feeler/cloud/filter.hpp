@@ -44,7 +44,11 @@ template <class S>
 struct Sphere {
   Point3<S> center = Point3<S>::Zero();
   S radius_m = 1;
-  bool contains(const Point3<S>& p) const { return (p - center).squaredNorm() <= radius_m * radius_m; }
+  /// The same arithmetic, in the same order, as the one-pass front end (RegionScan).
+  bool contains(const Point3<S>& p) const {
+    const S dx = p.x() - center.x(), dy = p.y() - center.y(), dz = p.z() - center.z();
+    return dx * dx + dy * dy + dz * dz <= radius_m * radius_m;
+  }
 };
 
 /// Closed axis-aligned box: min <= p <= max per axis.

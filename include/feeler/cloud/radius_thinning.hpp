@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "feeler/cloud/detail/cell_grid.hpp"
 #include "feeler/cloud/detail/for_each_point.hpp"
 #include "feeler/cloud/detail/voxel_table.hpp"
 #include "feeler/cloud/filter.hpp"
@@ -30,24 +31,21 @@ ThinningResult<scalar_t<C>> radius_thin(const C& cloud, scalar_t<C> radius_m) {
   detail::VoxelTable cells;
   std::vector<std::uint32_t> head;  // cell -> first kept point (index into out.points), or npos
   std::vector<std::uint32_t> next;  // kept point -> next kept point in the same cell
-  // Cells 1e-5 wider than r, keyed in double: with float keys (or cells exactly 1/r), rounding in
-  // x / r made some cells narrower than r, hiding a kept point closer than r two cells away.
-  const double inverse = 1.0 / (static_cast<double>(radius_m) * (1 + 1e-5));
+  // Cells a hair wider than r, keyed in double (CellGrid): with float keys or cells exactly r
+  // wide, rounding hid kept points closer than r two cells away.
+  const detail::CellGrid grid(static_cast<double>(radius_m));
   const S r2 = radius_m * radius_m;
   constexpr auto npos = detail::VoxelTable::npos;
 
   out.counts.input = feeler::size(cloud);
   detail::for_each_point(cloud, [&](std::size_t i, const Point3<S>& p) {
     if (!p.allFinite()) return void(++out.counts.non_finite);
-    const auto key = voxel_key(Point3<double>(p.template cast<double>()), inverse);
-    // A neighbour cell index must fit too, hence the one-cell margin.
-    if (!key || key->x == INT32_MIN || key->x == INT32_MAX || key->y == INT32_MIN || key->y == INT32_MAX ||
-        key->z == INT32_MIN || key->z == INT32_MAX)
-      return void(++out.out_of_range);
+    const auto key = grid.cell_of(p);
+    if (!key) return void(++out.out_of_range);
     for (int dx = -1; dx <= 1; ++dx)
       for (int dy = -1; dy <= 1; ++dy)
         for (int dz = -1; dz <= 1; ++dz) {
-          const std::uint32_t c = cells.find({key->x + dx, key->y + dy, key->z + dz});
+          const std::uint32_t c = cells.find(detail::CellGrid::offset(*key, dx, dy, dz));
           if (c == npos) continue;
           for (std::uint32_t k = head[c]; k != npos; k = next[k])
             if ((out.points[k] - p).squaredNorm() < r2) return void(++out.counts.outside);

@@ -32,7 +32,9 @@ struct VoxelKey {
 template <class S>
 std::optional<VoxelKey> voxel_key(const Point3<S>& p, S inverse_leaf) {
   const S vx = p.x() * inverse_leaf, vy = p.y() * inverse_leaf, vz = p.z() * inverse_leaf;
-  constexpr S limit = S(2147483520);  // below 2^31 and exactly representable in float
+  // Below 2^31 and exactly representable in float; indices stay >= 127 away from the int32
+  // limits, so a neighbour cell (index +-1) never overflows.
+  constexpr S limit = S(2147483520);
   if (!(std::abs(vx) < limit && std::abs(vy) < limit && std::abs(vz) < limit)) return std::nullopt;
   auto floor_to_int = [](S a) {
     const auto i = static_cast<std::int32_t>(a);  // truncation toward zero, in range by the check
