@@ -93,6 +93,13 @@ void BM_background_build_and_foreground_full_frame(benchmark::State& state) {
 }
 BENCHMARK(BM_background_build_and_foreground_full_frame)->Unit(benchmark::kMicrosecond);
 
+// The calibrator's real input: the full frame with the paper's depth filter (default d = 1.5 m)
+// fused into the same pass.
+void BM_background_build_and_foreground_full_frame_depth_1_5m(benchmark::State& state) {
+  background_and_foreground(state, full_pair(), 1.5f);
+}
+BENCHMARK(BM_background_build_and_foreground_full_frame_depth_1_5m)->Unit(benchmark::kMicrosecond);
+
 void foreground_only(benchmark::State& state, const FramePair& pair, float max_depth_m) {
   feeler::BackgroundModel<float> model({.max_depth_m = max_depth_m});
   model.learn(pair.background);
