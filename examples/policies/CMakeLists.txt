@@ -1,0 +1,6 @@
+add_executable(feeler_policies policies.cpp)
+feeler_project_target(feeler_policies)
+if(FEELER_BUILD_TESTS)
+  add_test(NAME example.policies COMMAND feeler_policies)
+  set_tests_properties(example.policies PROPERTIES PASS_REGULAR_EXPRESSION "bounded memory")
+endif()

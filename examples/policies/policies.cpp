@@ -1,0 +1,56 @@
+// Swapping one of the agent's policies is one line: another metric, the kd-tree index, or a
+// bounded memory. Each agent meets the same simulated encounters; the output compares them.
+#include <cstdio>
+
+#include "feeler/agent.hpp"
+#include "feeler/memory/kdtree_index.hpp"
+#include "feeler/memory/metrics.hpp"
+#include "feeler/sim.hpp"
+
+using namespace feeler;
+
+namespace {
+
+AgentSettings sim_settings() {
+  Isometry3<float> T_camera_antenna = Isometry3<float>::Identity();
+  T_camera_antenna.translation() = sim::SimAntenna::Settings{}.joint_in_camera_m.cast<float>();
+  AgentSettings s;
+  s.T_antenna_camera = T_camera_antenna.inverse();
+  return s;
+}
+
+HapticPlanner<float> sim_planner() { return HapticPlanner<float>({.joint_height_m = 0.2f}); }
+
+// Three rounds over data set 1: right decisions, antenna moves, records kept.
+template <class AgentT>
+void run(const char* name, AgentT agent) {
+  const sim::DepthCamera camera(
+      {.width_px = 320, .height_px = 240, .fx_px = 262.5, .fy_px = 262.5, .cx_px = 159.5, .cy_px = 119.5});
+  int right = 0, moves = 0, total = 0;
+  for (std::uint64_t round = 0; round < 3; ++round) {
+    for (const sim::ObjectKind kind : sim::kDataSet1) {
+      const sim::Scene scene = sim::make_scene(kind, 100 * round + static_cast<std::uint64_t>(kind));
+      const Cloud<float> frame = camera.render(scene.world, scene.T_world_camera, round);
+      sim::SimAntenna antenna(scene.world, scene.T_world_camera);
+      const auto d = agent.assess(frame, antenna, double(total));
+      right += (d.label == Label::Traversable) == scene.object.traversable;
+      moves += int(d.probes());
+      ++total;
+    }
+  }
+  std::printf("%-34s %2d/%d right, %3d antenna moves, %zu records\n", name, right, total, moves, agent.memory.size());
+}
+
+}  // namespace
+
+int main() {
+  // The paper's policies: line histogram, weighted L1, brute-force recall, unbounded memory.
+  run("default (weighted L1, brute force)", Agent<>(sim_settings(), {}, {}, sim_planner()));
+  // Another metric: one template argument.
+  run("L2 metric", Agent<LineHistogram<>, Memory<L2>>(sim_settings(), {}, {}, sim_planner()));
+  // The kd-tree index: one template argument.
+  run("kd-tree index", Agent<LineHistogram<>, Memory<WeightedL1, KdTreeIndex>>(sim_settings(), {}, {}, sim_planner()));
+  // A bounded memory: one constructor argument (the oldest record of the larger label goes).
+  run("bounded memory (8 records)", Agent<>(sim_settings(), {}, Memory<>({.capacity = 8}), sim_planner()));
+  return 0;
+}
