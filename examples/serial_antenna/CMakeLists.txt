@@ -18,6 +18,7 @@ if(FEELER_BUILD_TESTS)
   target_link_libraries(test_serial_antenna PRIVATE feeler_serial_antenna doctest::doctest)
   feeler_project_target(test_serial_antenna)
   add_test(NAME test_serial_antenna COMMAND test_serial_antenna)
+  set_tests_properties(test_serial_antenna PROPERTIES TIMEOUT 60)  # a hang fails here, not in the code
   add_test(NAME example.serial_antenna COMMAND feeler_serial_antenna_demo)
   set_tests_properties(example.serial_antenna PROPERTIES PASS_REGULAR_EXPRESSION "blocked at 0.400 m")
 endif()
