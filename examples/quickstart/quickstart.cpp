@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include <feeler/feeler.hpp>
+#include <feeler/sim.hpp>  // stands in for the robot's depth sensor
 
 int main() {
   using namespace feeler;

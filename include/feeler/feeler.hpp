@@ -1,4 +1,5 @@
-// Umbrella header: all of feeler. Each component header is usable on its own.
+// Umbrella header: the whole method (paper II.A-G). Each component header is usable on its own.
+// The simulator is a test bed, not part of a robot's build: include "feeler/sim.hpp" for it.
 #pragma once
 
 #include "feeler/version.hpp"
@@ -9,5 +10,4 @@
 #include "feeler/antenna.hpp"
 #include "feeler/gist.hpp"
 #include "feeler/calibration.hpp"
-#include "feeler/sim.hpp"
 #include "feeler/agent.hpp"
