@@ -34,9 +34,12 @@ constexpr double kPaperTable2Confidence[9] = {0.42, 0.37, 0.33, 0.65, 0.48, 0.49
 constexpr bool kPaperTable2Correct[9] = {true, false, true, true, true, true, true, false, false};
 constexpr double kPaperTable3[4][4] = {
     {0.019, 0.013, 0.014, 0.055}, {0.011, 0.009, 0.021, 0.031}, {0.020, 0.018, 0.008, -1}, {0.014, 0.059, -1, -1}};
-constexpr float kAlpha = 0.8f;      // planner default (paper: value not given)
-constexpr float kSkip = 0.9f;       // AgentSettings default
-constexpr float kNeverSkip = 2.0f;  // experiments that must probe every time
+constexpr float kAlpha = 0.8f;  // planner default (paper: value not given)
+constexpr float kSkip = 0.9f;   // AgentSettings default
+constexpr float kNeverSkip = 2.0f;
+/// Table III: the camera sits this far behind the bumper while traversing (paper Fig. 2: the Kinect
+/// is on top of the 45 cm robot; the exact mount is not in the paper).
+constexpr double kCameraSetback_m = 0.4;  // experiments that must probe every time
 const char* kLetters = "abcdefghi";
 
 class Progress {
@@ -154,12 +157,19 @@ Table3Row traverse(const sim::DepthCamera& camera, const char* name, ObjectKind 
   sim::SimRobot robot(e.scene.world);
   const double near_z = e.scene.object.bounds().min.z();
   while (!robot.stuck() && robot.pose().z_m < near_z - 1e-6) robot.step(std::min(0.02, near_z - robot.pose().z_m));
-  agent.begin_traversal(camera.render(e.scene.world, robot.T_world_camera(), seed * 29), 0);
+  // While traversing, the camera looks from kCameraSetback_m behind the bumper: the Kinect sees
+  // nothing nearer than 0.4 m, so a camera at the bumper would be blind to the object it is in.
+  const auto view = [&robot] {
+    Eigen::Isometry3d T = robot.T_world_camera();
+    T.translate(Eigen::Vector3d(0, 0, -kCameraSetback_m));
+    return T;
+  };
+  agent.begin_traversal(camera.render(e.scene.world, view(), seed * 29), 0);
   const double entered_m = robot.travelled_m();
   int attempts_stuck = 0;
   for (int i = 1; i <= max_evaluations && !row.detected; ++i) {
     const sim::StepResult moved = robot.step(step_m);
-    const Cloud<float> frame = camera.render(e.scene.world, robot.T_world_camera(), seed * 31 + std::uint64_t(i));
+    const Cloud<float> frame = camera.render(e.scene.world, view(), seed * 31 + std::uint64_t(i));
     if (moved.advanced_m > 1e-3) {
       // An evaluation per progression step (paper II.G: "periodically" while traversing).
       const TraverseStep s = agent.traverse_step(frame, i);

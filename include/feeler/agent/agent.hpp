@@ -28,9 +28,8 @@ namespace feeler {
 
 struct AgentSettings {
   /// Paper II.A: "when confidence rises to a certain level the interaction is skipped altogether";
-  /// the level is not in the paper. 0.9 is above every confidence a memory with a single similar
-  /// record reaches in the field-trial simulation, so the agent keeps probing until it has seen
-  /// an object kind a few times. > 1 never skips.
+  /// the level is not in the paper. At 0.9 the field-trial simulation (examples/field_trial, Fig. 9)
+  /// stops probing a kind after about six encounters with it. > 1 never skips.
   float skip_confidence = 0.9f;
   /// p_A = T_antenna_camera * p_C (calibration, paper II.B).
   Isometry3<float> T_antenna_camera = Isometry3<float>::Identity();
