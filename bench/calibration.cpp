@@ -22,7 +22,7 @@ const feeler::Sphere<float> reach{.center = {0, 0, 0}, .radius_m = 1.0f};
 
 /// A 2 cm tip at 0.6 m seen from the origin: its camera-facing cap, Kinect-noisy (~290 points
 /// at 640x480), appended to a frame as the antenna would add it.
-Cloud<float> tip_points(feeler::bench::detail::SplitMix64& rng, const Eigen::Vector3d& c, double r, std::size_t n) {
+Cloud<float> tip_points(feeler::SplitMix64& rng, const Eigen::Vector3d& c, double r, std::size_t n) {
   Cloud<float> out;
   while (out.size() < n) {
     Eigen::Vector3d u(rng.normal(), rng.normal(), rng.normal());
@@ -43,7 +43,7 @@ const FramePair& cropped_pair() {
   static const FramePair p = [] {
     FramePair out{feeler::crop(feeler::bench::kinect_frame(1), reach).points,
                   feeler::crop(feeler::bench::kinect_frame(2), reach).points};
-    feeler::bench::detail::SplitMix64 rng{3};
+    feeler::SplitMix64 rng{3};
     for (const auto& q : tip_points(rng, {0.1, 0.0, 0.6}, 0.02, 290)) out.frame.push_back(q);
     return out;
   }();
@@ -53,7 +53,7 @@ const FramePair& cropped_pair() {
 const FramePair& full_pair() {
   static const FramePair p = [] {
     FramePair out{feeler::bench::kinect_frame(1), feeler::bench::kinect_frame(2)};
-    feeler::bench::detail::SplitMix64 rng{3};
+    feeler::SplitMix64 rng{3};
     const auto tip = tip_points(rng, {0.1, 0.0, 0.6}, 0.02, 290);
     for (std::size_t i = 0; i < tip.size(); ++i) out.frame[100000 + i] = tip[i];  // keep 307,200 points
     return out;
@@ -125,7 +125,7 @@ const Eigen::Vector3d kTip(0.05, -0.04, 0.85);
 /// ~1,000 points: 700 on a 2 cm tip's visible cap (Kinect noise), 300 uniform in a 20 cm cube.
 const Cloud<float>& tip_cloud() {
   static const Cloud<float> c = [] {
-    feeler::bench::detail::SplitMix64 rng{5};
+    feeler::SplitMix64 rng{5};
     Cloud<float> out = tip_points(rng, kTip, 0.02, 700);
     for (int i = 0; i < 300; ++i)
       out.push_back((kTip + 0.1 * Eigen::Vector3d(2 * rng.uniform() - 1, 2 * rng.uniform() - 1, 2 * rng.uniform() - 1))
@@ -181,7 +181,7 @@ struct Pairs {
 
 const Pairs& pairs_50() {
   static const Pairs p = [] {
-    feeler::bench::detail::SplitMix64 rng{9};
+    feeler::SplitMix64 rng{9};
     const Eigen::Isometry3d truth =
         Eigen::Translation3d(0.08, 0.1, 0.05) * Eigen::AngleAxisd(0.05, Eigen::Vector3d(1, 2, 3).normalized());
     Pairs out;

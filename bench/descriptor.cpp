@@ -1,6 +1,7 @@
 // The line-histogram descriptor (paper II.C, 16 x 14 grid) against object size, 1k to 300k points; the issue's
 // target is a 20,000-point object under 100 us on one core. Also the fixed window, the run-time-sized grid, a
 // double cloud and a non-contiguous (row-major Eigen) cloud at 20k.
+#include <feeler/core/random.hpp>
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -11,22 +12,12 @@
 
 namespace {
 
-struct SplitMix64 {  // tiny, portable, seeded
-  std::uint64_t s;
-  std::uint64_t next() {
-    std::uint64_t z = (s += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-  }
-  double uniform() { return double(next() >> 11) * (1.0 / 9007199254740992.0); }
-};
 
 /// A shrub seen by the depth camera, in C: the bumpy front of an ellipsoid 0.9 m wide and 0.6 m tall, 1 m ahead,
 /// plus 1% invalid (NaN) pixels so the finite check is on the measured path.
 template <class S>
 feeler::Cloud<S> shrub(std::size_t n) {
-  SplitMix64 g{42};
+  feeler::SplitMix64 g{42};
   feeler::Cloud<S> out;
   out.reserve(n);
   while (out.size() < n) {

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include <feeler/cloud/traits.hpp>
+#include <feeler/core/random.hpp>
 
 namespace feeler::bench {
 
@@ -25,26 +26,10 @@ struct FrameSpec {
   double invalid_share = 0.15;    ///< target share of NaN pixels, placed in round blobs
 };
 
-namespace detail {
-struct SplitMix64 {  // tiny, portable, seeded: same seed -> same frame everywhere
-  std::uint64_t s;
-  std::uint64_t next() {
-    std::uint64_t z = (s += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-  }
-  double uniform() { return (next() >> 11) * 0x1.0p-53; }
-  double normal() {  // Box-Muller
-    const double u = 1.0 - uniform(), v = uniform();
-    return std::sqrt(-2.0 * std::log(u)) * std::cos(6.283185307179586 * v);
-  }
-};
-}  // namespace detail
 
 /// Row-major organised frame (index = row * width + col) in the camera frame, NaN = invalid.
 inline Cloud<float> kinect_frame(std::uint64_t seed = 1, const FrameSpec& spec = {}) {
-  detail::SplitMix64 rng{seed};
+  SplitMix64 rng(seed);
   const int w = spec.width, h = spec.height;
   std::vector<unsigned char> invalid(static_cast<std::size_t>(w) * h, 0);
   std::size_t n_invalid = 0;

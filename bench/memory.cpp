@@ -1,5 +1,6 @@
 // Recall cost of the memory (paper II.D) against its size, for each index and metric, k = 1, 3, 5, next to a
 // plain streaming read of the same descriptors (the bound a brute-force recall should approach).
+#include <feeler/core/random.hpp>
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -16,27 +17,18 @@ namespace {
 using namespace feeler;
 constexpr std::size_t kDim = 56;
 
-struct Rng {  // splitmix64, seeded
-  std::uint64_t s;
-  std::uint64_t next() {
-    std::uint64_t z = (s += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-  }
-  float unit() { return static_cast<float>(next() >> 40) / static_cast<float>(1ull << 24); }
-};
+using Rng = feeler::SplitMix64;  // seeded, portable (core/random.hpp)
 
 // Uniform descriptors are the kd-tree's worst case; "clustered" ones (20 tight object classes) resemble a
 // robot's memory of a few kinds of objects seen many times.
 std::vector<float> draw(Rng& g, bool clustered) {
   std::vector<float> d(kDim);
   if (!clustered) {
-    for (float& v : d) v = g.unit();
+    for (float& v : d) v = g.uniformf();
     return d;
   }
   Rng centre{1000 + g.next() % 20};
-  for (float& v : d) v = std::min(1.0f, std::max(0.0f, 0.1f + 0.8f * centre.unit() + 0.04f * (g.unit() - 0.5f)));
+  for (float& v : d) v = std::min(1.0f, std::max(0.0f, 0.1f + 0.8f * centre.uniformf() + 0.04f * (g.uniformf() - 0.5f)));
   return d;
 }
 

@@ -1,5 +1,6 @@
 // The haptic planner (paper II.E-F) on a 5,000-point object: the whole plan (scoring with radius
 // counts, spacing, cutoff, ordering, shift, IK), and the density parcel alone, grid against nanoflann.
+#include <feeler/core/random.hpp>
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -11,22 +12,12 @@
 
 namespace {
 
-struct SplitMix64 {  // tiny, portable, seeded
-  std::uint64_t s;
-  std::uint64_t next() {
-    std::uint64_t z = (s += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-  }
-  double uniform() { return double(next() >> 11) * (1.0 / 9007199254740992.0); }
-};
 
 /// What the depth camera sees of a shrub, in A: the bumpy front half of an ellipsoid 0.9 m wide,
 /// 0.6 m tall and 0.5 m deep standing on the ground 0.7 m ahead, ~1.2 cm between points (the
 /// density after the 1 cm voxel grid).
 feeler::Cloud<float> shrub_surface(std::size_t n) {
-  SplitMix64 g{42};
+  feeler::SplitMix64 g{42};
   feeler::Cloud<float> out;
   while (out.size() < n) {
     const double u = g.uniform() * 2 - 1, phi = std::numbers::pi * g.uniform();  // front half: z <= centre
@@ -40,7 +31,7 @@ feeler::Cloud<float> shrub_surface(std::size_t n) {
 
 /// A see-through bush: points scattered through a 0.5 x 0.4 x 0.3 m volume, denser low down.
 feeler::Cloud<float> bush_volume(std::size_t n) {
-  SplitMix64 g{7};
+  feeler::SplitMix64 g{7};
   feeler::Cloud<float> out;
   for (std::size_t i = 0; i < n; ++i) {
     const double h = 0.4 * g.uniform() * std::sqrt(g.uniform());

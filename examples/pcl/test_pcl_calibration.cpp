@@ -1,5 +1,6 @@
 // Parity with PCL for the calibration estimators (paper II.B): sphere RANSAC vs SACMODEL_SPHERE with
 // RandomSampleConsensus, rigid fit vs TransformationEstimationSVD, on the same seeded clouds.
+#include <feeler/core/random.hpp>
 #include <doctest/doctest.h>
 
 #include <pcl/registration/transformation_estimation_svd.h>
@@ -22,25 +23,11 @@ namespace {
 
 using CloudXyz = pcl::PointCloud<pcl::PointXYZ>;
 
-struct SplitMix64 {  // seeded and portable
-  std::uint64_t s;
-  std::uint64_t next() {
-    std::uint64_t z = (s += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-  }
-  double uniform(double lo, double hi) { return lo + (hi - lo) * static_cast<double>(next() >> 11) * 0x1.0p-53; }
-  double normal() {
-    const double u = 1.0 - uniform(0, 1), v = uniform(0, 1);
-    return std::sqrt(-2.0 * std::log(u)) * std::cos(2 * std::numbers::pi * v);
-  }
-};
 
 /// A tip-sized sphere's surface with 1 mm radial noise, among uniform clutter.
 CloudXyz sphere_in_clutter(std::uint64_t seed, const Eigen::Vector3d& center, double radius_m, int on_sphere,
                            int clutter) {
-  SplitMix64 rng{seed};
+  feeler::SplitMix64 rng{seed};
   CloudXyz cloud;
   for (int i = 0; i < on_sphere; ++i) {
     Eigen::Vector3d d(rng.normal(), rng.normal(), rng.normal());
@@ -112,7 +99,7 @@ TEST_CASE("sphere RANSAC agrees with PCL's SACMODEL_SPHERE on a tip among clutte
 TEST_CASE_TEMPLATE("rigid fit equals TransformationEstimationSVD on the same pairs", S, float, double) {
   for (std::uint64_t seed : {11u, 12u, 13u}) {
     CAPTURE(seed);
-    SplitMix64 rng{seed};
+    feeler::SplitMix64 rng{seed};
     Eigen::Isometry3d truth = Eigen::Isometry3d::Identity();
     truth.linear() =
         Eigen::AngleAxisd(rng.uniform(-1, 1), Eigen::Vector3d(rng.normal(), rng.normal(), rng.normal()).normalized())

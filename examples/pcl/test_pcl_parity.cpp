@@ -1,5 +1,6 @@
 // Parity with PCL on the same clouds: feeler's voxel grid vs pcl::VoxelGrid, crop vs pcl::CropBox,
 // radius counts vs KdTreeFLANN::radiusSearch; real Kinect frames (FEELER_SHARED_DIR) and seeded synthetic clouds.
+#include <feeler/core/random.hpp>
 #include <doctest/doctest.h>
 
 #include <pcl/filters/crop_box.h>
@@ -23,21 +24,11 @@ namespace {
 
 using CloudXyz = pcl::PointCloud<pcl::PointXYZ>;
 
-struct SplitMix64 {  // seeded and portable: the same synthetic clouds everywhere
-  std::uint64_t s;
-  std::uint64_t next() {
-    std::uint64_t z = (s += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-  }
-  float uniform(float lo, float hi) { return lo + (hi - lo) * static_cast<float>((next() >> 40) * 0x1.0p-24); }
-};
 
 /// Uniform points in [lo, hi]^3 with a share of NaN points and, optionally, points snapped onto
 /// exact multiples of `snap_m` (voxel and box boundaries: where off-by-one differences show).
 CloudXyz synthetic(std::uint64_t seed, std::size_t n, float lo, float hi, float snap_m = 0) {
-  SplitMix64 rng{seed};
+  feeler::SplitMix64 rng{seed};
   CloudXyz cloud;
   cloud.resize(n);
   for (std::size_t i = 0; i < n; ++i) {

@@ -25,7 +25,7 @@ template <class S>
 Cloud<S> noisy_sphere(const Eigen::Vector3d& c, double r, std::size_t surface, std::size_t outliers, Rng& rng) {
   Cloud<S> out;
   while (out.size() < surface) {
-    const Eigen::Vector3d n = rng.unit_vector();
+    const Eigen::Vector3d n = feeler::test::unit_vector(rng);
     const Eigen::Vector3d p = c + r * n;
     if (n.dot(p) >= 0) continue;  // faces away from the camera
     const double z = p.z();

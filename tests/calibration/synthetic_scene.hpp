@@ -3,6 +3,7 @@
 // and rod are rendered where the script says the antenna really is.
 #pragma once
 
+#include <feeler/core/random.hpp>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -19,25 +20,11 @@
 
 namespace feeler::test {
 
-struct Rng {  // SplitMix64: tiny, portable, seeded
-  std::uint64_t s;
-  std::uint64_t next() {
-    std::uint64_t z = (s += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-  }
-  double uniform() { return double(next() >> 11) * 0x1.0p-53; }
-  double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
-  double normal() {  // Box-Muller
-    const double u = 1.0 - uniform(), v = uniform();
-    return std::sqrt(-2.0 * std::log(u)) * std::cos(6.283185307179586 * v);
-  }
-  Eigen::Vector3d unit_vector() {
-    Eigen::Vector3d v(normal(), normal(), normal());
-    return v.normalized();
-  }
-};
+using Rng = feeler::SplitMix64;  // seeded, portable (core/random.hpp)
+inline Eigen::Vector3d unit_vector(Rng& rng) {
+  Eigen::Vector3d v(rng.normal(), rng.normal(), rng.normal());
+  return v.normalized();
+}
 
 /// Kinect axial noise (Khoshelham and Elberink 2012 style): sigma_z = 0.0012 + 0.0019 (z - 0.4)^2.
 inline double kinect_sigma_m(double z_m) { return 0.0012 + 0.0019 * (z_m - 0.4) * (z_m - 0.4); }

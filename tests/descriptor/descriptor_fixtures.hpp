@@ -2,6 +2,7 @@
 // descriptor written from the paper's definitions with no code shared with the library.
 #pragma once
 
+#include <feeler/core/random.hpp>
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -15,19 +16,7 @@ namespace feeler::desc_test {
 template <class S>
 using Pts = std::vector<Eigen::Matrix<S, 3, 1>>;
 
-/// splitmix64: same stream with any standard library.
-struct Rng {
-  std::uint64_t state;
-  std::uint64_t next() {
-    std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-  }
-  double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }  // [0, 1)
-  double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
-  std::size_t below(std::size_t n) { return static_cast<std::size_t>(next() % n); }
-};
+using Rng = feeler::SplitMix64;  // seeded, portable (core/random.hpp)
 
 /// Coordinates on a 1/256 m lattice: exact in float, and exact under translations by multiples of 1/256,
 /// so invariance tests can demand bitwise equality.

@@ -47,7 +47,7 @@ TEST_CASE("weight tuning finds the one informative metric") {
   for (int i = 0; i < 80; ++i) {
     const bool trav = i % 2 == 0;
     std::vector<float> d = test::random_descriptor(g, 8);
-    d[4] = d[5] = trav ? 0.40f + 0.05f * g.unit() : 0.55f + 0.05f * g.unit();
+    d[4] = d[5] = trav ? 0.40f + 0.05f * g.uniformf() : 0.55f + 0.05f * g.uniformf();
     m.add(d, trav ? Label::Traversable : Label::NotTraversable, i);
   }
   const double equal = leave_one_out(m, 3).accuracy;

@@ -2,6 +2,7 @@
 // random clouds, and brute-force references (O(n^2) or std::map) that share no code with the library.
 #pragma once
 
+#include <feeler/core/random.hpp>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -131,18 +132,7 @@ namespace feeler::test {
 
 // ---- seeded clouds ---------------------------------------------------------------------------------
 
-/// splitmix64: a tiny portable generator, so the fixtures are the same with any standard library.
-struct Rng {
-  std::uint64_t state;
-  std::uint64_t next() {
-    std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-  }
-  double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }  // [0, 1)
-  double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
-};
+using Rng = feeler::SplitMix64;  // seeded, portable (core/random.hpp)
 
 struct CloudSpec {
   std::size_t n = 1000;
