@@ -19,6 +19,11 @@ int main(int argc, char** argv) {
     settings.device_path = argv[1];
     if (argc > 2) settings.baud = std::atoi(argv[2]);
   } else {
+    std::string why;
+    if (!ptys_available(why)) {
+      std::printf("skipped: no device given and no pseudo-terminal for the simulator (%s)\n", why.c_str());
+      return kSkipExitCode;
+    }
     PtyPair pty = open_pty_pair();
     simulator = std::make_unique<FirmwareSimulator>(
         pty.master_fd, FirmwareSimulator::Settings{.obstacle_at_m = [](const feeler::JointTarget& t) {

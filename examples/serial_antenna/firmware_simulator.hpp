@@ -44,6 +44,22 @@ inline PtyPair open_pty_pair() {
   return {master, name};
 }
 
+/// Exit code for "cannot run here" (ctest's SKIP_RETURN_CODE): some sandboxes and chroots have
+/// no /dev/pts, so no pseudo-terminal can be opened for the simulator.
+inline constexpr int kSkipExitCode = 77;
+
+/// Whether this system can open a pseudo-terminal pair; `why` gets the reason when not.
+inline bool ptys_available(std::string& why) {
+  try {
+    const PtyPair pty = open_pty_pair();
+    ::close(pty.master_fd);
+    return true;
+  } catch (const std::exception& e) {
+    why = e.what();
+    return false;
+  }
+}
+
 /// One scripted reaction of the device to the next command it receives.
 struct Step {
   enum class Kind {

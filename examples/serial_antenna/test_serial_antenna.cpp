@@ -1,8 +1,10 @@
 // The serial antenna driver against the reference firmware simulator over a pty pair: every
 // reply the device can give, and every way a device can fail, ends in a verdict or a Fault.
+#define DOCTEST_CONFIG_IMPLEMENT
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <memory>
 #include <string>
@@ -245,4 +247,16 @@ TEST_CASE("settings are validated, and a missing device is a clear error") {
   CHECK_THROWS_AS(SerialAntenna(S{.device_path = "/dev/null", .reply_timeout_s = 0}), feeler::InvalidArgument);
   CHECK_THROWS_WITH_AS(SerialAntenna(S{.device_path = "/nonexistent/ttyACM9"}),
                        doctest::Contains("/nonexistent/ttyACM9"), std::runtime_error);
+}
+
+// Its own main: without pseudo-terminals (a chroot without /dev/pts) the tests cannot run at all,
+// which is reported as skipped, not failed.
+int main(int argc, char** argv) {
+  std::string why;
+  if (!ptys_available(why)) {
+    std::printf("SKIPPED: this system cannot open a pseudo-terminal (%s); the driver tests need one\n", why.c_str());
+    return kSkipExitCode;
+  }
+  doctest::Context context(argc, argv);
+  return context.run();
 }
