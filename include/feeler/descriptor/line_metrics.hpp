@@ -47,12 +47,17 @@ inline LineStats line_stats(std::span<const std::uint32_t> line_bins) {
 
 /// Writes the normalised descriptor of `grid` into `out` (4 * lines floats, metric-major, see layout.hpp).
 /// Normalisation, each value in [0,1]; an empty grid gives all zeros:
-///   N   / ceil(columns / 2)  — alternating occupied/empty bins is the most clusters a line can hold, so 1 is
-///   reachable. W   / columns            — a cluster spanning the whole line is 1. P   / points in the densest line —
-///   same reference as rho, so P <= rho and rho - P is the mass outside the
-///                              main cluster; independent of how many points the object has (range, voxel size).
-///   rho / rho of the densest line (= points in line / points in the densest line) — the vertical mass profile,
-///                              densest line = 1, independent of point count and of the column count.
+// clang-format off
+///   N   / ceil(columns / 2)     alternating occupied and empty bins is the most clusters a line can
+///                               hold, so 1 is reachable.
+///   W   / columns               a cluster spanning the whole line is 1.
+///   P   / points in the densest line
+///                               the same reference as rho, so P <= rho and rho - P is the mass outside
+///                               the main cluster; independent of the object's point count.
+///   rho / points in the densest line (points in this line over it)
+///                               the vertical mass profile, densest line = 1, independent of the point
+///                               count and of the column count.
+// clang-format on
 inline void write_line_descriptor(const BinGridView& grid, std::span<float> out) {
   const std::size_t lines = grid.lines();
   const std::size_t columns = grid.columns();
