@@ -5,10 +5,12 @@
 #include <cmath>
 #include <concepts>
 #include <cstddef>
+#include <bit>
 #include <cstdint>
 #include <limits>
 #include <vector>
 
+#include "feeler/cloud/detail/point_block.hpp"
 #include "feeler/cloud/traits.hpp"
 #include "feeler/core/check.hpp"
 
@@ -33,10 +35,17 @@ struct FilteredIndices {
   FilterCounts counts;
 };
 
+// A region may also offer `__m128 contains(const detail::PointBlock&) const` (float only): the
+// same test on four lanes as an all-ones/all-zeros mask, needing to be right only for finite
+// lanes. The scans then take four points at a time; without it they call contains() per lane.
+
 /// The region that keeps every finite point.
 struct Everywhere {
   template <class S>
   constexpr bool contains(const Point3<S>&) const { return true; }
+#if FEELER_POINT_BLOCKS
+  __m128 contains(const detail::PointBlock&) const { return _mm_castsi128_ps(_mm_set1_epi32(-1)); }
+#endif
 };
 
 /// Closed ball: |p - center| <= radius_m.
@@ -57,6 +66,15 @@ struct Box {
   Point3<S> min = Point3<S>::Constant(-1);
   Point3<S> max = Point3<S>::Constant(1);
   bool contains(const Point3<S>& p) const { return (p.array() >= min.array()).all() && (p.array() <= max.array()).all(); }
+#if FEELER_POINT_BLOCKS
+  __m128 contains(const detail::PointBlock& b) const requires std::same_as<S, float> {
+    auto within = [](__m128 v, float lo, float hi) {
+      return _mm_and_ps(_mm_cmpge_ps(v, _mm_set1_ps(lo)), _mm_cmple_ps(v, _mm_set1_ps(hi)));
+    };
+    return _mm_and_ps(_mm_and_ps(within(b.x, min.x(), max.x()), within(b.y, min.y(), max.y())),
+                      within(b.z, min.z(), max.z()));
+  }
+#endif
 };
 
 template <class R, class S>
@@ -79,8 +97,9 @@ inline void validate_region(const Everywhere&) {}
 template <class R>
 void validate_region(const R&) {}  // user regions validate themselves
 
-/// Classifies points against a region one at a time and keeps the counts. A local object in each
-/// hot loop (no callbacks capturing state), so its counters and constants stay in registers.
+/// Classifies points against a region and keeps the counts: one at a time, or four at a time
+/// for float clouds (the same decisions). A local object in each hot loop (no callbacks
+/// capturing state), so its counters and constants stay in registers.
 template <class R, class S>
 class RegionScan {
  public:
@@ -93,14 +112,51 @@ class RegionScan {
     return ++kept_, true;
   }
 
+#if FEELER_POINT_BLOCKS
+  /// Bits of the lanes (of those in `lanes`) holding a finite point inside the region.
+  unsigned inside(const PointBlock& b, unsigned lanes) {
+    if constexpr (std::same_as<S, float> && requires { _mm_movemask_ps(region_.contains(b)); }) {
+      const __m128 zero = _mm_setzero_ps();  // x * 0 is 0 exactly for finite x, NaN otherwise
+      const __m128 finite = _mm_and_ps(_mm_and_ps(_mm_cmpeq_ps(_mm_mul_ps(b.x, zero), zero),
+                                                  _mm_cmpeq_ps(_mm_mul_ps(b.y, zero), zero)),
+                                       _mm_cmpeq_ps(_mm_mul_ps(b.z, zero), zero));
+      const __m128 in = _mm_and_ps(finite, region_.contains(b));
+      block_points_ += static_cast<std::size_t>(std::countr_one(lanes));
+      count_lanes(block_finite_, finite);
+      count_lanes(block_inside_, in);
+      return mask_bits(in);
+    } else {  // lane by lane through contains()
+      const BlockLanes l(b);
+      unsigned kept = 0;
+      for (unsigned m = lanes; m; m &= m - 1) {
+        const int j = lowest_lane(m);
+        if (inside(Point3<S>(l.x[j], l.y[j], l.z[j]))) kept |= 1u << j;
+      }
+      return kept;
+    }
+  }
+#endif
+
   template <PointCloud C>
   FilterCounts counts(const C&) const {
-    return {.input = kept_ + non_finite_ + outside_, .kept = kept_, .non_finite = non_finite_, .outside = outside_};
+    FilterCounts c{.input = kept_ + non_finite_ + outside_, .kept = kept_, .non_finite = non_finite_, .outside = outside_};
+#if FEELER_POINT_BLOCKS
+    const std::size_t finite = lane_sum(block_finite_), in = lane_sum(block_inside_);
+    c.input += block_points_;
+    c.kept += in;
+    c.non_finite += block_points_ - finite;
+    c.outside += finite - in;
+#endif
+    return c;
   }
 
  private:
-  const R& region_;
+  const R region_;  // a copy: regions are small, and a temporary region must not dangle
   std::size_t kept_ = 0, non_finite_ = 0, outside_ = 0;
+#if FEELER_POINT_BLOCKS
+  std::size_t block_points_ = 0;
+  __m128i block_finite_ = _mm_setzero_si128(), block_inside_ = _mm_setzero_si128();
+#endif
 };
 
 /// The front end of every frame: one squared distance decides. It is <= r^2 only for finite
@@ -127,10 +183,33 @@ class RegionScan<Sphere<S>, S> {
     return false;
   }
 
+#if FEELER_POINT_BLOCKS
+  /// The same test on four lanes; padding lanes beyond `lanes` are NaN and land in no count.
+  unsigned inside(const PointBlock& b, unsigned lanes) requires std::same_as<S, float> {
+    const __m128 dx = _mm_sub_ps(b.x, _mm_set1_ps(cx_)), dy = _mm_sub_ps(b.y, _mm_set1_ps(cy_)),
+                 dz = _mm_sub_ps(b.z, _mm_set1_ps(cz_));
+    const __m128 d2 = _mm_add_ps(_mm_add_ps(_mm_mul_ps(dx, dx), _mm_mul_ps(dy, dy)), _mm_mul_ps(dz, dz));
+    const __m128 in = _mm_cmple_ps(d2, _mm_set1_ps(r2_));
+    count_lanes(block_kept_, in);
+    count_lanes(block_finite_distance_, _mm_cmple_ps(d2, _mm_set1_ps(std::numeric_limits<float>::max())));
+    count_lanes(block_infinite_distance_, _mm_cmpgt_ps(d2, _mm_set1_ps(std::numeric_limits<float>::max())));
+    block_points_ += static_cast<std::size_t>(std::countr_one(lanes));
+    return mask_bits(in);
+  }
+#endif
+
   template <PointCloud C>
   FilterCounts counts(const C& cloud) const {
-    FilterCounts c{.input = kept_ + rejected_, .kept = kept_, .non_finite = rejected_ - outside_, .outside = outside_};
-    if (infinite_distance_ > 0) {  // rare: split those exactly in a second pass
+    std::size_t kept = kept_, rejected = rejected_, outside = outside_, infinite_distance = infinite_distance_;
+#if FEELER_POINT_BLOCKS
+    const std::size_t block_kept = lane_sum(block_kept_);
+    kept += block_kept;
+    rejected += block_points_ - block_kept;
+    outside += lane_sum(block_finite_distance_) - block_kept;
+    infinite_distance += lane_sum(block_infinite_distance_);
+#endif
+    FilterCounts c{.input = kept + rejected, .kept = kept, .non_finite = rejected - outside, .outside = outside};
+    if (infinite_distance > 0) {  // rare: split those exactly in a second pass
       c.non_finite = c.outside = 0;
       for (std::size_t i = 0; i < feeler::size(cloud); ++i) {
         const Point3<S> p = feeler::point(cloud, i);
@@ -142,19 +221,35 @@ class RegionScan<Sphere<S>, S> {
   }
 
  private:
-  const Sphere<S>& sphere_;
+  const Sphere<S> sphere_;
   S cx_, cy_, cz_, r2_;
   std::size_t kept_ = 0, outside_ = 0, infinite_distance_ = 0, rejected_ = 0;
+#if FEELER_POINT_BLOCKS
+  std::size_t block_points_ = 0;
+  __m128i block_kept_ = _mm_setzero_si128(), block_finite_distance_ = _mm_setzero_si128(),
+          block_infinite_distance_ = _mm_setzero_si128();
+#endif
 };
 
 /// Calls keep(i, p) for every finite point inside the region, in index order, and fills counts.
 template <PointCloud C, class R, class F>
 FilterCounts visit_inside(const C& cloud, const R& region, F&& keep) {
   RegionScan<R, scalar_t<C>> scan(region);
-  const std::size_t n = feeler::size(cloud);
-  for (std::size_t i = 0; i < n; ++i) {
-    const Point3<scalar_t<C>>& p = feeler::point(cloud, i);
-    if (scan.inside(p)) keep(i, p);
+  if constexpr (BlockCloud<C>) {
+#if FEELER_POINT_BLOCKS
+    for_each_block(cloud, [&](std::size_t i0, const PointBlock& b, unsigned lanes) FEELER_ALWAYS_INLINE {
+      for (unsigned m = scan.inside(b, lanes); m; m &= m - 1) {
+        const std::size_t i = i0 + static_cast<std::size_t>(lowest_lane(m));
+        keep(i, feeler::point(cloud, i));
+      }
+    });
+#endif
+  } else {
+    const std::size_t n = feeler::size(cloud);
+    for (std::size_t i = 0; i < n; ++i) {
+      const Point3<scalar_t<C>>& p = feeler::point(cloud, i);
+      if (scan.inside(p)) keep(i, p);
+    }
   }
   return scan.counts(cloud);
 }

@@ -2,9 +2,12 @@
 // paper II.G: the gist's voxel count). One pass, optional crop fused in, no per-point allocation.
 #pragma once
 
+#include <bit>
 #include <cstdint>
+#include <cstring>
 #include <vector>
 
+#include "feeler/cloud/detail/recent_voxels.hpp"
 #include "feeler/cloud/detail/voxel_table.hpp"
 #include "feeler/cloud/filter.hpp"
 #include "feeler/cloud/voxel_key.hpp"
@@ -53,33 +56,51 @@ class VoxelGrid {
     table_.clear();
     sums_.clear();
     std::size_t out_of_range = 0;
-    // Neighbouring pixels of a depth image mostly share a voxel: remembering the last voxel
-    // skips the hash probe for most points of an organised frame.
-    VoxelKey last_key{};
-    std::uint32_t last = detail::VoxelTable::npos;
-    detail::RegionScan<R, S> scan(region);
-    const S inverse_leaf = inverse_leaf_;
-    const std::size_t n = feeler::size(cloud);
-    for (std::size_t i = 0; i < n; ++i) {  // a plain loop: state in locals, not in captures
-      const Point3<S>& p = feeler::point(cloud, i);
-      if (!scan.inside(p)) continue;
-      const auto key = voxel_key(p, inverse_leaf);
-      if (!key) {
-        ++out_of_range;
-        continue;
-      }
-      if (last == detail::VoxelTable::npos || !(*key == last_key)) {
-        const auto [index, inserted] = table_.insert(*key);
+    // Each point adds into its voxel's entry in the recent-voxel cache (L1); a miss moves the
+    // evicted entry's sum into sums_ and finds the new key in the table. No branch on "same
+    // voxel as the last point": with about one change per four pixels it mispredicts too often.
+    auto sum_of = [&](std::uint32_t slot, const VoxelKey& key) FEELER_ALWAYS_INLINE -> Sum& {
+      typename Recent::Entry& e = recent_.at(slot);
+      if (!(e.key == key)) [[unlikely]] {
+        if (e.index != Recent::npos) sums_[e.index] += e.payload;
+        const auto [index, inserted] = table_.insert(key);
         if (inserted) sums_.push_back({});
-        last = index;
-        last_key = *key;
+        e = {key, index, {}};
       }
-      Sum& sum = sums_[last];
-      sum.x += p.x();
-      sum.y += p.y();
-      sum.z += p.z();
-      ++sum.n;
+      return e.payload;
+    };
+    detail::RegionScan<R, S> scan(region);
+    if constexpr (detail::BlockCloud<C>) {
+#if FEELER_POINT_BLOCKS
+      detail::for_each_block(cloud, [&](std::size_t i0, const detail::PointBlock& b, unsigned lanes) FEELER_ALWAYS_INLINE {
+        unsigned m = scan.inside(b, lanes);
+        if (!m) return;
+        const detail::BlockKeys keys(b, inverse_leaf_);
+        if (m & ~keys.valid) out_of_range += static_cast<std::size_t>(std::popcount(m & ~keys.valid));
+        m &= keys.valid;
+        const typename Recent::BlockSlots slots(keys);
+        if (m == 0xF) {  // the common case, unrolled: a loop over the bits mispredicts its exit
+          for (int j = 0; j < 4; ++j) sum_of(slots.slot[j], keys.key(j)).add(feeler::point(cloud, i0 + static_cast<std::size_t>(j)));
+          return;
+        }
+        for (; m; m &= m - 1) {
+          const int j = detail::lowest_lane(m);
+          sum_of(slots.slot[j], keys.key(j)).add(feeler::point(cloud, i0 + static_cast<std::size_t>(j)));
+        }
+      });
+#endif
+    } else {
+      const S inverse_leaf = inverse_leaf_;
+      const std::size_t n = feeler::size(cloud);
+      for (std::size_t i = 0; i < n; ++i) {  // a plain loop: state in locals, not in captures
+        const Point3<S>& p = feeler::point(cloud, i);
+        if (!scan.inside(p)) continue;
+        const auto key = voxel_key(p, inverse_leaf);
+        if (key) sum_of(Recent::slot(*key), *key).add(p);
+        else ++out_of_range;
+      }
     }
+    recent_.drain([&](const typename Recent::Entry& e) { sums_[e.index] += e.payload; });
     out.counts = scan.counts(cloud);
     out.counts.kept -= out_of_range;
     out.out_of_range = out_of_range;
@@ -97,14 +118,34 @@ class VoxelGrid {
   const std::vector<VoxelKey>& keys() const { return table_.keys(); }
 
  private:
-  struct Sum {
+  struct alignas(16) Sum {
     double x = 0, y = 0, z = 0;  // double: exact enough for any point count and coordinate
     std::uint32_t n = 0;
+    Sum& operator+=(const Sum& o) {
+      x += o.x, y += o.y, z += o.z, n += o.n;
+      return *this;
+    }
+    void add(const Point3<S>& p) {
+#if FEELER_POINT_BLOCKS
+      if constexpr (std::same_as<S, float>) {  // x and y as one pair: fewer instructions per point
+        double xy;  // the two floats x, y as one 8-byte load
+        std::memcpy(&xy, p.data(), sizeof xy);
+        _mm_store_pd(&x, _mm_add_pd(_mm_load_pd(&x), _mm_cvtps_pd(_mm_castpd_ps(_mm_set_sd(xy)))));
+        z += p.z();
+        ++n;
+        return;
+      }
+#endif
+      x += p.x(), y += p.y(), z += p.z(), ++n;
+    }
   };
+
+  using Recent = detail::RecentVoxels<Sum>;
 
   Settings settings_;
   S inverse_leaf_;
   detail::VoxelTable table_;
+  Recent recent_;
   std::vector<Sum> sums_;
 };
 

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <optional>
 
+#include "feeler/cloud/detail/point_block.hpp"
 #include "feeler/cloud/traits.hpp"
 
 namespace feeler {
@@ -42,5 +43,38 @@ std::optional<VoxelKey> voxel_key(const Point3<S>& p, S inverse_leaf) {
   };
   return VoxelKey{floor_to_int(vx), floor_to_int(vy), floor_to_int(vz)};
 }
+
+namespace detail {
+#if FEELER_POINT_BLOCKS
+/// voxel_key for the four lanes of a block, with the same arithmetic: the keys, and the bits of
+/// the lanes whose key exists.
+struct BlockKeys {
+  __m128i kx, ky, kz;
+  alignas(16) std::int32_t x[4], y[4], z[4];
+  unsigned valid = 0;
+
+  BlockKeys(const PointBlock& b, float inverse_leaf) {
+    const __m128 inv = _mm_set1_ps(inverse_leaf), limit = _mm_set1_ps(2147483520.0f), sign = _mm_set1_ps(-0.0f);
+    const __m128 vx = _mm_mul_ps(b.x, inv), vy = _mm_mul_ps(b.y, inv), vz = _mm_mul_ps(b.z, inv);
+    const __m128 in_range = _mm_and_ps(_mm_and_ps(_mm_cmplt_ps(_mm_andnot_ps(sign, vx), limit),
+                                                  _mm_cmplt_ps(_mm_andnot_ps(sign, vy), limit)),
+                                       _mm_cmplt_ps(_mm_andnot_ps(sign, vz), limit));
+    valid = mask_bits(in_range);
+    kx = floor_to_int(vx), ky = floor_to_int(vy), kz = floor_to_int(vz);
+    _mm_store_si128(reinterpret_cast<__m128i*>(x), kx);
+    _mm_store_si128(reinterpret_cast<__m128i*>(y), ky);
+    _mm_store_si128(reinterpret_cast<__m128i*>(z), kz);
+  }
+  VoxelKey key(int j) const { return {x[j], y[j], z[j]}; }
+
+
+ private:
+  static __m128i floor_to_int(__m128 v) {
+    const __m128i t = _mm_cvttps_epi32(v);  // toward zero; then one less where that rounded up
+    return _mm_add_epi32(t, _mm_castps_si128(_mm_cmplt_ps(v, _mm_cvtepi32_ps(t))));
+  }
+};
+#endif
+}  // namespace detail
 
 }  // namespace feeler

@@ -22,31 +22,28 @@ class VoxelTable {
   std::pair<std::uint32_t, bool> insert(const VoxelKey& key) {
     if ((keys_.size() + 1) * 2 > slots_.size()) grow();
     std::size_t s = key.hash() & mask_;
-    while (true) {
-      Slot& slot = slots_[s];
-      if (slot.index == npos) {
-        slot = {key, size()};
-        keys_.push_back(key);
-        slot_of_.push_back(static_cast<std::uint32_t>(s));
-        return {slot.index, true};
-      }
-      if (slot.key == key) return {slot.index, false};
-      s = (s + 1) & mask_;
+    for (; occupied(s); s = (s + 1) & mask_) {
+      if (slots_[s].key == key) return {slots_[s].index, false};
     }
+    const std::uint32_t index = size();
+    slots_[s] = {key, index};  // a store only: no wait for a slot line the frame pushed out of cache
+    occupied_[s >> 6] |= std::uint64_t{1} << (s & 63);
+    keys_.push_back(key);
+    slot_of_.push_back(static_cast<std::uint32_t>(s));
+    return {index, true};
   }
 
   std::uint32_t find(const VoxelKey& key) const {
     if (slots_.empty()) return npos;
-    for (std::size_t s = key.hash() & mask_;; s = (s + 1) & mask_) {
-      const Slot& slot = slots_[s];
-      if (slot.index == npos) return npos;
-      if (slot.key == key) return slot.index;
+    for (std::size_t s = key.hash() & mask_; occupied(s); s = (s + 1) & mask_) {
+      if (slots_[s].key == key) return slots_[s].index;
     }
+    return npos;
   }
 
   /// Empties the table in O(entries), keeping its capacity for the next frame.
   void clear() {
-    for (std::uint32_t s : slot_of_) slots_[s].index = npos;
+    for (std::uint32_t s : slot_of_) occupied_[s >> 6] = 0;
     keys_.clear();
     slot_of_.clear();
   }
@@ -58,24 +55,31 @@ class VoxelTable {
  private:
   struct Slot {
     VoxelKey key;
-    std::uint32_t index = npos;
+    std::uint32_t index = 0;
   };
+
+  // One bit per slot, 1/128 of the slots' size: it stays in cache, so a new key (most probes
+  // in a frame) is placed without reading its slot.
+  bool occupied(std::size_t s) const { return (occupied_[s >> 6] >> (s & 63)) & 1; }
 
   void grow() {
     const std::size_t capacity = slots_.empty() ? 1024 : slots_.size() * 2;
     slots_.assign(capacity, Slot{});
+    occupied_.assign(capacity / 64, 0);
     mask_ = capacity - 1;
     for (std::uint32_t i = 0; i < keys_.size(); ++i) {
       std::size_t s = keys_[i].hash() & mask_;
-      while (slots_[s].index != npos) s = (s + 1) & mask_;
+      while (occupied(s)) s = (s + 1) & mask_;
       slots_[s] = {keys_[i], i};
+      occupied_[s >> 6] |= std::uint64_t{1} << (s & 63);
       slot_of_[i] = static_cast<std::uint32_t>(s);
     }
   }
 
   std::vector<Slot> slots_;
-  std::vector<VoxelKey> keys_;          // dense index -> key
-  std::vector<std::uint32_t> slot_of_;  // dense index -> slot, for the cheap clear
+  std::vector<std::uint64_t> occupied_;  // bit s: slot s holds a key
+  std::vector<VoxelKey> keys_;           // dense index -> key
+  std::vector<std::uint32_t> slot_of_;   // dense index -> slot, for the cheap clear
   std::size_t mask_ = 0;
 };
 

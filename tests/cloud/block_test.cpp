@@ -1,0 +1,154 @@
+// The four-points-at-a-time paths (SSE2 where available, else the scalar loops; CMake builds this
+// folder both ways): every cloud size around a block, NaN/Inf in any lane, user regions, and more
+// voxels than the recent-voxel cache holds, each against the brute-force references.
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include <doctest/doctest.h>
+
+#include "feeler/cloud.hpp"
+#include "support/cloud_fixtures.hpp"
+
+namespace {
+
+using feeler::test::finite3;
+using feeler::test::Ref;
+
+template <class S>
+using P3 = Eigen::Matrix<S, 3, 1>;
+
+/// A user region with no block path: a slab |y| <= 0.3, through contains() lane by lane.
+struct Slab {
+  template <class S>
+  bool contains(const P3<S>& p) const {
+    return std::abs(p.y()) <= S(0.3);
+  }
+};
+
+template <class S, class Inside>
+feeler::FilterCounts ref_counts(const Ref<S>& cloud, Inside inside, std::vector<std::uint32_t>& idx) {
+  feeler::FilterCounts c{.input = cloud.size()};
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    if (!finite3(cloud[i])) ++c.non_finite;
+    else if (inside(cloud[i])) ++c.kept, idx.push_back(static_cast<std::uint32_t>(i));
+    else ++c.outside;
+  }
+  return c;
+}
+
+bool same_counts(const feeler::FilterCounts& a, const feeler::FilterCounts& b) {
+  return a.input == b.input && a.kept == b.kept && a.non_finite == b.non_finite && a.outside == b.outside;
+}
+
+/// Points 0..n-1 cycling through inside, outside, NaN in one coordinate, +Inf, -Inf and finite
+/// points so far out that the squared distance overflows, so each lane position sees each kind.
+template <class S>
+Ref<S> mixed_cloud(std::size_t n) {
+  constexpr S nan = std::numeric_limits<S>::quiet_NaN(), inf = std::numeric_limits<S>::infinity();
+  const S huge = std::numeric_limits<S>::max() / 2;
+  Ref<S> out;
+  for (std::size_t i = 0; i < n; ++i) {
+    const S t = S(i % 7) / 10;
+    switch ((i * 5 + i / 7) % 7) {
+      case 0: out.push_back(P3<S>(t, -t, S(0.5))); break;
+      case 1: out.push_back(P3<S>(S(3) + t, t, 0)); break;
+      case 2: out.push_back(P3<S>(t, nan, 0)); break;
+      case 3: out.push_back(P3<S>(0, 0, inf)); break;
+      case 4: out.push_back(P3<S>(-inf, t, 0)); break;
+      case 5: out.push_back(P3<S>(huge, 0, 0)); break;
+      default: out.push_back(P3<S>(S(-0.25), t, S(0.125) + t)); break;
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE_TEMPLATE("crops agree with brute force at every size around a block, any lane NaN or Inf", M,
+                   FEELER_ALL_CLOUD_MODELS) {
+  using S = typename M::Scalar;
+  const feeler::Sphere<S> sphere{.center = P3<S>(0, 0, S(0.25)), .radius_m = S(0.9)};
+  const feeler::Box<S> box{.min = P3<S>(S(-0.5), S(-0.5), S(-0.5)), .max = P3<S>(S(0.5), S(0.5), S(0.75))};
+  for (std::size_t n = 0; n <= 37; ++n) {
+    CAPTURE(n);
+    const Ref<S> ref = mixed_cloud<S>(n);
+    const M model(ref);
+    auto check = [&](const auto& region, auto inside) {
+      std::vector<std::uint32_t> want_idx;
+      const feeler::FilterCounts want = ref_counts(ref, inside, want_idx);
+      const auto got = feeler::crop_indices(model.cloud(), region);
+      CHECK(same_counts(got.counts, want));
+      CHECK(got.indices == want_idx);
+      const auto points = feeler::crop(model.cloud(), region).points;
+      REQUIRE(points.size() == want_idx.size());
+      for (std::size_t k = 0; k < points.size(); ++k) CHECK(points[k] == ref[want_idx[k]]);
+    };
+    check(sphere, [&](const P3<S>& p) { return feeler::test::dist2(p, sphere.center) <= S(0.81); });
+    check(box, [&](const P3<S>& p) {
+      for (int d = 0; d < 3; ++d)
+        if (p[d] < box.min[d] || p[d] > box.max[d]) return false;
+      return true;
+    });
+    check(feeler::Everywhere{}, [](const P3<S>&) { return true; });
+    check(Slab{}, [](const P3<S>& p) { return std::abs(p.y()) <= S(0.3); });
+  }
+}
+
+TEST_CASE_TEMPLATE("VoxelGrid agrees with the map reference at every size around a block", M, FEELER_ALL_CLOUD_MODELS) {
+  using S = typename M::Scalar;
+  const S leaf = S(0.0625);
+  const feeler::Sphere<S> sphere{.center = P3<S>(0, 0, S(0.25)), .radius_m = S(0.9)};
+  feeler::VoxelGrid<S> grid({.leaf_size_m = leaf});
+  for (std::size_t n = 0; n <= 37; ++n) {
+    CAPTURE(n);
+    const Ref<S> ref = mixed_cloud<S>(n);
+    const M model(ref);
+    const auto got = grid.downsample(model.cloud(), sphere);
+    const auto want = feeler::test::ref_voxels<S>(
+        ref, leaf, [&](const P3<S>& p) { return feeler::test::dist2(p, sphere.center) <= S(0.81); });
+    REQUIRE(got.centroids.size() == want.voxels.size());
+    for (std::size_t v = 0; v < want.voxels.size(); ++v) {
+      CHECK(grid.keys()[v].x == want.voxels[v].x);
+      CHECK(grid.keys()[v].y == want.voxels[v].y);
+      CHECK(grid.keys()[v].z == want.voxels[v].z);
+      CHECK(got.points_per_voxel[v] == want.voxels[v].n);
+      CHECK(feeler::test::close(got.centroids[v], want.voxels[v].centroid));
+    }
+    CHECK(got.counts.kept == want.kept);
+    CHECK(got.counts.non_finite == want.non_finite);
+    CHECK(got.counts.input == n);
+    CHECK(got.counts.input == got.counts.kept + got.counts.non_finite + got.counts.outside + got.out_of_range);
+  }
+}
+
+TEST_CASE_TEMPLATE("VoxelGrid is exact with far more voxels than its recent-voxel cache, revisited out of order", M,
+                   FEELER_ALL_CLOUD_MODELS) {
+  using S = typename M::Scalar;
+  // 4,000 voxels visited three times in a scrambled order: entries are evicted and come back.
+  Ref<S> ref;
+  for (int pass = 0; pass < 3; ++pass)
+    for (std::uint32_t i = 0; i < 4000; ++i) {
+      const std::uint32_t v = static_cast<std::uint32_t>((i * 3761ull + static_cast<std::uint64_t>(pass) * 977) % 4000);
+      ref.push_back(P3<S>(S(v % 20) + S(0.25) + S(pass) / 8, S(v / 20 % 20) + S(0.5), S(v / 400) + S(0.75)));
+    }
+  const M model(ref);
+  feeler::VoxelGrid<S> grid({.leaf_size_m = S(1)});
+  const auto got = grid.downsample(model.cloud());
+  const auto want = feeler::test::ref_voxels<S>(ref, S(1), [](const P3<S>&) { return true; });
+  REQUIRE(got.centroids.size() == 4000);
+  REQUIRE(want.voxels.size() == 4000);
+  std::size_t bad = 0;
+  for (std::size_t v = 0; v < 4000; ++v) {
+    bad += !(grid.keys()[v].x == want.voxels[v].x && grid.keys()[v].y == want.voxels[v].y &&
+             grid.keys()[v].z == want.voxels[v].z && got.points_per_voxel[v] == 3 &&
+             feeler::test::close(got.centroids[v], want.voxels[v].centroid));
+  }
+  CHECK(bad == 0);
+  // Reuse: a second, different frame through the same grid starts from an empty cache.
+  const Ref<S> small = {P3<S>(S(0.5), S(0.5), S(0.5)), P3<S>(S(0.25), S(0.75), S(0.5))};
+  const auto again = grid.downsample(M(small).cloud());
+  REQUIRE(again.centroids.size() == 1);
+  CHECK(again.points_per_voxel[0] == 2);
+  CHECK(again.centroids[0].isApprox(P3<S>(S(0.375), S(0.625), S(0.5))));
+}
