@@ -10,6 +10,7 @@
 
 #include "calibration/synthetic_scene.hpp"
 #include "feeler/calibration/background_model.hpp"
+#include "feeler/cloud/strided_view.hpp"
 
 using feeler::BackgroundModel;
 using feeler::Cloud;
@@ -159,4 +160,64 @@ TEST_CASE("background settings are validated") {
   CHECK_THROWS_AS(BackgroundModel<float>({.leaf_size_m = 0}), feeler::InvalidArgument);
   CHECK_THROWS_AS(BackgroundModel<float>({.max_depth_m = -1}), feeler::InvalidArgument);
   CHECK_THROWS_AS(BackgroundModel<float>({.min_points_per_voxel = 0}), feeler::InvalidArgument);
+  CHECK_THROWS_AS(BackgroundModel<float>({.min_points_per_voxel = 253}), feeler::InvalidArgument);  // counters are 8-bit
+  CHECK_NOTHROW(BackgroundModel<float>({.min_points_per_voxel = 252}));
+}
+
+TEST_CASE("every cloud layout and scalar gives the same foreground: block and scalar paths agree") {
+  Rng rng{21};
+  for (int trial = 0; trial < 10; ++trial) {
+    const Cloud<float> bg = clustered(rng, 60, 40), frame = clustered(rng, 60, 41);
+    BackgroundModel<float> model;
+    model.learn(bg);
+    const auto want = model.foreground(frame);
+    CHECK(want.points == reference_foreground(bg, frame, 0.01, 1.5, 3, true));
+
+    // Interleaved like PCL's PointXYZ (16 bytes), through the four-lane strided loads.
+    std::vector<float> padded;
+    for (const auto& p : frame) padded.insert(padded.end(), {p.x(), p.y(), p.z(), -7.0f});
+    const feeler::StridedView<float> view(padded.data(), frame.size(), 4 * sizeof(float));
+    CHECK(model.foreground(view).points == want.points);
+
+    // Row-major storage is not contiguous per point: the scalar loop.
+    Eigen::Matrix<float, 3, Eigen::Dynamic, Eigen::RowMajor> rows(3, static_cast<Eigen::Index>(frame.size()));
+    for (std::size_t i = 0; i < frame.size(); ++i) rows.col(static_cast<Eigen::Index>(i)) = frame[i];
+    const auto by_rows = model.foreground(rows);
+    CHECK(by_rows.points == want.points);
+    CHECK(by_rows.voxels == want.voxels);
+    CHECK(by_rows.voxels_cut == want.voxels_cut);
+
+    // Double: the scalar loop again, on the same values.
+    Cloud<double> bg_d, frame_d;
+    for (const auto& p : bg) bg_d.push_back(p.cast<double>());
+    for (const auto& p : frame) frame_d.push_back(p.cast<double>());
+    BackgroundModel<double> model_d;
+    model_d.learn(bg_d);
+    const auto got_d = model_d.foreground(frame_d);
+    REQUIRE(got_d.points.size() == want.points.size());
+    std::size_t differ = 0;  // 1/leaf rounds differently in double: a boundary point may move
+    for (std::size_t i = 0; i < want.points.size(); ++i) differ += !(got_d.points[i].cast<float>() == want.points[i]);
+    CHECK(differ == 0);
+    CHECK(got_d.counts.kept == want.counts.kept);
+    CHECK(got_d.counts.background == want.counts.background);
+  }
+}
+
+TEST_CASE("foreground voxel counts: kept and cut voxels match a count of distinct new voxels") {
+  Rng rng{33};
+  for (int trial = 0; trial < 10; ++trial) {
+    const Cloud<float> bg = clustered(rng, 50, 40), frame = clustered(rng, 50, 40);
+    BackgroundModel<float> model;
+    model.learn(bg);
+    const auto fg = model.foreground(frame);
+    std::set<Key> background, fresh, kept;
+    auto usable = [](const Point3<float>& p) { return p.allFinite() && p.z() > 0 && p.z() <= 1.5f; };
+    for (const auto& p : bg)
+      if (usable(p)) background.insert(key_of(p, 0.01));
+    for (const auto& p : frame)
+      if (usable(p) && !background.count(key_of(p, 0.01))) fresh.insert(key_of(p, 0.01));
+    for (const auto& p : fg.points) kept.insert(key_of(p, 0.01));
+    CHECK(fg.voxels == kept.size());
+    CHECK(fg.voxels + fg.voxels_cut == fresh.size());
+  }
 }

@@ -2,13 +2,17 @@
 // the role PCL's octree change detector plays): points in voxels the background lacks.
 #pragma once
 
+#include <bit>
 #include <cmath>
 #include <concepts>
 #include <cstdint>
 #include <vector>
 
 #include "feeler/cloud/detail/for_each_point.hpp"
+#include "feeler/cloud/detail/point_block.hpp"
+#include "feeler/cloud/detail/recent_voxels.hpp"
 #include "feeler/cloud/detail/voxel_table.hpp"
+#include "feeler/cloud/filter.hpp"
 #include "feeler/cloud/traits.hpp"
 #include "feeler/cloud/voxel_key.hpp"
 #include "feeler/core/check.hpp"
@@ -77,7 +81,8 @@ class BackgroundModel {
     const char* where = "BackgroundModel::Settings";
     FEELER_CHECK(std::isfinite(s.leaf_size_m) && s.leaf_size_m > 0, where, "leaf_size_m must be finite and > 0");
     FEELER_CHECK(std::isfinite(s.max_depth_m) && s.max_depth_m > 0, where, "max_depth_m must be finite and > 0");
-    FEELER_CHECK(s.min_points_per_voxel >= 1, where, "min_points_per_voxel must be >= 1");
+    FEELER_CHECK(s.min_points_per_voxel >= 1 && s.min_points_per_voxel <= max_min_points, where,
+                 "min_points_per_voxel must be in [1, 252]");
     inverse_leaf_ = S(1) / s.leaf_size_m;
   }
 
@@ -87,6 +92,8 @@ class BackgroundModel {
 
   /// Forgets the background.
   void clear() {
+    recent_bricks_.reset();
+    frame_bricks_.reset();
     bricks_.clear();
     masks_.clear();
     voxels_ = 0;
@@ -109,32 +116,43 @@ class BackgroundModel {
   /// flicker between frames).
   template <PointCloud C>
   requires std::same_as<scalar_t<C>, S> BackgroundCounts add(const C& cloud) {
-    BackgroundCounts counts;
-    counts.input = feeler::size(cloud);
-    VoxelKey last{};
-    bool have_last = false;
-    Brick* brick = nullptr;
-    VoxelKey brick_key{};
-    detail::for_each_point(cloud, [&](std::size_t, const Point3<S>& p) {
-      if (!(p.z() > 0 && p.z() <= s_.max_depth_m) || !std::isfinite(p.x()) || !std::isfinite(p.y())) return;
-      const auto key = voxel_key(p, inverse_leaf_);
-      if (!key) return;
-      ++counts.used;
-      // Neighbouring pixels mostly share a voxel, and more often a brick: skip the probes.
-      if (have_last && *key == last) return;
-      last = *key;
-      const VoxelKey bk = brick_of(*key);
-      if (!have_last || !(bk == brick_key)) {
-        const auto [index, inserted] = bricks_.insert(bk);
+    recent_bricks_.reset();
+    frame_bricks_.reset();  // masks_ may move, and cached "no brick here" answers go stale
+    std::size_t out_of_range = 0;
+    auto mark = [&](std::uint32_t slot, const VoxelKey& brick, unsigned bit) FEELER_ALWAYS_INLINE {
+      auto& e = recent_bricks_.at(slot);
+      if (!(e.key == brick)) [[unlikely]] {
+        const auto [index, inserted] = bricks_.insert(brick);
         if (inserted) masks_.push_back({});
-        brick = &masks_[index];
-        brick_key = bk;
+        e = {brick, index, {}};
       }
-      have_last = true;
-      voxels_ += brick->set(bit_of(*key));
-    });
-    counts.voxels = voxels_;
-    return counts;
+      voxels_ += masks_[e.index].set(bit);
+    };
+    detail::RegionScan<DepthLimit, S> scan(depth_limit());
+    if constexpr (detail::BlockCloud<C>) {
+#if FEELER_POINT_BLOCKS
+      detail::for_each_block(cloud, [&](std::size_t, const detail::PointBlock& b, unsigned lanes) FEELER_ALWAYS_INLINE {
+        unsigned m = scan.inside(b, lanes);
+        if (!m) return;
+        const detail::BlockKeys keys(b, inverse_leaf_);
+        if (m & ~keys.valid) out_of_range += static_cast<std::size_t>(std::popcount(m & ~keys.valid));
+        const BlockBricks bricks(keys);
+        for (m &= keys.valid; m; m &= m - 1) {
+          const int j = detail::lowest_lane(m);
+          mark(bricks.slots.slot[j], bricks.key(j), bricks.bit[j]);
+        }
+      });
+#endif
+    } else {
+      detail::for_each_point(cloud, [&](std::size_t, const Point3<S>& p) {
+        if (!scan.inside(p)) return;
+        const auto key = voxel_key(p, inverse_leaf_);
+        if (!key) return void(++out_of_range);
+        const VoxelKey brick = brick_of(*key);
+        mark(Bricks::slot(brick), brick, bit_of(*key));
+      });
+    }
+    return {.input = feeler::size(cloud), .used = scan.counts(cloud).kept - out_of_range, .voxels = voxels_};
   }
 
   /// The points of `cloud` in voxels the background lacks.
@@ -150,75 +168,98 @@ class BackgroundModel {
   requires std::same_as<scalar_t<C>, S>
   void foreground_into(const C& cloud, Foreground<S>& out) {
     constexpr std::uint32_t npos = detail::VoxelTable::npos;
+    FEELER_CHECK(feeler::size(cloud) <= UINT32_MAX, "BackgroundModel::foreground", "more than 2^32-1 points");
     out.points.clear();
     out.voxels = out.voxels_cut = 0;
     ForegroundCounts& counts = out.counts;
     counts = {};
     counts.input = feeler::size(cloud);
     candidates_.clear();
-    table_.clear();
-    per_voxel_.clear();
+    counters_.clear();
+    counter_table_.clear();
+    recent_counters_.reset();
 
-    // Pass 1 over the frame: classify each point; keep the new-voxel ones as candidates.
-    VoxelKey last{};
-    std::uint32_t last_index = npos;  // candidate voxel of `last`, or npos when `last` is background
-    bool have_last = false;
-    const Brick* brick = nullptr;  // brick of `last`, nullptr when the background has none
-    VoxelKey brick_key{};
-    detail::for_each_point(cloud, [&](std::size_t, const Point3<S>& p) {
-      if (!p.allFinite()) {
-        ++counts.non_finite;
-        return;
+    // Pass 1 over the frame: background or not, without a branch (in a noisy frame the two
+    // interleave at random); the others are written down with their voxel key.
+    if (pending_.size() < feeler::size(cloud)) pending_.resize(feeler::size(cloud));
+    Pending* pending = pending_.data();
+    std::size_t out_of_range = 0, background = 0, new_voxels = 0;
+    auto visit = [&](std::uint32_t slot, const VoxelKey& brick, unsigned bit, std::size_t i,
+                     const VoxelKey& key) FEELER_ALWAYS_INLINE {
+      auto& e = frame_bricks_.at(slot);
+      if (!(e.key == brick)) [[unlikely]] {
+        const std::uint32_t b = bricks_.find(brick);
+        e = {brick, b, b == npos ? &no_brick_ : &masks_[b]};
       }
-      if (!(p.z() > 0 && p.z() <= s_.max_depth_m)) {
-        ++counts.beyond_depth;
-        return;
-      }
-      const auto key = voxel_key(p, inverse_leaf_);
-      if (!key) {
-        ++counts.out_of_range;
-        return;
-      }
-      if (!have_last || !(*key == last)) {
-        last = *key;
-        const VoxelKey bk = brick_of(*key);
-        if (!have_last || !(bk == brick_key)) {
-          const std::uint32_t b = bricks_.find(bk);
-          brick = b == npos ? nullptr : &masks_[b];
-          brick_key = bk;
+      const bool in_background = e.payload->test(bit);
+      background += in_background;
+      *pending = {key, static_cast<std::uint32_t>(i)};
+      pending += !in_background;
+    };
+    detail::RegionScan<DepthLimit, S> scan(depth_limit());
+    if constexpr (detail::BlockCloud<C>) {
+#if FEELER_POINT_BLOCKS
+      detail::for_each_block(cloud, [&](std::size_t i0, const detail::PointBlock& b, unsigned lanes) FEELER_ALWAYS_INLINE {
+        unsigned m = scan.inside(b, lanes);
+        if (!m) return;
+        const detail::BlockKeys keys(b, inverse_leaf_);
+        if (m & ~keys.valid) out_of_range += static_cast<std::size_t>(std::popcount(m & ~keys.valid));
+        const BlockBricks bricks(keys);
+        for (m &= keys.valid; m; m &= m - 1) {
+          const int j = detail::lowest_lane(m);
+          visit(bricks.slots.slot[j], bricks.key(j), bricks.bit[j], i0 + static_cast<std::size_t>(j), keys.key(j));
         }
-        have_last = true;
-        if (brick && brick->test(bit_of(*key))) {
-          last_index = npos;
-        } else {
-          const auto [index, inserted] = table_.insert(*key);
-          if (inserted) per_voxel_.push_back(0);
-          last_index = index;
-        }
-      }
-      if (last_index == npos) {
-        ++counts.background;
-        return;
-      }
-      ++per_voxel_[last_index];
-      candidates_.push_back({p, last_index});
-    });
+      });
+#endif
+    } else {
+      detail::for_each_point(cloud, [&](std::size_t i, const Point3<S>& p) {
+        if (!scan.inside(p)) return;
+        const auto key = voxel_key(p, inverse_leaf_);
+        if (!key) return void(++out_of_range);
+        const VoxelKey brick = brick_of(*key);
+        visit(Bricks::slot(brick), brick, bit_of(*key), i, *key);
+      });
+    }
+    const FilterCounts scanned = scan.counts(cloud);
+    counts.non_finite = scanned.non_finite;
+    counts.beyond_depth = scanned.outside;
+    counts.out_of_range = out_of_range;
+    counts.background = background;
 
-    // Pass 2 over the new voxels only: the noise tests. per_voxel_ becomes 1 = keep, 0 = cut.
-    const auto& keys = table_.keys();
-    for (std::uint32_t v = 0; v < per_voxel_.size(); ++v) {
-      const bool dense = per_voxel_[v] >= s_.min_points_per_voxel;
-      const bool border = dense && s_.reject_border_voxels && touches_background(keys[v]);
-      if (!dense) counts.sparse += per_voxel_[v];
-      if (border) counts.border += per_voxel_[v];
-      per_voxel_[v] = dense && !border;
-      ++(per_voxel_[v] ? out.voxels : out.voxels_cut);
+    // Pass 2 over those: count points per new voxel, saturating at min_points (only "at least"
+    // matters). Counters sit in 4 x 4 x 4 blocks of one cache line, found through a cache of
+    // recent blocks: a frame's new voxels (noise around surfaces, the tip) come in clusters.
+    const auto min_points = static_cast<std::uint8_t>(s_.min_points_per_voxel);
+    for (const Pending* q = pending_.data(); q != pending; ++q) {
+      const VoxelKey block = counter_block_of(q->key);
+      auto& c = recent_counters_.at(Bricks::slot(block));
+      if (!(c.key == block)) [[unlikely]] {
+        const auto [index, inserted] = counter_table_.insert(block);
+        if (inserted) counters_.push_back({});
+        c = {block, index, {}};
+      }
+      const auto counter = static_cast<std::uint8_t>(counter_of(q->key));
+      std::uint8_t& n = counters_[c.index].n[counter];
+      new_voxels += n == 0;
+      n += n < min_points;
+      candidates_.push_back({q->point, c.index, counter});
     }
 
-    // Pass 3 over the candidates: emit the kept ones, still in input order.
+    // Pass 3 over the candidates, in input order: a voxel's noise tests run at its first
+    // candidate and are remembered in its counter, then every candidate is kept or cut.
     out.points.reserve(candidates_.size());
-    for (const Candidate& c : candidates_)
-      if (per_voxel_[c.voxel]) out.points.push_back(c.point);
+    for (const Candidate& c : candidates_) {
+      std::uint8_t& n = counters_[c.block].n[c.counter];
+      if (n < sparse_cut) {  // not tested yet: a count, not a verdict
+        const bool border = n >= min_points && s_.reject_border_voxels &&
+                            touches_background(voxel_of(counter_table_.keys()[c.block], c.counter));
+        n = n < min_points ? sparse_cut : border ? tested_cut : tested_keep;
+        out.voxels += n == tested_keep;
+      }
+      if (n == tested_keep) out.points.push_back(feeler::point(cloud, c.point));
+      else ++(n == tested_cut ? counts.border : counts.sparse);
+    }
+    out.voxels_cut = new_voxels - out.voxels;
     counts.kept = out.points.size();
   }
 
@@ -240,10 +281,70 @@ class BackgroundModel {
     return unsigned(k.x & 7) | unsigned(k.y & 7) << 3 | unsigned(k.z & 7) << 6;
   }
 
-  struct Candidate {
-    Point3<S> point;
-    std::uint32_t voxel;
+  /// A point not in the background, from pass 1.
+  struct Pending {
+    VoxelKey key;
+    std::uint32_t point;
   };
+  /// A point in a new voxel: its index in the frame and its voxel's counter.
+  struct Candidate {
+    std::uint32_t point, block;
+    std::uint8_t counter;
+  };
+  /// Points per voxel of a 4 x 4 x 4 block of new voxels, saturating at min_points_per_voxel;
+  /// after pass 2's tests a counter holds one of the verdicts below instead.
+  struct CounterBlock {
+    std::uint8_t n[64] = {};
+  };
+  static constexpr std::uint8_t sparse_cut = 253, tested_cut = 254, tested_keep = 255;
+  static constexpr std::uint32_t max_min_points = 252;  // counts stay below the verdicts
+  static VoxelKey counter_block_of(const VoxelKey& k) { return {k.x >> 2, k.y >> 2, k.z >> 2}; }
+  static unsigned counter_of(const VoxelKey& k) { return unsigned(k.x & 3) | unsigned(k.y & 3) << 2 | unsigned(k.z & 3) << 4; }
+  static VoxelKey voxel_of(const VoxelKey& block, unsigned counter) {  // inverse of the two above
+    return {static_cast<std::int32_t>(static_cast<std::uint32_t>(block.x) * 4u + (counter & 3)),
+            static_cast<std::int32_t>(static_cast<std::uint32_t>(block.y) * 4u + (counter >> 2 & 3)),
+            static_cast<std::int32_t>(static_cast<std::uint32_t>(block.z) * 4u + (counter >> 4 & 3))};
+  }
+
+  /// The paper's depth filter as a region: 0 < z <= max_depth_m.
+  struct DepthLimit {
+    S max_m;
+    bool contains(const Point3<S>& p) const { return p.z() > 0 && p.z() <= max_m; }
+#if FEELER_POINT_BLOCKS
+    __m128 contains(const detail::PointBlock& b) const requires std::same_as<S, float> {
+      return _mm_and_ps(_mm_cmpgt_ps(b.z, _mm_setzero_ps()), _mm_cmple_ps(b.z, _mm_set1_ps(max_m)));
+    }
+#endif
+  };
+  DepthLimit depth_limit() const { return {s_.max_depth_m}; }
+
+  struct NoPayload {};
+  /// Brick key -> index into masks_ (npos: the background has no such brick), for recent bricks:
+  /// consecutive pixels and the row above mostly fall in the same few bricks.
+  using Bricks = detail::RecentVoxels<NoPayload>;
+  /// The same for foreground(): the payload points at the brick (at no_brick_ if absent), so the
+  /// background test needs no branch. Reset whenever masks_ changes.
+  using FrameBricks = detail::RecentVoxels<const Brick*>;
+
+#if FEELER_POINT_BLOCKS
+  /// brick_of, bit_of and the cache slot of each lane's voxel key.
+  struct BlockBricks {
+    alignas(16) std::int32_t x[4], y[4], z[4];
+    alignas(16) std::uint32_t bit[4];
+    typename Bricks::BlockSlots slots;
+    explicit BlockBricks(const detail::BlockKeys& k)
+        : slots(_mm_srai_epi32(k.kx, 3), _mm_srai_epi32(k.ky, 3), _mm_srai_epi32(k.kz, 3)) {
+      _mm_store_si128(reinterpret_cast<__m128i*>(x), _mm_srai_epi32(k.kx, 3));
+      _mm_store_si128(reinterpret_cast<__m128i*>(y), _mm_srai_epi32(k.ky, 3));
+      _mm_store_si128(reinterpret_cast<__m128i*>(z), _mm_srai_epi32(k.kz, 3));
+      const __m128i seven = _mm_set1_epi32(7);
+      const __m128i b = _mm_or_si128(_mm_or_si128(_mm_and_si128(k.kx, seven), _mm_slli_epi32(_mm_and_si128(k.ky, seven), 3)),
+                                     _mm_slli_epi32(_mm_and_si128(k.kz, seven), 6));
+      _mm_store_si128(reinterpret_cast<__m128i*>(bit), b);
+    }
+    VoxelKey key(int j) const { return {x[j], y[j], z[j]}; }
+  };
+#endif
 
   bool touches_background(const VoxelKey& k) const {
     // The 26 neighbours lie in at most 8 bricks: look each brick up once.
@@ -273,10 +374,16 @@ class BackgroundModel {
   Settings s_;
   S inverse_leaf_;
   detail::VoxelTable bricks_;  // brick key -> index into masks_
+  Bricks recent_bricks_;
+  FrameBricks frame_bricks_;
+  static inline const Brick no_brick_{};
   std::vector<Brick> masks_;
   std::size_t voxels_ = 0;
-  detail::VoxelTable table_;  // new voxels of the current frame
-  std::vector<std::uint32_t> per_voxel_;
+  // Scratch of foreground(), reused frame to frame.
+  detail::VoxelTable counter_table_;  // counter block key -> index into counters_
+  std::vector<CounterBlock> counters_;
+  Bricks recent_counters_;
+  std::vector<Pending> pending_;
   std::vector<Candidate> candidates_;
 };
 
