@@ -192,7 +192,7 @@ class RegionScan<Sphere<S>, S> {
     const __m128 in = _mm_cmple_ps(d2, _mm_set1_ps(r2_));
     count_lanes(block_kept_, in);
     count_lanes(block_finite_distance_, _mm_cmple_ps(d2, _mm_set1_ps(std::numeric_limits<float>::max())));
-    count_lanes(block_infinite_distance_, _mm_cmpgt_ps(d2, _mm_set1_ps(std::numeric_limits<float>::max())));
+    block_max_distance_ = _mm_max_ps(d2, block_max_distance_);  // a NaN d2 leaves it unchanged
     block_points_ += static_cast<std::size_t>(std::countr_one(lanes));
     return mask_bits(in);
   }
@@ -206,7 +206,7 @@ class RegionScan<Sphere<S>, S> {
     kept += block_kept;
     rejected += block_points_ - block_kept;
     outside += lane_sum(block_finite_distance_) - block_kept;
-    infinite_distance += lane_sum(block_infinite_distance_);
+    infinite_distance += mask_bits(_mm_cmpgt_ps(block_max_distance_, _mm_set1_ps(std::numeric_limits<float>::max())));
 #endif
     FilterCounts c{.input = kept + rejected, .kept = kept, .non_finite = rejected - outside, .outside = outside};
     if (infinite_distance > 0) {  // rare: split those exactly in a second pass
@@ -226,8 +226,8 @@ class RegionScan<Sphere<S>, S> {
   std::size_t kept_ = 0, outside_ = 0, infinite_distance_ = 0, rejected_ = 0;
 #if FEELER_POINT_BLOCKS
   std::size_t block_points_ = 0;
-  __m128i block_kept_ = _mm_setzero_si128(), block_finite_distance_ = _mm_setzero_si128(),
-          block_infinite_distance_ = _mm_setzero_si128();
+  __m128i block_kept_ = _mm_setzero_si128(), block_finite_distance_ = _mm_setzero_si128();
+  __m128 block_max_distance_ = _mm_setzero_ps();
 #endif
 };
 
