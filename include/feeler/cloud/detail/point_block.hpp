@@ -97,12 +97,13 @@ FEELER_ALWAYS_INLINE inline void for_each_block(const C& cloud, F&& f) {
 
 inline unsigned mask_bits(__m128 m) { return static_cast<unsigned>(_mm_movemask_ps(m)); }
 
-/// Adds 1 to each lane of `count` whose mask lane is set (a set lane is all ones, i.e. -1).
-inline void count_lanes(__m128i& count, __m128 mask) { count = _mm_sub_epi32(count, _mm_castps_si128(mask)); }
+/// Counts, per lane, the set lanes of masks (a set lane is all ones, i.e. -1): the counter runs
+/// negative, as an add (commutative) lets the compiler update it in place.
+inline void count_lanes(__m128i& count, __m128 mask) { count = _mm_add_epi32(_mm_castps_si128(mask), count); }
 
 inline std::size_t lane_sum(__m128i count) {
   alignas(16) std::uint32_t c[4];
-  _mm_store_si128(reinterpret_cast<__m128i*>(c), count);
+  _mm_store_si128(reinterpret_cast<__m128i*>(c), _mm_sub_epi32(_mm_setzero_si128(), count));
   return std::size_t{c[0]} + c[1] + c[2] + c[3];
 }
 
