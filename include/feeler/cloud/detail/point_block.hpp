@@ -88,7 +88,12 @@ FEELER_ALWAYS_INLINE inline void for_each_block(const C& cloud, F&& f) {
   const auto* base = reinterpret_cast<const unsigned char*>(cloud_traits_t<C>::data(cloud));
   std::size_t i = 0;
   if (stride == 3 * sizeof(float)) {  // reads exactly its 48 bytes
-    for (; i + 4 <= n; i += 4) f(i, load_packed(reinterpret_cast<const float*>(base + i * stride)), 0xFu);
+    const auto* p = reinterpret_cast<const float*>(base);
+    for (; i + 8 <= n; i += 8) {  // two blocks per turn: half the loop overhead
+      f(i, load_packed(p + 3 * i), 0xFu);
+      f(i + 4, load_packed(p + 3 * i + 12), 0xFu);
+    }
+    for (; i + 4 <= n; i += 4) f(i, load_packed(p + 3 * i), 0xFu);
   } else {  // 16-byte loads: a fifth point must follow
     for (; i + 4 < n; i += 4) f(i, load_strided(base + i * stride, stride), 0xFu);
   }
