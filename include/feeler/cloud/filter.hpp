@@ -238,7 +238,12 @@ FilterCounts visit_inside(const C& cloud, const R& region, F&& keep) {
   if constexpr (BlockCloud<C>) {
 #if FEELER_POINT_BLOCKS
     for_each_block(cloud, [&](std::size_t i0, const PointBlock& b, unsigned lanes) FEELER_ALWAYS_INLINE {
-      for (unsigned m = scan.inside(b, lanes); m; m &= m - 1) {
+      unsigned m = scan.inside(b, lanes);
+      if (m == 0xF) {  // unrolled: a loop over the bits mispredicts its exit
+        for (std::size_t j = 0; j < 4; ++j) keep(i0 + j, feeler::point(cloud, i0 + j));
+        return;
+      }
+      for (; m; m &= m - 1) {
         const std::size_t i = i0 + static_cast<std::size_t>(lowest_lane(m));
         keep(i, feeler::point(cloud, i));
       }
@@ -260,8 +265,10 @@ template <PointCloud C, class R = Everywhere>
   requires Region<R, scalar_t<C>>
 Filtered<scalar_t<C>> crop(const C& cloud, const R& region = {}) {
   Filtered<scalar_t<C>> out;
-  out.points.reserve(feeler::size(cloud));
-  out.counts = detail::visit_inside(cloud, region, [&](std::size_t, const auto& p) { out.points.push_back(p); });
+  out.points.resize(feeler::size(cloud));  // Eigen leaves the points uninitialised: no work
+  Point3<scalar_t<C>>* end = out.points.data();
+  out.counts = detail::visit_inside(cloud, region, [&](std::size_t, const auto& p) { *end++ = p; });
+  out.points.resize(static_cast<std::size_t>(end - out.points.data()));
   return out;
 }
 
@@ -271,9 +278,12 @@ template <PointCloud C, class R = Everywhere>
 FilteredIndices crop_indices(const C& cloud, const R& region = {}) {
   FEELER_CHECK(feeler::size(cloud) <= UINT32_MAX, "crop_indices", "cloud has more than 2^32-1 points");
   FilteredIndices out;
+  out.indices.resize(feeler::size(cloud));
+  std::uint32_t* end = out.indices.data();
   out.counts = detail::visit_inside(cloud, region, [&](std::size_t i, const auto&) {
-    out.indices.push_back(static_cast<std::uint32_t>(i));
+    *end++ = static_cast<std::uint32_t>(i);
   });
+  out.indices.resize(static_cast<std::size_t>(end - out.indices.data()));
   return out;
 }
 
