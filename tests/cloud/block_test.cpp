@@ -152,3 +152,23 @@ TEST_CASE_TEMPLATE("VoxelGrid is exact with far more voxels than its recent-voxe
   CHECK(again.points_per_voxel[0] == 2);
   CHECK(again.centroids[0].isApprox(P3<S>(S(0.375), S(0.625), S(0.5))));
 }
+
+TEST_CASE_TEMPLATE("VoxelGrid with a sphere too large for 32-bit keys still counts the keys it cannot form", M,
+                   FEELER_ALL_CLOUD_MODELS) {
+  using S = typename M::Scalar;
+  // At 1 mm, 1e7 m is 1e10 leaves: beyond int32. A small sphere skips the key check; this one must not.
+  const Ref<S> ref = {P3<S>(S(1e7), 0, 0), P3<S>(S(0.5), S(0.5), S(0.5)), P3<S>(0, S(-1e7), 0), P3<S>(S(0.5), S(0.5), S(0.5)),
+                      P3<S>(S(2e7), 0, 0)};
+  const M model(ref);
+  feeler::VoxelGrid<S> grid({.leaf_size_m = S(1e-3)});
+  const auto big = grid.downsample(model.cloud(), feeler::Sphere<S>{.center = P3<S>::Zero(), .radius_m = S(1.5e7)});
+  CHECK(big.out_of_range == 2);  // 2e7 m is outside the sphere
+  CHECK(big.counts.outside == 1);
+  CHECK(big.counts.kept == 2);
+  REQUIRE(big.centroids.size() == 1);
+  CHECK(big.points_per_voxel[0] == 2);
+  const auto small = grid.downsample(model.cloud(), feeler::Sphere<S>{.center = P3<S>::Zero(), .radius_m = S(1)});
+  CHECK(small.out_of_range == 0);
+  CHECK(small.counts.outside == 3);
+  CHECK(small.counts.kept == 2);
+}

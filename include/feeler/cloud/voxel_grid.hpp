@@ -72,10 +72,15 @@ class VoxelGrid {
     detail::RegionScan<R, S> scan(region);
     if constexpr (detail::BlockCloud<C>) {
 #if FEELER_POINT_BLOCKS
+      // Inside a sphere well within the key range every key exists: skip the per-block check.
+      bool bounded = false;
+      if constexpr (std::same_as<R, Sphere<S>>) {
+        bounded = (region.center.cwiseAbs().maxCoeff() + region.radius_m) * inverse_leaf_ < S(1 << 30);
+      }
       detail::for_each_block(cloud, [&](std::size_t i0, const detail::PointBlock& b, unsigned lanes) FEELER_ALWAYS_INLINE {
         unsigned m = scan.inside(b, lanes);
         if (!m) return;
-        const detail::BlockKeys keys(b, inverse_leaf_);
+        const detail::BlockKeys keys(b, inverse_leaf_, bounded);
         if (m & ~keys.valid) out_of_range += static_cast<std::size_t>(std::popcount(m & ~keys.valid));
         m &= keys.valid;
         const typename Recent::BlockSlots slots(keys);

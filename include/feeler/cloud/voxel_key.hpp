@@ -53,13 +53,18 @@ struct BlockKeys {
   alignas(16) std::int32_t x[4], y[4], z[4];
   unsigned valid = 0;
 
-  BlockKeys(const PointBlock& b, float inverse_leaf) {
-    const __m128 inv = _mm_set1_ps(inverse_leaf), limit = _mm_set1_ps(2147483520.0f), sign = _mm_set1_ps(-0.0f);
+  /// in_range: the caller knows every lane's key is in range (a bounded region): no check.
+  BlockKeys(const PointBlock& b, float inverse_leaf, bool in_range = false) {
+    const __m128 inv = _mm_set1_ps(inverse_leaf);
     const __m128 vx = _mm_mul_ps(b.x, inv), vy = _mm_mul_ps(b.y, inv), vz = _mm_mul_ps(b.z, inv);
-    const __m128 in_range = _mm_and_ps(_mm_and_ps(_mm_cmplt_ps(_mm_andnot_ps(sign, vx), limit),
-                                                  _mm_cmplt_ps(_mm_andnot_ps(sign, vy), limit)),
-                                       _mm_cmplt_ps(_mm_andnot_ps(sign, vz), limit));
-    valid = mask_bits(in_range);
+    if (in_range) {
+      valid = 0xF;
+    } else {
+      const __m128 limit = _mm_set1_ps(2147483520.0f), sign = _mm_set1_ps(-0.0f);
+      valid = mask_bits(_mm_and_ps(_mm_and_ps(_mm_cmplt_ps(_mm_andnot_ps(sign, vx), limit),
+                                              _mm_cmplt_ps(_mm_andnot_ps(sign, vy), limit)),
+                                   _mm_cmplt_ps(_mm_andnot_ps(sign, vz), limit)));
+    }
     kx = floor_to_int(vx), ky = floor_to_int(vy), kz = floor_to_int(vz);
     _mm_store_si128(reinterpret_cast<__m128i*>(x), kx);
     _mm_store_si128(reinterpret_cast<__m128i*>(y), ky);
