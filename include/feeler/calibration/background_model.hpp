@@ -129,29 +129,9 @@ class BackgroundModel {
       voxels_ += masks_[e.index].set(bit);
     };
     detail::RegionScan<DepthLimit, S> scan(depth_limit());
-    if constexpr (detail::BlockCloud<C>) {
-#if FEELER_POINT_BLOCKS
-      detail::for_each_block(cloud, [&](std::size_t, const detail::PointBlock& b, unsigned lanes) FEELER_ALWAYS_INLINE {
-        unsigned m = scan.inside(b, lanes);
-        if (!m) return;
-        const detail::BlockKeys keys(b, inverse_leaf_);
-        if (m & ~keys.valid) out_of_range += static_cast<std::size_t>(std::popcount(m & ~keys.valid));
-        const BlockBricks bricks(keys);
-        for (m &= keys.valid; m; m &= m - 1) {
-          const int j = detail::lowest_lane(m);
-          mark(bricks.slots.slot[j], bricks.key(j), bricks.bit[j]);
-        }
-      });
-#endif
-    } else {
-      detail::for_each_point(cloud, [&](std::size_t, const Point3<S>& p) {
-        if (!scan.inside(p)) return;
-        const auto key = voxel_key(p, inverse_leaf_);
-        if (!key) return void(++out_of_range);
-        const VoxelKey brick = brick_of(*key);
-        mark(Bricks::slot(brick), brick, bit_of(*key));
-      });
-    }
+    for_each_voxel(cloud, scan, out_of_range,
+                   [&](std::uint32_t slot, const VoxelKey& brick, unsigned bit, std::size_t, const VoxelKey&)
+                       FEELER_ALWAYS_INLINE { mark(slot, brick, bit); });
     return {.input = feeler::size(cloud), .used = scan.counts(cloud).kept - out_of_range, .voxels = voxels_};
   }
 
@@ -197,29 +177,7 @@ class BackgroundModel {
       pending += !in_background;
     };
     detail::RegionScan<DepthLimit, S> scan(depth_limit());
-    if constexpr (detail::BlockCloud<C>) {
-#if FEELER_POINT_BLOCKS
-      detail::for_each_block(cloud, [&](std::size_t i0, const detail::PointBlock& b, unsigned lanes) FEELER_ALWAYS_INLINE {
-        unsigned m = scan.inside(b, lanes);
-        if (!m) return;
-        const detail::BlockKeys keys(b, inverse_leaf_);
-        if (m & ~keys.valid) out_of_range += static_cast<std::size_t>(std::popcount(m & ~keys.valid));
-        const BlockBricks bricks(keys);
-        for (m &= keys.valid; m; m &= m - 1) {
-          const int j = detail::lowest_lane(m);
-          visit(bricks.slots.slot[j], bricks.key(j), bricks.bit[j], i0 + static_cast<std::size_t>(j), keys.key(j));
-        }
-      });
-#endif
-    } else {
-      detail::for_each_point(cloud, [&](std::size_t i, const Point3<S>& p) {
-        if (!scan.inside(p)) return;
-        const auto key = voxel_key(p, inverse_leaf_);
-        if (!key) return void(++out_of_range);
-        const VoxelKey brick = brick_of(*key);
-        visit(Bricks::slot(brick), brick, bit_of(*key), i, *key);
-      });
-    }
+    for_each_voxel(cloud, scan, out_of_range, visit);
     const FilterCounts scanned = scan.counts(cloud);
     counts.non_finite = scanned.non_finite;
     counts.beyond_depth = scanned.outside;
@@ -369,6 +327,37 @@ class BackgroundModel {
           if (cached && cached->test(bit_of(n))) return true;
         }
     return false;
+  }
+
+  /// Calls f(slot, brick, bit, i, key) for every point i inside the depth filter whose voxel key
+  /// exists: its brick, the brick's cache slot and its bit in the brick. Four points at a time
+  /// where the cloud allows. Counts what scan cut, and the keys out of range.
+  template <PointCloud C, class F>
+  FEELER_ALWAYS_INLINE void for_each_voxel(const C& cloud, detail::RegionScan<DepthLimit, S>& scan,
+                                           std::size_t& out_of_range, F&& f) const {
+    if constexpr (detail::BlockCloud<C>) {
+#if FEELER_POINT_BLOCKS
+      detail::for_each_block(cloud, [&](std::size_t i0, const detail::PointBlock& b, unsigned lanes) FEELER_ALWAYS_INLINE {
+        unsigned m = scan.inside(b, lanes);
+        if (!m) return;
+        const detail::BlockKeys keys(b, inverse_leaf_);
+        if (m & ~keys.valid) out_of_range += static_cast<std::size_t>(std::popcount(m & ~keys.valid));
+        const BlockBricks bricks(keys);
+        for (m &= keys.valid; m; m &= m - 1) {
+          const int j = detail::lowest_lane(m);
+          f(bricks.slots.slot[j], bricks.key(j), bricks.bit[j], i0 + static_cast<std::size_t>(j), keys.key(j));
+        }
+      });
+#endif
+    } else {
+      detail::for_each_point(cloud, [&](std::size_t i, const Point3<S>& p) {
+        if (!scan.inside(p)) return;
+        const auto key = voxel_key(p, inverse_leaf_);
+        if (!key) return void(++out_of_range);
+        const VoxelKey brick = brick_of(*key);
+        f(Bricks::slot(brick), brick, bit_of(*key), i, *key);
+      });
+    }
   }
 
   Settings s_;
