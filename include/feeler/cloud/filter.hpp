@@ -137,6 +137,16 @@ class RegionScan {
   }
 #endif
 
+  /// Adds the counts of a scan over other points of the same cloud.
+  void merge(const RegionScan& o) {
+    kept_ += o.kept_, non_finite_ += o.non_finite_, outside_ += o.outside_;
+#if FEELER_POINT_BLOCKS
+    block_points_ += o.block_points_;
+    block_finite_ = _mm_add_epi32(block_finite_, o.block_finite_);
+    block_inside_ = _mm_add_epi32(block_inside_, o.block_inside_);
+#endif
+  }
+
   template <PointCloud C>
   FilterCounts counts(const C&) const {
     FilterCounts c{.input = kept_ + non_finite_ + outside_, .kept = kept_, .non_finite = non_finite_, .outside = outside_};
@@ -197,6 +207,17 @@ class RegionScan<Sphere<S>, S> {
     return mask_bits(in);
   }
 #endif
+
+  /// Adds the counts of a scan over other points of the same cloud.
+  void merge(const RegionScan& o) {
+    kept_ += o.kept_, outside_ += o.outside_, infinite_distance_ += o.infinite_distance_, rejected_ += o.rejected_;
+#if FEELER_POINT_BLOCKS
+    block_points_ += o.block_points_;
+    block_kept_ = _mm_add_epi32(block_kept_, o.block_kept_);
+    block_finite_distance_ = _mm_add_epi32(block_finite_distance_, o.block_finite_distance_);
+    block_max_distance_ = _mm_max_ps(block_max_distance_, o.block_max_distance_);
+#endif
+  }
 
   template <PointCloud C>
   FilterCounts counts(const C& cloud) const {

@@ -13,7 +13,7 @@
 
 #include "feeler/cloud/traits.hpp"
 
-#if (defined(__SSE2__) || defined(_M_X64)) && !defined(FEELER_DISABLE_SIMD)
+#if (defined(__x86_64__) || defined(_M_X64)) && !defined(FEELER_DISABLE_SIMD)
 #define FEELER_POINT_BLOCKS 1
 #include <emmintrin.h>
 #else
@@ -76,28 +76,52 @@ inline PointBlock load_partial(const unsigned char* p, std::size_t stride, std::
   return {_mm_load_ps(x), _mm_load_ps(y), _mm_load_ps(z)};
 }
 
-/// Calls f(i0, block, lanes) for the blocks of four points starting at i0 = 0, 4, 8, ..., in
-/// order; lanes holds the bits of the points that exist (0xF but for a last, partial block).
+/// Calls f(i0, block, lanes) for the blocks of four points starting at i0 = from, from + 4, ...,
+/// in order, while f returns true; lanes holds the bits of the points that exist (0xF but for a
+/// last, partial block). Returns where the next block would start (past the block f stopped at).
 /// Give f FEELER_ALWAYS_INLINE too: only when both are inlined into the caller does the caller's
 /// state (region, counters, constants) stay in registers; through a call per block it lives in
 /// memory (measured 2x slower).
 template <BlockCloud C, class F>
-FEELER_ALWAYS_INLINE inline void for_each_block(const C& cloud, F&& f) {
+FEELER_ALWAYS_INLINE inline std::size_t for_each_block_from(const C& cloud, std::size_t from, F&& f) {
   const std::size_t n = feeler::size(cloud), stride = cloud_traits_t<C>::stride_bytes(cloud);
-  if (n == 0) return;
   const auto* base = reinterpret_cast<const unsigned char*>(cloud_traits_t<C>::data(cloud));
-  std::size_t i = 0;
+  std::size_t i = from;
   if (stride == 3 * sizeof(float)) {  // reads exactly its 48 bytes
     const auto* p = reinterpret_cast<const float*>(base);
     for (; i + 8 <= n; i += 8) {  // two blocks per turn: half the loop overhead
-      f(i, load_packed(p + 3 * i), 0xFu);
-      f(i + 4, load_packed(p + 3 * i + 12), 0xFu);
+      if (!f(i, load_packed(p + 3 * i), 0xFu)) return i + 4;
+      if (!f(i + 4, load_packed(p + 3 * i + 12), 0xFu)) return i + 8;
     }
-    for (; i + 4 <= n; i += 4) f(i, load_packed(p + 3 * i), 0xFu);
+    for (; i + 4 <= n; i += 4) {
+      if (!f(i, load_packed(p + 3 * i), 0xFu)) return i + 4;
+    }
   } else {  // 16-byte loads: a fifth point must follow
-    for (; i + 4 < n; i += 4) f(i, load_strided(base + i * stride, stride), 0xFu);
+    for (; i + 4 < n; i += 4) {
+      if (!f(i, load_strided(base + i * stride, stride), 0xFu)) return i + 4;
+    }
   }
   if (i < n) f(i, load_partial(base + i * stride, stride, n - i), (1u << (n - i)) - 1);
+  return n;
+}
+
+/// for_each_block_from(cloud, 0, f) for an f that returns nothing: every block.
+template <BlockCloud C, class F>
+FEELER_ALWAYS_INLINE inline void for_each_block(const C& cloud, F&& f) {
+  for_each_block_from(cloud, 0, [&](std::size_t i0, const PointBlock& b, unsigned lanes) FEELER_ALWAYS_INLINE {
+    f(i0, b, lanes);
+    return true;
+  });
+}
+
+/// The block starting at point i0 (< size), as for_each_block_from loads it.
+template <BlockCloud C>
+PointBlock load_block(const C& cloud, std::size_t i0) {
+  const std::size_t n = feeler::size(cloud), stride = cloud_traits_t<C>::stride_bytes(cloud);
+  const auto* base = reinterpret_cast<const unsigned char*>(cloud_traits_t<C>::data(cloud));
+  if (stride == 3 * sizeof(float) && i0 + 4 <= n) return load_packed(reinterpret_cast<const float*>(base) + 3 * i0);
+  if (i0 + 4 < n) return load_strided(base + i0 * stride, stride);
+  return load_partial(base + i0 * stride, stride, n - i0);
 }
 
 inline unsigned mask_bits(__m128 m) { return static_cast<unsigned>(_mm_movemask_ps(m)); }
