@@ -122,6 +122,69 @@ TEST_CASE_TEMPLATE("VoxelGrid agrees with the map reference at every size around
   }
 }
 
+TEST_CASE_TEMPLATE("VoxelGrid agrees with the map reference over runs of blocks in and out of reach, around voxel 0", M,
+                   FEELER_ALL_CLOUD_MODELS) {
+  // Runs of 1 to 4 blocks inside, then outside (some NaN), at every alignment: the scan stops and
+  // resumes at each of a block pair's two positions. Inside points straddle 0 on x and y, exact
+  // negative voxel boundaries included, where truncated and floored indices differ.
+  using S = typename M::Scalar;
+  const S leaf = S(0.0625);
+  const feeler::Sphere<S> sphere{.center = P3<S>(0, 0, S(0.25)), .radius_m = S(0.5)};
+  feeler::VoxelGrid<S> grid({.leaf_size_m = leaf});
+  for (std::size_t n = 0; n <= 130; n += 1) {
+    CAPTURE(n);
+    Ref<S> ref;
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::size_t block = i / 4;
+      const bool in = (block * 7 + block / 3) % 5 < 2;
+      const S t = S(static_cast<int>(i % 9) - 4);
+      if (in)
+        ref.push_back(P3<S>(t * leaf / 2, S(static_cast<int>(i / 9 % 5) - 2) * S(0.02), S(0.25) + S(i % 4) * leaf / 4));
+      else if (i % 3 == 0)
+        ref.push_back(P3<S>(std::numeric_limits<S>::quiet_NaN(), 0, 0));
+      else
+        ref.push_back(P3<S>(S(3) + t, 0, S(0.25)));
+    }
+    const M model(ref);
+    const auto got = grid.downsample(model.cloud(), sphere);
+    const auto want = feeler::test::ref_voxels<S>(
+        ref, leaf, [&](const P3<S>& p) { return feeler::test::dist2(p, sphere.center) <= S(0.25); });
+    REQUIRE(got.centroids.size() == want.voxels.size());
+    std::size_t bad = 0;
+    for (std::size_t v = 0; v < want.voxels.size(); ++v) {
+      bad += !(grid.keys()[v].x == want.voxels[v].x && grid.keys()[v].y == want.voxels[v].y &&
+               grid.keys()[v].z == want.voxels[v].z && got.points_per_voxel[v] == want.voxels[v].n &&
+               feeler::test::close(got.centroids[v], want.voxels[v].centroid));
+    }
+    CHECK(bad == 0);
+    CHECK(got.counts.kept == want.kept);
+    CHECK(got.counts.non_finite == want.non_finite);
+    CHECK(got.counts.input == got.counts.kept + got.counts.non_finite + got.counts.outside + got.out_of_range);
+  }
+}
+
+TEST_CASE_TEMPLATE("VoxelGrid keeps apart voxels that share a recent-voxel cache slot", M, FEELER_ALL_CLOUD_MODELS) {
+  // Keys whose slots (x + 31 y + 127 z mod 512) agree, cycled within each block so that every
+  // lane evicts its neighbour's entry: z 512 apart; and x 31 apart against y 1 apart, with x 543.
+  using S = typename M::Scalar;
+  using Keys = std::vector<P3<S>>;
+  for (const Keys& same_slot :
+       {Keys{P3<S>(0, 0, 0), P3<S>(0, 0, 512)}, Keys{P3<S>(31, 0, 0), P3<S>(0, 1, 0), P3<S>(543, 0, 0)}}) {
+    Ref<S> ref;
+    for (std::size_t i = 0; i < 13; ++i) ref.push_back(same_slot[i % same_slot.size()] + P3<S>::Constant(S(0.5)));
+    const M model(ref);
+    feeler::VoxelGrid<S> grid({.leaf_size_m = S(1)});
+    const auto got = grid.downsample(model.cloud());
+    const auto want = feeler::test::ref_voxels<S>(ref, S(1), [](const P3<S>&) { return true; });
+    REQUIRE(got.centroids.size() == same_slot.size());
+    REQUIRE(want.voxels.size() == same_slot.size());
+    for (std::size_t v = 0; v < want.voxels.size(); ++v) {
+      CHECK(got.points_per_voxel[v] == want.voxels[v].n);
+      CHECK(got.centroids[v] == want.voxels[v].centroid);
+    }
+  }
+}
+
 TEST_CASE_TEMPLATE("VoxelGrid is exact with far more voxels than its recent-voxel cache, revisited out of order", M,
                    FEELER_ALL_CLOUD_MODELS) {
   using S = typename M::Scalar;

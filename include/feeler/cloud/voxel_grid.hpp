@@ -61,38 +61,25 @@ class VoxelGrid {
     // voxel as the last point": with about one change per four pixels it mispredicts too often.
     auto sum_of = [&](std::uint32_t slot, const VoxelKey& key) FEELER_ALWAYS_INLINE -> Sum& {
       typename Recent::Entry& e = recent_.at(slot);
-      if (!(e.key == key)) [[unlikely]] {
-        if (e.index != Recent::npos) sums_[e.index] += e.payload;
-        const auto [index, inserted] = table_.insert(key);
-        if (inserted) sums_.push_back({});
-        e = {key, index, {}};
-      }
+      if (!(e.key == key)) [[unlikely]] replace(e, key);
       return e.payload;
     };
     detail::RegionScan<R, S> scan(region);
     if constexpr (detail::BlockCloud<C>) {
 #if FEELER_POINT_BLOCKS
-      // Inside a sphere well within the key range every key exists: skip the per-block check.
-      bool bounded = false;
-      if constexpr (std::same_as<R, Sphere<S>>) {
-        bounded = (region.center.cwiseAbs().maxCoeff() + region.radius_m) * inverse_leaf_ < S(1 << 30);
+      // Two loops, each with the registers to itself: a lean scan up to a block with points
+      // inside, then (out of line) the voxel work up to a block without; a frame crosses the
+      // reach a few times per row. As one loop, the out-of-reach blocks measured 10% slower.
+      const std::size_t n = feeler::size(cloud);
+      for (std::size_t i = 0; i < n;) {
+        unsigned m = 0;
+        std::size_t at = 0;
+        i = detail::for_each_block_from(cloud, i, [&](std::size_t i0, const detail::PointBlock& b, unsigned lanes) FEELER_ALWAYS_INLINE {
+          m = scan.inside(b, lanes), at = i0;
+          return m == 0;
+        });
+        if (m) i = add_inside(cloud, region, at, m, scan, out_of_range);
       }
-      detail::for_each_block(cloud, [&](std::size_t i0, const detail::PointBlock& b, unsigned lanes) FEELER_ALWAYS_INLINE {
-        unsigned m = scan.inside(b, lanes);
-        if (!m) return;
-        const detail::BlockKeys keys(b, inverse_leaf_, bounded);
-        if (m & ~keys.valid) out_of_range += static_cast<std::size_t>(std::popcount(m & ~keys.valid));
-        m &= keys.valid;
-        const typename Recent::BlockSlots slots(keys);
-        if (m == 0xF) {  // the common case, unrolled: a loop over the bits mispredicts its exit
-          for (int j = 0; j < 4; ++j) sum_of(slots.slot[j], keys.key(j)).add(feeler::point(cloud, i0 + static_cast<std::size_t>(j)));
-          return;
-        }
-        for (; m; m &= m - 1) {
-          const int j = detail::lowest_lane(m);
-          sum_of(slots.slot[j], keys.key(j)).add(feeler::point(cloud, i0 + static_cast<std::size_t>(j)));
-        }
-      });
 #endif
     } else {
       const S inverse_leaf = inverse_leaf_;
@@ -115,7 +102,7 @@ class VoxelGrid {
       const Sum& s = sums_[v];
       const double inv = 1.0 / s.n;
       out.centroids[v] = Point3<S>(static_cast<S>(s.x * inv), static_cast<S>(s.y * inv), static_cast<S>(s.z * inv));
-      out.points_per_voxel[v] = s.n;
+      out.points_per_voxel[v] = static_cast<std::uint32_t>(s.n);
     }
   }
 
@@ -124,28 +111,96 @@ class VoxelGrid {
 
  private:
   struct alignas(16) Sum {
-    double x = 0, y = 0, z = 0;  // double: exact enough for any point count and coordinate
-    std::uint32_t n = 0;
+    // double: exact enough for any coordinate; the count too, as the pair (z, n) adds at once.
+    double x = 0, y = 0, z = 0, n = 0;
     Sum& operator+=(const Sum& o) {
       x += o.x, y += o.y, z += o.z, n += o.n;
       return *this;
     }
-    void add(const Point3<S>& p) {
+    void add(const Point3<S>& p) { add(p.data()); }
+    void add(const S* p) {
 #if FEELER_POINT_BLOCKS
-      if constexpr (std::same_as<S, float>) {  // x and y as one pair: fewer instructions per point
-        double xy;  // the two floats x, y as one 8-byte load
-        std::memcpy(&xy, p.data(), sizeof xy);
-        _mm_store_pd(&x, _mm_add_pd(_mm_load_pd(&x), _mm_cvtps_pd(_mm_castpd_ps(_mm_set_sd(xy)))));
-        z += p.z();
-        ++n;
+      if constexpr (std::same_as<S, float>) {
+        _mm_store_pd(&x, _mm_add_pd(_mm_load_pd(&x), xy_of(p)));
+        _mm_store_pd(&z, _mm_add_pd(_mm_load_pd(&z), zn_of(p)));
         return;
       }
 #endif
-      x += p.x(), y += p.y(), z += p.z(), ++n;
+      x += p[0], y += p[1], z += p[2], n += 1;
     }
+#if FEELER_POINT_BLOCKS
+    static __m128d xy_of(const float* p) {  // the two floats x, y as one 8-byte load
+      double xy;
+      std::memcpy(&xy, p, sizeof xy);
+      return _mm_cvtps_pd(_mm_castpd_ps(_mm_set_sd(xy)));
+    }
+    static __m128d zn_of(const float* p) { return _mm_set_pd(1.0, double{p[2]}); }
+#endif
   };
 
   using Recent = detail::RecentVoxels<Sum>;
+
+#if FEELER_POINT_BLOCKS
+  /// Adds the points of the block at `at` (its inside lanes: m, counted by the caller) and of
+  /// the blocks after it while they have points inside (counted into scan); returns where the
+  /// next block starts.
+  template <class C, class R>
+  [[gnu::noinline]] std::size_t add_inside(const C& cloud, const R& region, std::size_t at, unsigned m,
+                                           detail::RegionScan<R, S>& scan, std::size_t& out_of_range) {
+    // Inside a sphere well within the key range every key exists: skip the per-block check.
+    bool bounded = false;
+    if constexpr (std::same_as<R, Sphere<S>>) {
+      bounded = (region.center.cwiseAbs().maxCoeff() + region.radius_m) * inverse_leaf_ < S(1 << 30);
+    }
+    // Locals, not members or the caller's: they stay in registers across the rare miss call.
+    // Its own scan too, merged into the caller's at the end.
+    detail::RegionScan<R, S> local(region);
+    std::size_t local_out_of_range = 0;
+    typename Recent::Entry* const recent = recent_.entries();
+    const auto* const base = reinterpret_cast<const unsigned char*>(cloud_traits_t<C>::data(cloud));
+    const std::size_t stride = cloud_traits_t<C>::stride_bytes(cloud);
+    const float inverse_leaf = inverse_leaf_;
+    auto add_block = [&](std::size_t i0, const detail::PointBlock& b, unsigned m) FEELER_ALWAYS_INLINE {
+      const detail::BlockKeys keys(b, inverse_leaf, bounded);
+      if (m & ~keys.valid) local_out_of_range += static_cast<std::size_t>(std::popcount(m & ~keys.valid));
+      m &= keys.valid;
+      const typename Recent::BlockLookup lookup(recent, keys);
+      unsigned hits = lookup.hits_of(keys);
+      const unsigned char* const p = base + i0 * stride;
+      auto keep = [&](int j) FEELER_ALWAYS_INLINE {
+        typename Recent::Entry* const e = lookup.entry[j];
+        if (!((hits >> j) & 1)) [[unlikely]] {
+          replace(*e, keys.key(j));
+          hits = lookup.hits_of(keys);  // a later lane may share the entry: it holds key j now
+        }
+        e->payload.add(reinterpret_cast<const float*>(p + static_cast<std::size_t>(j) * stride));
+      };
+      if (m == 0xF) {  // the common case, unrolled: a loop over the bits mispredicts its exit
+        keep(0), keep(1), keep(2), keep(3);
+        return;
+      }
+      for (; m; m &= m - 1) keep(detail::lowest_lane(m));
+    };
+    add_block(at, detail::load_block(cloud, at), m);
+    const std::size_t next = detail::for_each_block_from(cloud, at + 4, [&](std::size_t i0, const detail::PointBlock& b, unsigned lanes) FEELER_ALWAYS_INLINE {
+      const unsigned inside = local.inside(b, lanes);
+      if (inside) add_block(i0, b, inside);
+      return inside != 0;
+    });
+    scan.merge(local);
+    out_of_range += local_out_of_range;
+    return next;
+  }
+#endif
+
+  /// A cache miss: the entry's sum moves to its voxel, and the entry takes `key` (found in or
+  /// added to the table). Out of line, so the hot loop keeps its registers.
+  [[gnu::noinline]] void replace(typename Recent::Entry& e, VoxelKey key) {
+    if (e.index != Recent::npos) sums_[e.index] += e.payload;
+    const auto [index, inserted] = table_.insert(key);
+    if (inserted) sums_.push_back({});
+    Recent::assign(e, key, index);
+  }
 
   Settings settings_;
   S inverse_leaf_;

@@ -50,6 +50,9 @@ namespace detail {
 /// the lanes whose key exists.
 struct BlockKeys {
   __m128i kx, ky, kz;
+  /// The lanes truncated toward zero: the key but for negative non-integers, one step sooner
+  /// (a cache slot may hash these: it needs to be quick, not exact).
+  __m128i tx, ty, tz;
   alignas(16) std::int32_t x[4], y[4], z[4];
   unsigned valid = 0;
 
@@ -65,17 +68,16 @@ struct BlockKeys {
                                               _mm_cmplt_ps(_mm_andnot_ps(sign, vy), limit)),
                                    _mm_cmplt_ps(_mm_andnot_ps(sign, vz), limit)));
     }
-    kx = floor_to_int(vx), ky = floor_to_int(vy), kz = floor_to_int(vz);
+    tx = _mm_cvttps_epi32(vx), ty = _mm_cvttps_epi32(vy), tz = _mm_cvttps_epi32(vz);
+    kx = floor_to_int(vx, tx), ky = floor_to_int(vy, ty), kz = floor_to_int(vz, tz);
     _mm_store_si128(reinterpret_cast<__m128i*>(x), kx);
     _mm_store_si128(reinterpret_cast<__m128i*>(y), ky);
     _mm_store_si128(reinterpret_cast<__m128i*>(z), kz);
   }
   VoxelKey key(int j) const { return {x[j], y[j], z[j]}; }
 
-
  private:
-  static __m128i floor_to_int(__m128 v) {
-    const __m128i t = _mm_cvttps_epi32(v);  // toward zero; then one less where that rounded up
+  static __m128i floor_to_int(__m128 v, __m128i t) {  // t: v toward zero; one less where that rounded up
     return _mm_add_epi32(t, _mm_castps_si128(_mm_cmplt_ps(v, _mm_cvtepi32_ps(t))));
   }
 };
