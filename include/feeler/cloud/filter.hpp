@@ -114,7 +114,7 @@ class RegionScan {
 
 #if FEELER_POINT_BLOCKS
   /// Bits of the lanes (of those in `lanes`) holding a finite point inside the region.
-  unsigned inside(const PointBlock& b, unsigned lanes) {
+  FEELER_ALWAYS_INLINE unsigned inside(const PointBlock& b, unsigned lanes) {
     if constexpr (std::same_as<S, float> && requires { _mm_movemask_ps(region_.contains(b)); }) {
       const __m128 zero = _mm_setzero_ps();  // x * 0 is 0 exactly for finite x, NaN otherwise
       const __m128 finite = _mm_and_ps(_mm_and_ps(_mm_cmpeq_ps(_mm_mul_ps(b.x, zero), zero),
@@ -195,7 +195,7 @@ class RegionScan<Sphere<S>, S> {
 
 #if FEELER_POINT_BLOCKS
   /// The same test on four lanes; padding lanes beyond `lanes` are NaN and land in no count.
-  unsigned inside(const PointBlock& b, unsigned lanes) requires std::same_as<S, float> {
+  FEELER_ALWAYS_INLINE unsigned inside(const PointBlock& b, unsigned lanes) requires std::same_as<S, float> {
     const __m128 dx = _mm_sub_ps(b.x, _mm_set1_ps(cx_)), dy = _mm_sub_ps(b.y, _mm_set1_ps(cy_)),
                  dz = _mm_sub_ps(b.z, _mm_set1_ps(cz_));
     const __m128 d2 = _mm_add_ps(_mm_add_ps(_mm_mul_ps(dx, dx), _mm_mul_ps(dy, dy)), _mm_mul_ps(dz, dz));

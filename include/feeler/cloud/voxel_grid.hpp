@@ -118,7 +118,7 @@ class VoxelGrid {
       return *this;
     }
     void add(const Point3<S>& p) { add(p.data()); }
-    void add(const S* p) {
+    FEELER_ALWAYS_INLINE void add(const S* p) {
 #if FEELER_POINT_BLOCKS
       if constexpr (std::same_as<S, float>) {
         _mm_store_pd(&x, _mm_add_pd(_mm_load_pd(&x), xy_of(p)));
@@ -129,12 +129,12 @@ class VoxelGrid {
       x += p[0], y += p[1], z += p[2], n += 1;
     }
 #if FEELER_POINT_BLOCKS
-    static __m128d xy_of(const float* p) {  // the two floats x, y as one 8-byte load
+    FEELER_ALWAYS_INLINE static __m128d xy_of(const float* p) {  // the two floats x, y as one 8-byte load
       double xy;
       std::memcpy(&xy, p, sizeof xy);
       return _mm_cvtps_pd(_mm_castpd_ps(_mm_set_sd(xy)));
     }
-    static __m128d zn_of(const float* p) { return _mm_set_pd(1.0, double{p[2]}); }
+    FEELER_ALWAYS_INLINE static __m128d zn_of(const float* p) { return _mm_set_pd(1.0, double{p[2]}); }
 #endif
   };
 

@@ -57,7 +57,7 @@ struct BlockKeys {
   unsigned valid = 0;
 
   /// in_range: the caller knows every lane's key is in range (a bounded region): no check.
-  BlockKeys(const PointBlock& b, float inverse_leaf, bool in_range = false) {
+  FEELER_ALWAYS_INLINE BlockKeys(const PointBlock& b, float inverse_leaf, bool in_range = false) {
     const __m128 inv = _mm_set1_ps(inverse_leaf);
     const __m128 vx = _mm_mul_ps(b.x, inv), vy = _mm_mul_ps(b.y, inv), vz = _mm_mul_ps(b.z, inv);
     if (in_range) {
@@ -77,7 +77,7 @@ struct BlockKeys {
   VoxelKey key(int j) const { return {x[j], y[j], z[j]}; }
 
  private:
-  static __m128i floor_to_int(__m128 v, __m128i t) {  // t: v toward zero; one less where that rounded up
+  FEELER_ALWAYS_INLINE static __m128i floor_to_int(__m128 v, __m128i t) {  // t: v toward zero; one less where that rounded up
     return _mm_add_epi32(t, _mm_castps_si128(_mm_cmplt_ps(v, _mm_cvtepi32_ps(t))));
   }
 };

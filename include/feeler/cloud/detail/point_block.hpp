@@ -42,7 +42,7 @@ struct PointBlock {
 inline int lowest_lane(unsigned mask) { return std::countr_zero(mask); }
 
 /// Points [i, i + 4) of 12-byte packed xyz: three loads and six shuffles (AoS to SoA).
-inline PointBlock load_packed(const float* p) {
+FEELER_ALWAYS_INLINE inline PointBlock load_packed(const float* p) {
   const __m128 a = _mm_loadu_ps(p), b = _mm_loadu_ps(p + 4), c = _mm_loadu_ps(p + 8);
   // a = x0 y0 z0 x1, b = y1 z1 x2 y2, c = z2 x3 y3 z3
   const __m128 b2b3c0c1 = _mm_shuffle_ps(b, c, _MM_SHUFFLE(1, 0, 3, 2));
@@ -55,7 +55,7 @@ inline PointBlock load_packed(const float* p) {
 
 /// Four points at `stride` bytes: 16-byte loads, valid while a fifth point follows (the load's
 /// last 4 bytes then fall inside it), and a 4x4 transpose.
-inline PointBlock load_strided(const unsigned char* p, std::size_t stride) {
+FEELER_ALWAYS_INLINE inline PointBlock load_strided(const unsigned char* p, std::size_t stride) {
   __m128 r0 = _mm_loadu_ps(reinterpret_cast<const float*>(p));
   __m128 r1 = _mm_loadu_ps(reinterpret_cast<const float*>(p + stride));
   __m128 r2 = _mm_loadu_ps(reinterpret_cast<const float*>(p + 2 * stride));

@@ -51,7 +51,7 @@ class RecentVoxels {
     // 8% faster on a cropped frame). Points of one voxel on both sides of an integer there
     // (only at exact integers, or in voxel -1 against 0) may use two entries; each holds the
     // full key and flushes to the same voxel, so only the hit rate changes.
-    BlockLookup(Entry* entries, const BlockKeys& k) {
+    FEELER_ALWAYS_INLINE BlockLookup(Entry* entries, const BlockKeys& k) {
       static_assert(offsetof(Entry, index) == sizeof(VoxelKey), "key and index make one 16-byte row");
       const __m128i s = slots(k.tx, k.ty, k.tz);
       // Two slots per 64-bit move: SSE2 has no single-lane extract.
@@ -62,7 +62,7 @@ class RecentVoxels {
     }
     /// Bit j: entry[j] holds lane j's key. Each entry's key and index are one 16-byte row;
     /// transposed, the rows become x, y, z lanes to compare with the block's keys.
-    unsigned hits_of(const BlockKeys& k) const {
+    FEELER_ALWAYS_INLINE unsigned hits_of(const BlockKeys& k) const {
       auto row = [&](int j) { return _mm_loadu_si128(reinterpret_cast<const __m128i*>(entry[j])); };
       const __m128i r0 = row(0), r1 = row(1), r2 = row(2), r3 = row(3);
       const __m128i x0x1y0y1 = _mm_unpacklo_epi32(r0, r1), x2x3y2y3 = _mm_unpacklo_epi32(r2, r3);
@@ -76,7 +76,7 @@ class RecentVoxels {
 #endif
 
 #if FEELER_POINT_BLOCKS
-  static __m128i slots(__m128i kx, __m128i ky, __m128i kz) {
+  FEELER_ALWAYS_INLINE static __m128i slots(__m128i kx, __m128i ky, __m128i kz) {
     const __m128i y31 = _mm_sub_epi32(_mm_slli_epi32(ky, 5), ky);
     const __m128i z127 = _mm_sub_epi32(_mm_slli_epi32(kz, 7), kz);
     const __m128i h = _mm_add_epi32(_mm_add_epi32(kx, y31), z127);
