@@ -129,12 +129,17 @@ class VoxelGrid {
       x += p[0], y += p[1], z += p[2], n += 1;
     }
 #if FEELER_POINT_BLOCKS
+    // Copies, not dereferences: a strided cloud's points may sit at any byte offset.
     FEELER_ALWAYS_INLINE static __m128d xy_of(const float* p) {  // the two floats x, y as one 8-byte load
       double xy;
       std::memcpy(&xy, p, sizeof xy);
       return _mm_cvtps_pd(_mm_castpd_ps(_mm_set_sd(xy)));
     }
-    FEELER_ALWAYS_INLINE static __m128d zn_of(const float* p) { return _mm_set_pd(1.0, double{p[2]}); }
+    FEELER_ALWAYS_INLINE static __m128d zn_of(const float* p) {
+      float z;
+      std::memcpy(&z, p + 2, sizeof z);
+      return _mm_set_pd(1.0, double{z});
+    }
 #endif
   };
 
