@@ -50,8 +50,8 @@ namespace detail {
 /// the lanes whose key exists.
 struct BlockKeys {
   __m128i kx, ky, kz;
-  /// The lanes truncated toward zero: the key but for negative non-integers, one step sooner
-  /// (a cache slot may hash these: it needs to be quick, not exact).
+  /// The lanes truncated toward zero: the key except for negative non-integers (one more), and
+  /// ready one step before it, for a cache slot that needs to be quick, not exact.
   __m128i tx, ty, tz;
   alignas(16) std::int32_t x[4], y[4], z[4];
   unsigned valid = 0;

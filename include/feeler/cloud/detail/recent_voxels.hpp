@@ -35,6 +35,14 @@ class RecentVoxels {
 #if FEELER_POINT_BLOCKS
   /// slot() of each lane: 31 y = (y << 5) - y and 127 z = (z << 7) - z (SSE2 has no 32-bit
   /// multiply), with the same wrap-around as the unsigned scalar form.
+  FEELER_ALWAYS_INLINE static __m128i slots(__m128i kx, __m128i ky, __m128i kz) {
+    const __m128i y31 = _mm_sub_epi32(_mm_slli_epi32(ky, 5), ky);
+    const __m128i z127 = _mm_sub_epi32(_mm_slli_epi32(kz, 7), kz);
+    const __m128i h = _mm_add_epi32(_mm_add_epi32(kx, y31), z127);
+    return _mm_and_si128(h, _mm_set1_epi32(static_cast<int>(capacity - 1)));
+  }
+
+  /// slots() of a block's keys, as plain numbers.
   struct BlockSlots {
     alignas(16) std::uint32_t slot[4];
     explicit BlockSlots(const BlockKeys& k) : BlockSlots(k.kx, k.ky, k.kz) {}
@@ -73,15 +81,6 @@ class RecentVoxels {
       return mask_bits(_mm_castsi128_ps(same));
     }
   };
-#endif
-
-#if FEELER_POINT_BLOCKS
-  FEELER_ALWAYS_INLINE static __m128i slots(__m128i kx, __m128i ky, __m128i kz) {
-    const __m128i y31 = _mm_sub_epi32(_mm_slli_epi32(ky, 5), ky);
-    const __m128i z127 = _mm_sub_epi32(_mm_slli_epi32(kz, 7), kz);
-    const __m128i h = _mm_add_epi32(_mm_add_epi32(kx, y31), z127);
-    return _mm_and_si128(h, _mm_set1_epi32(static_cast<int>(capacity - 1)));
-  }
 #endif
 
   /// The entry for slot(key): it holds key when entry.key == key; otherwise the caller evicts it.
