@@ -31,6 +31,10 @@ target_include_directories(feeler INTERFACE
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(feeler INTERFACE Eigen3::Eigen nanoflann::nanoflann)
+if(FEELER_NANOFLANN_INCLUDE_DIR)
+  message(STATUS "feeler: nanoflann.hpp from ${FEELER_NANOFLANN_INCLUDE_DIR}")
+  target_include_directories(feeler BEFORE INTERFACE $<BUILD_INTERFACE:${FEELER_NANOFLANN_INCLUDE_DIR}>)
+endif()
 
 if(FEELER_BUILD_TESTS)
   enable_testing()

@@ -21,6 +21,15 @@ endforeach()
 feeler_add_doctest(test_cloud_scalar cloud/block_test.cpp cloud/filter_test.cpp cloud/voxel_test.cpp)
 target_compile_definitions(test_cloud_scalar PRIVATE FEELER_DISABLE_SIMD)
 
+# With FEELER_NANOFLANN_INCLUDE_DIR the kd-tree tests check that they really compiled against that copy.
+if(FEELER_NANOFLANN_INCLUDE_DIR)
+  file(STRINGS ${FEELER_NANOFLANN_INCLUDE_DIR}/nanoflann.hpp _nf REGEX "^#define NANOFLANN_VERSION 0x")
+  string(REGEX MATCH "0x[0-9A-Fa-f]+" _nf_version "${_nf}")
+  foreach(_t test_memory test_cloud)
+    target_compile_definitions(${_t} PRIVATE FEELER_EXPECTED_NANOFLANN_VERSION=${_nf_version})
+  endforeach()
+endif()
+
 if(FEELER_HEADER_TESTS)
   feeler_add_header_tests()
 endif()

@@ -131,3 +131,11 @@ TEST_CASE_TEMPLATE("radius_neighbor_counts validates the radius", S, float, doub
     CHECK_THROWS_WITH_AS(feeler::radius_neighbor_counts(ref, bad), doctest::Contains("radius_m"),
                          feeler::InvalidArgument);
 }
+
+TEST_CASE("the kd-tree engine was built against the nanoflann the build asked for") {
+#if defined(FEELER_EXPECTED_NANOFLANN_VERSION)
+  CHECK(feeler::nano::version == FEELER_EXPECTED_NANOFLANN_VERSION);
+#else
+  CHECK(feeler::nano::version >= 0x140u);
+#endif
+}

@@ -107,3 +107,11 @@ TEST_CASE_TEMPLATE("both indices agree with a full sort", M, WeightedL1, L1, L2)
   check_against_sort<M>(400, 56, 51);
   check_against_sort<M>(400, 4, 52);
 }
+
+TEST_CASE("the kd-tree index was built against the nanoflann the build asked for") {
+#if defined(FEELER_EXPECTED_NANOFLANN_VERSION)
+  CHECK(nano::version == FEELER_EXPECTED_NANOFLANN_VERSION);
+#else
+  CHECK(nano::version >= 0x140u);
+#endif
+}

@@ -6,9 +6,8 @@
 #include <cstring>
 #include <vector>
 
-#include <nanoflann.hpp>
-
 #include "feeler/cloud/traits.hpp"
+#include "feeler/core/nanoflann.hpp"
 
 namespace feeler {
 

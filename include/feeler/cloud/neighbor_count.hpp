@@ -24,6 +24,8 @@ struct NeighborCounts {
 namespace detail {
 template <class D>
 struct CountingResultSet {  // nanoflann's result-set interface, keeping only a count
+  using DistanceType = D;  // DistanceType, IndexType and sort(): what nanoflann >= 1.5 asks of a result set
+  using IndexType = std::uint32_t;
   D radius2;
   std::uint32_t count = 0;
   void init() { count = 0; }
@@ -34,6 +36,7 @@ struct CountingResultSet {  // nanoflann's result-set interface, keeping only a 
     return true;
   }
   D worstDist() const { return radius2; }
+  void sort() {}
 };
 }  // namespace detail
 
@@ -52,11 +55,10 @@ NeighborCounts radius_neighbor_counts_kdtree(const C& cloud, scalar_t<C> radius_
   // Index the finite subset only when there is something to skip: otherwise no copy at all.
   const bool all_finite = finite_points.counts.non_finite == 0;
   NanoflannAdaptor<C> adaptor(cloud, all_finite ? nullptr : &finite_points.indices);
-  KdTree3<C> tree(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(16));
-  tree.buildIndex();
+  const KdTree3<C> tree(3, adaptor, nano::tree_parameters(16));  // the constructor builds it
 
   detail::CountingResultSet<S> result{radius_m * radius_m};
-  const nanoflann::SearchParams params(32, 0, false);
+  const auto params = nano::search_parameters();
   for (std::uint32_t i : finite_points.indices) {
     const Point3<S> q = feeler::point(cloud, i);
     result.init();

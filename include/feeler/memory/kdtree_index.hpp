@@ -10,9 +10,8 @@
 #include <limits>
 #include <memory>
 
-#include <nanoflann.hpp>
-
 #include "feeler/core/check.hpp"
+#include "feeler/core/nanoflann.hpp"
 #include "feeler/memory/brute_force_index.hpp"
 #include "feeler/memory/detail/top_k.hpp"
 #include "feeler/memory/metric.hpp"
@@ -55,6 +54,8 @@ struct NanoflannMetric {
 /// nanoflann result set feeding a TopK: skips removed slots, and widens the pruning bound by a relative
 /// 1e-4 so rounding in nanoflann's incremental bounds never drops a record tied with the k-th.
 struct TreeResults {
+  using DistanceType = float;  // DistanceType, IndexType and sort(): what nanoflann >= 1.5 asks of a result set
+  using IndexType = std::uint32_t;
   TopK& top;
   const RecordStore& store;
   std::size_t skip_slot;
@@ -67,6 +68,7 @@ struct TreeResults {
     return true;
   }
   bool full() const { return top.full(); }
+  void sort() {}  // the TopK is kept sorted
 };
 
 }  // namespace detail
@@ -123,7 +125,7 @@ class KdTreeIndex {
     tree_->source.count = store.slots();
     generation_ = store.generation();
     tree_->kd = std::make_unique<KdTree>(store.dim(), tree_->source,
-                                         nanoflann::KDTreeSingleIndexAdaptorParams(settings_.leaf_max_size), metric_);
+                                         nano::tree_parameters(settings_.leaf_max_size), metric_);
     ++rebuilds_;
   }
 
@@ -133,7 +135,7 @@ class KdTreeIndex {
     if (top.k() == 0) return;
     if (indexed() > 0) {
       detail::TreeResults results{top, store, skip_slot};
-      tree_->kd->findNeighbors(results, query, nanoflann::SearchParams());
+      tree_->kd->findNeighbors(results, query, nano::search_parameters());
     }
     BruteForceIndex<M>::search_range(store, metric, query, top, indexed(), store.slots(), skip_slot);
   }
