@@ -2,6 +2,8 @@
 // ones or the ground; Fault outside the limits; it models the AntennaDriver concept.
 #include <doctest/doctest.h>
 
+#include <algorithm>
+
 #include <cmath>
 
 #include "feeler/sim/antenna.hpp"
@@ -93,15 +95,25 @@ TEST_CASE("tip geometry: forward kinematics through the mount, and a tip body in
 
 TEST_CASE("in scenes: probes at rigid parts block, probes into traversable objects reach") {
   for (ObjectKind kind : kAllObjectKinds) {
-    CAPTURE(to_string(kind));
+    CAPTURE(std::string(to_string(kind)));
     for (std::uint64_t seed : {1u, 2u}) {
       const Scene scene = make_scene(kind, seed);
       SimAntenna antenna(scene.world, scene.T_world_camera);
       const Eigen::Isometry3d T_antenna_world = (scene.T_world_camera * antenna.T_camera_antenna()).inverse();
       int blocked = 0, probes = 0;
+      const Eigen::Vector3d joint_W = scene.T_world_camera * antenna.T_camera_antenna().translation();
       for (const Body& b : scene.object.bodies) {
+        // The body's centre; else its centre at the joint's height (a tall pole); else a point 30% of the way
+        // from the part nearest the joint to the centre (a car): the first the antenna reaches.
         const Aabb box = bounds(b.shape);
-        const IkResult ik = antenna.kinematics().inverse(T_antenna_world * (0.5 * (box.min + box.max)));
+        const Eigen::Vector3d centre = 0.5 * (box.min + box.max);
+        const Eigen::Vector3d level(centre.x(), std::clamp(joint_W.y(), box.min.y(), box.max.y()), centre.z());
+        const Eigen::Vector3d near = joint_W.cwiseMax(box.min).cwiseMin(box.max);
+        IkResult ik;
+        for (const Eigen::Vector3d& target : {centre, level, Eigen::Vector3d(near + 0.3 * (centre - near))}) {
+          ik = antenna.kinematics().inverse(T_antenna_world * target);
+          if (ik.ok()) break;
+        }
         if (!ik.ok()) continue;
         ++probes;
         const MoveResult r = antenna.move_to(ik.target);

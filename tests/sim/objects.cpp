@@ -2,6 +2,7 @@
 // counts, ground truth consistent with materials, and every kind visible within the antenna's reach.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 
@@ -26,7 +27,7 @@ bool same_bodies(const SimObject& a, const SimObject& b) {
 
 TEST_CASE("generators are deterministic per seed and differ across seeds") {
   for (ObjectKind kind : kAllObjectKinds) {
-    CAPTURE(to_string(kind));
+    CAPTURE(std::string(to_string(kind)));
     CHECK(same_bodies(make_object(kind, 5), make_object(kind, 5)));
     std::set<double> widths;
     for (std::uint64_t seed = 0; seed < 6; ++seed) {
@@ -44,7 +45,7 @@ TEST_CASE("placement moves the object; materials match the ground truth") {
   const SimObject moved = make_object(ObjectKind::Rock, 3, {0.5, 1.0, 0});
   CHECK((moved.bounds().min - at0.bounds().min - Eigen::Vector3d(0.5, 0, 1.0)).norm() < 1e-9);
   for (ObjectKind kind : kAllObjectKinds) {
-    CAPTURE(to_string(kind));
+    CAPTURE(std::string(to_string(kind)));
     const SimObject obj = make_object(kind, 11);
     CHECK(obj.traversable == is_traversable(kind));
     CHECK(!obj.bodies.empty());
@@ -61,11 +62,23 @@ TEST_CASE("placement moves the object; materials match the ground truth") {
 TEST_CASE("scenes: the object stands within reach, optionally with a wall behind") {
   const SceneSettings defaults;
   for (ObjectKind kind : kAllObjectKinds) {
-    CAPTURE(to_string(kind));
+    CAPTURE(std::string(to_string(kind)));
     const Scene open = make_scene(kind, 4);
     const Aabb box = open.object.bounds();
-    CHECK(box.min.z() >= defaults.front_min_m - 1e-9);
-    CHECK(box.min.z() <= defaults.front_max_m + 1e-9);
+    if (static_cast<unsigned>(kind) < static_cast<unsigned>(ObjectKind::Fence)) {  // the paper's: nearest point
+      CHECK(box.min.z() >= defaults.front_min_m - 1e-9);
+      CHECK(box.min.z() <= defaults.front_max_m + 1e-9);
+    } else {  // met head-on: the surface straight ahead is at the drawn distance, a turned corner may be nearer
+      double ahead = 1e300;
+      for (double h : {0.05, 0.15, 0.3, 0.5})
+        for (double x : {-0.2, 0.0, 0.2})
+          for (const auto& b : open.object.bodies)
+            if (const auto t = intersect(Ray{{x, -h, 0}, {0, 0, 1}}, b.shape)) ahead = std::min(ahead, *t);
+      CHECK(ahead >= defaults.front_min_m - defaults.lateral_max_m - 1e-9);
+      // Up to 0.3 m more where the rays pass between sparse blades and leaves to the ones behind.
+      CHECK(ahead <= defaults.front_max_m + defaults.lateral_max_m + (is_traversable(kind) ? 0.3 : 1e-9));
+      CHECK(box.min.z() > 0);
+    }
     CHECK(open.world.bodies.size() == open.object.bodies.size() + 1);  // + ground
     CHECK(open.T_world_camera.translation().y() == doctest::Approx(-0.3));
     const Scene walled = make_scene(kind, 4, Backdrop::Wall);
@@ -77,7 +90,7 @@ TEST_CASE("scenes: the object stands within reach, optionally with a wall behind
 TEST_CASE("every kind renders a non-empty object within the antenna's reach") {
   const DepthCamera camera;
   for (ObjectKind kind : kAllObjectKinds) {
-    CAPTURE(to_string(kind));
+    CAPTURE(std::string(to_string(kind)));
     const Scene scene = make_scene(kind, 8);
     const SimAntenna antenna(scene.world, scene.T_world_camera);
     const auto cloud = camera.render(scene.world, scene.T_world_camera, 8);

@@ -72,7 +72,7 @@ TEST_CASE("obstacles beside or above the footprint do not stop the robot") {
 
 TEST_CASE("in scenes: stuck in rigid and dense objects, through sparse vegetation") {
   for (ObjectKind kind : kAllObjectKinds) {
-    CAPTURE(to_string(kind));
+    CAPTURE(std::string(to_string(kind)));
     for (std::uint64_t seed : {1u, 2u, 3u}) {
       const Scene scene = make_scene(kind, seed);
       SimRobot robot(scene.world);

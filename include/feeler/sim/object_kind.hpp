@@ -25,6 +25,13 @@ enum class ObjectKind : unsigned char {
   ShrubPatch,
   FlimsyCanes,
   Twigs,
+  // Beyond the paper: what labelled road and off-road LiDAR data sets hold (the descriptor work)
+  Fence,       ///< posts and rails or pickets (rigid)
+  CarBody,     ///< a parked car (rigid)
+  Pole,        ///< a post or lamp pole (rigid)
+  Trunk,       ///< a tree trunk with its lowest branches (rigid)
+  Hedge,       ///< a trimmed hedge of leaves and thin twigs (bendable)
+  GrassPatch,  ///< tall grass over a couple of square metres (bendable)
 };
 
 inline constexpr std::array<ObjectKind, 9> kDataSet1 = {
@@ -34,7 +41,10 @@ inline constexpr std::array<ObjectKind, 9> kDataSet1 = {
 inline constexpr std::array<ObjectKind, 2> kDataSet2 = {ObjectKind::NovelTraversable, ObjectKind::NovelNonTraversable};
 inline constexpr std::array<ObjectKind, 3> kChangeDetection = {ObjectKind::ShrubPatch, ObjectKind::FlimsyCanes,
                                                                ObjectKind::Twigs};
-inline constexpr std::array<ObjectKind, 14> kAllObjectKinds = {ObjectKind::Wall,
+/// The kinds beyond the paper, for sensors and descriptors; traversable: hedge and grass patch.
+inline constexpr std::array<ObjectKind, 6> kExtraKinds = {ObjectKind::Fence, ObjectKind::CarBody, ObjectKind::Pole,
+                                                          ObjectKind::Trunk, ObjectKind::Hedge, ObjectKind::GrassPatch};
+inline constexpr std::array<ObjectKind, 20> kAllObjectKinds = {ObjectKind::Wall,
                                                                ObjectKind::Rock,
                                                                ObjectKind::BigPlant,
                                                                ObjectKind::Shrub,
@@ -47,7 +57,13 @@ inline constexpr std::array<ObjectKind, 14> kAllObjectKinds = {ObjectKind::Wall,
                                                                ObjectKind::NovelNonTraversable,
                                                                ObjectKind::ShrubPatch,
                                                                ObjectKind::FlimsyCanes,
-                                                               ObjectKind::Twigs};
+                                                               ObjectKind::Twigs,
+                                                               ObjectKind::Fence,
+                                                               ObjectKind::CarBody,
+                                                               ObjectKind::Pole,
+                                                               ObjectKind::Trunk,
+                                                               ObjectKind::Hedge,
+                                                               ObjectKind::GrassPatch};
 
 inline const char* to_string(ObjectKind k) {
   switch (k) {
@@ -79,6 +95,18 @@ inline const char* to_string(ObjectKind k) {
       return "B: flimsy canes";
     case ObjectKind::Twigs:
       return "C: twigs with thin leaves";
+    case ObjectKind::Fence:
+      return "fence";
+    case ObjectKind::CarBody:
+      return "car body";
+    case ObjectKind::Pole:
+      return "pole";
+    case ObjectKind::Trunk:
+      return "tree trunk";
+    case ObjectKind::Hedge:
+      return "hedge";
+    case ObjectKind::GrassPatch:
+      return "grass patch";
   }
   return "unknown";
 }
@@ -94,6 +122,8 @@ inline constexpr bool is_traversable(ObjectKind k) {
     case ObjectKind::NovelTraversable:
     case ObjectKind::ShrubPatch:
     case ObjectKind::Twigs:
+    case ObjectKind::Hedge:
+    case ObjectKind::GrassPatch:
       return true;
     default:
       return false;

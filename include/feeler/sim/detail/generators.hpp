@@ -164,6 +164,86 @@ inline void make_twigs(Builder& b) {
   }
 }
 
+// ---- beyond the paper (sizes from common road and off-road scenes; not in the paper) ----
+
+inline void make_fence(Builder& b) {
+  const double width = b.u(3.0, 5.0), height = b.u(1.0, 1.5), post_r = b.u(0.04, 0.06);
+  const int posts = static_cast<int>(std::ceil(width / b.u(1.5, 2.5))) + 1;
+  for (int i = 0; i < posts; ++i)
+    b.cylinder(at(-width / 2 + width * i / (posts - 1), 0, 0), upward(0, 0), height, post_r, Material::Rigid);
+  if (b.rng.chance(0.5)) {  // rails
+    const int rails = b.rng.integer(2, 3);
+    for (int r = 0; r < rails; ++r) {
+      const double h = height * (0.3 + 0.6 * r / std::max(1, rails - 1));
+      b.bodies.push_back({Box{at(0, h, post_r + 0.01), Eigen::Matrix3d::Identity(), {width / 2, 0.04, 0.01}}, Material::Rigid});
+    }
+  } else {  // pickets
+    const double pitch = b.u(0.11, 0.16);
+    for (double x = -width / 2; x < width / 2; x += pitch)
+      b.bodies.push_back({Box{at(x, 0.45 * height, post_r + 0.01), Eigen::Matrix3d::Identity(), {0.04, 0.45 * height, 0.01}},
+                          Material::Rigid});
+  }
+}
+
+inline void make_car_body(Builder& b) {
+  const double length = b.u(3.8, 4.6), width = b.u(1.7, 1.9), body_h = b.u(0.6, 0.8), clearance = b.u(0.18, 0.28);
+  // Side-on to the robot: the car's length along x.
+  b.bodies.push_back({Box{at(0, clearance + body_h / 2, width / 2), Eigen::Matrix3d::Identity(),
+                          {length / 2, body_h / 2, width / 2}},
+                      Material::Rigid});
+  b.bodies.push_back({Ellipsoid{at(b.u(-0.3, 0.1), clearance + body_h, width / 2), Eigen::Matrix3d::Identity(),
+                                {length * b.u(0.28, 0.34), b.u(0.4, 0.55), width * 0.45}},
+                      Material::Rigid});
+  for (double sx : {-1.0, 1.0})
+    for (double sz : {0.1, width - 0.1})
+      b.bodies.push_back({Cylinder{at(sx * length * 0.32, 0.31, sz), Eigen::Vector3d::UnitZ(), 0.31, 0.1}, Material::Rigid});
+}
+
+inline void make_pole(Builder& b) {
+  const double r = b.u(0.04, 0.12), h = b.u(2.0, 4.0);
+  b.cylinder(at(0, 0, 0), upward(b.u(0, 0.03), b.angle()), h, r, Material::Rigid);
+  if (b.rng.chance(0.4))  // a sign
+    b.bodies.push_back({Box{at(0, h * b.u(0.6, 0.85), -r - 0.02), Eigen::Matrix3d::Identity(), {0.3, 0.25, 0.01}},
+                        Material::Rigid});
+}
+
+inline void make_trunk(Builder& b) {
+  const double r = b.u(0.12, 0.35), h = b.u(2.0, 3.0);
+  const Eigen::Vector3d top = b.stem(at(0, 0, 0), upward(b.u(0, 0.08), b.angle()), h, r, Material::Rigid);
+  b.bodies.push_back({Ellipsoid{at(0, 0.05, 0), Eigen::Matrix3d::Identity(), {r * 1.5, 0.1, r * 1.5}}, Material::Rigid});
+  const int branches = b.rng.integer(2, 4);
+  for (int i = 0; i < branches; ++i) {
+    const Eigen::Vector3d from = at(0, 0, 0) + (top - at(0, 0, 0)) * b.u(0.55, 0.95);
+    b.stem(from, upward(b.u(0.6, 1.2), b.angle()), b.u(0.6, 1.2), r * b.u(0.2, 0.35), Material::Rigid);
+  }
+}
+
+inline void make_hedge(Builder& b) {
+  // Leaves fill the front of the hedge's volume more densely than its inside; thin twigs hold them.
+  const double width = b.u(1.5, 3.0), height = b.u(0.8, 1.4), depth = b.u(0.5, 0.9);
+  const int twigs = b.rng.integer(12, 20);
+  for (int i = 0; i < twigs; ++i)
+    b.stem(at(b.u(-width / 2, width / 2), 0, b.u(0.1, depth)), upward(b.u(0, 0.4), b.angle()), height * b.u(0.7, 1.0),
+           b.u(0.006, 0.012));
+  const int leaves = b.rng.integer(160, 180);
+  for (int i = 0; i < leaves; ++i) {
+    const double front = std::pow(b.u(0, 1), 2.0);  // most leaves near the front face
+    b.leaf(at(b.u(-width / 2, width / 2), b.u(0.05, height), front * depth), b.u(0.1, 0.18), b.u(0.06, 0.12), 0.006);
+  }
+}
+
+inline void make_grass_patch(Builder& b) {
+  const double w = b.u(1.0, 2.0), d = b.u(0.8, 1.6), height = b.u(0.15, 0.45);
+  const int blades = b.rng.integer(150, 200);
+  for (int i = 0; i < blades; ++i) {
+    const Eigen::Vector3d dir = upward(b.u(0.05, 0.6), b.angle());
+    const double len = height * b.u(0.6, 1.2);
+    const Eigen::Vector3d base = at(b.u(-w / 2, w / 2), 0, b.u(0, d));
+    b.bodies.push_back(
+        {Ellipsoid{base + dir * (0.5 * len), y_onto(dir), {b.u(0.004, 0.008), 0.5 * len, 0.002}}, Material::Bendable});
+  }
+}
+
 inline void generate(ObjectKind kind, Builder& b) {
   switch (kind) {
     case ObjectKind::Wall:
@@ -194,6 +274,18 @@ inline void generate(ObjectKind kind, Builder& b) {
       return make_flimsy_canes(b);
     case ObjectKind::Twigs:
       return make_twigs(b);
+    case ObjectKind::Fence:
+      return make_fence(b);
+    case ObjectKind::CarBody:
+      return make_car_body(b);
+    case ObjectKind::Pole:
+      return make_pole(b);
+    case ObjectKind::Trunk:
+      return make_trunk(b);
+    case ObjectKind::Hedge:
+      return make_hedge(b);
+    case ObjectKind::GrassPatch:
+      return make_grass_patch(b);
   }
 }
 
@@ -203,6 +295,9 @@ inline double yaw_jitter_rad(ObjectKind kind) {
   switch (kind) {
     case ObjectKind::Wall:
     case ObjectKind::HorizontalLogs:
+    case ObjectKind::Fence:
+    case ObjectKind::CarBody:
+    case ObjectKind::Hedge:
       return 0.3;
     case ObjectKind::VerticalLogs:
       return 0.5;

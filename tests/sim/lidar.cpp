@@ -1,0 +1,167 @@
+// The simulated spinning LiDAR and the degraded views, against geometry computed by hand.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <cstring>
+#include <numbers>
+#include <set>
+
+#include "feeler/sim/lidar.hpp"
+#include "feeler/sim/scene.hpp"
+#include "feeler/sim/views.hpp"
+
+using namespace feeler::sim;
+
+namespace {
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+// A wall 20 m wide and 30 m tall whose face is the plane z = distance of the sensor frame.
+World wall_at(double distance_m, double sensor_height_m) {
+  World w;
+  w.add(Body{Box{Eigen::Vector3d(0, -sensor_height_m, distance_m + 0.5), Eigen::Matrix3d::Identity(), {10, 15, 0.5}},
+             Material::Rigid});
+  return w;
+}
+}  // namespace
+
+TEST_CASE("a LiDAR ring hits a wall at the height its elevation angle gives: y = -range x tan(elevation)") {
+  for (const LidarSettings& preset : {LidarSettings::vlp16(), LidarSettings::hdl64e(), LidarSettings::os1_64()}) {
+    CAPTURE(preset.model);
+    LidarSettings s = preset;
+    s.range_noise_m = 0;
+    s.dropout = 0;
+    s.azimuth_min_deg = -10;
+    s.azimuth_max_deg = 10;
+    const double distance = 8.0;
+    const LidarScan scan = SpinningLidar(s).scan(wall_at(distance, 0), Eigen::Isometry3d::Identity(), 1);
+    const auto steps = static_cast<std::size_t>(std::floor(20.0 / s.azimuth_step_deg));
+    REQUIRE(scan.points.size() == steps * s.elevations_deg.size());  // every ray hits the wall
+    std::set<int> rings;
+    for (std::size_t i = 0; i < scan.points.size(); ++i) {
+      const auto& p = scan.points[i];
+      const double e = s.elevations_deg[scan.ring[i]] * kDeg;
+      const double azimuth = std::atan2(p.x(), p.z());
+      REQUIRE(p.z() == doctest::Approx(distance).epsilon(1e-6));
+      // On the plane z = d: x = d tan(azimuth), and the ray's vertical angle is its elevation.
+      REQUIRE(p.y() == doctest::Approx(-distance * std::tan(e) / std::cos(azimuth)).epsilon(1e-5));
+      REQUIRE(std::abs(azimuth) <= 10 * kDeg + 1e-9);
+      rings.insert(scan.ring[i]);
+    }
+    CHECK(rings.size() == s.elevations_deg.size());
+  }
+}
+
+TEST_CASE("LiDAR presets: ring counts and elevation ranges of the data sheets") {
+  const LidarSettings v = LidarSettings::vlp16(), h = LidarSettings::hdl64e(), o = LidarSettings::os1_64();
+  CHECK(v.elevations_deg.size() == 16);
+  CHECK(v.elevations_deg.front() == doctest::Approx(-15));
+  CHECK(v.elevations_deg.back() == doctest::Approx(15));
+  CHECK(v.elevations_deg[1] - v.elevations_deg[0] == doctest::Approx(2));
+  CHECK(h.elevations_deg.size() == 64);
+  CHECK(h.elevations_deg.front() == doctest::Approx(2.0));
+  CHECK(h.elevations_deg.back() == doctest::Approx(-24.33));
+  CHECK(o.elevations_deg.size() == 64);
+  CHECK(o.elevations_deg.front() - o.elevations_deg.back() == doctest::Approx(33.2));
+  LidarSettings bad = v;
+  bad.elevations_deg.push_back(95);
+  CHECK_THROWS_AS(SpinningLidar{bad}, feeler::InvalidArgument);
+  bad = v;
+  bad.dropout = 1;
+  CHECK_THROWS_AS(SpinningLidar{bad}, feeler::InvalidArgument);
+}
+
+TEST_CASE("LiDAR range noise and dropout follow their settings; the same seed gives the same scan") {
+  LidarSettings s = LidarSettings::vlp16();
+  s.azimuth_min_deg = -20;
+  s.azimuth_max_deg = 20;
+  s.range_noise_m = 0.03;
+  s.dropout = 0.2;
+  const World wall = wall_at(5.0, 0);
+  const LidarScan a = SpinningLidar(s).scan(wall, Eigen::Isometry3d::Identity(), 7);
+  const LidarScan b = SpinningLidar(s).scan(wall, Eigen::Isometry3d::Identity(), 7);
+  CHECK(a.points == b.points);
+  const double rays = std::floor(40.0 / s.azimuth_step_deg) * 16;
+  const double kept = static_cast<double>(a.points.size()) / rays;
+  CHECK(kept == doctest::Approx(0.8).epsilon(0.05));  // 3200 rays: 0.8 +- 0.007 (1 sigma)
+  // The range error along each ray: the point's distance against the wall's along that direction.
+  double sum = 0, sum2 = 0;
+  for (std::size_t i = 0; i < a.points.size(); ++i) {
+    const Eigen::Vector3d p = a.points[i].cast<double>();
+    const double err = p.norm() - 5.0 * p.norm() / p.z();
+    sum += err, sum2 += err * err;
+  }
+  const double n = static_cast<double>(a.points.size());
+  CHECK(std::abs(sum / n) < 0.003);
+  CHECK(std::sqrt(sum2 / n) == doctest::Approx(0.03).epsilon(0.08));
+}
+
+TEST_CASE("a LiDAR view: the object's returns only, in the levelled ground frame, enough of them") {
+  for (ObjectKind kind : {ObjectKind::Wall, ObjectKind::CarBody, ObjectKind::Pole, ObjectKind::Hedge}) {
+    CAPTURE(std::string(to_string(kind)));
+    const LidarView v = lidar_view(kind, 3, 0, LidarSettings::vlp16());
+    CHECK(v.segment.size() >= 20);
+    CHECK(v.ground_returns > 0);
+    CHECK(v.range_m >= 2.0);
+    CHECK(v.range_m <= 25.0);
+    const Aabb box = v.object.bounds();
+    for (const auto& p : v.segment) {
+      // The sensor is 1.7 m up: ground-frame heights lie within the object's, which stands on y = 0.
+      REQUIRE(-p.y() >= -0.05);
+      REQUIRE(-p.y() <= -box.min.y() + 0.1);
+    }
+    const LidarView again = lidar_view(kind, 3, 0, LidarSettings::vlp16());
+    CHECK(again.segment == v.segment);
+    CHECK(lidar_view(kind, 3, 1, LidarSettings::vlp16()).segment != v.segment);  // another approach
+  }
+}
+
+TEST_CASE("degraded Kinect views: subsampled, noisier, half occluded") {
+  const Scene scene = make_scene_view(ObjectKind::Rock, 2, 1);
+  const DepthCamera camera;
+  const feeler::Cloud<float> frame = camera.render(scene.world, scene.T_world_camera, 2);
+  const feeler::Cloud<float> quarter = subsample(frame, 640, 4);
+  REQUIRE(quarter.size() == 160 * 120);
+  const auto same = [](const Eigen::Vector3f& a, const Eigen::Vector3f& b) {  // NaN pixels included
+    return std::memcmp(a.data(), b.data(), sizeof(float) * 3) == 0;
+  };
+  for (int v = 0; v < 120; ++v)
+    for (int u = 0; u < 160; ++u) REQUIRE(same(quarter[static_cast<std::size_t>(v * 160 + u)], frame[static_cast<std::size_t>(4 * v * 640 + 4 * u)]));
+  CHECK_THROWS_AS(subsample(frame, 641, 2), feeler::InvalidArgument);
+
+  const DepthCamera::Settings noisy = with_noise({}, 2.0);
+  CHECK(noisy.noise_base_m == doctest::Approx(2 * DepthCamera::Settings{}.noise_base_m));
+  CHECK(DepthCamera(noisy).noise_sigma_m(1.5) == doctest::Approx(2 * camera.noise_sigma_m(1.5)));
+
+  feeler::Cloud<float> left = frame;
+  occlude_half(left, camera, scene.object, scene.T_world_camera, true);
+  const Aabb b = scene.object.bounds();
+  const Eigen::Vector3d c = 0.5 * (b.min + b.max) - scene.T_world_camera.translation();
+  const double u_c = 525 * c.x() / c.z() + 319.5;
+  std::size_t hidden = 0, kept_right = 0;
+  for (int v = 0; v < 480; ++v)
+    for (int u = 0; u < 640; ++u) {
+      const auto& p = left[static_cast<std::size_t>(v * 640 + u)];
+      if (u < u_c) REQUIRE(std::isnan(p.x()));
+      if (u >= u_c && std::isfinite(frame[static_cast<std::size_t>(v * 640 + u)].x())) {
+        REQUIRE(p == frame[static_cast<std::size_t>(v * 640 + u)]);
+        ++kept_right;
+      }
+      hidden += u < u_c;
+    }
+  CHECK(hidden > 0);
+  CHECK(kept_right > 0);
+}
+
+TEST_CASE("another view of an instance: the same object turned and moved, met head-on") {
+  const Scene a = make_scene_view(ObjectKind::CarBody, 5, 0), b = make_scene_view(ObjectKind::CarBody, 5, 1);
+  REQUIRE(a.object.bodies.size() == b.object.bodies.size());
+  CHECK(a.object.bounds().min.x() != b.object.bounds().min.x());
+  // Straight ahead of the camera, at 0.6-0.75 m (+ the lateral offset), stands the car.
+  for (const Scene* s : {&a, &b}) {
+    double ahead = 1e300;
+    for (const auto& body : s->object.bodies)
+      if (const auto t = intersect(Ray{{0, -0.3, 0}, {0, 0, 1}}, body.shape)) ahead = std::min(ahead, *t);
+    CHECK(ahead >= 0.55);
+    CHECK(ahead <= 0.8);
+  }
+}
