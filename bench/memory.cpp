@@ -59,9 +59,16 @@ double cpu_seconds() {
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
+// The line histogram's shape: four blocks of 14 values.
+DescriptorLayout layout() {
+  DescriptorLayout l{"bench", "v1", kDim, {}};
+  for (std::size_t b = 0; b < 4; ++b) l.blocks.push_back({std::string(1, 'b').append(std::to_string(b)), b * 14, 14, 0.25f, 0.1f});
+  return l;
+}
+
 template <class M>
 M metric() {
-  return M(kDim);
+  return M(layout());
 }
 
 void BM_StreamRead(benchmark::State& state) {
@@ -91,6 +98,7 @@ void BM_Recall(benchmark::State& state) {
   const Index<M>& index = *entry.first;
   const double build_s = entry.second;
   const auto qs = queries(clustered);
+  std::vector<Neighbor> neighbours;
   // Each iteration also streams the descriptors once, alternating which goes first, and both are timed on
   // this thread's CPU clock: on a shared machine the ratio then compares like with like.
   double recall_s = 0.0, read_s = 0.0;
@@ -103,9 +111,9 @@ void BM_Recall(benchmark::State& state) {
       read_s += cpu_seconds() - t;
       t = cpu_seconds();
     }
-    detail::TopK top(k);
-    index.search(st, m, qs[it++ % qs.size()].data(), top);
-    benchmark::DoNotOptimize(top.sorted().data());
+    neighbours.resize(k);
+    benchmark::DoNotOptimize(index.search(qs[it++ % qs.size()].data(), neighbours));
+    benchmark::DoNotOptimize(neighbours.data());
     const double recall_t = cpu_seconds() - t;
     recall_s += recall_t;
     if (!read_first) {
@@ -141,6 +149,7 @@ void sizes_tree(benchmark::internal::Benchmark* b) {
 
 BENCHMARK(BM_StreamRead)->Arg(100)->Arg(1000)->Arg(10000)->Arg(100000)->Arg(1000000)->MinTime(0.05);
 BENCHMARK(BM_Recall<WeightedL1, BruteForceIndex>)->Apply(sizes_brute)->UseManualTime()->MinTime(0.05);
+BENCHMARK(BM_Recall<ScaledL1, BruteForceIndex>)->Apply(sizes_brute)->UseManualTime()->MinTime(0.05);
 BENCHMARK(BM_Recall<L1, BruteForceIndex>)->Apply(sizes_brute)->UseManualTime()->MinTime(0.05);
 BENCHMARK(BM_Recall<L2, BruteForceIndex>)->Apply(sizes_brute)->UseManualTime()->MinTime(0.05);
 BENCHMARK(BM_Recall<WeightedL1, KdTreeIndex>)->Apply(sizes_tree)->UseManualTime()->MinTime(0.05);

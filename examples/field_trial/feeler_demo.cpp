@@ -73,7 +73,7 @@ struct Table1Row {
   bool correct = false;
 };
 
-std::vector<Table1Row> table1(Agent<>& agent, const std::vector<Encounter>& set1) {
+std::vector<Table1Row> table1(PaperAgent& agent, const std::vector<Encounter>& set1) {
   std::vector<Table1Row> rows;
   for (const Encounter& e : set1) {
     Table1Row r;
@@ -99,10 +99,8 @@ std::vector<Table1Row> table1(Agent<>& agent, const std::vector<Encounter>& set1
 }
 
 // ---------------------------------------------------------------- Fig. 7 / Table II helpers
-Memory<> memory_of(const std::vector<Encounter>& es, std::size_t k) {
-  Memory<>::Settings s;
-  s.k = k;
-  Memory<> m(s);
+PaperMemory<> memory_of(const std::vector<Encounter>& es, std::size_t k) {
+  PaperMemory<> m({.layout = LineHistogram<>().layout(), .k = k});
   for (std::size_t i = 0; i < es.size(); ++i) m.add(es[i].descriptor, es[i].truth(), double(i), Source::External);
   return m;
 }
@@ -146,7 +144,7 @@ struct Table3Row {
 
 Table3Row traverse(const sim::DepthCamera& camera, const char* name, ObjectKind kind, sim::Backdrop backdrop,
                    std::uint64_t seed, double step_m, int max_evaluations) {
-  Agent<> agent = make_agent(kNeverSkip, kAlpha);
+  PaperAgent agent = make_agent(kNeverSkip, kAlpha);
   Table3Row row;
   row.name = name;
   const Encounter e = encounter(agent, camera, kind, seed, backdrop);
@@ -229,7 +227,7 @@ int main(int argc, char** argv) {
                               .add("novel_encounters_each", Json::integer(novel_encounters))
                               .json(2));
 
-  Agent<> agent = make_agent(kNeverSkip, kAlpha);
+  PaperAgent agent = make_agent(kNeverSkip, kAlpha);
   std::vector<Encounter> set1;
   for (ObjectKind k : sim::kDataSet1) set1.push_back(encounter(agent, camera, k, S + 1 + std::uint64_t(k)));
 
@@ -272,14 +270,14 @@ int main(int argc, char** argv) {
 
   // ---------------- Fig. 7
   progress.begin("Fig. 7: leave-one-out on data set 1, k = 1 and k = 3");
-  const Memory<> m1 = memory_of(set1, 5);
+  const PaperMemory<> m1 = memory_of(set1, 5);
   const LeaveOneOut loo1 = leave_one_out(m1, 1), loo3 = leave_one_out(m1, 3);
   // Also with five approaches per object (45 samples): the paper's 9 samples make 1 sample = 11%.
   std::vector<Encounter> set1x5;
   for (int a = 0; a < (opt.quick ? 2 : 5); ++a)
     for (ObjectKind k : sim::kDataSet1)
       set1x5.push_back(encounter(agent, camera, k, S + 5000 + 100 * std::uint64_t(a) + std::uint64_t(k)));
-  const Memory<> m5 = memory_of(set1x5, 5);
+  const PaperMemory<> m5 = memory_of(set1x5, 5);
   const LeaveOneOut loo1x = leave_one_out(m5, 1), loo3x = leave_one_out(m5, 3);
   std::printf("\nFig. 7. Leave-one-out on data set 1 (paper / ours)\n");
   std::printf("  k = 1: accuracy 67%% / %.0f%%   confusion actual T: %d %d / %zu %zu   actual N: %d %d / %zu %zu\n",
@@ -306,7 +304,7 @@ int main(int argc, char** argv) {
 
   // ---------------- Fig. 9
   progress.begin("Fig. 9: learning the two novel objects (memory starts with data set 1)");
-  Agent<> learner = make_agent(kNeverSkip, kAlpha);
+  PaperAgent learner = make_agent(kNeverSkip, kAlpha);
   for (std::size_t i = 0; i < set1.size(); ++i)
     learner.memory.add(set1[i].descriptor, set1[i].truth(), 0, Source::External);
   std::vector<Fig9Point> fig9;
@@ -348,7 +346,7 @@ int main(int argc, char** argv) {
 
   // ---------------- Table II
   progress.begin("Table II: data set 1 from a memory of data set 2 only, k = 5");
-  const Memory<> m2 = memory_of(set2, 5);
+  const PaperMemory<> m2 = memory_of(set2, 5);
   std::printf("\nTable II. Data set 1 classified from data set 2 only, k = 5 (paper / ours)\n");
   std::printf("  object              traversable  confidence   classification\n");
   std::vector<Json> t2rows;
@@ -388,7 +386,7 @@ int main(int argc, char** argv) {
   std::vector<std::vector<double>> fig10(alphas.size());
   std::vector<double> fig10_conf;
   for (int n : sizes) {
-    Memory<> m = memory_of(set1, 5);
+    PaperMemory<> m = memory_of(set1, 5);
     for (int i = 0; i < n; ++i) m.add(set2[std::size_t(i)].descriptor, set2[std::size_t(i)].truth(), 1, Source::Probe);
     double conf = 0;
     std::vector<double> sum(alphas.size(), 0.0);

@@ -26,13 +26,16 @@ inline HapticPlanner<float>::Settings planner_settings(float alpha) {
   return p;
 }
 
-inline Agent<> make_agent(float skip_confidence, float alpha, std::size_t k = 5) {
+/// The paper's agent: line histogram, weighted L1 with similarity 1 - d, so its rows compare with the paper's.
+using PaperAgent = Agent<LineHistogram<>, PaperMemory<>>;
+
+inline PaperAgent make_agent(float skip_confidence, float alpha, std::size_t k = 5) {
   AgentSettings s;
   s.skip_confidence = skip_confidence;
   s.T_antenna_camera = T_antenna_camera();
-  Memory<>::Settings m;
-  m.k = k;
-  return Agent<>(s, {}, Memory<>(m), HapticPlanner<float>(planner_settings(alpha)));
+  const LineHistogram<> histogram;
+  return PaperAgent(s, histogram, PaperMemory<>({.layout = histogram.layout(), .k = k}),
+                    HapticPlanner<float>(planner_settings(alpha)));
 }
 
 /// One approach to one object: the scene, what the camera saw and what the agent made of it.
@@ -47,13 +50,13 @@ struct Encounter {
   Label truth() const { return traversable() ? Label::Traversable : Label::NotTraversable; }
 };
 
-inline Encounter encounter(Agent<>& agent, const sim::DepthCamera& camera, sim::ObjectKind kind, std::uint64_t seed,
+inline Encounter encounter(PaperAgent& agent, const sim::DepthCamera& camera, sim::ObjectKind kind, std::uint64_t seed,
                            sim::Backdrop backdrop = sim::Backdrop::Open) {
   Encounter e{kind, seed, sim::make_scene(kind, seed, backdrop), {}, {}, {}};
   e.frame = camera.render(e.scene.world, e.scene.T_world_camera, seed * 7919 + 1);
   e.object = agent.perceive(e.frame).centroids;
-  const auto d = agent.descriptor.compute(e.object);
-  e.descriptor.assign(d.values().begin(), d.values().end());
+  const auto d = agent.describe(e.object);
+  e.descriptor.assign(d.begin(), d.end());
   return e;
 }
 

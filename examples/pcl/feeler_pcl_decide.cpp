@@ -49,7 +49,7 @@ using Memory = feeler::PersistentMemory<>;  // the memory file is feeler's own j
 /// Opens an existing memory journal (opening a missing path would create an empty one).
 Memory open_memory(const std::string& path) {
   if (!std::filesystem::exists(path)) throw std::runtime_error("no memory file " + path);
-  return Memory::open(path, {.memory = {.dim = Histogram::kDimension}});
+  return Memory::open(path, {.memory = {.layout = Histogram().layout()}});
 }
 
 /// No arguments: what a robot would have learnt by probing data set 1 (paper Fig. 6), with the
@@ -57,7 +57,7 @@ Memory open_memory(const std::string& path) {
 void simulate(const std::string& frame_path, const std::string& memory_path) {
   const feeler::sim::DepthCamera camera;
   std::filesystem::remove(memory_path);  // start the demo memory afresh
-  Memory memory = Memory::open(memory_path, {.memory = {.dim = Histogram::kDimension}});
+  Memory memory = Memory::open(memory_path, {.memory = {.layout = Histogram().layout()}});
   double time_s = 0;
   for (const feeler::sim::ObjectKind kind : feeler::sim::kDataSet1) {
     for (std::uint64_t seed = 1; seed <= 3; ++seed) {

@@ -44,13 +44,20 @@ void run(const char* name, AgentT agent) {
 }  // namespace
 
 int main() {
-  // The paper's policies: line histogram, weighted L1, brute-force recall, unbounded memory.
-  run("default (weighted L1, brute force)", Agent<>(sim_settings(), {}, {}, sim_planner()));
+  const LineHistogram<> histogram;
+  const DescriptorLayout& layout = histogram.layout();
+  // The library's defaults: scaled weighted L1, similarity relative to the memory's spread, brute force.
+  run("default (scaled L1, brute force)", Agent<>(sim_settings(), histogram, Memory<>(layout), sim_planner()));
+  // The paper's memory: weighted L1 with similarity 1 - d.
+  run("paper memory (weighted L1, 1 - d)",
+      Agent<LineHistogram<>, PaperMemory<>>(sim_settings(), histogram, PaperMemory<>(layout), sim_planner()));
   // Another metric: one template argument.
-  run("L2 metric", Agent<LineHistogram<>, Memory<L2>>(sim_settings(), {}, {}, sim_planner()));
+  run("L2 metric", Agent<LineHistogram<>, Memory<L2>>(sim_settings(), histogram, Memory<L2>(layout), sim_planner()));
   // The kd-tree index: one template argument.
-  run("kd-tree index", Agent<LineHistogram<>, Memory<WeightedL1, KdTreeIndex>>(sim_settings(), {}, {}, sim_planner()));
-  // A bounded memory: one constructor argument (the oldest record of the larger label goes).
-  run("bounded memory (8 records)", Agent<>(sim_settings(), {}, Memory<>({.capacity = 8}), sim_planner()));
+  using KdMemory = Memory<ScaledL1, KdTreeIndex>;
+  run("kd-tree index", Agent<LineHistogram<>, KdMemory>(sim_settings(), histogram, KdMemory(layout), sim_planner()));
+  // A bounded memory: one setting (the oldest record of the larger label goes).
+  run("bounded memory (8 records)",
+      Agent<>(sim_settings(), histogram, Memory<>({.layout = layout, .capacity = 8}), sim_planner()));
   return 0;
 }

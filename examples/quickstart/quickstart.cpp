@@ -11,7 +11,7 @@ int main() {
   VoxelGrid<float> voxels({.leaf_size_m = 0.01f});                  // paper II.C: 1 cm
   const Sphere<float> reach{.center = {0, 0.1f, 0}, .radius_m = 1};  // what the antenna can touch
   LineHistogram<16, 14> histogram;                                   // paper II.C: 16 x 14 bins
-  Memory<> memory;                                                   // weighted L1, brute force, k = 5
+  Memory<> memory(histogram.layout());                               // k = 5 nearest, brute force
 
   auto describe = [&](sim::ObjectKind kind, std::uint64_t seed) {
     const sim::Scene scene = sim::make_scene(kind, seed);

@@ -4,11 +4,13 @@
 #include <array>
 #include <cstdio>
 
+#include <feeler/descriptor/line_histogram.hpp>
 #include <feeler/memory.hpp>
 
 #include "lesson.hpp"
 
-using Memory = feeler::Memory<>;  // the paper's weighted L1 metric, brute-force search
+using Memory = feeler::PaperMemory<>;  // the paper's weighted L1 metric and similarity 1 - d, brute-force search
+const feeler::DescriptorLayout kOneLine = feeler::LineHistogram<16, 1>().layout();  // N, W, P, rho of one line
 
 void show(const char* title, const feeler::Recall& r) {
   std::printf("%s -> %s, confidence %.3f (traversable sum %.3f, not traversable sum %.3f%s), novelty %.3f\n", title,
@@ -25,7 +27,7 @@ int main() {
 
   // One-line descriptors (N, W, P, rho) keep the arithmetic checkable by hand: with equal weights the
   // distance is the mean absolute difference, and similarity = 1 - distance. Real ones have 56 values.
-  Memory memory({.dim = 4});
+  Memory memory(kOneLine);
   const std::array<float, 4> bush_a{0.5f, 0.3f, 0.2f, 0.6f}, bush_b{0.6f, 0.3f, 0.2f, 0.5f};
   const std::array<float, 4> rock_a{0.1f, 0.9f, 0.9f, 1.0f}, rock_b{0.1f, 0.8f, 0.9f, 0.9f},
       rock_c{0.2f, 0.9f, 0.8f, 1.0f};
@@ -45,15 +47,15 @@ int main() {
 
   // A tie: two records equally far, one of each label. The rule picks NotTraversable, the safe side:
   // a wrong "not traversable" costs a detour, a wrong "traversable" can strand the robot.
-  Memory pair({.dim = 4});
+  Memory pair(kOneLine);
   pair.add(std::array<float, 4>{0.75f, 0.5f, 0.5f, 0.5f}, feeler::Label::Traversable, 0.0);
   pair.add(std::array<float, 4>{0.25f, 0.5f, 0.5f, 0.5f}, feeler::Label::NotTraversable, 0.0);
   const feeler::Recall tie = pair.recall(std::array<float, 4>{0.5f, 0.5f, 0.5f, 0.5f}, 2);
   std::printf("\n");
   show("tie, k = 2", tie);
 
-  // An empty memory knows nothing: Unknown, confidence 0, novelty 1. The robot must probe.
-  const feeler::Recall empty = Memory({.dim = 4}).recall(query, 3);
+  // An empty memory knows nothing: Unknown, confidence 0, novelty infinite. The robot must probe.
+  const feeler::Recall empty = Memory(kOneLine).recall(query, 3);
   std::printf("\n");
   show("empty memory", empty);
 

@@ -3,6 +3,7 @@
 
 #include "feeler/descriptor/bin_grid.hpp"
 #include "feeler/descriptor/counts.hpp"
+#include "feeler/descriptor/descriptor.hpp"
 #include "feeler/descriptor/dynamic_line_histogram.hpp"
 #include "feeler/descriptor/layout.hpp"
 #include "feeler/descriptor/line_histogram.hpp"

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "feeler/agent.hpp"
+#include "feeler/memory/journal_error.hpp"
 #include "feeler/sim.hpp"
 
 using namespace feeler;
@@ -36,7 +37,13 @@ HapticPlanner<float> sim_planner() {
   return HapticPlanner<float>(p);
 }
 
-Agent<> make_agent(float skip = 0.9f) { return Agent<>(sim_settings(skip), {}, Memory<>(), sim_planner()); }
+// The paper's agent (line histogram, weighted L1, similarity 1 - d): the workflow tests check the paper's
+// behaviour with the paper's confidence map.
+using PaperAgent = Agent<LineHistogram<>, PaperMemory<>>;
+PaperAgent make_agent(float skip = 0.9f) {
+  const LineHistogram<> histogram;
+  return PaperAgent(sim_settings(skip), histogram, PaperMemory<>(histogram.layout()), sim_planner());
+}
 
 struct Encounter {
   sim::ObjectKind kind;
@@ -64,7 +71,7 @@ struct Outcome {
   bool truth = false;
 };
 
-Outcome meet(Agent<>& agent, const sim::DepthCamera& camera, const Encounter& e, double time_s) {
+Outcome meet(PaperAgent& agent, const sim::DepthCamera& camera, const Encounter& e, double time_s) {
   const sim::Scene scene = sim::make_scene(e.kind, e.seed);
   const Cloud<float> frame = camera.render(scene.world, scene.T_world_camera, e.seed ^ 0x5eedULL);
   sim::SimAntenna antenna(scene.world, scene.T_world_camera);
@@ -95,7 +102,7 @@ struct CountingDriver {
 
 TEST_CASE("from an empty memory the agent learns data set 1 and probes less as it learns") {
   const auto camera = small_camera();
-  Agent<> agent = make_agent();
+  PaperAgent agent = make_agent();
   constexpr int kRounds = 6;
   const auto train = sequence(kRounds, 11);
   std::vector<double> moves(kRounds, 0.0), targets(kRounds, 0.0);
@@ -125,8 +132,7 @@ TEST_CASE("from an empty memory the agent learns data set 1 and probes less as i
       const sim::Scene scene = sim::make_scene(kind, 9000 + 10 * j + k);
       const Cloud<float> frame = camera.render(scene.world, scene.T_world_camera, 77 + j);
       const auto object = agent.perceive(frame);
-      const auto d = agent.descriptor.compute(object.centroids);
-      const Recall r = agent.memory.recall(d.values());
+      const Recall r = agent.memory.recall(agent.describe(object.centroids));
       const bool ok = (r.label == Label::Traversable) == scene.object.traversable;
       correct += ok;
       kind_correct[k] += ok;
@@ -141,7 +147,7 @@ TEST_CASE("from an empty memory the agent learns data set 1 and probes less as i
 
 TEST_CASE("a Fault never becomes a label and the memory does not learn from it") {
   const auto camera = small_camera();
-  Agent<> agent = make_agent(2.0f);  // never skip: every assessment probes
+  PaperAgent agent = make_agent(2.0f);  // never skip: every assessment probes
   const sim::Scene scene = sim::make_scene(sim::ObjectKind::Shrub, 5);
   const Cloud<float> frame = camera.render(scene.world, scene.T_world_camera, 5);
   for (int reached : {0, 1, 3}) {
@@ -176,7 +182,7 @@ TEST_CASE("a Fault never becomes a label and the memory does not learn from it")
 
 TEST_CASE("above the skip threshold the agent acts on memory without moving the antenna") {
   const auto camera = small_camera();
-  Agent<> agent = make_agent(0.0f);  // always skip once the memory has a label
+  PaperAgent agent = make_agent(0.0f);  // always skip once the memory has a label
   const sim::Scene scene = sim::make_scene(sim::ObjectKind::Rock, 3);
   const Cloud<float> frame = camera.render(scene.world, scene.T_world_camera, 3);
   sim::SimAntenna antenna(scene.world, scene.T_world_camera);
@@ -197,7 +203,7 @@ TEST_CASE("above the skip threshold the agent acts on memory without moving the 
 
 TEST_CASE("getting stuck corrects the encounter's record in place") {
   const auto camera = small_camera();
-  Agent<> agent = make_agent();
+  PaperAgent agent = make_agent();
   // Flimsy canes: the antenna passes (Traversable), the robot gets stuck (paper III.D, object B).
   const sim::Scene scene = sim::make_scene(sim::ObjectKind::FlimsyCanes, 21);
   const Cloud<float> frame = camera.render(scene.world, scene.T_world_camera, 21);
@@ -221,7 +227,7 @@ TEST_CASE("getting stuck corrects the encounter's record in place") {
 }
 
 TEST_CASE("no object in reach: a defined result, nothing learned, no motion") {
-  Agent<> agent = make_agent();
+  PaperAgent agent = make_agent();
   CountingDriver driver;
   Cloud<float> frame(100, Point3<float>(0, 0.29f, 0.5f));  // all ground
   frame.push_back(Point3<float>::Constant(std::numeric_limits<float>::quiet_NaN()));
@@ -237,7 +243,7 @@ TEST_CASE("no object in reach: a defined result, nothing learned, no motion") {
 
 TEST_CASE("the gist gate opens when the robot leaves a shrub for open space") {
   const auto camera = small_camera();
-  Agent<> agent = make_agent();
+  PaperAgent agent = make_agent();
   const sim::Scene scene = sim::make_scene(sim::ObjectKind::ShrubPatch, 4);
   sim::SimRobot robot(scene.world, {0, 0, 0}, {});
   agent.begin_traversal(camera.render(scene.world, robot.T_world_camera(), 1));
@@ -254,7 +260,7 @@ TEST_CASE("the gist gate opens when the robot leaves a shrub for open space") {
 TEST_CASE("the same seeds give the same decisions") {
   const auto camera = small_camera();
   auto run = [&] {
-    Agent<> agent = make_agent();
+    PaperAgent agent = make_agent();
     std::vector<std::pair<float, int>> out;
     for (const auto& e : sequence(2, 3)) {
       const Outcome o = meet(agent, camera, e, 0);
@@ -276,4 +282,67 @@ TEST_CASE("settings are validated with the field's name") {
   s = {};
   s.min_object_voxels = 0;
   CHECK_THROWS_WITH_AS(Agent<>{s}, doctest::Contains("min_object_voxels"), InvalidArgument);
+}
+
+TEST_CASE("the agent refuses a memory of another descriptor layout, naming both") {
+  const LineHistogram<> histogram;
+  const DescriptorLayout other = DescriptorLayout::plain(56);
+  CHECK_THROWS_WITH_AS((Agent<>(sim_settings(), histogram, Memory<>(other), sim_planner())),
+                       doctest::Contains("plain/v1[56]"), InvalidArgument);
+  CHECK_THROWS_WITH_AS((Agent<>(sim_settings(), histogram, Memory<>(other), sim_planner())),
+                       doctest::Contains("line_histogram/v1"), InvalidArgument);
+  CHECK_NOTHROW(Agent<>(sim_settings(), histogram));  // a fresh memory of the descriptor's own layout
+}
+
+namespace {
+// An AgentMemory whose store fails (a full disk, a failed sync): recalls work, adds throw.
+struct FailingMemory {
+  Memory<> inner;
+  const DescriptorLayout& layout() const { return inner.layout(); }
+  Recall recall(std::span<const float> d) const { return inner.recall(d); }
+  AddResult add(std::span<const float>, Label, double, Source) { throw JournalError("cannot write 'memory.journal': No space left on device"); }
+  void relabel(RecordId id, Label l, double t, Source s) { inner.relabel(id, l, t, s); }
+};
+static_assert(AgentMemory<FailingMemory>);
+}  // namespace
+
+TEST_CASE("a probe whose record cannot be stored keeps its label and says nothing was learned") {
+  const auto camera = small_camera();
+  const LineHistogram<> histogram;
+  Agent<LineHistogram<>, FailingMemory> agent(sim_settings(), histogram, FailingMemory{Memory<>(histogram.layout())},
+                                              sim_planner());
+  const sim::Scene scene = sim::make_scene(sim::ObjectKind::Rock, 3);
+  sim::SimAntenna antenna(scene.world, scene.T_world_camera);
+  const auto d = agent.assess(camera.render(scene.world, scene.T_world_camera, 3), antenna, 0);
+  CHECK(d.action == Action::Probed);
+  CHECK(d.label == Label::NotTraversable);  // the antenna was blocked: that stands
+  CHECK_FALSE(d.learned.has_value());
+  CHECK(d.learn_error.find("No space left") != std::string::npos);
+  CHECK(d.reason.find("nothing learned") != std::string::npos);
+}
+
+TEST_CASE("a novel object is probed whatever its vote") {
+  const auto camera = small_camera();
+  const LineHistogram<> histogram;
+  AgentSettings s = sim_settings(0.0f);  // skip on any confidence...
+  s.max_novelty = 3.0f;                  // ...unless the object is unlike what the memory holds
+  Agent<> agent(s, histogram, Memory<>(histogram.layout()), sim_planner());
+  for (std::uint64_t seed : {1u, 2u, 3u}) {  // three rocks
+    const sim::Scene rock = sim::make_scene(sim::ObjectKind::Rock, seed);
+    sim::SimAntenna antenna(rock.world, rock.T_world_camera);
+    agent.assess(camera.render(rock.world, rock.T_world_camera, seed), antenna, double(seed));
+  }
+  REQUIRE(agent.memory.size() >= 1);
+  const sim::Scene rock = sim::make_scene(sim::ObjectKind::Rock, 4);
+  CountingDriver driver;
+  const auto familiar = agent.assess(camera.render(rock.world, rock.T_world_camera, 4), driver, 5);
+  const sim::Scene plant = sim::make_scene(sim::ObjectKind::TallPlant, 5);
+  sim::SimAntenna antenna(plant.world, plant.T_world_camera);
+  const auto novel = agent.assess(camera.render(plant.world, plant.T_world_camera, 5), antenna, 6);
+  MESSAGE("novelty of another rock " << familiar.recall.novelty << ", of a tall plant " << novel.recall.novelty);
+  CHECK(novel.recall.novelty > familiar.recall.novelty);
+  CHECK(novel.recall.novelty > s.max_novelty);
+  CHECK(novel.action == Action::Probed);
+  CHECK(novel.reason.find("novel") != std::string::npos);
+  if (familiar.recall.novelty <= s.max_novelty) CHECK(familiar.action == Action::FromMemory);
 }

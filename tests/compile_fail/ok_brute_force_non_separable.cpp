@@ -9,6 +9,7 @@ struct MaxAbs {
   }
 };
 int main() {
-  feeler::Memory<MaxAbs> memory(feeler::Memory<MaxAbs>::Settings{.dim = 8}, MaxAbs{});
+  feeler::Memory<MaxAbs> memory(feeler::Memory<MaxAbs>::Settings{.layout = feeler::DescriptorLayout::plain(8)},
+                                MaxAbs{});
   return static_cast<int>(memory.size());
 }

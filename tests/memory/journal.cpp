@@ -1,6 +1,8 @@
 #include <doctest/doctest.h>
 
 #include <feeler/memory/detail/crc32.hpp>
+#include <feeler/memory/journal_v1.hpp>
+#include <feeler/memory/kdtree_index.hpp>
 #include <feeler/memory/persistent_memory.hpp>
 #include <string>
 #include <vector>
@@ -12,15 +14,25 @@ using PM = PersistentMemory<>;
 
 namespace {
 constexpr std::size_t kDim = 56;
-constexpr std::size_t kHeader = 128;
-constexpr std::size_t kAddFrame = 12 + 24 + 4 * kDim;  // frame overhead + fixed payload + floats
+// frame overhead + fixed payload + the two origins ("local", 1 + 5 bytes each) + floats
+constexpr std::size_t kAddFrame = 12 + 44 + 2 * 6 + 4 * kDim;
+
+DescriptorLayout layout_of(std::size_t dim) {
+  DescriptorLayout l{"journal_test", "v1", dim, {}};
+  for (std::size_t b = 0; b < 4; ++b) l.blocks.push_back({std::string(1, 'b').append(std::to_string(b)), b * dim / 4, dim / 4, 1.0f, 0.1f});
+  return l;
+}
 
 PM::Settings settings(std::size_t capacity = 0, FsyncPolicy fsync = FsyncPolicy::Never) {
   PM::Settings s;
+  s.memory.layout = layout_of(kDim);
   s.memory.capacity = capacity;
   s.journal.fsync = fsync;
   return s;
 }
+
+// The header's length, from its own field (bytes 12-15).
+std::size_t header_bytes(const std::vector<unsigned char>& b) { return detail::get_u32(b.data() + 12); }
 
 Label label_for(std::uint64_t id) { return id % 3 == 0 ? Label::NotTraversable : Label::Traversable; }
 
@@ -76,15 +88,61 @@ TEST_CASE("journal round trip: adds, relabels, removes, provenance") {
   CHECK(pm.memory().find(6)->provenance.source == Source::External);
   CHECK(pm.memory().find(6)->provenance.timestamp_s == 9.0);
   CHECK(pm.add(test::descriptor_for(11, kDim), Label::Traversable, 0.0).id == 11);
-  // The reloaded memory recalls like one built directly.
-  Memory<> direct;
+  // The reloaded memory recalls like one built directly from the same records (scales and spread are
+  // functions of the live records, so they come back with them).
+  Memory<> direct(layout_of(kDim));
   for (RecordId id : {1, 2, 3, 4, 5, 6, 8, 9, 10, 11}) {
     const auto r = pm.memory().find(id);
-    direct.restore(r->provenance, r->descriptor, r->label);
+    direct.add(r->descriptor, r->label, 0.0);
   }
   const auto q = test::descriptor_for(1000, kDim);
+  CHECK(pm.memory().spread() == direct.spread());
   CHECK(pm.recall(q).confidence == direct.recall(q).confidence);
   CHECK(pm.recall(q).label == direct.recall(q).label);
+  CHECK(pm.load_report().written.origin == "local");
+  CHECK(pm.load_report().written.metric == "scaled_l1");
+}
+
+TEST_CASE("a 37-value descriptor with values in [-5, 200] survives write and reopen with identical recall") {
+  test::TempDir dir;
+  const std::string path = dir.file("wide");
+  DescriptorLayout l{"wide", "v2", 37, {{"a", 0, 10, 1.0f, 3.0f}, {"b", 10, 27, 0.5f, 20.0f}}};
+  using KdPM = PersistentMemory<ScaledL1, KdTreeIndex>;
+  KdPM::Settings s;
+  s.memory.layout = l;
+  s.journal.fsync = FsyncPolicy::Never;
+  test::SplitMix g{37};
+  std::vector<std::vector<float>> queries;
+  std::vector<Recall> before;
+  auto wide = [&] {
+    std::vector<float> d(37);
+    for (float& v : d) v = -5.0f + 205.0f * g.uniformf();
+    return d;
+  };
+  {
+    KdPM pm = KdPM::open(path, s);
+    for (int i = 0; i < 300; ++i) pm.add(wide(), i % 3 ? Label::Traversable : Label::NotTraversable, i);
+    pm.remove(7, 400);
+    pm.relabel(9, Label::NotTraversable, 401);
+    for (int q = 0; q < 20; ++q) queries.push_back(wide()), before.push_back(pm.recall(queries.back()));
+  }
+  const KdPM pm = KdPM::open(path, s);
+  CHECK(pm.size() == 299);
+  for (std::size_t q = 0; q < queries.size(); ++q) {
+    const Recall after = pm.recall(queries[q]);
+    CHECK(after.label == before[q].label);
+    CHECK(after.confidence == before[q].confidence);
+    CHECK(after.spread == before[q].spread);
+    REQUIRE(after.neighbors.size() == before[q].neighbors.size());
+    for (std::size_t j = 0; j < after.neighbors.size(); ++j) CHECK(after.neighbors[j].id == before[q].neighbors[j].id);
+  }
+  // Another layout (or a version bump of this one) is refused, naming both.
+  DescriptorLayout other = l;
+  other.version = "v3";
+  KdPM::Settings s2 = s;
+  s2.memory.layout = other;
+  CHECK_THROWS_WITH_AS(KdPM::open(path, s2), doctest::Contains("wide/v2[37]"), JournalError);
+  CHECK_THROWS_WITH_AS(KdPM::open(path, s2), doctest::Contains("wide/v3[37]"), JournalError);
 }
 
 TEST_CASE("a bounded persistent memory replays its evictions and trims when the capacity shrinks") {
@@ -117,6 +175,7 @@ TEST_CASE("a torn final record is dropped, reported and cut off") {
   test::TempDir dir;
   const std::string path = make_journal(dir, 6);
   auto bytes = test::read_bytes(path);
+  const std::size_t kHeader = header_bytes(bytes);
   REQUIRE(bytes.size() == kHeader + 6 * kAddFrame);
   const std::size_t last = kHeader + 5 * kAddFrame;
 
@@ -156,6 +215,7 @@ TEST_CASE("damage before the end is an error naming the byte offset") {
   test::TempDir dir;
   const std::string path = make_journal(dir, 6);
   const auto good = test::read_bytes(path);
+  const std::size_t kHeader = header_bytes(good);
   const std::size_t third = kHeader + 2 * kAddFrame;
   auto expect_offset = [&](std::vector<unsigned char> bytes, std::uint64_t offset, const std::string& what) {
     test::write_bytes(path, bytes);
@@ -175,12 +235,26 @@ TEST_CASE("damage before the end is an error naming the byte offset") {
   b[third + 1] ^= 0x80;  // the length prefix
   expect_offset(b, third, "length");
   b = good;
-  b[third + 8] = 9;  // the type byte (CRC recomputed below so only the semantics are wrong)
-  {
-    const std::uint32_t crc = detail::crc32(b.data() + third + 8, 24 + 4 * kDim);
-    for (int i = 0; i < 4; ++i) b[third + 8 + 24 + 4 * kDim + i] = static_cast<unsigned char>(crc >> (8 * i));
-  }
+  const std::size_t payload = kAddFrame - 12;
+  auto recrc = [&](std::vector<unsigned char>& v) {  // so only the semantics are wrong
+    const std::uint32_t crc = detail::crc32(v.data() + third + 8, payload);
+    for (std::size_t i = 0; i < 4; ++i) v[third + 8 + payload + i] = static_cast<unsigned char>(crc >> (8 * i));
+  };
+  b[third + 8] = 9;  // the type byte
+  recrc(b);
   expect_offset(b, third, "type");
+  b = good;
+  b[third + 9] = 7;  // the label byte: out of the enum
+  recrc(b);
+  expect_offset(b, third, "label");
+  b = good;
+  b[third + 10] = 3;  // the source byte
+  recrc(b);
+  expect_offset(b, third, "source");
+  b = good;
+  b[third + 8 + 44] = 200;  // the record origin's length runs past the payload
+  recrc(b);
+  expect_offset(b, third, "origin length");
   b = good;
   b[20] ^= 0x01;  // header
   expect_offset(b, 0, "header");
@@ -188,22 +262,30 @@ TEST_CASE("damage before the end is an error naming the byte offset") {
   CHECK(test::read_bytes(path) == b);
 }
 
-TEST_CASE("a journal for another layout or metric, or not a journal, is refused") {
+TEST_CASE("a journal for another layout, metric, similarity or robot, or not a journal, is refused") {
   test::TempDir dir;
   const std::string path = make_journal(dir, 3);
   PM::Settings other = settings();
-  other.memory.dim = 48;
-  CHECK_THROWS_WITH_AS(PM::open(path, other), doctest::Contains("56-value descriptors"), JournalError);
-  CHECK_THROWS_WITH_AS(PersistentMemory<L1>::open(path, {}), doctest::Contains("metric 'weighted_l1'"), JournalError);
-  PM::Settings tagged = settings();
-  tagged.layout_tag = "feeler.line-histogram.v1:metric-major:N,W,P,rho";
-  CHECK_THROWS_WITH_AS(PM::open(path, tagged), doctest::Contains("tagged ''"), JournalError);
+  other.memory.layout = layout_of(48);
+  CHECK_THROWS_WITH_AS(PM::open(path, other), doctest::Contains("journal_test/v1[56]"), JournalError);
+  PersistentMemory<L1>::Settings l1;
+  l1.memory.layout = layout_of(kDim);
+  CHECK_THROWS_WITH_AS(PersistentMemory<L1>::open(path, l1), doctest::Contains("metric 'scaled_l1'"), JournalError);
+  PersistentMemory<ScaledL1, BruteForceIndex, OneMinusDistance>::Settings paper;
+  paper.memory.layout = layout_of(kDim);
+  CHECK_THROWS_WITH_AS((PersistentMemory<ScaledL1, BruteForceIndex, OneMinusDistance>::open(path, paper)),
+                       doctest::Contains("similarity 'exponential'"), JournalError);
+  PM::Settings robot = settings();
+  robot.origin = "rover-2";
+  CHECK_THROWS_WITH_AS(PM::open(path, robot), doctest::Contains("robot 'local'"), JournalError);
+  // Settings texts differ but are only reported: the weights a memory is opened with apply.
+  PM::Settings weights = settings();
   {
-    PM pm = PM::open(dir.file("tagged"), tagged);
-    pm.add(test::descriptor_for(1, kDim), Label::Traversable, 0.0);
+    ScaledL1 tuned(weights.memory.layout, {.weights = {1, 2, 3, 4}});
+    const PM pm = PM::open(path, weights, tuned);
+    CHECK(pm.size() == 3);
+    CHECK(pm.load_report().written.metric_settings.find("weights=0.25,0.25,0.25,0.25") == 0);
   }
-  CHECK(PM::open(dir.file("tagged"), tagged).size() == 1);
-  CHECK_THROWS_AS(PM::open(dir.file("tagged"), settings()), JournalError);
   test::write_bytes(dir.file("text"), std::vector<unsigned char>(200, 'x'));
   CHECK_THROWS_WITH_AS(PM::open(dir.file("text"), settings()), doctest::Contains("not a feeler memory journal"),
                        JournalError);
@@ -214,19 +296,20 @@ TEST_CASE("a journal for another layout or metric, or not a journal, is refused"
 TEST_CASE("a record that cannot be applied is an error at its offset") {
   test::TempDir dir;
   const std::string path = dir.file("j");
-  const JournalFormat format{kDim, 1, "weighted_l1"};
-  JournalWriter::create(path, format);
+  { PM::open(path, settings()); }  // a header as PersistentMemory writes it
   {
     JournalWriter w(detail::File::open_existing(path), kDim, {});
     const auto d = test::descriptor_for(1, kDim);
-    w.append(JournalEvent{.kind = JournalEvent::Kind::Add, .id = 1, .descriptor = d});
-    w.append(JournalEvent{.kind = JournalEvent::Kind::Relabel, .id = 99, .label = Label::Traversable});
+    const EventTime t{0, 0, "local"};
+    w.append(JournalEvent{.kind = JournalEvent::Kind::Add, .id = 1, .origin = "local", .time = t, .descriptor = d});
+    w.append(JournalEvent{
+        .kind = JournalEvent::Kind::Relabel, .id = 99, .label = Label::Traversable, .origin = "local", .time = t});
   }
   try {
     PM::open(path, settings());
     FAIL("replayed a relabel of a missing record");
   } catch (const JournalError& e) {
-    CHECK(e.offset() == kHeader + kAddFrame);
+    CHECK(e.offset() == header_bytes(test::read_bytes(path)) + kAddFrame);
     CHECK(std::string(e.what()).find("no record with id 99") != std::string::npos);
   }
 }
@@ -255,4 +338,70 @@ TEST_CASE("compaction rewrites live records only and keeps ids retired") {
   }
   check_record(pm, 31);
   CHECK(pm.add(test::descriptor_for(32, kDim), Label::Traversable, 0.0).id == 32);  // 20..30 never reused
+}
+
+namespace {
+// Format 1 as feeler 0.x wrote it (independent of the library's code): 128-byte header, then frames of
+// u32 length, u32 crc(length), payload (u8 kind, u8 label, u8 source, u8 0, u32 relabels, u64 id, f64 time,
+// dim floats for an add), u32 crc(payload).
+struct V1Writer {
+  std::vector<unsigned char> bytes;
+  void u32(std::uint32_t v) {
+    for (int i = 0; i < 4; ++i) bytes.push_back(static_cast<unsigned char>(v >> (8 * i)));
+  }
+  explicit V1Writer(std::size_t dim) {
+    for (char c : std::string("FEELERMJ")) bytes.push_back(static_cast<unsigned char>(c));
+    u32(1), u32(static_cast<std::uint32_t>(dim)), u32(1), u32(0);
+    const std::string metric = "scaled_l1";
+    for (std::size_t i = 0; i < 96; ++i) bytes.push_back(i < metric.size() ? static_cast<unsigned char>(metric[i]) : 0);
+    u32(detail::crc32(bytes.data(), 120)), u32(0);
+  }
+  void frame(unsigned kind, RecordId id, Label l, double t, const std::vector<float>& d) {
+    std::vector<unsigned char> p{static_cast<unsigned char>(kind), static_cast<unsigned char>(l), 0, 0, 0, 0, 0, 0};
+    for (int i = 0; i < 8; ++i) p.push_back(static_cast<unsigned char>(id >> (8 * i)));
+    std::uint64_t tb;
+    std::memcpy(&tb, &t, 8);
+    for (int i = 0; i < 8; ++i) p.push_back(static_cast<unsigned char>(tb >> (8 * i)));
+    for (float v : d) {
+      std::uint32_t x;
+      std::memcpy(&x, &v, 4);
+      for (int i = 0; i < 4; ++i) p.push_back(static_cast<unsigned char>(x >> (8 * i)));
+    }
+    const std::size_t at = bytes.size();
+    u32(static_cast<std::uint32_t>(p.size()));
+    u32(detail::crc32(bytes.data() + at, 4));
+    bytes.insert(bytes.end(), p.begin(), p.end());
+    u32(detail::crc32(p.data(), p.size()));
+  }
+};
+}  // namespace
+
+TEST_CASE("a format 1 journal is refused with a clear message and converted once on request") {
+  test::TempDir dir;
+  const std::string path = dir.file("old.journal");
+  V1Writer v1(kDim);
+  for (RecordId id = 1; id <= 4; ++id) v1.frame(1, id, label_for(id), 10.0 * id, test::descriptor_for(id, kDim));
+  v1.frame(2, 2, Label::NotTraversable, 50.0, {});  // relabel
+  v1.frame(3, 3, Label::NotTraversable, 60.0, {});  // remove
+  test::write_bytes(path, v1.bytes);
+  CHECK_THROWS_WITH_AS(PM::open(path, settings()), doctest::Contains("format 1"), JournalError);
+  CHECK(test::read_bytes(path) == v1.bytes);  // refused, untouched
+
+  const JournalFormat format{kDim, layout_of(kDim).id(), "scaled_l1", "", "exponential", "", "local"};
+  const JournalMigration m = migrate_journal_v1(path, format);
+  CHECK(m.events == 6);
+  CHECK_FALSE(m.dropped_torn_tail);
+  CHECK(test::read_bytes(m.original) == v1.bytes);  // the original is kept
+  const PM pm = PM::open(path, settings());
+  CHECK(pm.size() == 3);
+  check_record(pm, 1);
+  check_record(pm, 2);
+  CHECK(pm.memory().find(2)->label == Label::NotTraversable);
+  CHECK(pm.memory().find(2)->provenance.relabels == 1);
+  CHECK(pm.memory().find(4)->provenance.timestamp_s == 40.0);
+  CHECK_FALSE(pm.memory().find(3));
+  CHECK_THROWS_AS(migrate_journal_v1(path, format), JournalError);  // format 2 now: not converted twice
+  JournalFormat wrong = format;
+  wrong.dimension = 8;
+  CHECK_THROWS_AS(migrate_journal_v1(m.original, wrong), JournalError);
 }

@@ -21,6 +21,7 @@ Label label_for(std::uint64_t id) { return id % 5 < 2 ? Label::NotTraversable : 
 
 PM::Settings settings_for(int round) {
   PM::Settings s;
+  s.memory.layout = DescriptorLayout::plain(kDim);
   s.journal.fsync = round % 4 == 0   ? FsyncPolicy::EveryRecord
                     : round % 4 == 1 ? FsyncPolicy::EveryN
                                      : FsyncPolicy::Never;

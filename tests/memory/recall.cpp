@@ -1,15 +1,18 @@
 #include <doctest/doctest.h>
 
+#include <cmath>
 #include <feeler/memory/memory.hpp>
+#include <limits>
 #include <vector>
 
 using namespace feeler;
 
 namespace {
-// dim 4 (one line) with L1: d = mean |a - b|; constant vectors make d the difference of the constants.
+// dim 4 with L1 and the paper's similarity 1 - d: d = mean |a - b|; constant vectors make d the difference of
+// the constants.
 std::vector<float> c4(float v) { return std::vector<float>(4, v); }
-using Mem = Memory<L1>;
-Mem::Settings four{.dim = 4};
+using Mem = Memory<L1, BruteForceIndex, OneMinusDistance>;
+const Mem::Settings four{.layout = DescriptorLayout::plain(4)};
 }  // namespace
 
 TEST_CASE("empty memory answers Unknown with confidence 0") {
@@ -18,7 +21,7 @@ TEST_CASE("empty memory answers Unknown with confidence 0") {
   CHECK(r.label == Label::Unknown);
   CHECK(r.confidence == 0.0f);
   CHECK(r.neighbors.empty());
-  CHECK(r.novelty == 1.0f);
+  CHECK(std::isinf(r.novelty));
 }
 
 TEST_CASE("paper vote: summed similarities per label, hand-computed") {
@@ -31,7 +34,10 @@ TEST_CASE("paper vote: summed similarities per label, hand-computed") {
   const Recall r1 = m.recall(q, 1);
   CHECK(r1.label == Label::Traversable);
   CHECK(r1.confidence == 0.875f);
-  CHECK(r1.novelty == 0.125f);
+  // Spread: nearest-neighbour distances 0.125 (a), 0.125 (b), 0.125 (c): median 0.125; novelty = 0.125 / 0.125.
+  CHECK(m.spread() == 0.125f);
+  CHECK(r1.spread == 0.125f);
+  CHECK(r1.novelty == 1.0f);
   REQUIRE(r1.neighbors.size() == 1);
   CHECK(r1.neighbors[0].id == a);
 
@@ -75,7 +81,7 @@ TEST_CASE("relabel keeps the id and changes the vote") {
   const RecordId id = m.add(c4(0.5f), Label::Traversable, 1.0).id;
   m.add(c4(1.0f), Label::Traversable, 2.0);
   CHECK(m.recall(c4(0.5f), 1).label == Label::Traversable);
-  m.relabel(id, Label::NotTraversable);
+  m.relabel(id, Label::NotTraversable, 3.0);
   const Recall r = m.recall(c4(0.5f), 1);
   CHECK(r.label == Label::NotTraversable);
   CHECK(r.neighbors[0].id == id);
@@ -83,25 +89,37 @@ TEST_CASE("relabel keeps the id and changes the vote") {
   CHECK(m.count(Label::Traversable) == 1);
   CHECK(m.find(id)->provenance.relabels == 1);
   CHECK(m.find(id)->provenance.timestamp_s == 1.0);
-  CHECK_THROWS_AS(m.relabel(999, Label::Traversable), InvalidArgument);
-  CHECK_THROWS_AS(m.relabel(id, Label::Unknown), InvalidArgument);
+  CHECK_THROWS_AS(m.relabel(999, Label::Traversable, 4.0), InvalidArgument);
+  CHECK_THROWS_AS(m.relabel(id, Label::Unknown, 4.0), InvalidArgument);
+  CHECK_THROWS_AS(m.relabel(id, static_cast<Label>(7), 4.0), InvalidArgument);
 }
 
 TEST_CASE("bad input is refused") {
   Mem m(four);
   CHECK_THROWS_AS(m.add(std::vector<float>(5, 0.0f), Label::Traversable, 0.0), InvalidArgument);
-  CHECK_THROWS_AS(m.add(c4(1.5f), Label::Traversable, 0.0), InvalidArgument);
+  CHECK_THROWS_AS(m.add(c4(2e15f), Label::Traversable, 0.0), InvalidArgument);
   CHECK_THROWS_AS(m.add(c4(std::nanf("")), Label::Traversable, 0.0), InvalidArgument);
+  CHECK_THROWS_AS(m.add(c4(std::numeric_limits<float>::infinity()), Label::Traversable, 0.0), InvalidArgument);
   CHECK_THROWS_AS(m.add(c4(0.5f), Label::Unknown, 0.0), InvalidArgument);
+  CHECK_THROWS_AS(m.add(c4(0.5f), static_cast<Label>(9), 0.0), InvalidArgument);
+  CHECK_THROWS_AS(m.add(c4(0.5f), Label::Traversable, 0.0, static_cast<Source>(9)), InvalidArgument);
+  CHECK_THROWS_AS(m.add(c4(0.5f), Label::Traversable, std::nan("")), InvalidArgument);
   CHECK_THROWS_AS(m.recall(std::vector<float>(8, 0.0f)), InvalidArgument);
   CHECK_THROWS_AS(m.recall(c4(0.5f), 0), InvalidArgument);
-  CHECK_THROWS_AS(Mem(Mem::Settings{.dim = 4, .capacity = 1}), InvalidArgument);
-  CHECK_THROWS_AS(Mem(Mem::Settings{.dim = 7}), InvalidArgument);
+  CHECK_THROWS_AS(m.recall(c4(0.5f), kMaxNeighbors + 1), InvalidArgument);
+  CHECK_THROWS_AS(Mem(Mem::Settings{.layout = DescriptorLayout::plain(4), .capacity = 1}), InvalidArgument);
+  CHECK_THROWS_AS(Mem(Mem::Settings{}), InvalidArgument);  // no layout given
+  CHECK_THROWS_AS(Mem(Mem::Settings{.layout = DescriptorLayout::plain(4), .k = 0}), InvalidArgument);
   CHECK(m.empty());
+  // Any finite values within the bound are descriptors: no [0,1] assumption, no multiple of 4.
+  Mem odd(Mem::Settings{.layout = DescriptorLayout::plain(7)});
+  CHECK_NOTHROW(odd.add(std::vector<float>(7, -5.0f), Label::Traversable, 0.0));
+  CHECK_NOTHROW(odd.add(std::vector<float>(7, 200.0f), Label::NotTraversable, 0.0));
+  CHECK(odd.recall(std::vector<float>(7, 190.0f), 1).label == Label::NotTraversable);
 }
 
 TEST_CASE("bounded memory evicts the oldest of the larger label") {
-  Mem m(Mem::Settings{.dim = 4, .capacity = 4});
+  Mem m(Mem::Settings{.layout = DescriptorLayout::plain(4), .capacity = 4});
   for (int i = 0; i < 4; ++i) CHECK_FALSE(m.add(c4(0.1f * i), Label::Traversable, i).evicted);  // ids 1..4
   // Full with 4 T; adding NT: counts would be T 4, NT 1 -> the oldest T (id 1) goes.
   auto r = m.add(c4(0.9f), Label::NotTraversable, 5);
@@ -119,7 +137,7 @@ TEST_CASE("bounded memory evicts the oldest of the larger label") {
 }
 
 TEST_CASE("bounded memory keeps both labels over a long random run") {
-  Mem m(Mem::Settings{.dim = 4, .capacity = 3});
+  Mem m(Mem::Settings{.layout = DescriptorLayout::plain(4), .capacity = 3});
   std::uint64_t x = 12345;
   bool seen[2] = {false, false};
   for (int i = 0; i < 3000; ++i) {

@@ -5,6 +5,8 @@
 #include <chrono>
 #include <cmath>
 #include <concepts>
+#include <exception>
+#include <limits>
 #include <optional>
 #include <span>
 #include <string>
@@ -18,6 +20,8 @@
 #include "feeler/cloud/transform.hpp"
 #include "feeler/cloud/voxel_grid.hpp"
 #include "feeler/core/check.hpp"
+#include "feeler/core/descriptor_layout.hpp"
+#include "feeler/descriptor/descriptor.hpp"
 #include "feeler/descriptor/line_histogram.hpp"
 #include "feeler/gist/gist_gate.hpp"
 #include "feeler/gist/gist_meter.hpp"
@@ -26,11 +30,27 @@
 
 namespace feeler {
 
+/// The memory slot of the agent: what Memory and PersistentMemory offer.
+///   - `m.layout()`: the descriptor layout its records have (the agent checks it against its descriptor's);
+///   - `m.recall(descriptor)` -> Recall; `m.add(descriptor, label, time_s, source)` -> AddResult;
+///   - `m.relabel(id, label, time_s, source)`: a correction of a stored record.
+template <class M>
+concept AgentMemory = requires(M& m, const M& cm, std::span<const float> d, RecordId id, Label l, double t, Source s) {
+  { cm.layout() } -> std::convertible_to<const DescriptorLayout&>;
+  { cm.recall(d) } -> std::same_as<Recall>;
+  { m.add(d, l, t, s) } -> std::same_as<AddResult>;
+  m.relabel(id, l, t, s);
+};
+
 struct AgentSettings {
   /// Paper II.A: "when confidence rises to a certain level the interaction is skipped altogether";
   /// the level is not in the paper. At 0.9 the field-trial simulation (examples/field_trial, Fig. 9)
   /// stops probing a kind after about six encounters with it. > 1 never skips.
   float skip_confidence = 0.9f;
+  /// A recall whose nearest record is farther than this many spreads (Recall::novelty) is of a novel object:
+  /// it is probed whatever its vote. Not in the paper (its similarity 1 - d has no spread); infinity never
+  /// calls an object novel.
+  float max_novelty = std::numeric_limits<float>::infinity();
   /// p_A = T_antenna_camera * p_C (calibration, paper II.B).
   Isometry3<float> T_antenna_camera = Isometry3<float>::Identity();
   float reach_m = 1.0f;                ///< crop radius around the joint; paper II: the antenna stretches to 1 m
@@ -40,28 +60,34 @@ struct AgentSettings {
   std::size_t min_object_voxels = 20;  ///< fewer: no object; not in the paper
 };
 
-/// `Descriptor`: compute(cloud).values() -> span<const float> (LineHistogram, DynamicLineHistogram).
-/// `MemoryT`: recall(span), add(span, Label, time, Source), relabel(id, Label) (Memory, PersistentMemory).
-/// `Planner`: plan(cloud_C, T_antenna_camera, confidence) -> Plan<float> (HapticPlanner).
-/// `Executor`: execute(driver, plan) -> ProbeResult (PlanExecutor). `Gate`: start/update (GistGate).
-/// The antenna driver is a call argument: it is hardware (or a simulated world) the caller owns.
-template <class Descriptor = LineHistogram<>, class MemoryT = Memory<>, class Planner = HapticPlanner<float>,
+/// `DescriptorT`: a Descriptor (LineHistogram, LocalGeometry, Concatenation, yours). `MemoryT`: an AgentMemory (Memory,
+/// PersistentMemory) whose layout is the descriptor's. `Planner`: plan(cloud_C, T_antenna_camera, confidence)
+/// -> Plan<float> (HapticPlanner). `Executor`: execute(driver, plan) -> ProbeResult (PlanExecutor).
+/// `Gate`: start/update (GistGate). The antenna driver is a call argument: it is hardware (or a simulated
+/// world) the caller owns.
+template <Descriptor DescriptorT = LineHistogram<>, AgentMemory MemoryT = Memory<>, class Planner = HapticPlanner<float>,
           class Executor = PlanExecutor<>, class Gate = GistGate>
 class Agent {
  public:
   using Settings = AgentSettings;
   using DecisionType = Decision<float>;
 
-  Descriptor descriptor;
+  DescriptorT descriptor;
   MemoryT memory;
   Planner planner;
   Executor executor;
   Gate gate;
   GistMeter<float> gist_meter;
 
-  Agent() : Agent(Settings{}) {}
-  explicit Agent(const Settings& s, Descriptor d = Descriptor{}, MemoryT m = MemoryT{}, Planner p = Planner{},
-                 Executor e = Executor{}, Gate g = Gate{})
+  Agent()
+    requires std::default_initializable<DescriptorT> && std::constructible_from<MemoryT, const DescriptorLayout&>
+      : Agent(Settings{}) {}
+  /// A fresh memory for the descriptor's layout.
+  explicit Agent(const Settings& s, DescriptorT d = DescriptorT{})
+    requires std::constructible_from<MemoryT, const DescriptorLayout&>
+      : Agent(s, d, MemoryT(d.layout())) {}
+  /// Throws InvalidArgument when the memory's layout is not the descriptor's (a memory of other descriptors).
+  Agent(const Settings& s, DescriptorT d, MemoryT m, Planner p = Planner{}, Executor e = Executor{}, Gate g = Gate{})
       : descriptor(std::move(d)),
         memory(std::move(m)),
         planner(std::move(p)),
@@ -70,8 +96,14 @@ class Agent {
         gist_meter({.leaf_size_m = s.leaf_size_m}),
         settings_(validated(s)),
         voxels_({.leaf_size_m = s.leaf_size_m}) {
+    const DescriptorLayout& dl = descriptor.layout();
+    const DescriptorLayout& ml = memory.layout();
+    FEELER_CHECK(dl.dimension == ml.dimension && dl.id() == ml.id(), "Agent",
+                 "the memory holds descriptors of layout '" + ml.id() + "' (" + std::to_string(ml.dimension) +
+                     " values), the descriptor makes '" + dl.id() + "' (" + std::to_string(dl.dimension) + ")");
     const Point3<float> joint_C = s.T_antenna_camera.inverse() * Point3<float>::Zero();
     region_ = {{joint_C, s.reach_m}, s.ground_y_m, s.ground_clearance_m};
+    values_.resize(dl.dimension);
   }
 
   const Settings& settings() const { return settings_; }
@@ -107,16 +139,16 @@ class Agent {
       return finish(d, t0);
     }
 
-    const auto described = descriptor.compute(object.centroids);
-    const std::span<const float> values = described.values();
-    d.descriptor.assign(values.begin(), values.end());
+    describe(object.centroids);
+    d.descriptor.assign(values_.begin(), values_.end());
     d.times.describe_s = lap();
 
     d.recall = memory.recall(std::span<const float>(d.descriptor));
     d.times.recall_s = lap();
     current_ = Encounter{d.descriptor, std::nullopt, true};
     const bool known = d.recall.label != Label::Unknown;
-    if (known && d.recall.confidence >= settings_.skip_confidence) {
+    const bool novel = known && !(d.recall.novelty <= settings_.max_novelty);
+    if (known && !novel && d.recall.confidence >= settings_.skip_confidence) {
       d.action = Action::FromMemory;
       d.label = d.recall.label;
       d.reason = "recall confidence " + std::to_string(d.recall.confidence) + " >= skip_confidence";
@@ -142,11 +174,29 @@ class Agent {
     }
     d.action = Action::Probed;
     d.label = *d.probe->label;
-    d.learned = memory.add(std::span<const float>(d.descriptor), d.label, time_s, Source::Probe).id;
-    current_.record = d.learned;
-    d.times.learn_s = lap();
     d.reason = std::string("probed: ") + to_string(d.probe->outcome);
+    if (novel) d.reason += " (novel object: nearest record " + std::to_string(d.recall.novelty) + " spreads away)";
+    try {  // the probe's label stands even when the memory cannot store it (a full disk, say)
+      d.learned = memory.add(std::span<const float>(d.descriptor), d.label, time_s, Source::Probe).id;
+      current_.record = d.learned;
+    } catch (const std::exception& e) {
+      d.learn_error = e.what();
+      d.reason += "; nothing learned: " + d.learn_error;
+    }
+    d.times.learn_s = lap();
     return finish(d, t0);
+  }
+
+  /// The descriptor of an object's points `object_C` (camera frame), computed in the levelled ground frame the
+  /// Descriptor concept specifies: the level camera's ground_y_m below the camera is y = 0.
+  template <PointCloud C>
+  std::span<const float> describe(const C& object_C) {
+    ground_points_.resize(feeler::size(object_C));
+    const Point3<float> shift(0, settings_.ground_y_m, 0);
+    for (std::size_t i = 0; i < ground_points_.size(); ++i)
+      ground_points_[i] = Point3<float>(feeler::point(object_C, i).template cast<float>()) - shift;
+    descriptor.describe(ground_points_, std::span<float>(values_));
+    return values_;
   }
 
   /// Traversal starts: the gist of this frame is the gate's reference (paper II.G).
@@ -175,11 +225,7 @@ class Agent {
     StuckReport r;
     if (!current_.assessed) return r;
     if (current_.record) {
-      if constexpr (requires { memory.relabel(*current_.record, Label::NotTraversable, time_s, Source::Stuck); }) {
-        memory.relabel(*current_.record, Label::NotTraversable, time_s, Source::Stuck);
-      } else {
-        memory.relabel(*current_.record, Label::NotTraversable);
-      }
+      memory.relabel(*current_.record, Label::NotTraversable, time_s, Source::Stuck);
       r.relabelled = current_.record;
     } else {
       current_.record =
@@ -202,6 +248,8 @@ class Agent {
     const char* where = "AgentSettings";
     FEELER_CHECK(!std::isnan(s.skip_confidence) && s.skip_confidence >= 0, where,
                  "skip_confidence must be >= 0 (> 1: never skip)");
+    FEELER_CHECK(!std::isnan(s.max_novelty) && s.max_novelty > 0, where,
+                 "max_novelty must be > 0 (infinity: never novel)");
     FEELER_CHECK(s.T_antenna_camera.matrix().allFinite(), where, "T_antenna_camera must be finite");
     FEELER_CHECK(std::isfinite(s.reach_m) && s.reach_m > 0, where, "reach_m must be finite and > 0");
     FEELER_CHECK(std::isfinite(s.ground_y_m) && std::isfinite(s.ground_clearance_m) && s.ground_clearance_m >= 0, where,
@@ -222,6 +270,8 @@ class Agent {
   VoxelGrid<float> voxels_;
   ReachAboveGround<float> region_;
   Encounter current_;
+  Cloud<float> ground_points_;  // the object in the ground frame, reused between frames
+  std::vector<float> values_;   // its descriptor
 };
 
 }  // namespace feeler

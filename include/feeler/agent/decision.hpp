@@ -61,6 +61,7 @@ struct Decision {
   std::optional<Plan<S>> plan;       ///< when the agent planned
   std::optional<ProbeResult> probe;  ///< when it executed the plan: outcome and trace
   std::optional<RecordId> learned;   ///< the record added from the probe
+  std::string learn_error;           ///< why the memory could not store the probe's label (then no `learned`)
   StageTimes times;
 
   std::size_t probes() const { return probe ? probe->trace.size() : 0; }  ///< antenna moves made

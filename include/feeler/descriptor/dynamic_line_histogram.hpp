@@ -1,6 +1,7 @@
 // The line-histogram object descriptor of paper II.C with its grid size chosen at run time (Settings).
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -10,6 +11,7 @@
 #include "feeler/core/check.hpp"
 #include "feeler/descriptor/bin_grid.hpp"
 #include "feeler/descriptor/counts.hpp"
+#include "feeler/descriptor/descriptor.hpp"
 #include "feeler/descriptor/detail/binning.hpp"
 #include "feeler/descriptor/layout.hpp"
 #include "feeler/descriptor/line_metrics.hpp"
@@ -51,10 +53,22 @@ class DynamicLineHistogram {
     FEELER_CHECK(settings.lines >= 1 && settings.lines <= kMaxBinsPerAxis, "DynamicLineHistogram",
                  "Settings::lines must be in [1, 4096]");
     settings_.window.validate();
+    layout_ = line_histogram_layout(settings.columns, settings.lines, settings.window.id());
   }
 
   const Settings& settings() const { return settings_; }
   std::size_t dimension() const { return descriptor_dimension(settings_.lines); }
+  /// Name "line_histogram", blocks N, W, P, rho (see line_histogram_layout).
+  const DescriptorLayout& layout() const { return layout_; }
+
+  /// The Descriptor interface: compute(cloud)'s descriptor into `out` (dimension() values).
+  template <PointCloud C>
+  void describe(const C& cloud, std::span<float> out) const {
+    detail::check_output(out, dimension(), "DynamicLineHistogram::describe");
+    thread_local Result scratch;  // describe is const and reentrant: one scratch result per thread
+    compute(cloud, scratch);
+    std::copy(scratch.descriptor.begin(), scratch.descriptor.end(), out.begin());
+  }
 
   /// Empty, all non-finite or all clipped input: all-zero descriptor and grid. One point: one occupied bin.
   template <PointCloud C>
@@ -79,6 +93,7 @@ class DynamicLineHistogram {
 
  private:
   Settings settings_;
+  DescriptorLayout layout_;
 };
 
 }  // namespace feeler

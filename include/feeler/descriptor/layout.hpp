@@ -1,12 +1,14 @@
-// The descriptor's memory layout, shared with the memory (paper II.C: j = 4 h_x values per object).
-// Metric-major: [N_0..N_{L-1}, W_0..W_{L-1}, P_0..P_{L-1}, rho_0..rho_{L-1}], line 0 = top (smallest y).
+// The line histogram's layout (paper II.C: j = 4 h_x values per object), metric-major:
+// [N_0..N_{L-1}, W_0..W_{L-1}, P_0..P_{L-1}, rho_0..rho_{L-1}], line 0 = top (smallest y).
 #pragma once
 
 #include <cstddef>
 #include <span>
+#include <string>
 #include <string_view>
 
 #include "feeler/core/check.hpp"
+#include "feeler/core/descriptor_layout.hpp"
 
 namespace feeler {
 
@@ -20,11 +22,19 @@ enum class LineMetric : std::size_t {
 
 inline constexpr std::size_t kLineMetricCount = 4;
 
-/// Identifies layout and normalisation; a memory file stores it to refuse descriptors built another way.
-inline constexpr std::string_view kLineDescriptorLayout = "feeler.line-histogram.v1:metric-major:N,W,P,rho";
-
 /// Number of floats in a descriptor of `lines` lines.
 constexpr std::size_t descriptor_dimension(std::size_t lines) { return kLineMetricCount * lines; }
+
+/// The DescriptorLayout of a columns x lines line histogram over `window` (its id names the grid and the
+/// window, so memories never mix histograms of other grids). Blocks N, W, P, rho of `lines` values each, with
+/// the paper's equal weights (it gives none) and a nominal scale of 0.1 (the values are ratios in [0, 1]).
+inline DescriptorLayout line_histogram_layout(std::size_t columns, std::size_t lines, const std::string& window) {
+  DescriptorLayout l{"line_histogram", "v1:" + std::to_string(columns) + "x" + std::to_string(lines) + ":" + window,
+                     descriptor_dimension(lines), {}};
+  const char* names[kLineMetricCount] = {"N", "W", "P", "rho"};
+  for (std::size_t m = 0; m < kLineMetricCount; ++m) l.blocks.push_back({names[m], m * lines, lines, 0.25f, 0.1f});
+  return l;
+}
 
 /// Position of metric `m` of line `line` in a descriptor of `lines` lines.
 constexpr std::size_t descriptor_index(LineMetric m, std::size_t line, std::size_t lines) {

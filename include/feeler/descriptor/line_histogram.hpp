@@ -1,14 +1,17 @@
 // The line-histogram object descriptor of paper II.C with its grid size fixed at compile time (paper: 16 x 14).
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstddef>
 #include <cstdint>
 #include <span>
 
 #include "feeler/cloud/traits.hpp"
+#include "feeler/core/descriptor_layout.hpp"
 #include "feeler/descriptor/bin_grid.hpp"
 #include "feeler/descriptor/counts.hpp"
+#include "feeler/descriptor/descriptor.hpp"
 #include "feeler/descriptor/detail/binning.hpp"
 #include "feeler/descriptor/layout.hpp"
 #include "feeler/descriptor/line_metrics.hpp"
@@ -50,9 +53,22 @@ class LineHistogram {
   };
 
   LineHistogram() : LineHistogram(Settings{}) {}
-  explicit LineHistogram(const Settings& settings) : settings_(settings) { settings_.window.validate(); }
+  explicit LineHistogram(const Settings& settings)
+      : settings_(settings), layout_(line_histogram_layout(Columns, Lines, settings.window.id())) {
+    settings_.window.validate();
+  }
 
   const Settings& settings() const { return settings_; }
+  /// Name "line_histogram", blocks N, W, P, rho (see line_histogram_layout).
+  const DescriptorLayout& layout() const { return layout_; }
+
+  /// The Descriptor interface: compute(cloud)'s descriptor into `out` (kDimension values).
+  template <PointCloud C>
+  void describe(const C& cloud, std::span<float> out) const {
+    detail::check_output(out, kDimension, "LineHistogram::describe");
+    const Result r = compute(cloud);
+    std::copy(r.descriptor.begin(), r.descriptor.end(), out.begin());
+  }
 
   /// Empty, all non-finite or all clipped input: all-zero descriptor and grid. One point: one occupied bin.
   template <PointCloud C>
@@ -67,6 +83,7 @@ class LineHistogram {
 
  private:
   Settings settings_;
+  DescriptorLayout layout_;
 };
 
 }  // namespace feeler

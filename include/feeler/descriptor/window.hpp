@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <concepts>
+#include <cstdio>
+#include <string>
 
 #include "feeler/core/check.hpp"
 
@@ -21,11 +23,13 @@ struct XyRect {
 /// A grid window policy. `needs_point_bounds` says whether rect() reads the points' bounding box (it costs a
 /// pass over the cloud); rect() gets that box (or an empty rect when not needed) and returns the grid's extent.
 /// Points outside the returned rect are clipped and counted, never silently dropped.
+/// `w.id()` names the window in the descriptor's layout id.
 template <class W>
 concept GridWindow = requires(const W& w, const XyRect& bounds) {
   { W::needs_point_bounds } -> std::convertible_to<bool>;
   {w.validate()};
   { w.rect(bounds) } -> std::same_as<XyRect>;
+  { w.id() } -> std::convertible_to<std::string>;
 };
 
 /// The paper's grid: the object's own xy bounding box, so the descriptor describes shape, not size or position.
@@ -33,6 +37,7 @@ struct BoundingBoxWindow {
   static constexpr bool needs_point_bounds = true;
   void validate() const {}
   XyRect rect(const XyRect& point_bounds) const { return point_bounds; }
+  std::string id() const { return "bounding_box"; }
 };
 
 /// A fixed camera-frame rectangle: a larger object fills more bins. Not in the paper; the defaults (1.6 m x 1.4 m)
@@ -51,6 +56,11 @@ struct FixedWindow {
     FEELER_CHECK(y_min_m < y_max_m, "FixedWindow", "y_min_m must be smaller than y_max_m");
   }
   XyRect rect(const XyRect&) const { return {x_min_m, x_max_m, y_min_m, y_max_m}; }
+  std::string id() const {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "fixed(%.17g,%.17g,%.17g,%.17g)", x_min_m, x_max_m, y_min_m, y_max_m);
+    return buf;
+  }
 };
 
 }  // namespace feeler

@@ -1,14 +1,13 @@
-// Append-only, CRC-checked journal of a memory's records and corrections, and its loader (paper II.D persistence).
+// Append-only, CRC-checked journal of a memory's records and corrections, and its loader (paper II.D
+// persistence; format 2, docs/decisions.md "Journal").
 #pragma once
-
-// DESIGN.md: a persistent memory never loses an acknowledged record.
 
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <functional>
-#include <optional>
+#include <limits>
 #include <span>
 #include <string>
 #include <vector>
@@ -18,7 +17,6 @@
 #include "feeler/memory/detail/file.hpp"
 #include "feeler/memory/detail/journal_codec.hpp"
 #include "feeler/memory/journal_error.hpp"
-#include "feeler/memory/layout.hpp"
 #include "feeler/memory/record.hpp"
 
 namespace feeler {
@@ -31,26 +29,47 @@ enum class FsyncPolicy : unsigned char {
   Never,        ///< leave it to the OS
 };
 
-/// What a journal is for: files made for another layout or metric are refused.
+/// What a journal is for. A file made for another descriptor layout, metric or similarity, or by another
+/// robot, is refused; the settings texts are written down and reported, not compared.
 struct JournalFormat {
-  std::size_t dim = 56;
-  unsigned layout_code = DescriptorLayout::layout_code;
-  std::string metric = "weighted_l1";  ///< a Metric's `name` (at most 32 characters)
-  /// Free text naming how descriptors were made (e.g. the descriptor component's layout string), at most 64
-  /// characters; not interpreted, only compared, so a memory never mixes descriptors built differently.
-  std::string layout_tag{};
+  std::size_t dimension = 0;
+  std::string layout;  ///< the descriptor's DescriptorLayout::id()
+  std::string metric;  ///< a Metric's `name`
+  std::string metric_settings{};
+  std::string similarity{};  ///< a Similarity's `name`
+  std::string similarity_settings{};
+  std::string origin = "local";  ///< the writing robot's name (at most 255 bytes)
+};
+
+/// A hybrid logical clock reading: wall time, then a counter that orders events of equal (or earlier, when a
+/// clock runs back) wall time, then the robot that made the event. Ordering is total.
+struct EventTime {
+  std::int64_t wall_ns = 0;
+  std::uint32_t counter = 0;
+  std::string origin{};
+
+  friend bool operator==(const EventTime&, const EventTime&) = default;
+  friend auto operator<=>(const EventTime& a, const EventTime& b) {
+    if (auto c = a.wall_ns <=> b.wall_ns; c != 0) return c;
+    if (auto c = a.counter <=> b.counter; c != 0) return c;
+    return a.origin.compare(b.origin) <=> 0;
+  }
 };
 
 /// One decoded frame.
 struct JournalEvent {
   enum class Kind : unsigned char { Add = 1, Relabel = 2, Remove = 3, ReserveIds = 4 };
+  static constexpr unsigned kLastKind = static_cast<unsigned>(Kind::ReserveIds);
   Kind kind = Kind::Add;
   std::uint64_t offset = 0;  ///< byte offset of the frame in the file
-  RecordId id = 0;           ///< the record (ReserveIds: the next id to hand out)
+  RecordId id = 0;           ///< the record in this memory (ReserveIds: the next id to hand out)
   Label label = Label::NotTraversable;
   Source source = Source::Probe;
   std::uint32_t relabels = 0;
-  double timestamp_s = 0.0;
+  double timestamp_s = 0.0;  ///< the caller's clock
+  std::string origin{};      ///< the robot that made the record
+  RecordId origin_id = 0;    ///< its id there (== id for a record made here)
+  EventTime time{};          ///< when this event happened
   std::span<const float> descriptor{};  ///< Add only; valid during the visitor call
 };
 
@@ -58,76 +77,89 @@ struct JournalEvent {
 struct JournalLoad {
   std::size_t frames = 0;  ///< valid frames replayed
   std::size_t adds = 0, relabels = 0, removes = 0;
+  std::uint64_t header_bytes = 0;
   std::uint64_t valid_bytes = 0;  ///< end of the last valid frame
   bool torn_tail = false;         ///< an incomplete final frame was found and dropped
   std::uint64_t torn_offset = 0;  ///< where it began
   std::uint64_t torn_bytes = 0;   ///< how many bytes were dropped
+  JournalFormat written;          ///< what the header says (settings texts included)
+  EventTime latest{};             ///< the latest event time in the file
 };
 
 namespace detail {
 
-inline std::vector<unsigned char> encode_event(const JournalEvent& e, std::size_t dim) {
-  std::vector<unsigned char> p;
-  p.reserve(kPayloadFixedBytes + (e.kind == JournalEvent::Kind::Add ? 4 * dim : 0));
-  p.push_back(static_cast<unsigned char>(e.kind));
-  p.push_back(static_cast<unsigned char>(e.label));
-  p.push_back(static_cast<unsigned char>(e.source));
-  p.push_back(0);
-  put_u32(p, e.relabels);
-  put_u64(p, e.id);
-  put_f64(p, e.timestamp_s);
-  if (e.kind == JournalEvent::Kind::Add) {
-    FEELER_ASSERT(e.descriptor.size() == dim);
-    for (float v : e.descriptor) put_f32(p, v);
-  }
-  return encode_frame(p);
+inline std::int64_t to_wall_ns(double timestamp_s) {
+  const double ns = std::round(timestamp_s * 1e9);
+  constexpr double limit = 9.2e18;  // inside int64, also for +-inf
+  return static_cast<std::int64_t>(std::clamp(ns, -limit, limit));
+}
+
+inline EventFields fields_of(const JournalEvent& e) {
+  return {static_cast<unsigned>(e.kind), static_cast<unsigned>(e.label), static_cast<unsigned>(e.source),
+          e.relabels, e.id, e.origin_id, e.timestamp_s, e.time.wall_ns, e.time.counter, e.origin, e.time.origin};
+}
+
+inline JournalHeaderFields header_of(const JournalFormat& f) {
+  return {static_cast<std::uint32_t>(f.dimension), f.layout, f.metric, f.metric_settings, f.similarity,
+          f.similarity_settings, f.origin};
 }
 
 inline bool all_zero(const unsigned char* p, std::size_t n) {
   return std::all_of(p, p + n, [](unsigned char c) { return c == 0; });
 }
 
+inline void check_format(const JournalFormat& f) {
+  FEELER_CHECK(f.dimension > 0 && f.dimension < (1u << 24), "JournalFormat", "dimension must be in [1, 2^24)");
+  FEELER_CHECK(!f.layout.empty() && !f.metric.empty(), "JournalFormat", "the layout and the metric must be named");
+  for (const std::string* s : {&f.layout, &f.metric, &f.metric_settings, &f.similarity, &f.similarity_settings})
+    FEELER_CHECK(s->size() < kMaxHeaderText, "JournalFormat", "a header text is longer than 65535 bytes");
+  FEELER_CHECK(!f.origin.empty() && f.origin.size() <= kMaxOriginBytes, "JournalFormat",
+               "origin must be 1 to 255 bytes");
+}
+
 }  // namespace detail
 
-/// Reads the journal at `path`, checks its header against `format` and calls `visit` for every valid frame in
+/// Reads the journal at `path`, checks its header against `expected` and calls `visit` for every valid frame in
 /// order. A torn final frame (short, or complete but failing its CRC at the very end of the file, or a zero-filled
 /// tail) is reported in the result, not visited. Any other damage, and any exception `visit` throws, becomes a
-/// JournalError naming the byte offset. The file is not modified.
-inline JournalLoad scan_journal(const std::string& path, const JournalFormat& format,
+/// JournalError naming the byte offset. A format 1 journal is refused with a pointer to migrate_journal_v1. The
+/// file is not modified.
+inline JournalLoad scan_journal(const std::string& path, const JournalFormat& expected,
                                 const std::function<void(const JournalEvent&)>& visit) {
   using namespace detail;
   const std::vector<unsigned char> bytes = File::open_read(path).read_all();
   const std::size_t size = bytes.size();
-  if (size < kHeaderBytes) throw JournalError("'" + path + "' is too short for a memory journal header", size);
-  const unsigned char* h = bytes.data();
-  if (!std::equal(kJournalMagic, kJournalMagic + 8, h))
-    throw JournalError("'" + path + "' is not a feeler memory journal (bad magic)", 0);
-  if (crc32(h, kHeaderCrcAt) != get_u32(h + kHeaderCrcAt))
-    throw JournalError("memory journal header is damaged (CRC mismatch)", 0);
-  const std::uint32_t version = get_u32(h + 8), dim = get_u32(h + 12), layout = get_u32(h + 16);
-  if (version != kJournalVersion)
-    throw JournalError("memory journal format version " + std::to_string(version) +
-                           " is not supported (this build reads " + std::to_string(kJournalVersion) + ")",
-                       8);
-  const unsigned char* name = h + 24;
-  const std::string metric(name, std::find(name, name + kMetricNameBytes, 0));
-  const unsigned char* tag = name + kMetricNameBytes;
-  const std::string layout_tag(tag, std::find(tag, tag + kLayoutTagBytes, 0));
-  if (dim != format.dim || layout != format.layout_code)
-    throw JournalError("memory journal '" + path + "' holds " + std::to_string(dim) + "-value descriptors in layout " +
-                       std::to_string(layout) + "; this memory expects " + std::to_string(format.dim) +
-                       " values in layout " + std::to_string(format.layout_code) + " (refusing to load it)");
-  if (metric != format.metric)
-    throw JournalError("memory journal '" + path + "' was written for metric '" + metric + "', this memory uses '" +
-                       format.metric + "' (refusing to load it)");
-  if (layout_tag != format.layout_tag)
-    throw JournalError("memory journal '" + path + "' holds descriptors tagged '" + layout_tag +
-                       "', this memory expects '" + format.layout_tag + "' (refusing to load it)");
-
+  const HeaderDecode h = decode_header(bytes.data(), size);
+  if (!h.fields) {
+    if (h.version == 1)
+      throw JournalError("'" + path +
+                         "' is a format 1 memory journal; this build writes format 2. Convert it once with "
+                         "feeler::migrate_journal_v1 (the original is kept beside it as '" +
+                         path + ".v1')");
+    if (h.error == "unsupported version")
+      throw JournalError("memory journal '" + path + "' has format version " + std::to_string(h.version) +
+                             ", this build reads " + std::to_string(kJournalVersion),
+                         8);
+    throw JournalError("'" + path + "': " + h.error, 0);
+  }
+  const JournalHeaderFields& f = *h.fields;
   JournalLoad r;
-  const std::size_t add_len = kPayloadFixedBytes + 4 * static_cast<std::size_t>(dim);
+  r.written = {f.dimension, f.layout, f.metric, f.metric_settings, f.similarity, f.similarity_settings, f.origin};
+  r.header_bytes = h.bytes;
+  const auto refuse = [&](const std::string& what, const std::string& file, const std::string& mine) {
+    throw JournalError("memory journal '" + path + "' holds " + what + " '" + file + "'; this memory uses '" + mine +
+                       "' (refusing to load it)");
+  };
+  if (f.dimension != expected.dimension || f.layout != expected.layout)
+    refuse("descriptors of layout", f.layout, expected.layout);
+  if (f.metric != expected.metric) refuse("records for metric", f.metric, expected.metric);
+  if (f.similarity != expected.similarity) refuse("records for similarity", f.similarity, expected.similarity);
+  if (f.origin != expected.origin) refuse("the memory of robot", f.origin, expected.origin);
+
+  const std::size_t dim = f.dimension;
   std::vector<float> descriptor(dim);
-  std::size_t off = kHeaderBytes;
+  std::size_t off = h.bytes;
+  r.valid_bytes = off;
   auto torn = [&](std::size_t at) {
     r.torn_tail = true;
     r.torn_offset = at;
@@ -135,26 +167,26 @@ inline JournalLoad scan_journal(const std::string& path, const JournalFormat& fo
   };
   while (off < size) {
     const std::size_t left = size - off;
-    const unsigned char* f = bytes.data() + off;
+    const unsigned char* frame = bytes.data() + off;
     if (left < 8) {
       torn(off);
       break;
     }
-    const std::uint32_t len = get_u32(f);
-    if (crc32(f, 4) != get_u32(f + 4)) {
-      if (all_zero(f, left)) {  // pre-allocated, never written: a power cut after the size grew
+    const std::uint32_t len = get_u32(frame);
+    if (crc32(frame, 4) != get_u32(frame + 4)) {
+      if (all_zero(frame, left)) {  // pre-allocated, never written: a power cut after the size grew
         torn(off);
         break;
       }
       throw JournalError("memory journal frame length is damaged (CRC mismatch)", off);
     }
-    if (len != add_len && len != kPayloadFixedBytes)
+    if (len < kPayloadFixedBytes || len > kPayloadFixedBytes + 2 * kMaxOriginBytes + 4 * dim)
       throw JournalError("memory journal frame has an impossible length " + std::to_string(len), off);
     if (left < len + kFrameOverhead) {
       torn(off);
       break;
     }
-    const unsigned char* p = f + 8;
+    const unsigned char* p = frame + 8;
     if (crc32(p, len) != get_u32(p + len)) {
       if (off + len + kFrameOverhead == size) {  // the final frame never fully reached the disk
         torn(off);
@@ -162,22 +194,30 @@ inline JournalLoad scan_journal(const std::string& path, const JournalFormat& fo
       }
       throw JournalError("memory journal record is damaged (CRC mismatch)", off);
     }
+    EventFields ef;
+    const auto values_at = decode_fields(p, len, ef);
+    if (!values_at) throw JournalError("memory journal record's fields run past its length", off);
+    if (ef.kind < 1 || ef.kind > JournalEvent::kLastKind)
+      throw JournalError("memory journal record has unknown type " + std::to_string(ef.kind), off);
     JournalEvent e;
-    e.offset = off;
-    const unsigned kind = p[0], label = p[1], source = p[2];
-    if (kind < 1 || kind > 4) throw JournalError("memory journal record has unknown type " + std::to_string(kind), off);
-    e.kind = static_cast<JournalEvent::Kind>(kind);
-    if ((e.kind == JournalEvent::Kind::Add) != (len == add_len))
+    e.kind = static_cast<JournalEvent::Kind>(ef.kind);
+    if (len - *values_at != (e.kind == JournalEvent::Kind::Add ? 4 * dim : 0))
       throw JournalError("memory journal record length does not match its type", off);
-    if (label > 1) throw JournalError("memory journal record has invalid label " + std::to_string(label), off);
-    if (source > 2) throw JournalError("memory journal record has invalid source " + std::to_string(source), off);
-    e.label = static_cast<Label>(label);
-    e.source = static_cast<Source>(source);
-    e.relabels = get_u32(p + 4);
-    e.id = get_u64(p + 8);
-    e.timestamp_s = get_f64(p + 16);
+    if (ef.label > static_cast<unsigned>(Label::Traversable))
+      throw JournalError("memory journal record has invalid label " + std::to_string(ef.label), off);
+    if (ef.source > static_cast<unsigned>(Source::External))
+      throw JournalError("memory journal record has invalid source " + std::to_string(ef.source), off);
+    e.offset = off;
+    e.label = static_cast<Label>(ef.label);
+    e.source = static_cast<Source>(ef.source);
+    e.relabels = ef.relabels;
+    e.id = ef.id;
+    e.origin_id = ef.origin_id;
+    e.timestamp_s = ef.timestamp_s;
+    e.origin = std::move(ef.origin);
+    e.time = {ef.wall_ns, ef.counter, std::move(ef.clock_origin)};
     if (e.kind == JournalEvent::Kind::Add) {
-      for (std::size_t i = 0; i < dim; ++i) descriptor[i] = get_f32(p + kPayloadFixedBytes + 4 * i);
+      for (std::size_t i = 0; i < dim; ++i) descriptor[i] = get_f32(p + *values_at + 4 * i);
       e.descriptor = descriptor;
     }
     try {
@@ -191,10 +231,10 @@ inline JournalLoad scan_journal(const std::string& path, const JournalFormat& fo
     r.adds += e.kind == JournalEvent::Kind::Add;
     r.relabels += e.kind == JournalEvent::Kind::Relabel;
     r.removes += e.kind == JournalEvent::Kind::Remove;
+    if (e.kind != JournalEvent::Kind::ReserveIds) r.latest = std::max(r.latest, e.time);
     off += len + kFrameOverhead;
     r.valid_bytes = off;
   }
-  if (r.valid_bytes == 0) r.valid_bytes = kHeaderBytes;
   return r;
 }
 
@@ -225,7 +265,8 @@ class JournalWriter {
 
   /// Writes the frame (one write call) and applies the fsync policy before returning.
   void append(const JournalEvent& e) {
-    const auto frame = detail::encode_event(e, dim_);
+    FEELER_ASSERT((e.kind == JournalEvent::Kind::Add) == (e.descriptor.size() == dim_));
+    const auto frame = detail::encode_frame(detail::fields_of(e), e.descriptor);
     file_.write_all(frame.data(), frame.size());
     ++pending_;
     if (s_.fsync == FsyncPolicy::EveryRecord || (s_.fsync == FsyncPolicy::EveryN && pending_ >= s_.fsync_every_n))
@@ -245,20 +286,14 @@ class JournalWriter {
   /// new one is complete and on disk.
   static void write_atomically(const std::string& path, const JournalFormat& format,
                                const std::vector<JournalEvent>& events) {
-    FEELER_CHECK(format.metric.size() <= detail::kMetricNameBytes, "JournalWriter",
-                 "metric name longer than 32 characters");
-    FEELER_CHECK(format.layout_tag.size() <= detail::kLayoutTagBytes, "JournalWriter",
-                 "layout_tag longer than 64 characters");
+    detail::check_format(format);
     const std::string tmp = path + ".tmp";
     {
       detail::File f = detail::File::create(tmp);
       try {
-        const auto header = detail::encode_header(static_cast<std::uint32_t>(format.dim), format.layout_code,
-                                                  format.metric, format.layout_tag);
-        f.write_all(header.data(), header.size());
-        std::vector<unsigned char> buf;
+        std::vector<unsigned char> buf = detail::encode_header(detail::header_of(format));
         for (const JournalEvent& e : events) {
-          const auto frame = detail::encode_event(e, format.dim);
+          const auto frame = detail::encode_frame(detail::fields_of(e), e.descriptor);
           buf.insert(buf.end(), frame.begin(), frame.end());
           if (buf.size() > (1u << 20)) {
             f.write_all(buf.data(), buf.size());

@@ -64,7 +64,7 @@ struct TreeResults {
     return std::isinf(t) ? std::numeric_limits<float>::max() : t + 1e-4f * t + 1e-30f;
   }
   bool addPoint(float acc, std::uint32_t slot) {
-    if (store.alive(slot) && slot != skip_slot) top.offer(acc, store.id(slot), slot);
+    if (store.alive(slot) && slot != skip_slot) top.offer(acc, store.id(slot), store.label(slot));
     return true;
   }
   bool full() const { return top.full(); }
@@ -93,10 +93,9 @@ class KdTreeIndex {
       FEELER_CHECK(leaf_max_size >= 1, "KdTreeIndex", "leaf_max_size must be >= 1");
     }
   };
-  static constexpr std::size_t no_slot = std::numeric_limits<std::size_t>::max();
 
   /// `store` and `metric` must outlive the index and stay at their addresses (the Memory keeps them on the heap).
-  KdTreeIndex(const RecordStore& store, const M& metric, const Settings& s) : settings_(s), metric_(&metric) {
+  KdTreeIndex(const RecordStore& store, const M& metric, const Settings& s = {}) : settings_(s), metric_(&metric) {
     s.validate();
     FEELER_CHECK(store.slots() < std::numeric_limits<std::uint32_t>::max(), "KdTreeIndex", "too many records");
     tree_ = std::make_unique<Tree>();
@@ -112,6 +111,7 @@ class KdTreeIndex {
   /// Called after every change to the store: rebuilds when slots moved or the tail grew too long.
   void sync() {
     const RecordStore& store = *tree_->source.store;
+    FEELER_CHECK(store.slots() < std::numeric_limits<std::uint32_t>::max(), "KdTreeIndex", "too many records");
     const std::size_t n = store.slots();
     const std::size_t tail = n - std::min(n, tree_->source.count);
     const auto limit =
@@ -124,20 +124,23 @@ class KdTreeIndex {
     const RecordStore& store = *tree_->source.store;
     tree_->source.count = store.slots();
     generation_ = store.generation();
-    tree_->kd = std::make_unique<KdTree>(store.dim(), tree_->source,
-                                         nano::tree_parameters(settings_.leaf_max_size), metric_);
+    tree_->kd = std::make_unique<KdTree>(store.dim(), tree_->source, nano::tree_parameters(settings_.leaf_max_size),
+                                         metric_);
     ++rebuilds_;
   }
 
-  void search(const RecordStore& store, const M& metric, const float* query, detail::TopK& top,
-              std::size_t skip_slot = no_slot) const {
-    FEELER_ASSERT(&store == tree_->source.store && &metric == metric_);
-    if (top.k() == 0) return;
+  /// The MemoryIndex search. nanoflann allocates its per-search distance vector for a run-time dimension,
+  /// so unlike the brute-force index this one allocates once per search.
+  std::size_t search(const float* query, std::span<Neighbor> out, std::size_t skip_slot = kNoSlot) const {
+    const RecordStore& store = *tree_->source.store;
+    detail::TopK top(out);
+    if (top.k() == 0) return 0;
     if (indexed() > 0) {
       detail::TreeResults results{top, store, skip_slot};
       tree_->kd->findNeighbors(results, query, nano::search_parameters());
     }
-    BruteForceIndex<M>::search_range(store, metric, query, top, indexed(), store.slots(), skip_slot);
+    detail::scan_records(store, *metric_, query, top, indexed(), store.slots(), skip_slot);
+    return top.finish([this](float rank) { return metric_->to_distance(rank); });
   }
 
  private:

@@ -2,23 +2,28 @@
 #pragma once
 
 #include <algorithm>
+#include <cmath>
 #include <concepts>
 #include <cstddef>
+#include <cstdint>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "feeler/core/check.hpp"
+#include "feeler/core/descriptor_layout.hpp"
 #include "feeler/core/label.hpp"
 #include "feeler/memory/brute_force_index.hpp"
-#include "feeler/memory/detail/rank.hpp"
-#include "feeler/memory/detail/top_k.hpp"
+#include "feeler/memory/index.hpp"
 #include "feeler/memory/metric.hpp"
 #include "feeler/memory/metrics.hpp"
 #include "feeler/memory/recall.hpp"
 #include "feeler/memory/record.hpp"
+#include "feeler/memory/similarity.hpp"
 #include "feeler/memory/store.hpp"
 
 namespace feeler {
@@ -29,73 +34,137 @@ struct AddResult {
   std::optional<RecordId> evicted;  ///< the record dropped to respect the capacity, if any
 };
 
-/// `Metric` ranks records; `Index` (BruteForceIndex or KdTreeIndex) finds the k nearest. Move-only.
-/// Const members (recall, leave-one-out) may run concurrently; changes may not overlap with anything.
-template <Metric M = WeightedL1, template <class> class Index = BruteForceIndex>
+/// Upper bound on k (not in the paper): a typo must not ask for a gigabyte of neighbours.
+inline constexpr std::size_t kMaxNeighbors = 4096;
+
+namespace detail {
+struct MemoryAccess;
+
+/// A similarity policy that ignores the spread says so with `static constexpr bool uses_spread = false`.
+template <class S>
+constexpr bool uses_spread() {
+  if constexpr (requires { S::uses_spread; })
+    return S::uses_spread;
+  else
+    return true;
+}
+
+/// The seeded order in which records enter the fit samples: a hash of the id, so the sample is a function of
+/// the set of live records, not of the order they came in.
+inline std::uint64_t sample_key(RecordId id, std::uint64_t seed) {
+  std::uint64_t z = id ^ (seed * 0x9E3779B97F4A7C15ull);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+}  // namespace detail
+
+/// `Metric` ranks records, `Index` finds the k nearest (a MemoryIndex: BruteForceIndex, KdTreeIndex or yours),
+/// `Sim` turns distances into the similarities the vote sums. The default is the robot's: a weighted L1 over
+/// the descriptor's blocks with scales learned from the records, and an exponential similarity relative to the
+/// memory's spread. `PaperMemory` below is the paper's (weighted L1, 1 - d). Move-only. Const members (recall)
+/// may run concurrently; changes may not overlap with anything.
+template <Metric M = ScaledL1, template <class> class Index = BruteForceIndex, Similarity Sim = ExponentialSimilarity>
 class Memory {
+  static_assert(MemoryIndex<Index<M>, M>, "Memory's Index<M> must model feeler::MemoryIndex (memory/index.hpp)");
+
  public:
   using MetricType = M;
   using IndexType = Index<M>;
+  using SimilarityType = Sim;
 
   struct Settings {
-    std::size_t dim = 56;  ///< descriptor dimension, 4 x lines (paper: 16 x 14 grid -> 56)
-    std::size_t k = 5;     ///< neighbours per recall (not in the paper)
+    DescriptorLayout layout{};  ///< the descriptor's (`descriptor.layout()`): dimension and blocks; required
+    std::size_t k = 5;          ///< neighbours per recall (paper: Table II uses 5; 1 to kMaxNeighbors)
     /// 0 keeps every record (the paper). Otherwise at most `capacity` records (>= 2): before a record is added
     /// to a full memory, the oldest (lowest id) record of the label that would then hold more records is evicted;
     /// on equal counts the older of the two labels' oldest records goes. Both labels stay represented as long as
     /// both were ever added. (Not in the paper.)
     std::size_t capacity = 0;
     typename IndexType::Settings index{};
+    /// The spread and a FittedMetric are estimated from the live records whose seeded hash of the id is
+    /// smallest: `fit_sample` of them fit the metric, the first `spread_sample` of those the spread (all
+    /// records when there are fewer). Not in the paper.
+    std::size_t fit_sample = 1024;
+    std::size_t spread_sample = 64;
+    std::uint64_t sample_seed = 1;
+    float min_spread = 1e-6f;  ///< floor of the spread, in the metric's units (s > 0 even for duplicates)
+    /// The spread while the memory has no two distinct records to measure it on (ScaledL1 measures in spreads
+    /// of the records, so 1 is their own unit; for the paper's metric on the line histogram, d is in [0, 1]).
+    float default_spread = 1.0f;
   };
 
-  Memory() : Memory(Settings{}) {}
-  explicit Memory(const Settings& s) requires std::constructible_from<M, std::size_t> : Memory(s, M(s.dim)) {}
-  Memory(const Settings& s, M metric)
+  explicit Memory(const DescriptorLayout& layout) requires std::constructible_from<M, const DescriptorLayout&>
+      : Memory(Settings{.layout = layout}) {}
+  explicit Memory(const Settings& s) requires std::constructible_from<M, const DescriptorLayout&>
+      : Memory(s, M(validated(s).layout)) {}
+  Memory(const Settings& s, M metric, Sim similarity = Sim{})
       : settings_(validated(s)),
-        core_(std::make_unique<Core>(Core{RecordStore(s.dim), std::move(metric)})),
-        index_(core_->store, core_->metric, s.index) {}
+        core_(std::make_unique<Core>(Core{RecordStore(s.layout.dimension), std::move(metric)})),
+        index_(core_->store, core_->metric, s.index),
+        similarity_(std::move(similarity)) {
+    refit();
+  }
 
   const Settings& settings() const { return settings_; }
+  const DescriptorLayout& layout() const { return settings_.layout; }
   const M& metric() const { return core_->metric; }
+  const Sim& similarity() const { return similarity_; }
   const RecordStore& store() const { return core_->store; }
   const IndexType& index() const { return index_; }
-  std::size_t dim() const { return settings_.dim; }
+  std::size_t dim() const { return settings_.layout.dimension; }
   std::size_t size() const { return core_->store.size(); }
   bool empty() const { return size() == 0; }
   std::size_t count(Label l) const { return core_->store.count(l); }
   /// The id the next `add` will assign.
   RecordId next_id() const { return next_id_; }
+  /// The median distance between a sampled record and its nearest other record (positive distances only,
+  /// floored at min_spread; default_spread until two distinct records exist): the unit of novelty and of the
+  /// exponential similarity. Updated by every add and remove; a function of the live records only.
+  float spread() const { return spread_; }
+  /// Whether recalls depend on more than the neighbours themselves (a fitted metric, or a similarity relative
+  /// to the spread): leave-one-out must then refit without the held-out records.
+  static constexpr bool fits_to_records = FittedMetric<M> || detail::uses_spread<Sim>();
 
-  /// The record that `add(..., label)` would evict now, if any (the journal writes it down first).
-  std::optional<RecordId> eviction_victim(Label label) const {
-    const RecordStore& st = core_->store;
-    if (settings_.capacity == 0 || st.size() < settings_.capacity) return std::nullopt;
-    return victim_for(st.count(Label::Traversable) + (label == Label::Traversable),
-                      st.count(Label::NotTraversable) + (label == Label::NotTraversable));
-  }
-  /// The record the eviction rule drops first from the records as they are (used to trim a reloaded memory
-  /// whose capacity shrank); nullopt when empty.
-  std::optional<RecordId> surplus_victim() const {
-    if (empty()) return std::nullopt;
-    return victim_for(count(Label::Traversable), count(Label::NotTraversable));
-  }
-
-  /// Stores a checked descriptor (dim values in [0,1]) with a label that is not Unknown.
+  /// Stores a checked descriptor (dim finite values) with a label that is Traversable or NotTraversable.
   AddResult add(std::span<const float> descriptor, Label label, double timestamp_s, Source source = Source::Probe) {
-    detail::check_descriptor(descriptor, dim(), "Memory::add");
-    FEELER_CHECK(label != Label::Unknown, "Memory::add", "cannot store a record labelled Unknown");
+    check_new(descriptor, label, timestamp_s, source, "Memory::add");
     AddResult r;
     r.evicted = eviction_victim(label);
-    if (r.evicted) remove_slot(*core_->store.find(*r.evicted));
+    if (r.evicted) remove_record(*r.evicted);
     r.id = next_id_;
-    restore(Provenance{next_id_, timestamp_s, source, 0}, descriptor, label);
+    append(Provenance{next_id_, timestamp_s, source, 0}, descriptor, label);
     return r;
   }
 
-  /// Correction (e.g. the robot got stuck in something judged traversable): same id, new label.
+  /// Many records at once (loading): the same records, ids and evictions as one `add` each, but the metric
+  /// and the spread are fitted once at the end. `descriptors` holds labels.size() descriptors back to back.
+  std::vector<AddResult> add_many(std::span<const float> descriptors, std::span<const Label> labels,
+                                  double timestamp_s, Source source = Source::Probe) {
+    FEELER_CHECK(descriptors.size() == labels.size() * dim(), "Memory::add_many",
+                 "descriptors must hold labels.size() x dim values");
+    for (std::size_t i = 0; i < labels.size(); ++i)
+      check_new(descriptors.subspan(i * dim(), dim()), labels[i], timestamp_s, source, "Memory::add_many");
+    std::vector<AddResult> out(labels.size());
+    const bool was_held = std::exchange(held_, true);
+    for (std::size_t i = 0; i < labels.size(); ++i) {
+      out[i].evicted = eviction_victim(labels[i]);
+      if (out[i].evicted) remove_record(*out[i].evicted);
+      out[i].id = next_id_;
+      append(Provenance{next_id_, timestamp_s, source, 0}, descriptors.subspan(i * dim(), dim()), labels[i]);
+    }
+    held_ = was_held;
+    refit();
+    return out;
+  }
+
+  /// Correction (e.g. the robot got stuck in something judged traversable): same id, new label. The memory
+  /// counts it in the record's provenance; a PersistentMemory also journals the time and the source.
   /// Throws when `id` is not a live record.
-  void relabel(RecordId id, Label label) {
-    FEELER_CHECK(label != Label::Unknown, "Memory::relabel", "cannot relabel to Unknown");
+  void relabel(RecordId id, Label label, double timestamp_s, Source source = Source::Stuck) {
+    detail::check_record_label(label, "Memory::relabel");
+    detail::check_source(source, "Memory::relabel");
+    FEELER_CHECK(!std::isnan(timestamp_s), "Memory::relabel", "timestamp_s must not be NaN");
     const auto slot = core_->store.find(id);
     FEELER_CHECK(slot.has_value(), "Memory::relabel", "no record with id " + std::to_string(id));
     core_->store.set_label(*slot, label);
@@ -103,9 +172,8 @@ class Memory {
 
   /// Forgets record `id`; throws when it is not a live record.
   void remove(RecordId id) {
-    const auto slot = core_->store.find(id);
-    FEELER_CHECK(slot.has_value(), "Memory::remove", "no record with id " + std::to_string(id));
-    remove_slot(*slot);
+    FEELER_CHECK(core_->store.find(id).has_value(), "Memory::remove", "no record with id " + std::to_string(id));
+    remove_record(id);
   }
 
   std::optional<Record> find(RecordId id) const {
@@ -114,51 +182,77 @@ class Memory {
     return core_->store.record(*slot);
   }
 
-  /// Re-inserts a record with its original provenance (journal replay): ids must increase, no eviction.
-  void restore(const Provenance& p, std::span<const float> descriptor, Label label) {
-    core_->store.append(descriptor, label, p);
-    next_id_ = std::max(next_id_, p.id + 1);
-    index_.sync();
-  }
-  /// Never hands out ids below `id` (ids of evicted records stay retired across compaction).
-  void reserve_ids(RecordId id) { next_id_ = std::max(next_id_, id); }
-
   Recall recall(std::span<const float> query) const { return recall(query, settings_.k); }
 
-  /// The k nearest records voted by the paper's rule (see `vote`). k = 0 is refused.
+  /// The k nearest records voted by the paper's rule (see `vote`). k must be in [1, kMaxNeighbors].
   Recall recall(std::span<const float> query, std::size_t k) const {
-    detail::check_descriptor(query, dim(), "Memory::recall");
-    FEELER_CHECK(k >= 1, "Memory::recall", "k must be >= 1");
-    return recall_unchecked(query.data(), k, IndexType::no_slot);
+    Recall r;
+    recall_into(query, r, k);
+    return r;
   }
 
-  /// Recall as if record at `slot` were absent (leave-one-out); the query is trusted to be valid.
-  Recall recall_unchecked(const float* query, std::size_t k, std::size_t skip_slot) const {
-    detail::TopK top(k);
-    index_.search(core_->store, core_->metric, query, top, skip_slot);
-    std::vector<Neighbor> neighbors;
-    neighbors.reserve(top.sorted().size());
-    for (const detail::Candidate& c : top.sorted()) {
-      const float d = detail::rank_to_distance(core_->metric, c.acc);
-      neighbors.push_back(Neighbor{c.id, core_->store.label(c.slot), 1.0f - d, d});
-    }
-    return vote(std::move(neighbors), k);
+  /// As recall(), into `out`: once `out` has held k neighbours, a recall allocates nothing (brute force).
+  void recall_into(std::span<const float> query, Recall& out) const { recall_into(query, out, settings_.k); }
+  void recall_into(std::span<const float> query, Recall& out, std::size_t k) const {
+    detail::check_descriptor(query, dim(), "Memory::recall");
+    check_k(k, "Memory::recall");
+    recall_skipping(query.data(), k, kNoSlot, out);
   }
 
  private:
+  friend struct detail::MemoryAccess;
+
   struct Core {
     RecordStore store;
     M metric;
   };
 
   static const Settings& validated(const Settings& s) {
-    DescriptorLayout{s.dim}.validate("Memory");
-    FEELER_CHECK(s.k >= 1, "Memory", "k must be >= 1");
+    s.layout.validate("Memory::Settings::layout (pass the descriptor's layout())");
+    check_k(s.k, "Memory");
     FEELER_CHECK(s.capacity == 0 || s.capacity >= 2, "Memory",
                  "capacity must be 0 (keep everything) or >= 2 (room for both labels)");
+    FEELER_CHECK(s.fit_sample >= 2 && s.spread_sample >= 1 && s.spread_sample <= s.fit_sample, "Memory",
+                 "need fit_sample >= 2 and 1 <= spread_sample <= fit_sample");
+    FEELER_CHECK(std::isfinite(s.min_spread) && s.min_spread > 0, "Memory", "min_spread must be finite and > 0");
+    FEELER_CHECK(std::isfinite(s.default_spread) && s.default_spread > 0, "Memory",
+                 "default_spread must be finite and > 0");
     return s;
   }
+  static void check_k(std::size_t k, const char* where) {
+    FEELER_CHECK(k >= 1 && k <= kMaxNeighbors, where, "k must be in [1, 4096], got " + std::to_string(k));
+  }
+  void check_new(std::span<const float> d, Label label, double timestamp_s, Source source, const char* where) const {
+    detail::check_descriptor(d, dim(), where);
+    detail::check_record_label(label, where);
+    detail::check_source(source, where);
+    FEELER_CHECK(!std::isnan(timestamp_s), where, "timestamp_s must not be NaN");
+  }
 
+  void recall_skipping(const float* query, std::size_t k, std::size_t skip_slot, Recall& out) const {
+    out.k_requested = k;
+    out.neighbors.resize(k);
+    const std::size_t n = index_.search(query, std::span<Neighbor>(out.neighbors), skip_slot);
+    out.neighbors.resize(n);
+    for (Neighbor& nb : out.neighbors) nb.similarity = similarity_.similarity(nb.distance, spread_);
+    out.spread = spread_;
+    out.novelty = n ? out.neighbors.front().distance / spread_ : std::numeric_limits<float>::infinity();
+    vote(out);
+  }
+
+  // The record that `add(..., label)` would evict now, if any (the journal writes it down first).
+  std::optional<RecordId> eviction_victim(Label label) const {
+    const RecordStore& st = core_->store;
+    if (settings_.capacity == 0 || st.size() < settings_.capacity) return std::nullopt;
+    return victim_for(st.count(Label::Traversable) + (label == Label::Traversable),
+                      st.count(Label::NotTraversable) + (label == Label::NotTraversable));
+  }
+  // The record the eviction rule drops first from the records as they are (trims a reloaded memory whose
+  // capacity shrank); nullopt when empty.
+  std::optional<RecordId> surplus_victim() const {
+    if (empty()) return std::nullopt;
+    return victim_for(count(Label::Traversable), count(Label::NotTraversable));
+  }
   // Oldest record of the label with more records (t traversable, n not); equal counts: the older of the two.
   RecordId victim_for(std::size_t t, std::size_t n) const {
     const RecordStore& st = core_->store;
@@ -173,16 +267,159 @@ class Memory {
     return st.id(*slot);
   }
 
-  void remove_slot(std::size_t slot) {
-    core_->store.remove(slot);
-    core_->store.compact_if_sparse();
+  // ---- records, and what is fitted to them ---------------------------------------------------------------
+  // The fit sample is the live records with the smallest sample keys (at most fit_sample); its first
+  // spread_sample records are the spread members, each with the distance to its nearest other live record.
+  // Every change updates them so that they equal a refit from scratch (tests/memory/spread.cpp checks it):
+  // cheaply when the change leaves the sample alone, by a refit otherwise (probability ~sample / size).
+
+  void append(const Provenance& p, std::span<const float> descriptor, Label label) {
+    const std::size_t slot = core_->store.append(descriptor, label, p);
+    next_id_ = std::max(next_id_, p.id + 1);
     index_.sync();
+    if (held_) return;
+    const std::uint64_t key = detail::sample_key(p.id, settings_.sample_seed);
+    const bool enters = sample_.size() < settings_.fit_sample || key < sample_.back().first;
+    if (enters && FittedMetric<M>) return refit();  // the metric changes: every distance does
+    const float* x = core_->store.descriptor(slot);
+    for (SpreadMember& m : members_) {
+      const float d = core_->metric.distance(core_->store.descriptor(*core_->store.find(m.id)), x, dim());
+      if (d < m.nearest || (d == m.nearest && p.id < m.nearest_id)) m.nearest = d, m.nearest_id = p.id;
+    }
+    if (enters) {
+      const auto at = std::lower_bound(sample_.begin(), sample_.end(), std::pair{key, p.id});
+      const auto rank = static_cast<std::size_t>(at - sample_.begin());
+      sample_.insert(at, {key, p.id});
+      if (sample_.size() > settings_.fit_sample) sample_.pop_back();
+      if (rank < settings_.spread_sample) {
+        members_.insert(members_.begin() + static_cast<std::ptrdiff_t>(rank), nearest_of(p.id));
+        if (members_.size() > settings_.spread_sample) members_.pop_back();
+      }
+    }
+    update_spread();
+  }
+
+  void remove_record(RecordId id) {
+    RecordStore& st = core_->store;
+    st.remove(*st.find(id));
+    st.compact_if_sparse();
+    index_.sync();
+    if (held_) return;
+    const std::uint64_t key = detail::sample_key(id, settings_.sample_seed);
+    if (std::binary_search(sample_.begin(), sample_.end(), std::pair{key, id})) return refit();  // a new one enters
+    for (SpreadMember& m : members_)
+      if (m.nearest_id == id) m = nearest_of(m.id);
+    update_spread();
+  }
+
+  struct SpreadMember {
+    RecordId id = 0;
+    float nearest = std::numeric_limits<float>::infinity();  ///< distance to the nearest other live record
+    RecordId nearest_id = 0;
+  };
+
+  SpreadMember nearest_of(RecordId id) const {
+    const std::size_t slot = *core_->store.find(id);
+    Neighbor nb;
+    SpreadMember m{id};
+    if (index_.search(core_->store.descriptor(slot), std::span<Neighbor>(&nb, 1), slot) == 1)
+      m.nearest = nb.distance, m.nearest_id = nb.id;
+    return m;
+  }
+
+  // Fits the metric on the sample and measures the spread from scratch.
+  void refit() {
+    if (held_) return;
+    const RecordStore& st = core_->store;
+    sample_.clear();
+    for (std::size_t s = 0; s < st.slots(); ++s)
+      if (st.alive(s)) sample_.push_back({detail::sample_key(st.id(s), settings_.sample_seed), st.id(s)});
+    const std::size_t m = std::min(sample_.size(), settings_.fit_sample);
+    std::partial_sort(sample_.begin(), sample_.begin() + static_cast<std::ptrdiff_t>(m), sample_.end());
+    sample_.resize(m);
+    if constexpr (FittedMetric<M>) {
+      std::vector<const float*> rows;
+      rows.reserve(m);
+      for (const auto& e : sample_) rows.push_back(st.descriptor(*st.find(e.second)));
+      core_->metric.fit(rows);
+    }
+    members_.clear();
+    for (std::size_t j = 0; j < std::min(m, settings_.spread_sample); ++j) members_.push_back(nearest_of(sample_[j].second));
+    update_spread();
+  }
+
+  // The median of the members' positive, finite nearest distances, floored at min_spread; default_spread when
+  // there is none.
+  void update_spread() {
+    std::vector<float>& d = scratch_;
+    d.clear();
+    for (const SpreadMember& m : members_)
+      if (m.nearest > 0 && std::isfinite(m.nearest)) d.push_back(m.nearest);
+    spread_ = settings_.default_spread;
+    if (d.empty()) return;
+    const std::size_t mid = d.size() / 2;
+    std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(mid), d.end());
+    float median = d[mid];
+    if (d.size() % 2 == 0) {
+      const float lo = *std::max_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(mid));
+      median = static_cast<float>(0.5 * (static_cast<double>(lo) + static_cast<double>(median)));
+    }
+    spread_ = std::max(median, settings_.min_spread);
   }
 
   Settings settings_;
   std::unique_ptr<Core> core_;  // on the heap: the index points into it, moves must not
   IndexType index_;
+  Sim similarity_;
   RecordId next_id_ = 1;
+  float spread_ = 1.0f;
+  bool held_ = false;                                          // replay and fold building fit once at the end
+  std::vector<std::pair<std::uint64_t, RecordId>> sample_;     // the fit sample: (sample key, id), ascending
+  std::vector<SpreadMember> members_;                          // the first spread_sample of it
+  std::vector<float> scratch_;
 };
+
+/// The paper's memory: its weighted L1 (equal block weights by default) and similarity 1 - d. The paper's
+/// experiments in the demo use it with the line histogram so their rows stay comparable.
+template <template <class> class Index = BruteForceIndex>
+using PaperMemory = Memory<WeightedL1, Index, OneMinusDistance>;
+
+namespace detail {
+/// What journal replay and evaluation need beyond the public API: re-inserting records with their own
+/// provenance, eviction queries, recalls that leave one slot out, and fitting once after many changes.
+struct MemoryAccess {
+  template <class Mem>
+  static void restore(Mem& m, const Provenance& p, std::span<const float> descriptor, Label label) {
+    m.append(p, descriptor, label);
+  }
+  template <class Mem>
+  static void reserve_ids(Mem& m, RecordId id) {
+    m.next_id_ = std::max(m.next_id_, id);
+  }
+  template <class Mem>
+  static std::optional<RecordId> eviction_victim(const Mem& m, Label label) {
+    return m.eviction_victim(label);
+  }
+  template <class Mem>
+  static std::optional<RecordId> surplus_victim(const Mem& m) {
+    return m.surplus_victim();
+  }
+  /// Recall as if the record at `skip_slot` were absent; the query is trusted to be valid.
+  template <class Mem>
+  static void recall_skipping(const Mem& m, const float* query, std::size_t k, std::size_t skip_slot, Recall& out) {
+    m.recall_skipping(query, k, skip_slot, out);
+  }
+  /// Changes between hold and release skip the metric fit and the spread; release fits once.
+  template <class Mem>
+  static void hold_fits(Mem& m) {
+    m.held_ = true;
+  }
+  template <class Mem>
+  static void release_fits(Mem& m) {
+    m.held_ = false;
+    m.refit();
+  }
+};
+}  // namespace detail
 
 }  // namespace feeler

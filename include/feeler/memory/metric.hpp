@@ -1,28 +1,32 @@
-// The metric concepts a memory recalls with: a distance in [0,1], optionally separable for kd-trees (paper II.D).
+// The metric concepts a memory recalls with: a distance, optionally separable for kd-trees, optionally
+// fitted to the memory's own records (paper II.D).
 #pragma once
 
 #include <concepts>
 #include <cstddef>
+#include <span>
+#include <string>
 #include <string_view>
 
 namespace feeler {
 
-/// A Metric compares two descriptors of `dim` floats (each value in [0,1]):
-///   - `m.distance(a, b, dim)` returns d in [0,1] (0 = identical); the memory's similarity is s = 1 - d;
-///   - `M::name` is a short static name (at most 32 characters) written into journal headers.
+/// A Metric compares two descriptors of `dim` floats (any finite values):
+///   - `m.distance(a, b, dim)` returns d >= 0, symmetric, 0 for identical descriptors;
+///   - `M::name` is a short static name written into journal headers.
 /// Queries are const and must be safe to call from several threads at once.
-/// A brute-force index accepts any Metric.
+/// A brute-force index accepts any Metric; the memory turns distances into similarities with its
+/// similarity policy (memory/similarity.hpp).
 template <class M>
 concept Metric = requires(const M& m, const float* a, const float* b, std::size_t dim) {
   { m.distance(a, b, dim) } -> std::same_as<float>;
   { M::name } -> std::convertible_to<std::string_view>;
 };
 
-/// A SeparableMetric is a sum of per-dimension terms followed by a monotone map to [0,1]
+/// A SeparableMetric is a sum of per-dimension terms followed by a monotone map to the distance
 /// (what nanoflann's metric adaptors call evalMetric / accum_dist):
 ///   - `m.term(x, y, i)`: the non-negative contribution of dimension i, x and y its two values;
 ///   - `m.accumulate(a, b, dim)`: the sum of the terms over all dimensions (the hot loop);
-///   - `m.to_distance(acc)`: the non-decreasing map from that sum to d in [0,1],
+///   - `m.to_distance(acc)`: the non-decreasing map from that sum to d,
 ///     with `distance(a, b, dim) == to_distance(accumulate(a, b, dim))`.
 /// Indices rank by the accumulated sum and convert only the k winners; a kd-tree prunes with the terms,
 /// so a kd-tree index requires this concept (checked at compile time).
@@ -41,5 +45,28 @@ template <class M>
 concept PairedMetric = SeparableMetric<M> && requires(const M& m, const float* q, std::size_t dim, float& r) {
   m.accumulate_pair(q, q, q, dim, r, r);
 };
+
+/// Optional: a metric that learns from the memory's records (per-dimension scales, for instance).
+/// `m.fit(rows)` receives a deterministic sample of the live records' descriptors (all of them up to the
+/// memory's fit sample size) after every change; the result must depend on the set of rows only, not on
+/// their order, so a reloaded memory recalls exactly as before. A kd-tree stays valid across fits: it
+/// splits on raw values and prunes with the current terms.
+template <class M>
+concept FittedMetric = Metric<M> && requires(M& m, std::span<const float* const> rows) { m.fit(rows); };
+
+/// Optional: `m.settings_id()` describes the metric's settings in one line (journals store it).
+template <class M>
+concept DescribedMetric = Metric<M> && requires(const M& m) {
+  { m.settings_id() } -> std::convertible_to<std::string>;
+};
+
+/// The settings text of any metric ("" when it says nothing).
+template <Metric M>
+std::string metric_settings_id(const M& m) {
+  if constexpr (DescribedMetric<M>)
+    return m.settings_id();
+  else
+    return {};
+}
 
 }  // namespace feeler

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstddef>
+#include <limits>
 #include <vector>
 
 #include "feeler/core/label.hpp"
@@ -9,11 +10,12 @@
 
 namespace feeler {
 
+/// One of the k nearest records.
 struct Neighbor {
   RecordId id = 0;
   Label label = Label::NotTraversable;
-  float similarity = 0.0f;  ///< 1 - distance
-  float distance = 1.0f;    ///< the metric's d in [0,1]
+  float similarity = 0.0f;  ///< in [0, 1], from the memory's similarity policy
+  float distance = 0.0f;    ///< the metric's d >= 0
 };
 
 /// Result of `Memory::recall`.
@@ -22,29 +24,31 @@ struct Recall {
   /// Winning label's summed similarity / number of neighbours used (min(k, records)), in [0,1].
   /// Dividing by the neighbours actually used, not by k, keeps a small memory's confidence comparable.
   float confidence = 0.0f;
-  std::vector<Neighbor> neighbors;     ///< nearest first; ties in distance ordered by lowest id
-  float novelty = 1.0f;                ///< distance to the nearest record (1 for an empty memory)
+  std::vector<Neighbor> neighbors;  ///< nearest first; ties in distance ordered by lowest id
+  /// Distance to the nearest record over the memory's spread: about 1 for an object like those the memory
+  /// holds, large for one unlike them; +infinity for an empty memory.
+  float novelty = std::numeric_limits<float>::infinity();
+  float spread = 0.0f;                 ///< the memory's spread when it answered (see Memory::spread)
   float traversable_score = 0.0f;      ///< summed similarity of traversable neighbours
   float not_traversable_score = 0.0f;  ///< summed similarity of not-traversable neighbours
   std::size_t k_requested = 0;
   bool tie = false;  ///< equal sums: resolved to NotTraversable, the safe side
 };
 
-/// The paper's rule over `neighbors` (nearest first): larger summed similarity wins; a tie is NotTraversable;
-/// no neighbours is Unknown with confidence 0.
-inline Recall vote(std::vector<Neighbor> neighbors, std::size_t k_requested) {
-  Recall r;
-  r.k_requested = k_requested;
-  r.neighbors = std::move(neighbors);
-  if (r.neighbors.empty()) return r;
+/// The paper's rule over `r.neighbors` (nearest first, similarities filled in): larger summed similarity wins;
+/// a tie is NotTraversable; no neighbours is Unknown with confidence 0. Sets label, scores, tie, confidence.
+inline void vote(Recall& r) {
+  r.label = Label::Unknown;
+  r.traversable_score = r.not_traversable_score = 0.0f;
+  r.confidence = 0.0f;
+  r.tie = false;
+  if (r.neighbors.empty()) return;
   for (const Neighbor& n : r.neighbors)
     (n.label == Label::Traversable ? r.traversable_score : r.not_traversable_score) += n.similarity;
   r.tie = r.traversable_score == r.not_traversable_score;
   r.label = r.traversable_score > r.not_traversable_score ? Label::Traversable : Label::NotTraversable;
   const float win = r.label == Label::Traversable ? r.traversable_score : r.not_traversable_score;
   r.confidence = win / static_cast<float>(r.neighbors.size());
-  r.novelty = r.neighbors.front().distance;
-  return r;
 }
 
 }  // namespace feeler

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <optional>
@@ -11,16 +12,45 @@
 
 #include "feeler/core/check.hpp"
 #include "feeler/core/label.hpp"
-#include "feeler/memory/layout.hpp"
 #include "feeler/memory/record.hpp"
 
 namespace feeler {
+
+/// Descriptor values must be finite and at most this large in magnitude, so that any built-in metric's sums
+/// stay finite (a squared difference of 2e15 summed over a million values is still a float).
+inline constexpr float kMaxDescriptorMagnitude = 1e15f;
+
+namespace detail {
+/// Bad descriptors are refused here, once, so the hot loops need no checks: size and finite values.
+inline void check_descriptor(std::span<const float> d, std::size_t dim, const char* where) {
+  FEELER_CHECK(d.size() == dim, where,
+               "descriptor has " + std::to_string(d.size()) + " values, the memory expects " + std::to_string(dim));
+  for (std::size_t i = 0; i < d.size(); ++i) {
+    FEELER_CHECK(std::isfinite(d[i]) && std::fabs(d[i]) <= kMaxDescriptorMagnitude, where,
+                 "descriptor value " + std::to_string(i) + " is " + std::to_string(d[i]) +
+                     ": values must be finite and at most 1e15 in magnitude");
+  }
+}
+
+/// A label a record can hold (Unknown and values outside the enum are refused).
+inline void check_record_label(Label l, const char* where) {
+  FEELER_CHECK(l == Label::Traversable || l == Label::NotTraversable, where,
+               "a record's label must be Traversable or NotTraversable, got " +
+                   std::to_string(static_cast<unsigned>(l)));
+}
+inline void check_source(Source s, const char* where) {
+  FEELER_CHECK(s == Source::Probe || s == Source::Stuck || s == Source::External, where,
+               "source must be Probe, Stuck or External, got " + std::to_string(static_cast<unsigned>(s)));
+}
+}  // namespace detail
 
 /// Records in id order, one slot each. Removal leaves a tombstone so slot positions (which indices
 /// refer to) stay valid; `compact()` squeezes tombstones out and bumps `generation()`.
 class RecordStore {
  public:
-  explicit RecordStore(std::size_t dim) : dim_(dim) { DescriptorLayout{dim}.validate("RecordStore"); }
+  explicit RecordStore(std::size_t dim) : dim_(dim) {
+    FEELER_CHECK(dim > 0, "RecordStore", "descriptor dimension must be > 0");
+  }
 
   std::size_t dim() const { return dim_; }
   std::size_t slots() const { return ids_.size(); }  ///< live and removed
@@ -57,7 +87,8 @@ class RecordStore {
   /// Appends a checked descriptor; `p.id` must exceed every id stored so far.
   std::size_t append(std::span<const float> d, Label label, const Provenance& p) {
     detail::check_descriptor(d, dim_, "RecordStore::append");
-    FEELER_CHECK(label != Label::Unknown, "RecordStore::append", "a record's label cannot be Unknown");
+    detail::check_record_label(label, "RecordStore::append");
+    detail::check_source(p.source, "RecordStore::append");
     FEELER_CHECK(ids_.empty() || p.id > ids_.back(), "RecordStore::append",
                  "record ids must increase, got " + std::to_string(p.id) + " after " +
                      std::to_string(ids_.empty() ? 0 : ids_.back()));
@@ -72,7 +103,7 @@ class RecordStore {
   }
 
   void set_label(std::size_t slot, Label label) {
-    FEELER_CHECK(label != Label::Unknown, "RecordStore::set_label", "a record's label cannot be Unknown");
+    detail::check_record_label(label, "RecordStore::set_label");
     FEELER_ASSERT(alive(slot));
     if (labels_[slot] == Label::Traversable) --traversable_;
     if (label == Label::Traversable) ++traversable_;

@@ -1,15 +1,20 @@
-// Picks the metric weights (N, W, P, rho) by leave-one-out accuracy on a memory (paper II.D).
+// Picks the block weights of a weighted metric by grouped leave-one-out balanced accuracy (paper II.D: the
+// weights "ideally would be learned from data"), with a seeded coordinate search over the blocks.
 #pragma once
 
-// The paper: the weights "ideally would be learned from data".
-
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <numeric>
+#include <type_traits>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "feeler/core/check.hpp"
-#include "feeler/memory/detail/top_k.hpp"
+#include "feeler/core/random.hpp"
 #include "feeler/memory/evaluation.hpp"
 #include "feeler/memory/memory.hpp"
 #include "feeler/memory/metrics.hpp"
@@ -19,83 +24,176 @@ namespace feeler {
 
 struct WeightTuning {
   struct Settings {
-    float step = 0.05f;  ///< grid spacing on the simplex w_n + w_w + w_p + w_rho = 1; 1/step must be an integer
-    std::size_t k = 5;   ///< neighbours per recall
-    /// The search keeps 4 x n^2 / 2 per-metric distances in memory; larger memories are refused.
+    std::size_t k = 5;       ///< neighbours per recall
+    std::size_t rounds = 4;  ///< passes over the blocks; the search stops earlier when a pass changes nothing
+    /// Each pass tries these multiples of one block's weight (a zero weight tries the mean weight instead).
+    std::vector<float> factors{0.0f, 0.25f, 0.5f, 2.0f, 4.0f};
+    std::uint64_t seed = 1;  ///< the order in which each pass visits the blocks
+    /// The search keeps one distance per block for every pair of records; larger memories are refused.
     std::size_t max_records = 2000;
   };
-  MetricWeights weights{};  ///< the winner
-  double accuracy = 0.0;    ///< its leave-one-out accuracy in the grid search
-  std::size_t candidates = 0;
-  LeaveOneOut evaluation;  ///< the winner re-evaluated with WeightedL1 itself
+  std::vector<float> weights;      ///< the winner, normalised, one per block in layout order
+  double balanced_accuracy = 0.0;  ///< its grouped leave-one-out balanced accuracy in the search
+  std::size_t candidates = 0;      ///< weight vectors evaluated
+  /// The winner re-evaluated by leave_one_out with the real metric (every fold refitted). The weights were
+  /// chosen on these same records, so this is a training score: evaluate on held-out data.
+  LeaveOneOut evaluation;
 };
 
-/// Grid search over the weight simplex. Winner: highest leave-one-out accuracy; ties go to the weights
-/// closest (L1) to equal weights, then to the first in grid order (w_n outermost, ascending) — deterministic.
-template <class MemoryT>
-WeightTuning tune_weights(const MemoryT& memory, const WeightTuning::Settings& s) {
-  const float divisions_f = 1.0f / s.step;
-  FEELER_CHECK(std::isfinite(divisions_f) && s.step > 0.0f && s.step <= 1.0f &&
-                   std::fabs(divisions_f - std::round(divisions_f)) < 1e-3f,
-               "tune_weights", "step must divide 1 into a whole number of parts, got " + std::to_string(s.step));
-  FEELER_CHECK(s.k >= 1, "tune_weights", "k must be >= 1");
-  const auto& store = memory.store();
-  FEELER_CHECK(store.size() <= s.max_records, "tune_weights",
-               "memory holds " + std::to_string(store.size()) + " records, more than max_records");
-  const std::size_t dim = store.dim(), lines = dim / kDescriptorMetrics;
+namespace detail {
+template <class M>
+constexpr bool is_block_weighted = std::is_same_v<M, WeightedL1> || std::is_same_v<M, ScaledL1>;
+}
 
-  // Per-metric L1 sums for every pair, computed once; each candidate then costs 4 multiply-adds per pair.
+/// Coordinate search from the metric's current weights. Each candidate is scored by grouped leave-one-out
+/// (`group_of(id)`, as in leave_one_out) balanced accuracy; the metric's scales and the memory's spread rule
+/// are those of the whole memory (refitting them per fold and candidate would cost a fit per pair). Ties keep
+/// the weights closest (L1) to the start, then the earlier candidate: deterministic for a seed.
+template <class MemoryT, class GroupOf>
+WeightTuning tune_weights(const MemoryT& memory, const WeightTuning::Settings& s, GroupOf&& group_of) {
+  using M = typename MemoryT::MetricType;
+  static_assert(detail::is_block_weighted<M>, "tune_weights needs a block-weighted metric: WeightedL1 or ScaledL1");
+  const char* where = "tune_weights";
+  FEELER_CHECK(s.k >= 1 && s.k <= kMaxNeighbors, where, "k must be in [1, 4096]");
+  FEELER_CHECK(s.rounds >= 1 && s.rounds <= 100, where, "rounds must be in [1, 100]");
+  for (float f : s.factors) FEELER_CHECK(std::isfinite(f) && f >= 0, where, "factors must be finite and >= 0");
+  const RecordStore& st = memory.store();
+  FEELER_CHECK(st.size() <= s.max_records, where,
+               "memory holds " + std::to_string(st.size()) + " records, more than max_records");
+  const DescriptorLayout& layout = memory.layout();
+  const std::size_t blocks = layout.blocks.size();
+  const M& metric = memory.metric();
+
   std::vector<std::size_t> live;
-  for (std::size_t slot = 0; slot < store.slots(); ++slot)
-    if (store.alive(slot)) live.push_back(slot);
+  std::vector<std::uint64_t> group;
+  for (std::size_t slot = 0; slot < st.slots(); ++slot)
+    if (st.alive(slot)) live.push_back(slot), group.push_back(static_cast<std::uint64_t>(group_of(st.id(slot))));
   const std::size_t n = live.size();
-  std::vector<float> part(n * n * kDescriptorMetrics, 0.0f);
+
+  // Per-block mean scaled differences for every pair, once; a candidate then costs one dot product per pair.
+  const auto pair_index = [n](std::size_t i, std::size_t j) {
+    if (i > j) std::swap(i, j);
+    return (i * (2 * n - i - 1)) / 2 + (j - i - 1);
+  };
+  std::vector<float> part(n * (n > 0 ? n - 1 : 0) / 2 * blocks);
   for (std::size_t i = 0; i < n; ++i)
-    for (std::size_t j = i + 1; j < n; ++j)
-      for (std::size_t m = 0; m < kDescriptorMetrics; ++m) {
-        const float* a = store.descriptor(live[i]) + m * lines;
-        const float* b = store.descriptor(live[j]) + m * lines;
-        const float v = detail::abs_sum(a, b, lines) / static_cast<float>(lines);
-        part[(i * n + j) * kDescriptorMetrics + m] = part[(j * n + i) * kDescriptorMetrics + m] = v;
+    for (std::size_t j = i + 1; j < n; ++j) {
+      const float* a = st.descriptor(live[i]);
+      const float* b = st.descriptor(live[j]);
+      float* out = &part[pair_index(i, j) * blocks];
+      for (std::size_t k = 0; k < blocks; ++k) {
+        const DescriptorBlock& blk = layout.blocks[k];
+        double sum = 0;
+        for (std::size_t v = blk.offset; v < blk.offset + blk.size; ++v) {
+          double scale = 1;
+          if constexpr (std::is_same_v<M, ScaledL1>) scale = metric.scales()[v];
+          sum += std::fabs(static_cast<double>(a[v]) - b[v]) / scale;
+        }
+        out[k] = static_cast<float>(sum / static_cast<double>(blk.size));
       }
+    }
+
+  // The memory's spread sample: the first spread_sample live records by their seeded key.
+  std::vector<std::pair<std::uint64_t, std::size_t>> keyed;
+  for (std::size_t i = 0; i < n; ++i)
+    keyed.push_back({detail::sample_key(st.id(live[i]), memory.settings().sample_seed), i});
+  std::sort(keyed.begin(), keyed.end());
+  keyed.resize(std::min(keyed.size(), memory.settings().spread_sample));
+
+  std::vector<float> d(n);
+  std::vector<Neighbor> buffer(s.k);
+  std::vector<Prediction> predictions(n);
+  const auto evaluate = [&](const std::vector<float>& w) {
+    const auto dist = [&](std::size_t i, std::size_t j) {
+      const float* p = &part[pair_index(i, j) * blocks];
+      float acc = 0;
+      for (std::size_t k = 0; k < blocks; ++k) acc += w[k] * p[k];
+      return acc;
+    };
+    std::vector<float> nearest;
+    for (const auto& e : keyed) {
+      float best = std::numeric_limits<float>::infinity();
+      for (std::size_t j = 0; j < n; ++j)
+        if (j != e.second) best = std::min(best, dist(e.second, j));
+      if (best > 0 && std::isfinite(best)) nearest.push_back(best);
+    }
+    float spread = memory.settings().default_spread;
+    if (!nearest.empty()) {
+      std::sort(nearest.begin(), nearest.end());
+      const std::size_t mid = nearest.size() / 2;
+      const float median = nearest.size() % 2 ? nearest[mid] : 0.5f * (nearest[mid - 1] + nearest[mid]);
+      spread = std::max(median, memory.settings().min_spread);
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      detail::TopK top(buffer);
+      for (std::size_t j = 0; j < n; ++j)
+        if (group[j] != group[i]) top.offer(dist(i, j), st.id(live[j]), st.label(live[j]));
+      Recall r;
+      r.neighbors.assign(buffer.begin(), buffer.begin() + static_cast<std::ptrdiff_t>(top.size()));
+      for (Neighbor& nb : r.neighbors) nb.similarity = memory.similarity().similarity(nb.distance, spread);
+      vote(r);
+      predictions[i] = {st.id(live[i]), group[i], st.label(live[i]), r.label, r.confidence, 0.0f};
+    }
+    return score(predictions).balanced_accuracy;
+  };
+  const auto normalised = [](std::vector<float> w) {
+    const double sum = std::accumulate(w.begin(), w.end(), 0.0);
+    for (float& v : w) v = static_cast<float>(v / sum);
+    return w;
+  };
+  const auto spread_from = [](const std::vector<float>& w, const std::vector<float>& from) {
+    double l1 = 0;
+    for (std::size_t k = 0; k < w.size(); ++k) l1 += std::fabs(w[k] - from[k]);
+    return l1;
+  };
 
   WeightTuning best;
-  double best_spread = 1e9;
-  const int parts = static_cast<int>(std::round(divisions_f));
-  for (int a = 0; a <= parts; ++a)
-    for (int b = 0; a + b <= parts; ++b)
-      for (int c = 0; a + b + c <= parts; ++c) {
-        const int d = parts - a - b - c;
-        const float w[4] = {a / divisions_f, b / divisions_f, c / divisions_f, d / divisions_f};
-        std::size_t correct = 0;
-        for (std::size_t i = 0; i < n; ++i) {
-          detail::TopK top(s.k);
-          for (std::size_t j = 0; j < n; ++j) {
-            if (j == i) continue;
-            const float* p = &part[(i * n + j) * kDescriptorMetrics];
-            top.offer(w[0] * p[0] + w[1] * p[1] + w[2] * p[2] + w[3] * p[3], store.id(live[j]), live[j]);
-          }
-          std::vector<Neighbor> nb;
-          for (const auto& cand : top.sorted())
-            nb.push_back(Neighbor{cand.id, store.label(cand.slot), 1.0f - cand.acc, cand.acc});
-          if (vote(std::move(nb), s.k).label == store.label(live[i])) ++correct;
-        }
+  const std::vector<float> start(metric.weights().begin(), metric.weights().end());
+  best.weights = start;
+  best.balanced_accuracy = evaluate(start);
+  best.candidates = 1;
+  SplitMix64 rng(s.seed);
+  std::vector<std::size_t> order(blocks);
+  for (std::size_t round = 0; round < s.rounds; ++round) {
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    for (std::size_t i = blocks; i > 1; --i) std::swap(order[i - 1], order[rng.below(i)]);  // Fisher-Yates
+    bool changed = false;
+    for (std::size_t b : order) {
+      const std::vector<float> base = best.weights;
+      const float mean = 1.0f / static_cast<float>(blocks);
+      for (float f : s.factors) {
+        std::vector<float> w = base;
+        w[b] = base[b] > 0 ? base[b] * f : mean * f;
+        if (std::accumulate(w.begin(), w.end(), 0.0) <= 0 || w == base) continue;
+        w = normalised(std::move(w));
+        const double acc = evaluate(w);
         ++best.candidates;
-        const double acc = n ? static_cast<double>(correct) / static_cast<double>(n) : 0.0;
-        double spread = 0.0;
-        for (float wi : w) spread += std::fabs(wi - 0.25f);
-        if (best.candidates == 1 || acc > best.accuracy || (acc == best.accuracy && spread < best_spread - 1e-9)) {
-          best.accuracy = acc;
-          best_spread = spread;
-          best.weights = MetricWeights{w[0], w[1], w[2], w[3]};
+        if (acc > best.balanced_accuracy ||
+            (acc == best.balanced_accuracy && spread_from(w, start) < spread_from(best.weights, start) - 1e-9)) {
+          best.balanced_accuracy = acc;
+          best.weights = std::move(w);
+          changed = true;
         }
       }
-  // Re-evaluate with the real metric (its rounding can differ from the grid's in the last bit on exact ties).
-  Memory<WeightedL1> check(typename Memory<WeightedL1>::Settings{.dim = dim, .k = s.k},
-                           WeightedL1(dim, WeightedL1::Settings{best.weights}));
-  for (std::size_t slot : live) check.restore(store.provenance(slot), {store.descriptor(slot), dim}, store.label(slot));
-  best.evaluation = leave_one_out(check, s.k);
+    }
+    if (!changed) break;
+  }
+
+  typename M::Settings tuned = metric.settings();
+  tuned.weights = best.weights;
+  MemoryT check(memory.settings(), M(layout, tuned), memory.similarity());
+  detail::MemoryAccess::hold_fits(check);
+  for (std::size_t slot : live)
+    detail::MemoryAccess::restore(check, st.provenance(slot), {st.descriptor(slot), st.dim()}, st.label(slot));
+  detail::MemoryAccess::release_fits(check);
+  best.evaluation = leave_one_out(check, s.k, group_of);
   return best;
+}
+
+/// Tuning with every record its own group.
+template <class MemoryT>
+WeightTuning tune_weights(const MemoryT& memory, const WeightTuning::Settings& s) {
+  return tune_weights(memory, s, [](RecordId id) { return id; });
 }
 
 }  // namespace feeler

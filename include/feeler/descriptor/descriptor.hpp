@@ -1,0 +1,48 @@
+// The Descriptor concept: what the memory and the agent need from an object descriptor (paper II.C), so a
+// user's own descriptor drops into the agent, the memory, the journal and feeler_evaluate.
+#pragma once
+
+#include <concepts>
+#include <cstddef>
+#include <span>
+#include <vector>
+
+#include "feeler/cloud/traits.hpp"
+#include "feeler/core/check.hpp"
+#include "feeler/core/descriptor_layout.hpp"
+
+namespace feeler {
+
+/// A Descriptor turns an object's points into a fixed number of finite floats:
+///   - `d.layout()` states its name, version, dimension and named blocks (core/descriptor_layout.hpp);
+///   - `d.describe(cloud, out)` writes layout().dimension finite values into `out` for any PointCloud
+///     (checked here with float and double clouds). The points are the object's, in the levelled ground
+///     frame: camera axes (x right, y down, z forward) turned so that y is along gravity, the ground at
+///     y = 0 below the points, so a point's height is -y. The agent supplies that frame. No points (or no
+///     finite ones) must give a defined result, never NaN.
+/// const calls must be safe from several threads at once. LineHistogram, LocalGeometry and Concatenation
+/// are the models; examples/extending/custom_descriptor.cpp writes one.
+template <class D>
+concept Descriptor = requires(const D& d, const Cloud<float>& cf, const Cloud<double>& cd, std::span<float> out) {
+  { d.layout() } -> std::convertible_to<const DescriptorLayout&>;
+  d.describe(cf, out);
+  d.describe(cd, out);
+};
+
+/// `d`'s values for `cloud`, in a new vector.
+template <Descriptor D, PointCloud C>
+std::vector<float> describe(const D& d, const C& cloud) {
+  std::vector<float> values(d.layout().dimension);
+  d.describe(cloud, std::span<float>(values));
+  return values;
+}
+
+namespace detail {
+inline void check_output(std::span<float> out, std::size_t dimension, const char* where) {
+  FEELER_CHECK(out.size() == dimension, where,
+               "out holds " + std::to_string(out.size()) + " values, the descriptor writes " +
+                   std::to_string(dimension));
+}
+}  // namespace detail
+
+}  // namespace feeler
