@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "feeler/agent.hpp"
+#include "feeler/descriptor/line_histogram.hpp"
 #include "feeler/memory/evaluation.hpp"
 #include "feeler/sim.hpp"
 

@@ -1,8 +1,10 @@
-// Swapping one of the agent's policies is one line: another metric, the kd-tree index, or a
-// bounded memory. Each agent meets the same simulated encounters; the output compares them.
+// Swapping one of the agent's policies is one line: another descriptor, metric, index, or a bounded
+// memory. Each agent meets the same simulated encounters; the output compares them.
 #include <cstdio>
+#include <limits>
 
 #include "feeler/agent.hpp"
+#include "feeler/descriptor.hpp"
 #include "feeler/memory/kdtree_index.hpp"
 #include "feeler/memory/metrics.hpp"
 #include "feeler/sim.hpp"
@@ -19,7 +21,9 @@ AgentSettings sim_settings() {
   return s;
 }
 
-HapticPlanner<float> sim_planner() { return HapticPlanner<float>({.joint_height_m = 0.2f}); }
+HapticPlanner<float> sim_planner(float alpha = 1.0f) {
+  return HapticPlanner<float>({.joint_height_m = 0.2f, .alpha = alpha});
+}
 
 // Three rounds over data set 1: right decisions, antenna moves, records kept.
 template <class AgentT>
@@ -44,20 +48,24 @@ void run(const char* name, AgentT agent) {
 }  // namespace
 
 int main() {
+  const LocalGeometry geometry;  // the recommended descriptor
+  const DescriptorLayout& layout = geometry.layout();
+  // The library's defaults: local geometry, scaled L1, similarity relative to the memory's spread, brute force.
+  run("default (local geometry, scaled L1)", Agent<>(sim_settings(), geometry, Memory<>(layout), sim_planner()));
+  // The paper's descriptor and memory (line histogram, weighted L1, 1 - d) with the paper's thresholds.
+  AgentSettings paper = sim_settings();
+  paper.skip_confidence = 0.9f;
+  paper.max_novelty = std::numeric_limits<float>::infinity();
   const LineHistogram<> histogram;
-  const DescriptorLayout& layout = histogram.layout();
-  // The library's defaults: scaled weighted L1, similarity relative to the memory's spread, brute force.
-  run("default (scaled L1, brute force)", Agent<>(sim_settings(), histogram, Memory<>(layout), sim_planner()));
-  // The paper's memory: weighted L1 with similarity 1 - d.
-  run("paper memory (weighted L1, 1 - d)",
-      Agent<LineHistogram<>, PaperMemory<>>(sim_settings(), histogram, PaperMemory<>(layout), sim_planner()));
+  run("paper (line histogram, 1 - d)", Agent<LineHistogram<>, PaperMemory<>>(paper, histogram, PaperMemory<>(histogram.layout()),
+                                                                         sim_planner(0.8f)));
   // Another metric: one template argument.
-  run("L2 metric", Agent<LineHistogram<>, Memory<L2>>(sim_settings(), histogram, Memory<L2>(layout), sim_planner()));
+  run("L2 metric", Agent<LocalGeometry, Memory<L2>>(sim_settings(), geometry, Memory<L2>(layout), sim_planner()));
   // The kd-tree index: one template argument.
   using KdMemory = Memory<ScaledL1, KdTreeIndex>;
-  run("kd-tree index", Agent<LineHistogram<>, KdMemory>(sim_settings(), histogram, KdMemory(layout), sim_planner()));
+  run("kd-tree index", Agent<LocalGeometry, KdMemory>(sim_settings(), geometry, KdMemory(layout), sim_planner()));
   // A bounded memory: one setting (the oldest record of the larger label goes).
   run("bounded memory (8 records)",
-      Agent<>(sim_settings(), histogram, Memory<>({.layout = layout, .capacity = 8}), sim_planner()));
+      Agent<>(sim_settings(), geometry, Memory<>({.layout = layout, .capacity = 8}), sim_planner()));
   return 0;
 }

@@ -4,6 +4,7 @@
 #include "feeler/cloud/filter.hpp"
 #include "feeler/cloud/kdtree.hpp"
 #include "feeler/cloud/neighbor_count.hpp"
+#include "feeler/cloud/radius_grid.hpp"
 #include "feeler/cloud/radius_thinning.hpp"
 #include "feeler/cloud/strided_view.hpp"
 #include "feeler/cloud/traits.hpp"

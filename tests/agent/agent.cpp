@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "feeler/agent.hpp"
+#include "feeler/descriptor.hpp"
 #include "feeler/memory/journal_error.hpp"
 #include "feeler/sim.hpp"
 
@@ -34,6 +35,7 @@ AgentSettings sim_settings(float skip = 0.9f) {
 HapticPlanner<float> sim_planner() {
   HapticPlanner<float>::Settings p;
   p.joint_height_m = 0.2f;  // the simulated joint is 10 cm below the 0.3 m camera
+  p.alpha = 0.8f;           // the paper's experiments' value, for the paper's confidence 1 - d
   return HapticPlanner<float>(p);
 }
 
@@ -287,11 +289,13 @@ TEST_CASE("settings are validated with the field's name") {
 TEST_CASE("the agent refuses a memory of another descriptor layout, naming both") {
   const LineHistogram<> histogram;
   const DescriptorLayout other = DescriptorLayout::plain(56);
-  CHECK_THROWS_WITH_AS((Agent<>(sim_settings(), histogram, Memory<>(other), sim_planner())),
+  using HistogramAgent = Agent<LineHistogram<>>;
+  CHECK_THROWS_WITH_AS((HistogramAgent(sim_settings(), histogram, Memory<>(other), sim_planner())),
                        doctest::Contains("plain/v1[56]"), InvalidArgument);
-  CHECK_THROWS_WITH_AS((Agent<>(sim_settings(), histogram, Memory<>(other), sim_planner())),
+  CHECK_THROWS_WITH_AS((HistogramAgent(sim_settings(), histogram, Memory<>(other), sim_planner())),
                        doctest::Contains("line_histogram/v1"), InvalidArgument);
-  CHECK_NOTHROW(Agent<>(sim_settings(), histogram));  // a fresh memory of the descriptor's own layout
+  CHECK_NOTHROW(HistogramAgent(sim_settings(), histogram));  // a fresh memory of the descriptor's own layout
+  CHECK_THROWS_AS((Agent<>(sim_settings(), LocalGeometry(), Memory<>(histogram.layout()))), InvalidArgument);
 }
 
 namespace {
@@ -326,7 +330,9 @@ TEST_CASE("a novel object is probed whatever its vote") {
   const LineHistogram<> histogram;
   AgentSettings s = sim_settings(0.0f);  // skip on any confidence...
   s.max_novelty = 3.0f;                  // ...unless the object is unlike what the memory holds
-  Agent<> agent(s, histogram, Memory<>(histogram.layout()), sim_planner());
+  // Three records are enough to measure a spread here (the default waits for eight).
+  Agent<LineHistogram<>> agent(s, histogram, Memory<>({.layout = histogram.layout(), .min_fit_records = 3}),
+                               sim_planner());
   for (std::uint64_t seed : {1u, 2u, 3u}) {  // three rocks
     const sim::Scene rock = sim::make_scene(sim::ObjectKind::Rock, seed);
     sim::SimAntenna antenna(rock.world, rock.T_world_camera);
@@ -345,4 +351,34 @@ TEST_CASE("a novel object is probed whatever its vote") {
   CHECK(novel.action == Action::Probed);
   CHECK(novel.reason.find("novel") != std::string::npos);
   if (familiar.recall.novelty <= s.max_novelty) CHECK(familiar.action == Action::FromMemory);
+}
+
+TEST_CASE("the robot's default agent learns from an empty memory: fewer targets, and right when it skips") {
+  // The recommended descriptor and the calibrated memory, with the defaults derived for them.
+  const auto camera = small_camera();
+  Agent<> agent(sim_settings(AgentSettings{}.skip_confidence), LocalGeometry(), Memory<>(LocalGeometry().layout()),
+                HapticPlanner<float>({.joint_height_m = 0.2f}));
+  std::vector<sim::ObjectKind> kinds(sim::kDataSet1.begin(), sim::kDataSet1.end());
+  for (auto k : sim::kExtraKinds) kinds.push_back(k);
+  constexpr int kRounds = 6;
+  std::vector<double> targets(kRounds, 0.0);
+  int skipped = 0, skipped_right = 0, total = 0;
+  for (int r = 0; r < kRounds; ++r)
+    for (const sim::ObjectKind kind : kinds) {
+      const std::uint64_t seed = 100 * static_cast<std::uint64_t>(r) + static_cast<std::uint64_t>(kind);
+      const sim::Scene scene = sim::make_scene_view(kind, seed, 1);
+      sim::SimAntenna antenna(scene.world, scene.T_world_camera);
+      const auto d = agent.assess(camera.render(scene.world, scene.T_world_camera, seed), antenna, double(total++));
+      if (d.action == Action::NoObject) continue;
+      targets[static_cast<std::size_t>(r)] += d.plan ? double(d.plan->targets.size()) : 0.0;
+      if (d.action == Action::FromMemory) {
+        ++skipped;
+        skipped_right += (d.label == Label::Traversable) == scene.object.traversable;
+      }
+    }
+  for (int r = 0; r < kRounds; ++r) MESSAGE("round " << r << ": " << targets[static_cast<std::size_t>(r)] << " targets");
+  MESSAGE(skipped << " decisions from memory, " << skipped_right << " right");
+  CHECK(targets[3] + targets[4] + targets[5] < 0.8 * (targets[0] + targets[1] + targets[2]));
+  CHECK(skipped >= 10);
+  CHECK(skipped_right >= 0.9 * skipped);
 }

@@ -12,7 +12,8 @@ namespace {
 // the constants.
 std::vector<float> c4(float v) { return std::vector<float>(4, v); }
 using Mem = Memory<L1, BruteForceIndex, OneMinusDistance>;
-const Mem::Settings four{.layout = DescriptorLayout::plain(4)};
+// min_fit_records 2: the spread of these hand-sized memories is measured (hand arithmetic below).
+const Mem::Settings four{.layout = DescriptorLayout::plain(4), .min_fit_records = 2};
 }  // namespace
 
 TEST_CASE("empty memory answers Unknown with confidence 0") {

@@ -47,12 +47,12 @@ Mem from_scratch(const Mem& m) {
 
 TEST_CASE("the spread is the median of the positive nearest-neighbour distances") {
   using Mem = Memory<L1, BruteForceIndex, OneMinusDistance>;
-  Mem m(DescriptorLayout::plain(1));
-  CHECK(m.spread() == m.settings().default_spread);  // empty: nothing to measure
+  Mem m(Mem::Settings{.layout = DescriptorLayout::plain(1), .min_fit_records = 2});
+  CHECK(m.spread() == 0);  // empty: nothing to measure
   m.add(one(0), Label::Traversable, 0);
-  CHECK(m.spread() == m.settings().default_spread);  // one record has no neighbour
+  CHECK(m.spread() == 0);  // one record has no neighbour
   m.add(one(0), Label::Traversable, 0);
-  CHECK(m.spread() == m.settings().default_spread);  // a duplicate is no spread either
+  CHECK(m.spread() == 0);  // a duplicate is no spread either
   m.remove(2);
   for (float v : {1.0f, 3.0f, 7.0f}) m.add(one(v), Label::Traversable, 0);
   CHECK(m.spread() == 1.5f);  // nearest distances 1, 1, 2, 4
@@ -118,23 +118,50 @@ TEST_CASE("the exponential similarity: exp(-d / s), so duplicates recall high an
   const Recall near = robot.recall(std::vector<float>(16, 0.325f));
   REQUIRE(near.neighbors.size() == 5);
   for (const Neighbor& n : near.neighbors)
-    CHECK(n.similarity == doctest::Approx(std::exp(-n.distance / robot.spread())).epsilon(1e-6));
+    CHECK(n.similarity == doctest::Approx(std::exp(-n.distance / (8 * robot.spread()))).epsilon(1e-6));
   CHECK(near.label == Label::Traversable);
-  CHECK(near.confidence > 0.3f);  // width 1: neighbours at about one spread vote with about exp(-1)
+  CHECK(near.confidence > 0.7f);  // width 8: neighbours at about one spread vote with about exp(-1/8)
   CHECK(near.novelty < 2.0f);
   // Something unlike every record: the paper's map still gives about 0.5-0.7, the calibrated one almost 0.
   const std::vector<float> stranger(16, 1.0f);
   CHECK(paper.recall(stranger).confidence > 0.4f);
-  CHECK(robot.recall(stranger).confidence < 0.01f);
+  CHECK(robot.recall(stranger).confidence < 0.05f);
   CHECK(robot.recall(stranger).novelty > 10.0f);
   // The kernel width is a named setting.
-  Memory<L1, BruteForceIndex, ExponentialSimilarity> wide(Memory<L1>::Settings{.layout = l}, L1(l),
+  Memory<L1, BruteForceIndex, ExponentialSimilarity> wide(Memory<L1>::Settings{.layout = l, .min_fit_records = 2}, L1(l),
                                                           ExponentialSimilarity({.width = 4.0f}));
   wide.add(std::vector<float>(16, 0.3f), Label::Traversable, 0);
   wide.add(std::vector<float>(16, 0.5f), Label::Traversable, 0);
   const Recall w = wide.recall(std::vector<float>(16, 0.4f), 1);
   CHECK(w.neighbors[0].similarity == doctest::Approx(std::exp(-0.1 / (4.0 * 0.2))).epsilon(1e-5));
+  CHECK(ExponentialSimilarity().settings().width == 8.0f);
   CHECK_THROWS_AS(ExponentialSimilarity({.width = 0}), InvalidArgument);
+}
+
+TEST_CASE("a memory without a spread knows its duplicates only") {
+  Memory<L1> m(Memory<L1>::Settings{.layout = DescriptorLayout::plain(1), .min_fit_records = 2});
+  m.add(one(0.5f), Label::Traversable, 0);
+  const Recall same = m.recall(one(0.5f), 1), near = m.recall(one(0.51f), 1);
+  CHECK(same.confidence == 1.0f);
+  CHECK(same.novelty == 0.0f);
+  CHECK(near.neighbors[0].similarity == 0.0f);
+  CHECK(near.confidence == 0.0f);
+  CHECK(std::isinf(near.novelty));
+  m.add(one(0.6f), Label::Traversable, 0);  // two distinct records: a spread of 0.1
+  CHECK(m.spread() == doctest::Approx(0.1f));
+  CHECK(m.recall(one(0.51f), 1).confidence > 0.9f);
+  // By default eight records are needed before anything is fitted.
+  Memory<L1> young(DescriptorLayout::plain(1));
+  for (int i = 0; i < 7; ++i) young.add(one(0.1f * i), Label::Traversable, 0);
+  CHECK(young.spread() == 0);
+  young.add(one(0.7f), Label::Traversable, 0);
+  CHECK(young.spread() == doctest::Approx(0.1f));
+  young.remove(1);
+  CHECK(young.spread() == 0);
+  // The paper's similarity does not use the spread: 1 - d from the first record on.
+  Memory<L1, BruteForceIndex, OneMinusDistance> paper(DescriptorLayout::plain(1));
+  paper.add(one(0.5f), Label::Traversable, 0);
+  CHECK(paper.recall(one(0.51f), 1).confidence == doctest::Approx(0.99f));
 }
 
 TEST_CASE("recall_into allocates nothing once warm") {

@@ -62,6 +62,7 @@ TEST_CASE("sparse bush, default settings: one target, the rest cut with reasons"
 TEST_CASE("sparse bush, low cutoff: spacing, order rightmost then nearest, shifts, approach") {
   PlannerSettings<double> s;
   s.score_floor = 0;
+  s.alpha = 0.8;
   const Plan<double> plan = HapticPlanner<double>(s).plan(kBush, 0.25);  // cutoff 0.8 * 0.25 = 0.2
   CHECK(plan.cutoff == doctest::Approx(0.2));
   // Shifted x: P2 0.15, P0 0.004, P3 -0.15, P4 0.0095. Rightmost P2; nearest to it P0 (d^2 0.0238

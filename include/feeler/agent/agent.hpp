@@ -22,7 +22,7 @@
 #include "feeler/core/check.hpp"
 #include "feeler/core/descriptor_layout.hpp"
 #include "feeler/descriptor/descriptor.hpp"
-#include "feeler/descriptor/line_histogram.hpp"
+#include "feeler/descriptor/recommended.hpp"
 #include "feeler/gist/gist_gate.hpp"
 #include "feeler/gist/gist_meter.hpp"
 #include "feeler/memory/memory.hpp"
@@ -44,13 +44,15 @@ concept AgentMemory = requires(M& m, const M& cm, std::span<const float> d, Reco
 
 struct AgentSettings {
   /// Paper II.A: "when confidence rises to a certain level the interaction is skipped altogether";
-  /// the level is not in the paper. At 0.9 the field-trial simulation (examples/field_trial, Fig. 9)
-  /// stops probing a kind after about six encounters with it. > 1 never skips.
-  float skip_confidence = 0.9f;
+  /// the level is not in the paper. For the memory's calibrated confidence (exponential similarity, width 8
+  /// spreads), recalls at 0.8 or more were right 99.9% of the time in simulation (docs/decisions.md); with
+  /// the paper's 1 - d the demo uses 0.9. > 1 never skips.
+  float skip_confidence = 0.8f;
   /// A recall whose nearest record is farther than this many spreads (Recall::novelty) is of a novel object:
-  /// it is probed whatever its vote. Not in the paper (its similarity 1 - d has no spread); infinity never
-  /// calls an object novel.
-  float max_novelty = std::numeric_limits<float>::infinity();
+  /// it is probed whatever its vote. In simulation 99% of objects of kinds the memory knew recalled within 3.2
+  /// spreads and the median object seen by another sensor at 5.9 (docs/decisions.md). Not in the paper (its
+  /// similarity 1 - d has no spread); infinity never calls an object novel.
+  float max_novelty = 3.0f;
   /// p_A = T_antenna_camera * p_C (calibration, paper II.B).
   Isometry3<float> T_antenna_camera = Isometry3<float>::Identity();
   float reach_m = 1.0f;                ///< crop radius around the joint; paper II: the antenna stretches to 1 m
@@ -65,7 +67,8 @@ struct AgentSettings {
 /// -> Plan<float> (HapticPlanner). `Executor`: execute(driver, plan) -> ProbeResult (PlanExecutor).
 /// `Gate`: start/update (GistGate). The antenna driver is a call argument: it is hardware (or a simulated
 /// world) the caller owns.
-template <Descriptor DescriptorT = LineHistogram<>, AgentMemory MemoryT = Memory<>, class Planner = HapticPlanner<float>,
+template <Descriptor DescriptorT = RecommendedDescriptor, AgentMemory MemoryT = Memory<>,
+          class Planner = HapticPlanner<float>,
           class Executor = PlanExecutor<>, class Gate = GistGate>
 class Agent {
  public:

@@ -94,7 +94,8 @@ struct DescriptorLayout {
 };
 
 /// The layout of `parts` side by side: each part's blocks keep their names behind the part's name
-/// ("line_histogram.N") and their weights, multiplied by the part's weight.
+/// ("line_histogram.N") and their relative weights; each part's block weights are scaled to sum to the part's
+/// weight, so a part's share of a weighted distance does not depend on how many blocks it has.
 struct WeightedLayout {
   DescriptorLayout layout;
   float weight = 1.0f;
@@ -106,9 +107,12 @@ inline DescriptorLayout concatenate(const std::vector<WeightedLayout>& parts) {
     const DescriptorLayout& l = parts[p].layout;
     out.name += (p ? "+" : "") + l.name;
     out.version += (p ? "+" : "") + l.version;
+    double sum = 0;
+    for (const DescriptorBlock& b : l.blocks) sum += b.weight;
+    const double scale = sum > 0 ? parts[p].weight / sum : 0.0;
     for (const DescriptorBlock& b : l.blocks)
-      out.blocks.push_back({l.name + "." + b.name, out.dimension + b.offset, b.size, b.weight * parts[p].weight,
-                            b.nominal_scale});
+      out.blocks.push_back({l.name + "." + b.name, out.dimension + b.offset, b.size,
+                            static_cast<float>(b.weight * scale), b.nominal_scale});
     out.dimension += l.dimension;
   }
   return out;

@@ -87,11 +87,12 @@ class Memory {
     /// records when there are fewer). Not in the paper.
     std::size_t fit_sample = 1024;
     std::size_t spread_sample = 64;
+    /// Below this many live records the memory fits nothing: the metric keeps its nominal scales and there is no
+    /// spread, so only exact duplicates are familiar (two or three records give no scale: their own distances
+    /// would make everything else look near). Not in the paper.
+    std::size_t min_fit_records = 8;
     std::uint64_t sample_seed = 1;
     float min_spread = 1e-6f;  ///< floor of the spread, in the metric's units (s > 0 even for duplicates)
-    /// The spread while the memory has no two distinct records to measure it on (ScaledL1 measures in spreads
-    /// of the records, so 1 is their own unit; for the paper's metric on the line histogram, d is in [0, 1]).
-    float default_spread = 1.0f;
   };
 
   explicit Memory(const DescriptorLayout& layout) requires std::constructible_from<M, const DescriptorLayout&>
@@ -119,8 +120,10 @@ class Memory {
   /// The id the next `add` will assign.
   RecordId next_id() const { return next_id_; }
   /// The median distance between a sampled record and its nearest other record (positive distances only,
-  /// floored at min_spread; default_spread until two distinct records exist): the unit of novelty and of the
-  /// exponential similarity. Updated by every add and remove; a function of the live records only.
+  /// floored at min_spread): the unit of novelty and of a similarity relative to the spread. 0 until two distinct
+  /// records exist: such a memory has no scale, so only an exact duplicate recalls with similarity 1 (the rest 0,
+  /// novelty infinite) under a similarity that uses the spread. Updated by every add and remove; a function of
+  /// the live records only.
   float spread() const { return spread_; }
   /// Whether recalls depend on more than the neighbours themselves (a fitted metric, or a similarity relative
   /// to the spread): leave-one-out must then refit without the held-out records.
@@ -214,9 +217,10 @@ class Memory {
                  "capacity must be 0 (keep everything) or >= 2 (room for both labels)");
     FEELER_CHECK(s.fit_sample >= 2 && s.spread_sample >= 1 && s.spread_sample <= s.fit_sample, "Memory",
                  "need fit_sample >= 2 and 1 <= spread_sample <= fit_sample");
+    FEELER_CHECK(s.min_fit_records >= 2 && s.min_fit_records <= s.fit_sample, "Memory",
+                 "need 2 <= min_fit_records <= fit_sample");
     FEELER_CHECK(std::isfinite(s.min_spread) && s.min_spread > 0, "Memory", "min_spread must be finite and > 0");
-    FEELER_CHECK(std::isfinite(s.default_spread) && s.default_spread > 0, "Memory",
-                 "default_spread must be finite and > 0");
+
     return s;
   }
   static void check_k(std::size_t k, const char* where) {
@@ -234,9 +238,17 @@ class Memory {
     out.neighbors.resize(k);
     const std::size_t n = index_.search(query, std::span<Neighbor>(out.neighbors), skip_slot);
     out.neighbors.resize(n);
-    for (Neighbor& nb : out.neighbors) nb.similarity = similarity_.similarity(nb.distance, spread_);
+    constexpr float inf = std::numeric_limits<float>::infinity();
+    const bool scaled = spread_ > 0;  // see spread(): without one, only duplicates are known
+    for (Neighbor& nb : out.neighbors) {
+      if (scaled || !detail::uses_spread<Sim>())
+        nb.similarity = similarity_.similarity(nb.distance, scaled ? spread_ : 1.0f);
+      else
+        nb.similarity = nb.distance == 0 ? 1.0f : 0.0f;
+    }
     out.spread = spread_;
-    out.novelty = n ? out.neighbors.front().distance / spread_ : std::numeric_limits<float>::infinity();
+    const float nearest = n ? out.neighbors.front().distance : inf;
+    out.novelty = nearest == 0 ? 0.0f : scaled ? nearest / spread_ : inf;
     vote(out);
   }
 
@@ -278,6 +290,7 @@ class Memory {
     next_id_ = std::max(next_id_, p.id + 1);
     index_.sync();
     if (held_) return;
+    if (size() <= settings_.min_fit_records) return refit();  // too few before, or just enough now
     const std::uint64_t key = detail::sample_key(p.id, settings_.sample_seed);
     const bool enters = sample_.size() < settings_.fit_sample || key < sample_.back().first;
     if (enters && FittedMetric<M>) return refit();  // the metric changes: every distance does
@@ -305,6 +318,7 @@ class Memory {
     st.compact_if_sparse();
     index_.sync();
     if (held_) return;
+    if (size() < settings_.min_fit_records) return refit();
     const std::uint64_t key = detail::sample_key(id, settings_.sample_seed);
     if (std::binary_search(sample_.begin(), sample_.end(), std::pair{key, id})) return refit();  // a new one enters
     for (SpreadMember& m : members_)
@@ -332,6 +346,12 @@ class Memory {
     if (held_) return;
     const RecordStore& st = core_->store;
     sample_.clear();
+    members_.clear();
+    if (st.size() < settings_.min_fit_records) {  // nothing to fit yet: nominal scales, no spread
+      if constexpr (FittedMetric<M>) core_->metric.fit(std::span<const float* const>{});
+      spread_ = 0;
+      return;
+    }
     for (std::size_t s = 0; s < st.slots(); ++s)
       if (st.alive(s)) sample_.push_back({detail::sample_key(st.id(s), settings_.sample_seed), st.id(s)});
     const std::size_t m = std::min(sample_.size(), settings_.fit_sample);
@@ -343,19 +363,17 @@ class Memory {
       for (const auto& e : sample_) rows.push_back(st.descriptor(*st.find(e.second)));
       core_->metric.fit(rows);
     }
-    members_.clear();
     for (std::size_t j = 0; j < std::min(m, settings_.spread_sample); ++j) members_.push_back(nearest_of(sample_[j].second));
     update_spread();
   }
 
-  // The median of the members' positive, finite nearest distances, floored at min_spread; default_spread when
-  // there is none.
+  // The median of the members' positive, finite nearest distances, floored at min_spread; 0 when there is none.
   void update_spread() {
     std::vector<float>& d = scratch_;
     d.clear();
     for (const SpreadMember& m : members_)
       if (m.nearest > 0 && std::isfinite(m.nearest)) d.push_back(m.nearest);
-    spread_ = settings_.default_spread;
+    spread_ = 0;
     if (d.empty()) return;
     const std::size_t mid = d.size() / 2;
     std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(mid), d.end());
@@ -372,7 +390,7 @@ class Memory {
   IndexType index_;
   Sim similarity_;
   RecordId next_id_ = 1;
-  float spread_ = 1.0f;
+  float spread_ = 0;
   bool held_ = false;                                          // replay and fold building fit once at the end
   std::vector<std::pair<std::uint64_t, RecordId>> sample_;     // the fit sample: (sample key, id), ascending
   std::vector<SpreadMember> members_;                          // the first spread_sample of it

@@ -26,9 +26,10 @@ struct Recall {
   float confidence = 0.0f;
   std::vector<Neighbor> neighbors;  ///< nearest first; ties in distance ordered by lowest id
   /// Distance to the nearest record over the memory's spread: about 1 for an object like those the memory
-  /// holds, large for one unlike them; +infinity for an empty memory.
+  /// holds, large for one unlike them; 0 for a duplicate; +infinity for an empty memory, and for anything but a
+  /// duplicate while the memory has no spread yet (fewer than two distinct records).
   float novelty = std::numeric_limits<float>::infinity();
-  float spread = 0.0f;                 ///< the memory's spread when it answered (see Memory::spread)
+  float spread = 0.0f;                 ///< the memory's spread when it answered (see Memory::spread; 0: none yet)
   float traversable_score = 0.0f;      ///< summed similarity of traversable neighbours
   float not_traversable_score = 0.0f;  ///< summed similarity of not-traversable neighbours
   std::size_t k_requested = 0;

@@ -40,7 +40,7 @@ struct ExponentialSimilarity {
   static constexpr const char* name = "exponential";
   struct Settings {
     /// Kernel width in spreads (not in the paper; docs/decisions.md says how it was chosen).
-    float width = 1.0f;
+    float width = 8.0f;
   };
 
   ExponentialSimilarity() : ExponentialSimilarity(Settings{}) {}

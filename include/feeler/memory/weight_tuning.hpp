@@ -117,8 +117,8 @@ WeightTuning tune_weights(const MemoryT& memory, const WeightTuning::Settings& s
         if (j != e.second) best = std::min(best, dist(e.second, j));
       if (best > 0 && std::isfinite(best)) nearest.push_back(best);
     }
-    float spread = memory.settings().default_spread;
-    if (!nearest.empty()) {
+    float spread = 0;  // as Memory::spread: 0 means no scale, only duplicates are similar
+    if (!nearest.empty() && n >= memory.settings().min_fit_records) {
       std::sort(nearest.begin(), nearest.end());
       const std::size_t mid = nearest.size() / 2;
       const float median = nearest.size() % 2 ? nearest[mid] : 0.5f * (nearest[mid - 1] + nearest[mid]);
@@ -130,7 +130,10 @@ WeightTuning tune_weights(const MemoryT& memory, const WeightTuning::Settings& s
         if (group[j] != group[i]) top.offer(dist(i, j), st.id(live[j]), st.label(live[j]));
       Recall r;
       r.neighbors.assign(buffer.begin(), buffer.begin() + static_cast<std::ptrdiff_t>(top.size()));
-      for (Neighbor& nb : r.neighbors) nb.similarity = memory.similarity().similarity(nb.distance, spread);
+      for (Neighbor& nb : r.neighbors)
+        nb.similarity = spread > 0 || !detail::uses_spread<typename MemoryT::SimilarityType>()
+                            ? memory.similarity().similarity(nb.distance, spread > 0 ? spread : 1.0f)
+                            : (nb.distance == 0 ? 1.0f : 0.0f);
       vote(r);
       predictions[i] = {st.id(live[i]), group[i], st.label(live[i]), r.label, r.confidence, 0.0f};
     }

@@ -27,7 +27,9 @@ struct PlannerSettings {
   S neighbor_radius_m = S(0.05);  ///< r_n of C_rho; not in the paper (matches the 5 cm spacing)
   S spacing_m = S(0.05);          ///< paper II.E: no two targets closer than 5 cm; 0 disables
   S score_floor = S(0.5);         ///< not in the paper: Table I's lowest score band starts at 0.5
-  S alpha = S(0.8);               ///< paper II.F: cutoff alpha * c; value not given
+  /// Paper II.F: cutoff alpha * c; value not given. 1 for the memory's calibrated confidence: a recall of
+  /// confidence c keeps the targets scoring at least c (above the floor); the paper's experiments use 0.8.
+  S alpha = S(1.0);
   S shift_m = S(0.05);            ///< paper II.F: targets move 5 cm toward the centroid
 };
 

@@ -1,0 +1,327 @@
+// A descriptor for real, sparse, noisy and partial views: histograms of local eigenvalue features at
+// several radii, the object's extent and shape, its height profile above the ground and how deep its
+// points spread behind its front (vegetation is porous; walls, rocks and car bodies are one layer).
+// docs/decisions.md "Descriptors for real views" says how the defaults were chosen.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <cstdio>
+#include <span>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Eigenvalues>
+
+#include "feeler/cloud/traits.hpp"
+#include "feeler/cloud/voxel_grid.hpp"
+#include "feeler/core/check.hpp"
+#include "feeler/core/descriptor_layout.hpp"
+#include "feeler/descriptor/descriptor.hpp"
+#include "feeler/descriptor/detail/binning.hpp"
+#include "feeler/descriptor/local_shape.hpp"
+
+namespace feeler {
+
+class LocalGeometry {
+ public:
+  struct Settings {
+    /// Neighbourhood radii of the eigenvalue features (not in the paper: several radii beat one, Weinmann et al.
+    /// 2015; the larger one still holds neighbours across the rings of a LiDAR at 10-20 m).
+    std::vector<float> radii_m{0.1f, 0.3f};
+    /// Features at radius r are computed on the centroids of voxels r x leaf_fraction wide (about r / 3), so
+    /// cost and histograms do not depend on how densely a sensor samples. 0: every point, exactly.
+    float leaf_fraction = 1.0f / 3.0f;
+    std::size_t min_neighbors = 5;     ///< fewer (the point itself included): counted as sparse, not described
+    std::size_t histogram_bins = 4;    ///< per feature, over [0, 1]
+    /// Height bands above the ground for the occupancy profile, metres, ascending; the last is open above.
+    std::vector<float> height_bands_m{0.0f, 0.1f, 0.25f, 0.5f, 1.0f};
+    /// Depth spread: around every point (on a leaf_m grid), the depths of the points within `roughness_window_m`
+    /// across the view are fitted by a plane (a line where they lie on one scan line); the residual is the
+    /// point's roughness. A surface, even curved or oblique, has the sensor's noise; foliage lets the sensor see
+    /// behind its front, tens of centimetres. Points rougher than `rough_m` are counted.
+    float roughness_window_m = 0.15f;
+    float roughness_band_m = 0.04f;
+    float roughness_leaf_m = 0.05f;
+    float rough_m = 0.04f;
+    /// The part of the object a robot drives into: points above `window_height_m` or farther than
+    /// `window_half_width_m` across the view from the object's centre are not described, so a wall, a car or a
+    /// tree reads the same to a Kinect that sees a metre of it and a LiDAR that sees all of it.
+    float window_height_m = 1.0f;
+    float window_half_width_m = 0.75f;
+    /// Default block weights of a weighted metric, per group of blocks (a group's blocks share its weight).
+    /// Chosen on simulated development data (docs/decisions.md): the extent and the local shape at the
+    /// smallest radius carry most; the larger radii add a little.
+    struct Weights {
+      std::vector<float> radii{1.0f, 0.25f};  ///< the five feature histograms of each radius (the last repeats)
+      float sparse = 0.5f;                    ///< the sparse shares of all radii
+      float extent = 3.0f;
+      float shape_ratios = 0.25f;
+      float height_profile = 1.0f;
+      float depth_spread = 0.5f;
+    } weights{};
+  };
+
+  /// The descriptor and what went into it.
+  struct Result {
+    std::vector<float> values;
+    std::size_t points = 0;  ///< finite input points
+    std::vector<std::size_t> queries;  ///< per radius: neighbourhoods described (voxel centroids)
+    std::vector<std::size_t> sparse;   ///< per radius: of those, too sparse to describe
+  };
+
+  LocalGeometry() : LocalGeometry(Settings{}) {}
+  explicit LocalGeometry(const Settings& s) : s_(s) {
+    const char* where = "LocalGeometry::Settings";
+    FEELER_CHECK(!s.radii_m.empty() && s.radii_m.size() <= 8, where, "give 1 to 8 radii");
+    for (float r : s.radii_m) FEELER_CHECK(std::isfinite(r) && r > 0 && r < 100, where, "radii_m must be in (0, 100)");
+    FEELER_CHECK(std::isfinite(s.leaf_fraction) && s.leaf_fraction >= 0 && s.leaf_fraction <= 1, where,
+                 "leaf_fraction must be in [0, 1]");
+    FEELER_CHECK(s.min_neighbors >= 3 && s.min_neighbors <= 10000, where, "min_neighbors must be in [3, 10000]");
+    FEELER_CHECK(s.histogram_bins >= 1 && s.histogram_bins <= 64, where, "histogram_bins must be in [1, 64]");
+    const auto& w = s.weights;
+    FEELER_CHECK(!w.radii.empty(), where, "weights.radii needs at least one weight");
+    for (float v : w.radii) FEELER_CHECK(std::isfinite(v) && v >= 0, where, "weights must be finite and >= 0");
+    for (float v : {w.sparse, w.extent, w.shape_ratios, w.height_profile, w.depth_spread})
+      FEELER_CHECK(std::isfinite(v) && v >= 0, where, "weights must be finite and >= 0");
+    FEELER_CHECK(!s.height_bands_m.empty() && s.height_bands_m.size() <= 32 &&
+                     std::is_sorted(s.height_bands_m.begin(), s.height_bands_m.end()) &&
+                     std::all_of(s.height_bands_m.begin(), s.height_bands_m.end(), [](float h) { return std::isfinite(h); }),
+                 where, "height_bands_m must be 1 to 32 finite ascending heights");
+    for (float v : {s.roughness_window_m, s.roughness_band_m, s.roughness_leaf_m, s.rough_m, s.window_height_m,
+                    s.window_half_width_m})
+      FEELER_CHECK(std::isfinite(v) && v > 0, where,
+                   "roughness_window_m, roughness_leaf_m, rough_m, window_height_m and window_half_width_m must be > 0");
+    layout_ = make_layout();
+  }
+
+  const Settings& settings() const { return s_; }
+  const DescriptorLayout& layout() const { return layout_; }
+
+  template <PointCloud C>
+  void describe(const C& cloud, std::span<float> out) const {
+    detail::check_output(out, layout_.dimension, "LocalGeometry::describe");
+    const Result r = compute(cloud);
+    std::copy(r.values.begin(), r.values.end(), out.begin());
+  }
+
+  /// No finite point: all zeros. Points in the levelled ground frame (Descriptor concept).
+  template <PointCloud C>
+  Result compute(const C& cloud) const {
+    Result r;
+    r.values.assign(layout_.dimension, 0.0f);
+    Cloud<float> points;
+    points.reserve(feeler::size(cloud));
+    for (std::size_t i = 0; i < feeler::size(cloud); ++i) {
+      const auto p = feeler::point(cloud, i);
+      if (detail::finite3(p)) points.push_back(Point3<float>(p.template cast<float>()));
+    }
+    r.points = points.size();
+    window(points);
+    if (points.empty()) {
+      r.queries.assign(s_.radii_m.size(), 0);
+      r.sparse.assign(s_.radii_m.size(), 0);
+      return r;
+    }
+    float* out = r.values.data();
+    for (float radius : s_.radii_m) {
+      const Cloud<float> queries = downsampled(points, radius * s_.leaf_fraction);
+      const RadiusGrid<float> grid(queries, radius);
+      std::size_t sparse = 0;
+      std::vector<float> hist(5 * s_.histogram_bins, 0.0f);
+      for (const auto& q : queries) {
+        NeighborhoodSums sums(q.cast<double>());
+        grid.for_each_within(q, [&](std::uint32_t j, float) { sums.add(queries[j].cast<double>()); });
+        const LocalShape shape = sums.shape(s_.min_neighbors);
+        if (!shape.valid) {
+          ++sparse;
+          continue;
+        }
+        const float f[5] = {shape.linearity, shape.surfaceness, shape.scatter, shape.normal_verticality,
+                            shape.principal_verticality};
+        for (std::size_t k = 0; k < 5; ++k) ++hist[k * s_.histogram_bins + bin(f[k])];
+      }
+      const std::size_t described = queries.size() - sparse;
+      for (std::size_t k = 0; k < hist.size(); ++k) out[k] = described ? hist[k] / static_cast<float>(described) : 0.0f;
+      out += hist.size();
+      *out++ = static_cast<float>(sparse) / static_cast<float>(queries.size());
+      r.queries.push_back(queries.size());
+      r.sparse.push_back(sparse);
+    }
+    write_global(points, out);
+    return r;
+  }
+
+ private:
+  static constexpr const char* kFeatures[5] = {"linearity", "surfaceness", "scatter", "normal_verticality",
+                                               "principal_verticality"};
+
+  std::size_t bin(float v) const {
+    const auto b = static_cast<std::size_t>(std::clamp(v, 0.0f, 1.0f) * static_cast<float>(s_.histogram_bins));
+    return std::min(b, s_.histogram_bins - 1);
+  }
+
+  // Voxel centroids at `leaf_m`. The grids live per thread and per leaf size, so their tables are reused from
+  // object to object (describe stays const and reentrant; a new grid's table would cost more than a small
+  // object's whole pass).
+  static Cloud<float> downsampled(const Cloud<float>& points, float leaf_m) {
+    if (leaf_m <= 0) return points;
+    thread_local std::vector<std::pair<float, VoxelGrid<float>>> grids;
+    auto it = std::find_if(grids.begin(), grids.end(), [&](const auto& g) { return g.first == leaf_m; });
+    if (it == grids.end()) {
+      if (grids.size() >= 16) grids.clear();  // many settings in one thread: start over rather than grow
+      grids.emplace_back(leaf_m, VoxelGrid<float>({.leaf_size_m = leaf_m}));
+      it = grids.end() - 1;
+    }
+    thread_local VoxelResult<float> result;
+    it->second.downsample_into(points, Everywhere{}, result);
+    return result.centroids;
+  }
+
+  // The view runs from the sensor (the frame's origin, horizontally) to the object's centroid.
+  struct View {
+    Eigen::Vector2d dir{0, 1};  // horizontal unit vector along the view (x, z)
+    double across(const Point3<float>& p) const { return dir.y() * p.x() - dir.x() * p.z(); }
+    double along(const Point3<float>& p) const { return dir.x() * p.x() + dir.y() * p.z(); }
+  };
+  static View view_of(const Cloud<float>& points) {
+    double x = 0, z = 0;
+    for (const auto& p : points) x += p.x(), z += p.z();
+    View v;
+    const double n = std::hypot(x, z);
+    if (n > 1e-9) v.dir = {x / n, z / n};
+    return v;
+  }
+
+  // Keeps the points in the window: up to window_height_m, and within window_half_width_m across the view of the
+  // median across position.
+  void window(Cloud<float>& points) const {
+    if (points.empty()) return;
+    const View v = view_of(points);
+    std::vector<double> across;
+    for (const auto& p : points) across.push_back(v.across(p));
+    const std::size_t mid = across.size() / 2;
+    std::nth_element(across.begin(), across.begin() + static_cast<std::ptrdiff_t>(mid), across.end());
+    const double centre = across[mid];
+    std::erase_if(points, [&](const Point3<float>& p) {
+      return -p.y() > s_.window_height_m || std::abs(v.across(p) - centre) > s_.window_half_width_m;
+    });
+  }
+
+  // extent (3), shape ratios (2), height profile (bands), depth spread (3).
+  void write_global(const Cloud<float>& points, float* out) const {
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (const auto& p : points) mean += p.cast<double>();
+    mean /= static_cast<double>(points.size());
+    const View view = view_of(points);
+    const auto across = [&](const Point3<float>& p) { return view.across(p); };
+    const auto along = [&](const Point3<float>& p) { return view.along(p); };
+    double w0 = 1e300, w1 = -1e300, d0 = 1e300, d1 = -1e300, top = 0;
+    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+    for (const auto& p : points) {
+      w0 = std::min(w0, across(p)), w1 = std::max(w1, across(p));
+      d0 = std::min(d0, along(p)), d1 = std::max(d1, along(p));
+      top = std::max(top, -static_cast<double>(p.y()));
+      const Eigen::Vector3d d = p.cast<double>() - mean;
+      cov += d * d.transpose();
+    }
+    *out++ = static_cast<float>(w1 - w0);
+    *out++ = static_cast<float>(d1 - d0);
+    *out++ = static_cast<float>(top);
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+    eig.computeDirect(cov / static_cast<double>(points.size()));
+    const Eigen::Vector3d l = eig.eigenvalues().cwiseMax(0.0);
+    *out++ = l(2) > 0 ? static_cast<float>(l(1) / l(2)) : 0.0f;
+    *out++ = l(2) > 0 ? static_cast<float>(l(0) / l(2)) : 0.0f;
+
+    // Occupancy of the height bands, over voxels of the smallest radius's leaf (so density does not count).
+    const float leaf = *std::min_element(s_.radii_m.begin(), s_.radii_m.end()) * std::max(s_.leaf_fraction, 1.0f / 3.0f);
+    const Cloud<float> voxels = downsampled(points, leaf);
+    const std::size_t bands = s_.height_bands_m.size();
+    std::vector<float> profile(bands, 0.0f);
+    for (const auto& v : voxels) {
+      const float h = -v.y();
+      std::size_t b = 0;
+      while (b + 1 < bands && h >= s_.height_bands_m[b + 1]) ++b;
+      profile[b] += 1.0f / static_cast<float>(voxels.size());
+    }
+    for (float f : profile) *out++ = f;
+
+    // Depth spread: the roughness of every point (see Settings), its median and 90th percentile, the share rough.
+    // Neighbours: within roughness_window_m across the view and roughness_band_m in height, whatever their depth;
+    // their depths are fitted by a line across the view. (Not a plane in height as well: along one LiDAR scan
+    // line a point's height follows its depth, and a plane would explain foliage's depth jumps away.)
+    const Cloud<float> fine = downsampled(points, s_.roughness_leaf_m);
+    const float squash = s_.roughness_window_m / s_.roughness_band_m;
+    Cloud<float> flat;  // (across, height stretched, 0): a round window of the right aspect
+    flat.reserve(fine.size());
+    for (const auto& p : fine) flat.push_back(Point3<float>(static_cast<float>(across(p)), -p.y() * squash, 0));
+    const RadiusGrid<float> lateral(flat, s_.roughness_window_m);
+    std::vector<double> roughness;
+    for (std::size_t i = 0; i < fine.size(); ++i) {
+      double s0 = 0, su = 0, suu = 0, sd = 0, sud = 0, sdd = 0;
+      const double d0 = along(fine[i]);
+      lateral.for_each_within(flat[i], [&](std::uint32_t j, float) {
+        const double u = flat[j].x() - flat[i].x(), d = along(fine[j]) - d0;
+        s0 += 1, su += u, suu += u * u, sd += d, sud += u * d, sdd += d * d;
+      });
+      if (s0 < 3) continue;
+      // Residual of the least-squares line d = a + b u: var(d) - cov(u, d)^2 / var(u), per point.
+      const double vu = suu / s0 - (su / s0) * (su / s0), vd = sdd / s0 - (sd / s0) * (sd / s0);
+      const double cud = sud / s0 - (su / s0) * (sd / s0);
+      const double residual = vu > 1e-12 ? vd - cud * cud / vu : vd;
+      roughness.push_back(std::sqrt(std::max(0.0, residual)));
+    }
+    std::size_t rough = 0;
+    for (double v : roughness) rough += v > s_.rough_m;
+    const auto quantile = [&](double q) {
+      if (roughness.empty()) return 0.0f;
+      const auto k = static_cast<std::size_t>(q * static_cast<double>(roughness.size() - 1) + 0.5);
+      std::nth_element(roughness.begin(), roughness.begin() + static_cast<std::ptrdiff_t>(k), roughness.end());
+      return static_cast<float>(roughness[k]);
+    };
+    *out++ = quantile(0.5);
+    *out++ = quantile(0.9);
+    *out++ = roughness.empty() ? 0.0f : static_cast<float>(rough) / static_cast<float>(roughness.size());
+  }
+
+  DescriptorLayout make_layout() const {
+    DescriptorLayout l{"local_geometry", "v1", 0, {}};
+    // Settings that change the values belong in the version, so memories never mix two configurations.
+    char buf[160];
+    for (float r : s_.radii_m) std::snprintf(buf, sizeof buf, ":r%.9g", static_cast<double>(r)), l.version += buf;
+    std::snprintf(buf, sizeof buf, ":leaf%.9g:min%zu:rough%.9g,%.9g,%.9g,%.9g:window%.9g,%.9g",
+                  static_cast<double>(s_.leaf_fraction), s_.min_neighbors, static_cast<double>(s_.roughness_window_m),
+                  static_cast<double>(s_.roughness_band_m), static_cast<double>(s_.roughness_leaf_m),
+                  static_cast<double>(s_.rough_m),
+                  static_cast<double>(s_.window_height_m), static_cast<double>(s_.window_half_width_m));
+    l.version += buf;
+    for (float h : s_.height_bands_m) std::snprintf(buf, sizeof buf, ":h%.9g", static_cast<double>(h)), l.version += buf;
+    auto add = [&](std::string name, std::size_t size, float weight, float nominal) {
+      l.blocks.push_back({std::move(name), l.dimension, size, weight, nominal});
+      l.dimension += size;
+    };
+    const auto& w = s_.weights;
+    const std::size_t radii = s_.radii_m.size();
+    for (std::size_t r = 0; r < radii; ++r) {
+      std::string at = "r";  // (one append at a time: GCC 12's -Wrestrict misfires on "r" + to_string at -O3)
+      at.append(std::to_string(r + 1)).append(".");
+      const float group = w.radii[std::min(r, w.radii.size() - 1)];
+      for (const char* f : kFeatures) add(at + f, s_.histogram_bins, group / 5.0f, 0.1f);
+      add(at + "sparse", 1, w.sparse / static_cast<float>(radii), 0.1f);
+    }
+    add("extent", 3, w.extent, 0.1f);
+    add("shape_ratios", 2, w.shape_ratios, 0.1f);
+    add("height_profile", s_.height_bands_m.size(), w.height_profile, 0.1f);
+    add("depth_spread", 3, w.depth_spread, 0.05f);
+    return l;
+  }
+
+  Settings s_;
+  DescriptorLayout layout_;
+};
+
+}  // namespace feeler

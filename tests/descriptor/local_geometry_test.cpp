@@ -1,0 +1,270 @@
+// The local-geometry descriptor: per-point eigenvalue features against a brute-force oracle and analytic
+// shapes, its sparse bin, extent, depth spread and invariances.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <feeler/core/random.hpp>
+#include <feeler/descriptor/concatenation.hpp>
+#include <feeler/descriptor/line_histogram.hpp>
+#include <feeler/descriptor/local_geometry.hpp>
+#include <limits>
+#include <numbers>
+#include <vector>
+
+#include <Eigen/Eigenvalues>
+
+using namespace feeler;
+
+namespace {
+
+// The oracle: every neighbour by a full scan, the covariance in two passes, Eigen's iterative solver.
+LocalShape oracle(const Cloud<double>& pts, std::size_t i, double r, std::size_t min_neighbors) {
+  std::vector<Eigen::Vector3d> nb;
+  for (const auto& p : pts)
+    if ((p - pts[i]).squaredNorm() < r * r) nb.push_back(p);
+  LocalShape s;
+  s.neighbors = static_cast<std::uint32_t>(nb.size());
+  if (nb.size() < min_neighbors) return s;
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const auto& p : nb) mean += p;
+  mean /= static_cast<double>(nb.size());
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (const auto& p : nb) cov += (p - mean) * (p - mean).transpose();
+  cov /= static_cast<double>(nb.size());
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
+  const Eigen::Vector3d l = eig.eigenvalues();
+  s.valid = true;
+  s.linearity = static_cast<float>((l(2) - l(1)) / l(2));
+  s.surfaceness = static_cast<float>((l(1) - l(0)) / l(2));
+  s.scatter = static_cast<float>(l(0) / l(2));
+  s.normal_verticality = static_cast<float>(std::abs(eig.eigenvectors().col(0).y()));
+  s.principal_verticality = static_cast<float>(std::abs(eig.eigenvectors().col(2).y()));
+  return s;
+}
+
+Cloud<double> line(SplitMix64& g, std::size_t n) {  // along (1, -2, 0.5), 1 mm of jitter across
+  const Eigen::Vector3d dir = Eigen::Vector3d(1, -2, 0.5).normalized();
+  Cloud<double> c;
+  for (std::size_t i = 0; i < n; ++i)
+    c.push_back(Eigen::Vector3d(0, -0.5, 2) + g.uniform(-0.5, 0.5) * dir + 0.001 * Eigen::Vector3d(g.normal(), g.normal(), g.normal()));
+  return c;
+}
+
+// A level 1 m x 1 m plane tilted about x: a 2 cm grid with 2 mm of jitter along it and 0.5 mm across it.
+Cloud<double> plane(SplitMix64& g, double tilt_rad) {
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(tilt_rad, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  Cloud<double> c;
+  for (int i = 0; i <= 50; ++i)
+    for (int j = 0; j <= 50; ++j)
+      c.push_back(Eigen::Vector3d(0, -0.5, 2) + R * Eigen::Vector3d(-0.5 + 0.02 * i + 0.002 * g.normal(), 0.0005 * g.normal(),
+                                                                     -0.5 + 0.02 * j + 0.002 * g.normal()));
+  return c;
+}
+// Within 0.3 m of the fixtures' centre (so a neighbourhood is a whole disc or ball, not cut by an edge).
+bool interior(const Eigen::Vector3d& p) { return (p - Eigen::Vector3d(0, -0.5, 2)).norm() < 0.3; }
+
+Cloud<double> blob(SplitMix64& g, std::size_t n) {  // uniform in a ball
+  Cloud<double> c;
+  while (c.size() < n) {
+    const Eigen::Vector3d p(g.uniform(-1, 1), g.uniform(-1, 1), g.uniform(-1, 1));
+    if (p.norm() <= 1) c.push_back(Eigen::Vector3d(0, -0.5, 2) + 0.6 * p);
+  }
+  return c;
+}
+
+template <class F>
+void check_fixture(const Cloud<double>& c, double r, F&& expect, bool whole_discs_only = false) {
+  const auto shapes = local_shapes(c, r, 5);
+  REQUIRE(shapes.size() == c.size());
+  for (std::size_t i = 0; i < c.size(); i += 7) {
+    if (whole_discs_only && !interior(c[i])) continue;
+    const LocalShape ref = oracle(c, i, r, 5);
+    REQUIRE(shapes[i].neighbors == ref.neighbors);
+    REQUIRE(shapes[i].valid == ref.valid);
+    if (!ref.valid) continue;
+    CHECK(shapes[i].linearity == doctest::Approx(ref.linearity).epsilon(1e-4));
+    CHECK(shapes[i].surfaceness == doctest::Approx(ref.surfaceness).epsilon(1e-4));
+    CHECK(shapes[i].scatter == doctest::Approx(ref.scatter).epsilon(1e-4).scale(1e-6));
+    CHECK(shapes[i].normal_verticality == doctest::Approx(ref.normal_verticality).epsilon(1e-4));
+    CHECK(shapes[i].principal_verticality == doctest::Approx(ref.principal_verticality).epsilon(1e-4));
+    expect(shapes[i]);
+  }
+}
+
+}  // namespace
+
+TEST_CASE("per-point features match the brute-force oracle, and the analytic shapes") {
+  SplitMix64 g(1);
+  SUBCASE("a line: linearity near 1, its direction's verticality 2 / sqrt(5.25)") {
+    check_fixture(line(g, 400), 0.1, [](const LocalShape& s) {
+      CHECK(s.linearity > 0.97);
+      CHECK(s.principal_verticality == doctest::Approx(2 / std::sqrt(5.25)).epsilon(0.01));
+    });
+  }
+  SUBCASE("a plane: surfaceness near 1") {
+    check_fixture(
+        plane(g, 0), 0.15,
+        [](const LocalShape& s) {
+          CHECK(s.surfaceness > 0.85);
+          CHECK(s.scatter < 0.01);
+          CHECK(s.normal_verticality == doctest::Approx(1.0).epsilon(1e-3));
+        },
+        true);
+  }
+  SUBCASE("an isotropic blob: scatter near 1") {
+    check_fixture(
+        blob(g, 8000), 0.2, [](const LocalShape& s) { CHECK(s.scatter > 0.6); }, true);
+  }
+  for (double t : {0.3, 0.7, 1.2}) {
+    CAPTURE(t);
+    check_fixture(
+        plane(g, t), 0.15,
+        [t](const LocalShape& s) {
+          // 0.5 mm of noise on a 15 cm disc tilts the fitted normal by a fraction of a degree.
+          CHECK(std::abs(s.normal_verticality - std::cos(t)) < 0.005);
+        },
+        true);
+  }
+}
+
+TEST_CASE("too few neighbours are counted in their own bin, never dropped") {
+  // Points 1 m apart: every neighbourhood holds only its point.
+  Cloud<float> sparse;
+  for (int i = 0; i < 30; ++i) sparse.push_back(Point3<float>(0.05f * (i % 5), -0.05f * (i / 5), 2.0f + 0.001f * i));
+  LocalGeometry lg({.radii_m = {0.01f, 0.02f}});
+  const auto r = lg.compute(sparse);
+  const DescriptorLayout& l = lg.layout();
+  REQUIRE(r.queries.size() == 2);
+  CHECK(r.sparse[0] == r.queries[0]);
+  CHECK(r.values[l.blocks[*l.find("r1.sparse")].offset] == 1.0f);
+  for (const char* f : {"r1.linearity", "r1.surfaceness", "r1.scatter"}) {
+    const DescriptorBlock& b = l.blocks[*l.find(f)];
+    for (std::size_t i = 0; i < b.size; ++i) CHECK(r.values[b.offset + i] == 0.0f);
+  }
+  // Dense enough: nothing sparse, every histogram sums to 1.
+  SplitMix64 g(2);
+  const Cloud<double> dense = plane(g, 0.2);
+  const LocalGeometry defaults;
+  const auto d = defaults.compute(dense);
+  CHECK(d.sparse[0] == 0);
+  const DescriptorLayout& dl = defaults.layout();
+  const DescriptorBlock& h = dl.blocks[*dl.find("r1.surfaceness")];
+  double sum = 0;
+  for (std::size_t i = 0; i < h.size; ++i) sum += d.values[h.offset + i];
+  CHECK(sum == doctest::Approx(1.0));
+}
+
+TEST_CASE("extent, height and depth spread of known shapes") {
+  const LocalGeometry lg;
+  const DescriptorLayout& l = lg.layout();
+  const auto block = [&](const std::vector<float>& v, const char* name) {
+    const DescriptorBlock& b = l.blocks[*l.find(name)];
+    return std::vector<float>(v.begin() + static_cast<std::ptrdiff_t>(b.offset),
+                              v.begin() + static_cast<std::ptrdiff_t>(b.offset + b.size));
+  };
+  // A flat wall 1 m wide and 0.6 m tall, 3 m ahead, seen straight on: a 1 cm grid of points.
+  Cloud<float> wall;
+  for (int i = 0; i <= 100; ++i)
+    for (int j = 0; j <= 60; ++j) wall.push_back(Point3<float>(-0.5f + 0.01f * i, -0.01f * j, 3.0f));
+  const auto w = lg.compute(wall).values;
+  const auto extent = block(w, "extent");
+  CHECK(extent[0] == doctest::Approx(1.0).epsilon(1e-5));  // across the view
+  CHECK(extent[1] == doctest::Approx(0.0).scale(1));        // along it: a plane
+  CHECK(extent[2] == doctest::Approx(0.6).epsilon(1e-5));  // height
+  const auto flat = block(w, "depth_spread");
+  CHECK(flat[0] < 1e-4f);
+  CHECK(flat[2] == 0.0f);  // nothing rough
+  // The same wall with every other column pushed 20 cm back (foliage lets the sensor see behind its front).
+  Cloud<float> porous = wall;
+  for (auto& p : porous)
+    if (static_cast<int>(std::lround((p.x() + 0.5f) / 0.01f)) % 8 < 3) p.z() += 0.2f;
+  const auto rough = block(lg.compute(porous).values, "depth_spread");
+  CHECK(rough[0] > 0.04f);
+  CHECK(rough[2] > 0.5f);
+  // Above the window (1 m) nothing counts: a taller wall has the same height value.
+  Cloud<float> tall = wall;
+  for (int i = 0; i <= 100; ++i)
+    for (int j = 61; j <= 200; ++j) tall.push_back(Point3<float>(-0.5f + 0.01f * i, -0.01f * j, 3.0f));
+  CHECK(block(lg.compute(tall).values, "extent")[2] == doctest::Approx(1.0).epsilon(1e-5));
+  // The height profile: the 0.6 m wall over bands 0-0.1, 0.1-0.25, 0.25-0.5, 0.5-1, 1+.
+  const auto profile = block(w, "height_profile");
+  CHECK(profile[3] > 0.1f);
+  CHECK(profile[4] == 0.0f);
+}
+
+TEST_CASE("turning the scene about the sensor's vertical changes nothing; no points gives zeros") {
+  SplitMix64 g(3);
+  Cloud<double> shrub;
+  for (int i = 0; i < 2000; ++i) shrub.push_back(Eigen::Vector3d(g.uniform(-0.3, 0.3), -g.uniform(0, 0.5), 1.5 + g.uniform(0, 0.3)));
+  const LocalGeometry lg;
+  const auto a = lg.compute(shrub).values;
+  Cloud<double> turned;
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  for (const auto& p : shrub) turned.push_back(R * p);
+  const auto b = lg.compute(turned).values;
+  REQUIRE(a.size() == b.size());
+  // Voxel boundaries move with the turn, so histograms shift a little; extents and ratios hold.
+  double diff = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) diff += std::abs(a[i] - b[i]);
+  CHECK(diff / static_cast<double>(a.size()) < 0.05);
+  const DescriptorLayout& l = lg.layout();
+  const std::size_t e = l.blocks[*l.find("extent")].offset;
+  CHECK(b[e + 2] == doctest::Approx(a[e + 2]).epsilon(1e-5));  // height does not turn
+
+  CHECK(lg.compute(Cloud<float>{}).values == std::vector<float>(l.dimension, 0.0f));
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  Cloud<float> with_nan(10, Point3<float>(nan, 0, 1));
+  with_nan.push_back(Point3<float>(0, -0.2f, 1));
+  const auto one = lg.compute(with_nan);
+  CHECK(one.points == 1);
+  for (float v : one.values) CHECK(std::isfinite(v));
+}
+
+TEST_CASE("the exact computation and the downsampled one agree on simple shapes") {
+  SplitMix64 g(4);
+  const Cloud<double> p = plane(g, 0.0);
+  LocalGeometry::Settings exact;
+  exact.leaf_fraction = 0;
+  const LocalGeometry downsampled, every_point(exact);
+  const auto fast = downsampled.compute(p).values, slow = every_point.compute(p).values;
+  const DescriptorLayout& l = downsampled.layout();
+  for (const char* name : {"r1.normal_verticality", "r2.normal_verticality"}) {
+    const DescriptorBlock& b = l.blocks[*l.find(name)];
+    CHECK(fast[b.offset + b.size - 1] == doctest::Approx(1.0));  // every neighbourhood level
+    CHECK(slow[b.offset + b.size - 1] == doctest::Approx(1.0));
+  }
+}
+
+TEST_CASE("the local-geometry layout names its blocks and settings") {
+  const LocalGeometry lg;
+  const DescriptorLayout& l = lg.layout();
+  CHECK(l.name == "local_geometry");
+  CHECK(l.dimension == 2 * (5 * 4 + 1) + 3 + 2 + 5 + 3);
+  l.validate("test");
+  CHECK(LocalGeometry({.radii_m = {0.1f, 0.2f}}).layout().id() != l.id());
+  CHECK_THROWS_AS(LocalGeometry({.radii_m = {}}), InvalidArgument);
+  CHECK_THROWS_AS(LocalGeometry({.min_neighbors = 2}), InvalidArgument);
+  CHECK_THROWS_AS(LocalGeometry({.height_bands_m = {0.5f, 0.1f}}), InvalidArgument);
+  static_assert(Descriptor<LocalGeometry>);
+}
+
+TEST_CASE("a concatenation writes its parts side by side; its blocks keep their names and shares") {
+  const LineHistogram<> lh;
+  const LocalGeometry lg;
+  const Concatenation<LineHistogram<>, LocalGeometry> both({1.0f, 3.0f}, lh, lg);
+  const DescriptorLayout& l = both.layout();
+  CHECK(l.dimension == lh.layout().dimension + lg.layout().dimension);
+  CHECK(l.name == "line_histogram+local_geometry");
+  REQUIRE(l.find("line_histogram.N"));
+  REQUIRE(l.find("local_geometry.extent"));
+  double lh_share = 0, total = 0;
+  for (const auto& b : l.blocks) total += b.weight, lh_share += b.name.rfind("line_histogram.", 0) == 0 ? b.weight : 0;
+  CHECK(lh_share / total == doctest::Approx(0.25));
+  SplitMix64 g(5);
+  Cloud<float> c;
+  for (int i = 0; i < 500; ++i) c.push_back(Point3<float>(float(g.uniform(-0.3, 0.3)), float(-g.uniform(0, 0.5)), 1.0f));
+  const auto v = describe(both, c), a = describe(lh, c), b = describe(lg, c);
+  CHECK(std::equal(a.begin(), a.end(), v.begin()));
+  CHECK(std::equal(b.begin(), b.end(), v.begin() + static_cast<std::ptrdiff_t>(a.size())));
+  static_assert(Descriptor<Concatenation<LineHistogram<>, LocalGeometry>>);
+}
