@@ -21,7 +21,7 @@ target_link_libraries(feeler_pcl_decide PRIVATE feeler_pcl)
 feeler_project_target(feeler_pcl_decide)
 
 if(FEELER_BUILD_TESTS)
-  feeler_add_doctest(test_pcl test_pcl_adapter.cpp test_pcl_parity.cpp test_pcl_calibration.cpp)
+  feeler_add_doctest(test_pcl test_pcl_adapter.cpp test_pcl_parity.cpp test_pcl_calibration.cpp test_pcl_pcd.cpp)
   target_link_libraries(test_pcl PRIVATE feeler_pcl)
   add_test(NAME example.pcl_decide COMMAND feeler_pcl_decide
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

@@ -9,5 +9,6 @@
 #include "feeler/planner.hpp"
 #include "feeler/antenna.hpp"
 #include "feeler/gist.hpp"
+#include "feeler/io.hpp"
 #include "feeler/calibration.hpp"
 #include "feeler/agent.hpp"
