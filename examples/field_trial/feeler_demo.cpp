@@ -12,11 +12,12 @@
 
 #include <unistd.h>
 
-#include "json.hpp"
+#include "../common/json.hpp"
 #include "svg.hpp"
 #include "trial.hpp"
 
 using namespace field_trial;
+using feeler_examples::Json;
 using feeler::sim::ObjectKind;
 
 namespace {

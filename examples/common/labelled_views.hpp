@@ -13,7 +13,7 @@
 #include "feeler/core/label.hpp"
 #include "feeler/sim.hpp"
 
-namespace field_trial {
+namespace feeler_examples {
 
 using namespace feeler;
 
@@ -88,4 +88,4 @@ inline std::vector<sim::ObjectKind> study_kinds() {
   return k;
 }
 
-}  // namespace field_trial
+}  // namespace feeler_examples

@@ -1,12 +1,12 @@
-// A minimal JSON writer for results.json: fixed number formatting so the same run gives the same
-// bytes. Written by hand because the demo only writes, never reads, a handful of values.
+// A minimal JSON writer for the examples' result files: fixed number formatting so the same run gives the
+// same bytes. Written by hand because the examples only write, never read, a handful of values.
 #pragma once
 
 #include <cstdio>
 #include <string>
 #include <vector>
 
-namespace field_trial {
+namespace feeler_examples {
 
 class Json {
  public:
@@ -19,7 +19,18 @@ class Json {
   static Json boolean(bool v) { return Json(v ? "true" : "false"); }
   static Json string(const std::string& s) {
     std::string out = "\"";
-    for (char c : s) out += (c == '"' || c == '\\') ? std::string("\\") + c : std::string(1, c);
+    for (char c : s) {
+      if (c == '"' || c == '\\') {
+        out += '\\';
+        out += c;
+      } else if (static_cast<unsigned char>(c) < 0x20) {  // control characters as \u00XX
+        char u[8];
+        std::snprintf(u, sizeof u, "\\u%04x", static_cast<unsigned>(static_cast<unsigned char>(c)));
+        out += u;
+      } else {
+        out += c;
+      }
+    }
     return Json(out + "\"");
   }
   static Json array(const std::vector<Json>& items) {
@@ -59,4 +70,4 @@ class Json {
   std::string text_;
 };
 
-}  // namespace field_trial
+}  // namespace feeler_examples
