@@ -1,6 +1,7 @@
 // The line-histogram descriptor (paper II.C, 16 x 14 grid) against object size, 1k to 300k points; the issue's
 // target is a 20,000-point object under 100 us on one core. Also the fixed window, the run-time-sized grid, a
-// double cloud and a non-contiguous (row-major Eigen) cloud at 20k.
+// double cloud and a non-contiguous (row-major Eigen) cloud at 20k. The local-geometry descriptor from 100 to
+// 50,000 points (targets: 500 points under 0.3 ms, 5,000 under 2 ms) and on simulated Kinect and LiDAR views.
 #include <feeler/core/random.hpp>
 #include <benchmark/benchmark.h>
 
@@ -9,6 +10,9 @@
 #include <numbers>
 
 #include <feeler/descriptor.hpp>
+#include <feeler/agent/object_region.hpp>
+#include <feeler/cloud/voxel_grid.hpp>
+#include <feeler/sim.hpp>
 
 namespace {
 
@@ -83,6 +87,81 @@ void BM_descriptor_row_major(benchmark::State& state) {
   per_point(state, pts.size());
 }
 BENCHMARK(BM_descriptor_row_major)->Arg(20000);
+
+// The shrub moved into the levelled ground frame the Descriptor concept specifies (camera 0.3 m up).
+feeler::Cloud<float> ground_shrub(std::size_t n) {
+  auto c = shrub<float>(n);
+  for (auto& p : c) p.y() -= 0.3f;
+  return c;
+}
+
+void BM_local_geometry(benchmark::State& state) {
+  const auto cloud = ground_shrub(static_cast<std::size_t>(state.range(0)));
+  const feeler::LocalGeometry descriptor;
+  std::vector<float> out(descriptor.layout().dimension);
+  for (auto _ : state) {
+    descriptor.describe(cloud, std::span<float>(out));
+    benchmark::DoNotOptimize(out.data());
+    benchmark::ClobberMemory();
+  }
+  per_point(state, cloud.size());
+}
+BENCHMARK(BM_local_geometry)->Arg(100)->Arg(200)->Arg(500)->Arg(1000)->Arg(2000)->Arg(5000)->Arg(10000)->Arg(20000)->Arg(50000);
+
+// Every point a neighbourhood, no voxels: the exact computation the tests use as the reference.
+void BM_local_geometry_exact(benchmark::State& state) {
+  const auto cloud = ground_shrub(static_cast<std::size_t>(state.range(0)));
+  feeler::LocalGeometry::Settings s;
+  s.leaf_fraction = 0;
+  const feeler::LocalGeometry descriptor(s);
+  std::vector<float> out(descriptor.layout().dimension);
+  for (auto _ : state) {
+    descriptor.describe(cloud, std::span<float>(out));
+    benchmark::DoNotOptimize(out.data());
+  }
+  per_point(state, cloud.size());
+}
+BENCHMARK(BM_local_geometry_exact)->Arg(500)->Arg(5000);
+
+// Objects as the simulated sensors see them: a Kinect view of a shrub (1 cm voxels in reach) and a VLP-16 view
+// of a car.
+void BM_local_geometry_views(benchmark::State& state) {
+  using namespace feeler;
+  Cloud<float> cloud;
+  if (state.range(0) == 0) {
+    const sim::Scene scene = sim::make_scene_view(sim::ObjectKind::Shrub, 3, 0);
+    const Cloud<float> frame = sim::DepthCamera().render(scene.world, scene.T_world_camera, 3);
+    VoxelGrid<float> voxels({.leaf_size_m = 0.01f});
+    const ReachAboveGround<float> region{{Point3<float>(0.05f, 0.1f, 0), 1.0f}, 0.3f, 0.02f};
+    cloud = voxels.downsample(frame, region).centroids;
+    for (auto& p : cloud) p.y() -= 0.3f;
+    state.SetLabel("kinect shrub");
+  } else {
+    cloud = sim::lidar_view(sim::ObjectKind::CarBody, 3, 0, sim::LidarSettings::vlp16()).segment;
+    state.SetLabel("vlp16 car");
+  }
+  const LocalGeometry descriptor;
+  std::vector<float> out(descriptor.layout().dimension);
+  for (auto _ : state) {
+    descriptor.describe(cloud, std::span<float>(out));
+    benchmark::DoNotOptimize(out.data());
+  }
+  state.counters["points"] = static_cast<double>(cloud.size());
+}
+BENCHMARK(BM_local_geometry_views)->Arg(0)->Arg(1);
+
+void BM_concatenation(benchmark::State& state) {
+  const auto cloud = ground_shrub(static_cast<std::size_t>(state.range(0)));
+  const feeler::Concatenation<feeler::LineHistogram<>, feeler::LocalGeometry> descriptor{feeler::LineHistogram<>(),
+                                                                                         feeler::LocalGeometry()};
+  std::vector<float> out(descriptor.layout().dimension);
+  for (auto _ : state) {
+    descriptor.describe(cloud, std::span<float>(out));
+    benchmark::DoNotOptimize(out.data());
+  }
+  per_point(state, cloud.size());
+}
+BENCHMARK(BM_concatenation)->Arg(5000);
 
 }  // namespace
 

@@ -14,10 +14,12 @@
 
 #include "../common/json.hpp"
 #include "svg.hpp"
+#include "descriptor_study.hpp"
 #include "trial.hpp"
 
 using namespace field_trial;
 using feeler_examples::Json;
+using namespace feeler;
 using feeler::sim::ObjectKind;
 
 namespace {
@@ -187,6 +189,43 @@ Table3Row traverse(const sim::DepthCamera& camera, const char* name, ObjectKind 
   return row;
 }
 
+
+// ---------------------------------------------------------------- descriptors for real views
+// A descriptor's view of an encounter: the agent's object voxels in the levelled ground frame.
+template <class D>
+std::vector<float> describe_object(const D& descriptor, const Encounter& e) {
+  Cloud<float> ground = e.object;
+  for (auto& p : ground) p.y() -= 0.3f;  // the camera is 0.3 m above the simulated ground
+  return describe(descriptor, ground);
+}
+
+struct PaperSetRow {
+  double ds1_k1 = 0, ds1_k3 = 0, ds1x5 = 0, ds2 = 0;
+  int table2_right = 0;
+};
+
+/// Data sets 1 and 2 for one descriptor and its memory: leave-one-out on data set 1 (one view per object, the
+/// paper's protocol), on five instances per kind (each met once, so leaving the object out is leaving the view
+/// out), on data set 2 (two objects: leaving one out leaves a memory of one label, so views are left out), and
+/// Table II (data set 2 -> 1).
+template <class MemoryT, class D>
+PaperSetRow paper_sets(const D& descriptor, const std::vector<Encounter>& set1, const std::vector<Encounter>& set1x5,
+                       const std::vector<Encounter>& set2) {
+  const auto memory_of = [&](const std::vector<Encounter>& es, std::size_t k) {
+    MemoryT m({.layout = descriptor.layout(), .k = k});
+    for (const Encounter& e : es) m.add(describe_object(descriptor, e), e.truth(), 0, Source::External);
+    return m;
+  };
+  PaperSetRow r;
+  const MemoryT m1 = memory_of(set1, 5), m5 = memory_of(set1x5, 5), m2 = memory_of(set2, 5);
+  r.ds1_k1 = leave_one_out(m1, 1).accuracy;
+  r.ds1_k3 = leave_one_out(m1, 3).accuracy;
+  r.ds1x5 = leave_one_out(m5, 5).accuracy;  // every encounter is an instance of its own: one view per group
+  r.ds2 = leave_one_out(m2, 5).accuracy;
+  for (const Encounter& e : set1) r.table2_right += m2.recall(describe_object(descriptor, e)).label == e.truth();
+  return r;
+}
+
 bool parse(int argc, char** argv, Options& o) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -213,7 +252,7 @@ int main(int argc, char** argv) {
   const sim::DepthCamera camera;
   const std::uint64_t S = opt.seed * 1000003;
   const int novel_encounters = opt.quick ? 6 : 20;
-  Progress progress(6);
+  Progress progress(7);
   Json::Object results;
   results.add("seed", Json::integer(long(opt.seed)));
   results.add("settings", Json::Object()
@@ -333,6 +372,26 @@ int main(int argc, char** argv) {
   for (const auto& p : fig9) std::printf("%.2f%s%s", p.confidence, tn(p.recalled), p.encounter % 10 ? " " : "\n  ");
   std::printf("\n  linear fit object 1: %.3f + %.4f x   object 2: %.3f + %.4f x   first meeting of object 2: %.2f\n",
               fa.intercept, fa.slope, fb.intercept, fb.slope, fig9[std::size_t(novel_encounters)].confidence);
+  // The robot's own agent on the same encounters: the recommended descriptor, the calibrated memory and the
+  // thresholds derived for it (skip at 0.8, novel beyond 3 spreads), starting from data set 1 too.
+  std::vector<Fig9Point> robot9;
+  int robot_probed = 0, robot_memory = 0, robot_memory_right = 0;
+  {
+    Agent<> robot = make_robot_agent();
+    for (const Encounter& e : set1) robot.memory.add(robot.describe(e.object), e.truth(), 0, Source::External);
+    for (int i = 0; i < total9; ++i) {
+      const Encounter& e = set2[std::size_t(i)];
+      sim::SimAntenna antenna(e.scene.world, e.scene.T_world_camera);
+      const auto d = robot.assess(e.frame, antenna, double(i + 1));
+      robot9.push_back({i + 1, e.kind, d.recall.confidence, d.recall.label, d.label, d.plan ? d.plan->targets.size() : 0});
+      robot_probed += d.action == Action::Probed;
+      if (d.action == Action::FromMemory) ++robot_memory, robot_memory_right += d.label == e.truth();
+    }
+  }
+  std::printf("  the robot's agent (recommended descriptor, calibrated memory, skip at 0.8):\n  ");
+  for (const auto& p : robot9) std::printf("%.2f%s%s", p.confidence, tn(p.recalled), p.encounter % 10 ? " " : "\n  ");
+  std::printf("\n  probed %d of %d encounters, acted on memory %d times (%d right), first meeting of object 2: %.2f\n",
+              robot_probed, total9, robot_memory, robot_memory_right, robot9[std::size_t(novel_encounters)].confidence);
   results.add(
       "fig9",
       Json::Object()
@@ -343,6 +402,11 @@ int main(int argc, char** argv) {
           .add("fit_object1", Json::array({Json::number(fa.intercept), Json::number(fa.slope)}))
           .add("fit_object2", Json::array({Json::number(fb.intercept), Json::number(fb.slope)}))
           .add("paper", Json::string("rising confidence for both objects; low at the second object's first meeting"))
+          .add("robot_confidence", Json::array_of(robot9, [](const Fig9Point& p) { return Json::number(p.confidence); }))
+          .add("robot_recalled", Json::array_of(robot9, [](const Fig9Point& p) { return Json::string(tn(p.recalled)); }))
+          .add("robot_probed", Json::integer(robot_probed))
+          .add("robot_from_memory", Json::integer(robot_memory))
+          .add("robot_from_memory_right", Json::integer(robot_memory_right))
           .json(2));
 
   // ---------------- Table II
@@ -487,6 +551,86 @@ int main(int argc, char** argv) {
                             .add("step_m", Json::number(step_m, 2))
                             .add("rows", Json::array(t3rows))
                             .json(2));
+
+  // ---------------- Descriptors for real views
+  progress.begin("Descriptors for real views: other sensors, degraded views, calibration");
+  {
+    const int replicates = opt.quick ? 1 : 3, instances = opt.quick ? 2 : 4;
+    DescriptorStudy lh{"line_histogram", "paper", {}, {}}, lg{"local_geometry", "default", {}, {}},
+        both{"line_histogram+local_geometry", "default", {}, {}};
+    const Concatenation<LineHistogram<>, LocalGeometry> lh_lg{LineHistogram<>(), LocalGeometry()};
+    for (int r = 0; r < replicates; ++r) {
+      // Far from the seeds the recommended defaults were chosen on (instances 1-12, 501-512, 1001-1012).
+      const StudyData data = make_study_data(1000000 + 10000 * opt.seed + 1000 * std::uint64_t(r), instances);
+      study_descriptor<PaperMemory<>>(lh, LineHistogram<>(), data);
+      study_descriptor<Memory<>>(lg, LocalGeometry(), data);
+      study_descriptor<Memory<>>(both, lh_lg, data);
+      progress.step("replicate", r + 1, replicates);
+    }
+    const PaperSetRow rows[3] = {paper_sets<PaperMemory<>>(LineHistogram<>(), set1, set1x5, set2),
+                                 paper_sets<Memory<>>(LocalGeometry(), set1, set1x5, set2),
+                                 paper_sets<Memory<>>(lh_lg, set1, set1x5, set2)};
+    const DescriptorStudy* studies[3] = {&lh, &lg, &both};
+    std::printf(
+        "\nDescriptors for real views. Data sets 1 and 2 (accuracy; paper: k = 1 67%%, k = 3 78%%, Table II 6/9)\n"
+        "  %-31s %-8s %6s %6s %10s %6s %8s\n",
+        "descriptor", "memory", "DS1 k1", "DS1 k3", "DS1 x5 k5", "DS2 k5", "Table II");
+    for (int d = 0; d < 3; ++d)
+      std::printf("  %-31s %-8s %5.0f%% %5.0f%% %9.0f%% %5.0f%% %6d/9\n", studies[d]->name.c_str(), studies[d]->memory.c_str(),
+                  100 * rows[d].ds1_k1, 100 * rows[d].ds1_k3, 100 * rows[d].ds1x5, 100 * rows[d].ds2, rows[d].table2_right);
+    std::printf("  Balanced accuracy, k = 5, mean +- half-range over %d replicate%s of %d instances per kind (15 kinds, 2 views each):\n",
+                replicates, replicates == 1 ? "" : "s", instances);
+    std::printf("  %-27s", "");
+    for (int d = 0; d < 3; ++d) std::printf(" %20s", studies[d]->name.substr(0, 20).c_str());
+    std::printf("\n");
+    for (const StudyExperiment& e : study_experiments()) {
+      std::printf("  %-27s", e.title);
+      for (int d = 0; d < 3; ++d) std::printf("        %5.2f +- %.2f", mean(studies[d]->balanced.at(e.key)), spread(studies[d]->balanced.at(e.key)));
+      std::printf("\n");
+    }
+    std::printf("  Calibration: confidence band, predictions, share right (pooled over the first four rows)\n");
+    Json::Object descriptors;
+    for (int d = 0; d < 3; ++d) {
+      const Reliability rel = reliability(studies[d]->calibration);
+      std::printf("  %-31s ECE %.3f |", studies[d]->name.c_str(), rel.ece);
+      std::vector<Json> bands;
+      for (std::size_t b = 0; b < 10; ++b) {
+        if (rel.n[b]) std::printf(" %.1f: %zu %.2f |", 0.1 * double(b), rel.n[b], rel.right[b]);
+        bands.push_back(Json::Object()
+                            .add("from", Json::number(0.1 * double(b), 1))
+                            .add("predictions", Json::integer(long(rel.n[b])))
+                            .add("share_right", Json::number(rel.right[b]))
+                            .add("mean_confidence", Json::number(rel.confidence[b]))
+                            .json(8));
+      }
+      std::printf("\n");
+      Json::Object experiments;
+      for (const StudyExperiment& e : study_experiments())
+        experiments.add(e.key, Json::Object()
+                                   .add("balanced_accuracy_mean", Json::number(mean(studies[d]->balanced.at(e.key))))
+                                   .add("per_replicate", Json::array_of(studies[d]->balanced.at(e.key),
+                                                                        [](double v) { return Json::number(v); }))
+                                   .json(8));
+      descriptors.add(studies[d]->name, Json::Object()
+                                            .add("memory", Json::string(studies[d]->memory))
+                                            .add("data_set_1_k1", Json::number(rows[d].ds1_k1))
+                                            .add("data_set_1_k3", Json::number(rows[d].ds1_k3))
+                                            .add("data_set_1_five_approaches_object_out", Json::number(rows[d].ds1x5))
+                                            .add("data_set_2", Json::number(rows[d].ds2))
+                                            .add("table2_right", Json::integer(rows[d].table2_right))
+                                            .add("experiments", experiments.json(6))
+                                            .add("ece", Json::number(rel.ece))
+                                            .add("reliability", Json::array(bands))
+                                            .json(4));
+    }
+    std::printf("  recommended: %s; target (issue): >= 0.85 where line_histogram falls short\n", kRecommendedDescriptorName);
+    results.add("descriptors", Json::Object()
+                                   .add("recommended", Json::string(kRecommendedDescriptorName))
+                                   .add("replicates", Json::integer(replicates))
+                                   .add("instances_per_kind", Json::integer(instances))
+                                   .add("results", descriptors.json(4))
+                                   .json(2));
+  }
 
   // ---------------- files
   {

@@ -39,6 +39,13 @@ inline PaperAgent make_agent(float skip_confidence, float alpha, std::size_t k =
                     HapticPlanner<float>(planner_settings(alpha)));
 }
 
+/// The robot's own agent: the recommended descriptor, the calibrated memory, the thresholds derived for them.
+inline Agent<> make_robot_agent() {
+  AgentSettings s;
+  s.T_antenna_camera = T_antenna_camera();
+  return Agent<>(s, LocalGeometry(), Memory<>(LocalGeometry().layout()), HapticPlanner<float>(planner_settings(1.0f)));
+}
+
 /// One approach to one object: the scene, what the camera saw and what the agent made of it.
 struct Encounter {
   sim::ObjectKind kind{};

@@ -127,8 +127,12 @@ class LocalGeometry {
       return r;
     }
     float* out = r.values.data();
+    // The height profile counts voxels of the smallest radius's leaf: the same cloud as that radius's queries.
+    const float r_min = *std::min_element(s_.radii_m.begin(), s_.radii_m.end());
+    const float profile_leaf = r_min * std::max(s_.leaf_fraction, 1.0f / 3.0f);
+    Cloud<float> profile_voxels;
     for (float radius : s_.radii_m) {
-      const Cloud<float> queries = downsampled(points, radius * s_.leaf_fraction);
+      Cloud<float> queries = downsampled(points, radius * s_.leaf_fraction);
       const RadiusGrid<float> grid(queries, radius);
       std::size_t sparse = 0;
       std::vector<float> hist(5 * s_.histogram_bins, 0.0f);
@@ -150,8 +154,10 @@ class LocalGeometry {
       *out++ = static_cast<float>(sparse) / static_cast<float>(queries.size());
       r.queries.push_back(queries.size());
       r.sparse.push_back(sparse);
+      if (radius * s_.leaf_fraction == profile_leaf && profile_voxels.empty()) profile_voxels = std::move(queries);
     }
-    write_global(points, out);
+    if (profile_voxels.empty()) profile_voxels = downsampled(points, profile_leaf);
+    write_global(points, profile_voxels, out);
     return r;
   }
 
@@ -212,7 +218,7 @@ class LocalGeometry {
   }
 
   // extent (3), shape ratios (2), height profile (bands), depth spread (3).
-  void write_global(const Cloud<float>& points, float* out) const {
+  void write_global(const Cloud<float>& points, const Cloud<float>& voxels, float* out) const {
     Eigen::Vector3d mean = Eigen::Vector3d::Zero();
     for (const auto& p : points) mean += p.cast<double>();
     mean /= static_cast<double>(points.size());
@@ -238,8 +244,6 @@ class LocalGeometry {
     *out++ = l(2) > 0 ? static_cast<float>(l(0) / l(2)) : 0.0f;
 
     // Occupancy of the height bands, over voxels of the smallest radius's leaf (so density does not count).
-    const float leaf = *std::min_element(s_.radii_m.begin(), s_.radii_m.end()) * std::max(s_.leaf_fraction, 1.0f / 3.0f);
-    const Cloud<float> voxels = downsampled(points, leaf);
     const std::size_t bands = s_.height_bands_m.size();
     std::vector<float> profile(bands, 0.0f);
     for (const auto& v : voxels) {
