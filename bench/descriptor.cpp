@@ -2,20 +2,19 @@
 // target is a 20,000-point object under 100 us on one core. Also the fixed window, the run-time-sized grid, a
 // double cloud and a non-contiguous (row-major Eigen) cloud at 20k. The local-geometry descriptor from 100 to
 // 50,000 points (targets: 500 points under 0.3 ms, 5,000 under 2 ms) and on simulated Kinect and LiDAR views.
-#include <feeler/core/random.hpp>
 #include <benchmark/benchmark.h>
+#include <feeler/core/random.hpp>
 
 #include <cmath>
 #include <cstdint>
 #include <numbers>
 
-#include <feeler/descriptor.hpp>
 #include <feeler/agent/object_region.hpp>
 #include <feeler/cloud/voxel_grid.hpp>
+#include <feeler/descriptor.hpp>
 #include <feeler/sim.hpp>
 
 namespace {
-
 
 /// A shrub seen by the depth camera, in C: the bumpy front of an ellipsoid 0.9 m wide and 0.6 m tall, 1 m ahead,
 /// plus 1% invalid (NaN) pixels so the finite check is on the measured path.
@@ -106,7 +105,16 @@ void BM_local_geometry(benchmark::State& state) {
   }
   per_point(state, cloud.size());
 }
-BENCHMARK(BM_local_geometry)->Arg(100)->Arg(200)->Arg(500)->Arg(1000)->Arg(2000)->Arg(5000)->Arg(10000)->Arg(20000)->Arg(50000);
+BENCHMARK(BM_local_geometry)
+    ->Arg(100)
+    ->Arg(200)
+    ->Arg(500)
+    ->Arg(1000)
+    ->Arg(2000)
+    ->Arg(5000)
+    ->Arg(10000)
+    ->Arg(20000)
+    ->Arg(50000);
 
 // Every point a neighbourhood, no voxels: the exact computation the tests use as the reference.
 void BM_local_geometry_exact(benchmark::State& state) {

@@ -75,7 +75,8 @@ inline View kinect_sample(sim::ObjectKind kind, std::uint64_t instance, std::uin
   return {kind, instance, view, truth(kind), perceive(frame)};
 }
 
-inline View lidar_sample(sim::ObjectKind kind, std::uint64_t instance, std::uint64_t view, const sim::LidarSettings& lidar) {
+inline View lidar_sample(sim::ObjectKind kind, std::uint64_t instance, std::uint64_t view,
+                         const sim::LidarSettings& lidar) {
   const sim::LidarView v = sim::lidar_view(kind, instance, view, lidar);
   return {kind, instance, view, truth(kind), v.segment};
 }

@@ -44,10 +44,14 @@ int main(int argc, char** argv) {
   std::uint64_t instances = 4, seed = 1;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--out" && i + 1 < argc) out = argv[++i];
-    else if (a == "--instances" && i + 1 < argc) instances = std::strtoull(argv[++i], nullptr, 10);
-    else if (a == "--seed" && i + 1 < argc) seed = std::strtoull(argv[++i], nullptr, 10);
-    else return std::fprintf(stderr, "usage: feeler_sim_segments --out DIR [--instances N] [--seed S]\n"), 2;
+    if (a == "--out" && i + 1 < argc)
+      out = argv[++i];
+    else if (a == "--instances" && i + 1 < argc)
+      instances = std::strtoull(argv[++i], nullptr, 10);
+    else if (a == "--seed" && i + 1 < argc)
+      seed = std::strtoull(argv[++i], nullptr, 10);
+    else
+      return std::fprintf(stderr, "usage: feeler_sim_segments --out DIR [--instances N] [--seed S]\n"), 2;
   }
   if (out.empty() || instances == 0 || instances > 1000)
     return std::fprintf(stderr, "usage: feeler_sim_segments --out DIR [--instances N (1-1000)] [--seed S]\n"), 2;
@@ -59,7 +63,8 @@ int main(int argc, char** argv) {
     for (std::uint64_t i = 0; i < instances; ++i) {
       const std::uint64_t instance = seed * 100003 + i;
       std::string group = feeler::sim::to_string(kind);
-      for (char& c : group) if (c == ' ' || c == ':' || c == '(' || c == ')' || c == ',') c = '_';
+      for (char& c : group)
+        if (c == ' ' || c == ':' || c == '(' || c == ')' || c == ',') c = '_';
       group.append("-").append(std::to_string(i));  // (not "-" + to_string: GCC 12 -Wrestrict misfires)
       const View views[2] = {kinect_sample(kind, instance, 0, KinectVariant::Clean),
                              lidar_sample(kind, instance, 1, feeler::sim::LidarSettings::vlp16())};

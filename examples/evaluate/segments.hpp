@@ -13,7 +13,7 @@
 namespace feeler_examples {
 
 struct Segment {
-  std::string path;   ///< resolved: absolute, or relative to the CSV's folder
+  std::string path;  ///< resolved: absolute, or relative to the CSV's folder
   feeler::Label label = feeler::Label::NotTraversable;
   std::string group;  ///< empty when the CSV has no group column
   std::size_t line = 0;
@@ -37,10 +37,14 @@ inline SegmentList read_segment_list(const std::string& csv_path) {
     bool quoted = false;
     for (std::size_t i = 0; i < text.size(); ++i) {
       const char c = text[i];
-      if (quoted && c == '"' && i + 1 < text.size() && text[i + 1] == '"') f.back() += '"', ++i;
-      else if (c == '"') quoted = !quoted;
-      else if (c == ',' && !quoted) f.emplace_back();
-      else if (c != '\r' || quoted) f.back() += c;
+      if (quoted && c == '"' && i + 1 < text.size() && text[i + 1] == '"')
+        f.back() += '"', ++i;
+      else if (c == '"')
+        quoted = !quoted;
+      else if (c == ',' && !quoted)
+        f.emplace_back();
+      else if (c != '\r' || quoted)
+        f.back() += c;
     }
     if (quoted) fail(line, "an unterminated quote");
     for (auto& s : f) {  // trim spaces around unquoted fields
@@ -61,25 +65,33 @@ inline SegmentList read_segment_list(const std::string& csv_path) {
     const auto f = split(text, line);
     if (path_col < 0) {  // the header
       for (std::size_t i = 0; i < f.size(); ++i) {
-        if (f[i] == "path") path_col = static_cast<int>(i);
-        else if (f[i] == "label") label_col = static_cast<int>(i);
-        else if (f[i] == "group") group_col = static_cast<int>(i);
+        if (f[i] == "path")
+          path_col = static_cast<int>(i);
+        else if (f[i] == "label")
+          label_col = static_cast<int>(i);
+        else if (f[i] == "group")
+          group_col = static_cast<int>(i);
       }
-      if (path_col < 0 || label_col < 0) fail(line, "the header must name the columns path and label (and optionally group)");
+      if (path_col < 0 || label_col < 0)
+        fail(line, "the header must name the columns path and label (and optionally group)");
       columns = f.size();
       out.has_groups = group_col >= 0;
       continue;
     }
-    if (f.size() != columns) fail(line, "expected " + std::to_string(columns) + " fields, got " + std::to_string(f.size()));
+    if (f.size() != columns)
+      fail(line, "expected " + std::to_string(columns) + " fields, got " + std::to_string(f.size()));
     Segment s;
     s.line = line;
     const std::string& p = f[static_cast<std::size_t>(path_col)];
     if (p.empty()) fail(line, "empty path");
     s.path = std::filesystem::path(p).is_absolute() ? p : (folder / p).string();
     const std::string& l = f[static_cast<std::size_t>(label_col)];
-    if (l == "traversable") s.label = feeler::Label::Traversable;
-    else if (l == "not_traversable") s.label = feeler::Label::NotTraversable;
-    else fail(line, "label must be traversable or not_traversable, got '" + l + "'");
+    if (l == "traversable")
+      s.label = feeler::Label::Traversable;
+    else if (l == "not_traversable")
+      s.label = feeler::Label::NotTraversable;
+    else
+      fail(line, "label must be traversable or not_traversable, got '" + l + "'");
     if (group_col >= 0) {
       s.group = f[static_cast<std::size_t>(group_col)];
       if (s.group.empty()) fail(line, "empty group (leave the column out altogether for no groups)");

@@ -18,7 +18,8 @@ std::string write(const std::string& text) {
 }  // namespace
 
 TEST_CASE("a segment list: columns by header, quoted fields, paths relative to the list") {
-  const std::string path = write("group,path,label,source\n\"bush, big\",a.xyz,traversable,kinect\n\nw,/abs/b.pcd,not_traversable,x\n");
+  const std::string path =
+      write("group,path,label,source\n\"bush, big\",a.xyz,traversable,kinect\n\nw,/abs/b.pcd,not_traversable,x\n");
   const auto list = feeler_examples::read_segment_list(path);
   REQUIRE(list.segments.size() == 2);
   CHECK(list.has_groups);

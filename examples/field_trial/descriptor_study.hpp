@@ -35,10 +35,9 @@ inline StudyData make_study_data(std::uint64_t base, int instances) {
   const auto keep = [&](const std::string& name, View v) {
     if (v.points.size() >= 20) d.sets[name].push_back(std::move(v));  // as labelled data sets keep segments
   };
-  const std::pair<const char*, feeler::sim::LidarSettings> lidars[3] = {
-      {"vlp16", feeler::sim::LidarSettings::vlp16()},
-      {"os1", feeler::sim::LidarSettings::os1_64()},
-      {"hdl", feeler::sim::LidarSettings::hdl64e()}};
+  const std::pair<const char*, feeler::sim::LidarSettings> lidars[3] = {{"vlp16", feeler::sim::LidarSettings::vlp16()},
+                                                                        {"os1", feeler::sim::LidarSettings::os1_64()},
+                                                                        {"hdl", feeler::sim::LidarSettings::hdl64e()}};
   for (const auto kind : feeler_examples::study_kinds())
     for (int i = 1; i <= 2 * instances; ++i)
       for (std::uint64_t v = 0; v < 2; ++v) {
@@ -122,7 +121,8 @@ void study_descriptor(DescriptorStudy& out, const D& descriptor, const StudyData
   for (const char* part : {"os1_A", "hdl_A"})
     described["os1hdl_A"].insert(described["os1hdl_A"].end(), described[part].begin(), described[part].end());
   for (const StudyExperiment& e : study_experiments()) {
-    const auto p = detail::run_experiment<MemoryT>(descriptor, described.at(e.train), e.test ? &described.at(e.test) : nullptr);
+    const auto p =
+        detail::run_experiment<MemoryT>(descriptor, described.at(e.train), e.test ? &described.at(e.test) : nullptr);
     out.balanced[e.key].push_back(feeler::score(p).balanced_accuracy);
     if (std::string(e.key) == "kinect_loo" || std::string(e.key) == "lidar_loo" ||
         std::string(e.key) == "kinect_to_lidar" || std::string(e.key) == "lidar_to_kinect")

@@ -14,8 +14,9 @@ namespace {
 void check(const Cloud<float>& pts, float r, SplitMix64& g, float spread) {
   const RadiusGrid<float> grid(pts, r);
   for (int q = 0; q < 200; ++q) {
-    const Point3<float> c = q % 2 && !pts.empty() ? pts[g.below(pts.size())]
-                                                  : Point3<float>(spread * g.uniformf(), spread * g.uniformf(), spread * g.uniformf());
+    const Point3<float> c = q % 2 && !pts.empty()
+                                ? pts[g.below(pts.size())]
+                                : Point3<float>(spread * g.uniformf(), spread * g.uniformf(), spread * g.uniformf());
     std::vector<std::uint32_t> got, want;
     grid.for_each_within(c, [&](std::uint32_t j, float d2) {
       got.push_back(j);

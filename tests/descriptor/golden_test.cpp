@@ -61,8 +61,9 @@ TEST_CASE("the line histogram states its layout") {
   REQUIRE(l.blocks.size() == 4);
   CHECK(l.blocks[2].name == "P");
   CHECK(l.blocks[2].offset == 28);
-  CHECK(l.id() == "line_histogram/v1:16x14:bounding_box[56]{N=0+14*0.25~0.100000001,W=14+14*0.25~0.100000001,"
-                  "P=28+14*0.25~0.100000001,rho=42+14*0.25~0.100000001}");
+  CHECK(l.id() ==
+        "line_histogram/v1:16x14:bounding_box[56]{N=0+14*0.25~0.100000001,W=14+14*0.25~0.100000001,"
+        "P=28+14*0.25~0.100000001,rho=42+14*0.25~0.100000001}");
   CHECK(LineHistogram<16, 14, FixedWindow>().layout().id() != l.id());
   CHECK(DynamicLineHistogram<>({.columns = 16, .lines = 14}).layout().id() == l.id());
 }

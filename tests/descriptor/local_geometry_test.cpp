@@ -46,7 +46,8 @@ Cloud<double> line(SplitMix64& g, std::size_t n) {  // along (1, -2, 0.5), 1 mm 
   const Eigen::Vector3d dir = Eigen::Vector3d(1, -2, 0.5).normalized();
   Cloud<double> c;
   for (std::size_t i = 0; i < n; ++i)
-    c.push_back(Eigen::Vector3d(0, -0.5, 2) + g.uniform(-0.5, 0.5) * dir + 0.001 * Eigen::Vector3d(g.normal(), g.normal(), g.normal()));
+    c.push_back(Eigen::Vector3d(0, -0.5, 2) + g.uniform(-0.5, 0.5) * dir +
+                0.001 * Eigen::Vector3d(g.normal(), g.normal(), g.normal()));
   return c;
 }
 
@@ -56,8 +57,9 @@ Cloud<double> plane(SplitMix64& g, double tilt_rad) {
   Cloud<double> c;
   for (int i = 0; i <= 50; ++i)
     for (int j = 0; j <= 50; ++j)
-      c.push_back(Eigen::Vector3d(0, -0.5, 2) + R * Eigen::Vector3d(-0.5 + 0.02 * i + 0.002 * g.normal(), 0.0005 * g.normal(),
-                                                                     -0.5 + 0.02 * j + 0.002 * g.normal()));
+      c.push_back(Eigen::Vector3d(0, -0.5, 2) + R * Eigen::Vector3d(-0.5 + 0.02 * i + 0.002 * g.normal(),
+                                                                    0.0005 * g.normal(),
+                                                                    -0.5 + 0.02 * j + 0.002 * g.normal()));
   return c;
 }
 // Within 0.3 m of the fixtures' centre (so a neighbourhood is a whole disc or ball, not cut by an edge).
@@ -169,7 +171,7 @@ TEST_CASE("extent, height and depth spread of known shapes") {
   const auto w = lg.compute(wall).values;
   const auto extent = block(w, "extent");
   CHECK(extent[0] == doctest::Approx(1.0).epsilon(1e-5));  // across the view
-  CHECK(extent[1] == doctest::Approx(0.0).scale(1));        // along it: a plane
+  CHECK(extent[1] == doctest::Approx(0.0).scale(1));       // along it: a plane
   CHECK(extent[2] == doctest::Approx(0.6).epsilon(1e-5));  // height
   const auto flat = block(w, "depth_spread");
   CHECK(flat[0] < 1e-4f);
@@ -195,7 +197,8 @@ TEST_CASE("extent, height and depth spread of known shapes") {
 TEST_CASE("turning the scene about the sensor's vertical changes nothing; no points gives zeros") {
   SplitMix64 g(3);
   Cloud<double> shrub;
-  for (int i = 0; i < 2000; ++i) shrub.push_back(Eigen::Vector3d(g.uniform(-0.3, 0.3), -g.uniform(0, 0.5), 1.5 + g.uniform(0, 0.3)));
+  for (int i = 0; i < 2000; ++i)
+    shrub.push_back(Eigen::Vector3d(g.uniform(-0.3, 0.3), -g.uniform(0, 0.5), 1.5 + g.uniform(0, 0.3)));
   const LocalGeometry lg;
   const auto a = lg.compute(shrub).values;
   Cloud<double> turned;
@@ -262,7 +265,8 @@ TEST_CASE("a concatenation writes its parts side by side; its blocks keep their 
   CHECK(lh_share / total == doctest::Approx(0.25));
   SplitMix64 g(5);
   Cloud<float> c;
-  for (int i = 0; i < 500; ++i) c.push_back(Point3<float>(float(g.uniform(-0.3, 0.3)), float(-g.uniform(0, 0.5)), 1.0f));
+  for (int i = 0; i < 500; ++i)
+    c.push_back(Point3<float>(float(g.uniform(-0.3, 0.3)), float(-g.uniform(0, 0.5)), 1.0f));
   const auto v = describe(both, c), a = describe(lh, c), b = describe(lg, c);
   CHECK(std::equal(a.begin(), a.end(), v.begin()));
   CHECK(std::equal(b.begin(), b.end(), v.begin() + static_cast<std::ptrdiff_t>(a.size())));

@@ -20,7 +20,8 @@ namespace {
 struct TempFile {
   std::string path;
   explicit TempFile(const std::string& name)
-      : path((std::filesystem::temp_directory_path() / ("feeler_io_" + std::to_string(::getpid()) + "_" + name)).string()) {}
+      : path((std::filesystem::temp_directory_path() / ("feeler_io_" + std::to_string(::getpid()) + "_" + name))
+                 .string()) {}
   ~TempFile() { std::filesystem::remove(path); }
   void write(const std::string& bytes) const {
     std::ofstream(path, std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
@@ -80,7 +81,8 @@ TEST_CASE("PCD ascii, binary and binary_compressed files read the same points") 
       lzf += static_cast<char>(n - 1);
       lzf += soa.substr(at, n);
     }
-    f.write(kHeader + "DATA binary_compressed\n" + raw(std::uint32_t(lzf.size())) + raw(std::uint32_t(soa.size())) + lzf);
+    f.write(kHeader + "DATA binary_compressed\n" + raw(std::uint32_t(lzf.size())) + raw(std::uint32_t(soa.size())) +
+            lzf);
     check_points(io::read_pcd(f.path));
     // The same stream with a back reference: 8 bytes copied from 8 back (x of point 0 and 1 repeated).
     std::string ref_stream;
@@ -134,18 +136,20 @@ TEST_CASE("bad PCD files are errors naming the file and where") {
     FAIL("read a bad file: " << bytes.substr(0, 60));
     return io::ReadError("", "");
   };
-  CHECK(std::string(error("VERSION 0.7\nFIELDS a b c\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nPOINTS 1\nDATA ascii\n1 2 3\n").what())
+  CHECK(std::string(
+            error("VERSION 0.7\nFIELDS a b c\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nPOINTS 1\nDATA ascii\n1 2 3\n").what())
             .find("no x, y and z") != std::string::npos);
   CHECK(error(kHeader).what() != std::string());  // no DATA line
   const io::ReadError short_ascii = error(kHeader + "DATA ascii\n0.5 0.25 255 1 7.5\n-1.25 2 0\n");
   CHECK(short_ascii.line() == 13);
   CHECK(error(kHeader + "DATA binary\n" + std::string(30, '\0')).offset().has_value());
-  CHECK(error(kHeader + "DATA binary_compressed\n" + raw(std::uint32_t(4)) + raw(std::uint32_t(72)) + "\x1f\x01\x02\x03")
-            .offset()
-            .has_value());
+  CHECK(
+      error(kHeader + "DATA binary_compressed\n" + raw(std::uint32_t(4)) + raw(std::uint32_t(72)) + "\x1f\x01\x02\x03")
+          .offset()
+          .has_value());
   error("FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 2\nHEIGHT 2\nPOINTS 3\nDATA ascii\n");  // 2 x 2 != 3
-  error("FIELDS x y z\nSIZE 4 4\nTYPE F F F\nWIDTH 1\nDATA ascii\n1 2 3\n");                  // SIZE short
-  error("FIELDS x y z\nSIZE 4 4 2\nTYPE F F F\nWIDTH 1\nDATA ascii\n1 2 3\n");                // a 2-byte z
+  error("FIELDS x y z\nSIZE 4 4\nTYPE F F F\nWIDTH 1\nDATA ascii\n1 2 3\n");                 // SIZE short
+  error("FIELDS x y z\nSIZE 4 4 2\nTYPE F F F\nWIDTH 1\nDATA ascii\n1 2 3\n");               // a 2-byte z
   error(kHeader + "DATA lzma\n");
   CHECK_THROWS_AS(io::read_pcd("/nonexistent/file.pcd"), io::ReadError);
 }

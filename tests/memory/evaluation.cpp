@@ -49,9 +49,9 @@ TEST_CASE("grouped leave-one-out leaves every view of the object out") {
   // Two objects, three views each, views of one object close together; a third object of the other label
   // sits nearer to object A's views than object B does.
   PaperL1 m(DescriptorLayout::plain(4));
-  for (float v : {0.10f, 0.11f, 0.12f}) m.add(c4(v), Label::Traversable, 0);      // ids 1-3: object A
-  for (float v : {0.90f, 0.91f, 0.92f}) m.add(c4(v), Label::Traversable, 0);      // ids 4-6: object B
-  for (float v : {0.30f, 0.31f, 0.32f}) m.add(c4(v), Label::NotTraversable, 0);   // ids 7-9: object C
+  for (float v : {0.10f, 0.11f, 0.12f}) m.add(c4(v), Label::Traversable, 0);     // ids 1-3: object A
+  for (float v : {0.90f, 0.91f, 0.92f}) m.add(c4(v), Label::Traversable, 0);     // ids 4-6: object B
+  for (float v : {0.30f, 0.31f, 0.32f}) m.add(c4(v), Label::NotTraversable, 0);  // ids 7-9: object C
   const auto object = [](RecordId id) { return (id - 1) / 3; };
   const LeaveOneOut views = leave_one_out(m, 1);
   const LeaveOneOut objects = leave_one_out(m, 1, object);
@@ -99,7 +99,8 @@ TEST_CASE("bootstrap interval of the balanced accuracy") {
     for (int v = 0; v < 3; ++v) {
       const Label truth = g % 2 ? Label::Traversable : Label::NotTraversable;
       const bool right = g % 5 != 0;  // 8 groups of 40 wrong: balanced accuracy 0.8
-      p.push_back({g * 3 + static_cast<RecordId>(v), g, truth, right ? truth : (g % 2 ? Label::NotTraversable : Label::Traversable), 0.5f, 1.0f});
+      p.push_back({g * 3 + static_cast<RecordId>(v), g, truth,
+                   right ? truth : (g % 2 ? Label::NotTraversable : Label::Traversable), 0.5f, 1.0f});
     }
   CHECK(score(p).balanced_accuracy == doctest::Approx(0.8));
   const Interval i = bootstrap_balanced_accuracy(p, {.resamples = 2000, .level = 0.95, .seed = 3});

@@ -44,7 +44,8 @@ std::vector<float> draw(test::SplitMix& g, std::size_t dim, Data data) {
 DescriptorLayout layout_of(std::size_t dim) {
   if (dim % 4 != 0) return DescriptorLayout::plain(dim);
   DescriptorLayout l{"four_blocks", "v1", dim, {}};
-  for (std::size_t b = 0; b < 4; ++b) l.blocks.push_back({std::string(1, 'b').append(std::to_string(b)), b * dim / 4, dim / 4, 0.1f + 0.2f * b, 0.2f});
+  for (std::size_t b = 0; b < 4; ++b)
+    l.blocks.push_back({std::string(1, 'b').append(std::to_string(b)), b * dim / 4, dim / 4, 0.1f + 0.2f * b, 0.2f});
   return l;
 }
 
@@ -125,18 +126,18 @@ void run_suite(std::size_t n, std::size_t dim, Data data, std::uint64_t seed) {
 
 }  // namespace
 
-#define FEELER_INDEX_SUITE(IndexT)                                                                  \
+#define FEELER_INDEX_SUITE(IndexT)                                                                       \
   TEST_CASE_TEMPLATE("index conformance: " #IndexT " on random data", M, WeightedL1, ScaledL1, L1, L2) { \
-    run_suite<IndexT, M>(300, 56, Data::Random, 11);                                               \
-    run_suite<IndexT, M>(250, 6, Data::Random, 12); /* low dimension: a tree really prunes */      \
-    run_suite<IndexT, M>(200, 37, Data::Wide, 13);                                                  \
-  }                                                                                                 \
-  TEST_CASE_TEMPLATE("index conformance: " #IndexT " on clustered data", M, WeightedL1, L2) {      \
-    run_suite<IndexT, M>(300, 8, Data::Clustered, 21);                                             \
-  }                                                                                                 \
-  TEST_CASE_TEMPLATE("index conformance: " #IndexT " on tied data", M, WeightedL1, L1, L2) {         \
-    run_suite<IndexT, M>(300, 8, Data::Tied, 31);                                                  \
-    run_suite<IndexT, M>(120, 56, Data::Tied, 32);                                                 \
+    run_suite<IndexT, M>(300, 56, Data::Random, 11);                                                     \
+    run_suite<IndexT, M>(250, 6, Data::Random, 12); /* low dimension: a tree really prunes */            \
+    run_suite<IndexT, M>(200, 37, Data::Wide, 13);                                                       \
+  }                                                                                                      \
+  TEST_CASE_TEMPLATE("index conformance: " #IndexT " on clustered data", M, WeightedL1, L2) {            \
+    run_suite<IndexT, M>(300, 8, Data::Clustered, 21);                                                   \
+  }                                                                                                      \
+  TEST_CASE_TEMPLATE("index conformance: " #IndexT " on tied data", M, WeightedL1, L1, L2) {             \
+    run_suite<IndexT, M>(300, 8, Data::Tied, 31);                                                        \
+    run_suite<IndexT, M>(120, 56, Data::Tied, 32);                                                       \
   }
 
 FEELER_INDEX_SUITE(BruteForceIndex)

@@ -36,7 +36,8 @@ TEST_CASE("weighted L1 matches a hand computation") {
   CHECK(WeightedL1(four_blocks()).distance(a.data(), b.data(), 8) == doctest::Approx(0.5625));
   const DescriptorLayout plain = DescriptorLayout::plain(8);
   CHECK(L1(plain).distance(a.data(), b.data(), 8) == doctest::Approx((0.5 + 1 + 2 + 1) / 8.0));
-  CHECK(L2(plain).distance(a.data(), b.data(), 8) == doctest::Approx(std::sqrt((0.25 + 1 + 1 + 1 + 0.25 + 0.25) / 8.0)));
+  CHECK(L2(plain).distance(a.data(), b.data(), 8) ==
+        doctest::Approx(std::sqrt((0.25 + 1 + 1 + 1 + 0.25 + 0.25) / 8.0)));
 }
 
 TEST_CASE("the paper's weighted L1 over the line histogram's blocks is the sum of per-line means") {

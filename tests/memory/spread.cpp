@@ -11,8 +11,9 @@
 
 #include "memory/helpers.hpp"
 
-// Counts every allocation of this test binary (a pass-through: only the count is added). new and delete are
-// replaced together (so sanitizers see matching pairs); GCC cannot tell that they match.
+// Counts every allocation of this test binary (a pass-through: only the count is added). Every form of new
+// and delete (plain, nothrow, array) is replaced together, so sanitizers see matching pairs; GCC cannot
+// tell that they match.
 #if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 #endif
@@ -24,8 +25,18 @@ void* operator new(std::size_t n) {
   if (void* p = std::malloc(n ? n : 1)) return p;
   throw std::bad_alloc();
 }
+void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
+  ++g_allocations;
+  return std::malloc(n ? n : 1);
+}
+void* operator new[](std::size_t n) { return operator new(n); }
+void* operator new[](std::size_t n, const std::nothrow_t& t) noexcept { return operator new(n, t); }
 void operator delete(void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, const std::nothrow_t&) noexcept { std::free(p); }
 
 using namespace feeler;
 
@@ -55,7 +66,7 @@ TEST_CASE("the spread is the median of the positive nearest-neighbour distances"
   CHECK(m.spread() == 0);  // a duplicate is no spread either
   m.remove(2);
   for (float v : {1.0f, 3.0f, 7.0f}) m.add(one(v), Label::Traversable, 0);
-  CHECK(m.spread() == 1.5f);  // nearest distances 1, 1, 2, 4
+  CHECK(m.spread() == 1.5f);                // nearest distances 1, 1, 2, 4
   m.add(one(0), Label::NotTraversable, 0);  // a duplicate: its distance 0 does not count
   CHECK(m.spread() == 2.0f);                // 1, 2, 4
   m.remove(5);                              // the 7
@@ -67,7 +78,8 @@ TEST_CASE_TEMPLATE("incremental spread and scales equal a refit from scratch aft
   using Mem = Memory<M, KdTreeIndex, ExponentialSimilarity>;
   DescriptorLayout l{"mix", "v1", 5, {{"a", 0, 3, 1.0f, 0.1f}, {"b", 3, 2, 0.5f, 10.0f}}};
   // Small samples so that records leave and enter them often.
-  Mem m(typename Mem::Settings{.layout = l, .capacity = 90, .index = {.min_tail = 8}, .fit_sample = 24, .spread_sample = 9});
+  Mem m(typename Mem::Settings{
+      .layout = l, .capacity = 90, .index = {.min_tail = 8}, .fit_sample = 24, .spread_sample = 9});
   test::SplitMix g{77};
   auto draw = [&] {
     std::vector<float> d(5);
@@ -128,8 +140,8 @@ TEST_CASE("the exponential similarity: exp(-d / s), so duplicates recall high an
   CHECK(robot.recall(stranger).confidence < 0.05f);
   CHECK(robot.recall(stranger).novelty > 10.0f);
   // The kernel width is a named setting.
-  Memory<L1, BruteForceIndex, ExponentialSimilarity> wide(Memory<L1>::Settings{.layout = l, .min_fit_records = 2}, L1(l),
-                                                          ExponentialSimilarity({.width = 4.0f}));
+  Memory<L1, BruteForceIndex, ExponentialSimilarity> wide(Memory<L1>::Settings{.layout = l, .min_fit_records = 2},
+                                                          L1(l), ExponentialSimilarity({.width = 4.0f}));
   wide.add(std::vector<float>(16, 0.3f), Label::Traversable, 0);
   wide.add(std::vector<float>(16, 0.5f), Label::Traversable, 0);
   const Recall w = wide.recall(std::vector<float>(16, 0.4f), 1);
@@ -168,7 +180,8 @@ TEST_CASE("recall_into allocates nothing once warm") {
   test::SplitMix g{5};
   const DescriptorLayout l = DescriptorLayout::plain(56);
   Memory<> m(l);
-  for (int i = 0; i < 500; ++i) m.add(test::random_descriptor(g, 56), i % 2 ? Label::Traversable : Label::NotTraversable, i);
+  for (int i = 0; i < 500; ++i)
+    m.add(test::random_descriptor(g, 56), i % 2 ? Label::Traversable : Label::NotTraversable, i);
   const auto q = test::random_descriptor(g, 56);
   Recall r;
   m.recall_into(q, r);  // warm-up: the neighbour buffer grows once

@@ -125,7 +125,9 @@ TEST_CASE("degraded Kinect views: subsampled, noisier, half occluded") {
     return std::memcmp(a.data(), b.data(), sizeof(float) * 3) == 0;
   };
   for (int v = 0; v < 120; ++v)
-    for (int u = 0; u < 160; ++u) REQUIRE(same(quarter[static_cast<std::size_t>(v * 160 + u)], frame[static_cast<std::size_t>(4 * v * 640 + 4 * u)]));
+    for (int u = 0; u < 160; ++u)
+      REQUIRE(
+          same(quarter[static_cast<std::size_t>(v * 160 + u)], frame[static_cast<std::size_t>(4 * v * 640 + 4 * u)]));
   CHECK_THROWS_AS(subsample(frame, 641, 2), feeler::InvalidArgument);
 
   const DepthCamera::Settings noisy = with_noise({}, 2.0);

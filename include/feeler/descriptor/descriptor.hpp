@@ -39,9 +39,9 @@ std::vector<float> describe(const D& d, const C& cloud) {
 
 namespace detail {
 inline void check_output(std::span<float> out, std::size_t dimension, const char* where) {
-  FEELER_CHECK(out.size() == dimension, where,
-               "out holds " + std::to_string(out.size()) + " values, the descriptor writes " +
-                   std::to_string(dimension));
+  FEELER_CHECK(
+      out.size() == dimension, where,
+      "out holds " + std::to_string(out.size()) + " values, the descriptor writes " + std::to_string(dimension));
 }
 }  // namespace detail
 

@@ -35,8 +35,8 @@ class LocalGeometry {
     /// Features at radius r are computed on the centroids of voxels r x leaf_fraction wide (about r / 3), so
     /// cost and histograms do not depend on how densely a sensor samples. 0: every point, exactly.
     float leaf_fraction = 1.0f / 3.0f;
-    std::size_t min_neighbors = 5;     ///< fewer (the point itself included): counted as sparse, not described
-    std::size_t histogram_bins = 4;    ///< per feature, over [0, 1]
+    std::size_t min_neighbors = 5;   ///< fewer (the point itself included): counted as sparse, not described
+    std::size_t histogram_bins = 4;  ///< per feature, over [0, 1]
     /// Height bands above the ground for the occupancy profile, metres, ascending; the last is open above.
     std::vector<float> height_bands_m{0.0f, 0.1f, 0.25f, 0.5f, 1.0f};
     /// Depth spread: around every point (on a leaf_m grid), the depths of the points within `roughness_window_m`
@@ -68,7 +68,7 @@ class LocalGeometry {
   /// The descriptor and what went into it.
   struct Result {
     std::vector<float> values;
-    std::size_t points = 0;  ///< finite input points
+    std::size_t points = 0;            ///< finite input points
     std::vector<std::size_t> queries;  ///< per radius: neighbourhoods described (voxel centroids)
     std::vector<std::size_t> sparse;   ///< per radius: of those, too sparse to describe
   };
@@ -87,14 +87,16 @@ class LocalGeometry {
     for (float v : w.radii) FEELER_CHECK(std::isfinite(v) && v >= 0, where, "weights must be finite and >= 0");
     for (float v : {w.sparse, w.extent, w.shape_ratios, w.height_profile, w.depth_spread})
       FEELER_CHECK(std::isfinite(v) && v >= 0, where, "weights must be finite and >= 0");
-    FEELER_CHECK(!s.height_bands_m.empty() && s.height_bands_m.size() <= 32 &&
-                     std::is_sorted(s.height_bands_m.begin(), s.height_bands_m.end()) &&
-                     std::all_of(s.height_bands_m.begin(), s.height_bands_m.end(), [](float h) { return std::isfinite(h); }),
-                 where, "height_bands_m must be 1 to 32 finite ascending heights");
+    FEELER_CHECK(
+        !s.height_bands_m.empty() && s.height_bands_m.size() <= 32 &&
+            std::is_sorted(s.height_bands_m.begin(), s.height_bands_m.end()) &&
+            std::all_of(s.height_bands_m.begin(), s.height_bands_m.end(), [](float h) { return std::isfinite(h); }),
+        where, "height_bands_m must be 1 to 32 finite ascending heights");
     for (float v : {s.roughness_window_m, s.roughness_band_m, s.roughness_leaf_m, s.rough_m, s.window_height_m,
                     s.window_half_width_m})
-      FEELER_CHECK(std::isfinite(v) && v > 0, where,
-                   "roughness_window_m, roughness_leaf_m, rough_m, window_height_m and window_half_width_m must be > 0");
+      FEELER_CHECK(
+          std::isfinite(v) && v > 0, where,
+          "roughness_window_m, roughness_leaf_m, rough_m, window_height_m and window_half_width_m must be > 0");
     layout_ = make_layout();
   }
 
@@ -300,10 +302,11 @@ class LocalGeometry {
     std::snprintf(buf, sizeof buf, ":leaf%.9g:min%zu:rough%.9g,%.9g,%.9g,%.9g:window%.9g,%.9g",
                   static_cast<double>(s_.leaf_fraction), s_.min_neighbors, static_cast<double>(s_.roughness_window_m),
                   static_cast<double>(s_.roughness_band_m), static_cast<double>(s_.roughness_leaf_m),
-                  static_cast<double>(s_.rough_m),
-                  static_cast<double>(s_.window_height_m), static_cast<double>(s_.window_half_width_m));
+                  static_cast<double>(s_.rough_m), static_cast<double>(s_.window_height_m),
+                  static_cast<double>(s_.window_half_width_m));
     l.version += buf;
-    for (float h : s_.height_bands_m) std::snprintf(buf, sizeof buf, ":h%.9g", static_cast<double>(h)), l.version += buf;
+    for (float h : s_.height_bands_m)
+      std::snprintf(buf, sizeof buf, ":h%.9g", static_cast<double>(h)), l.version += buf;
     auto add = [&](std::string name, std::size_t size, float weight, float nominal) {
       l.blocks.push_back({std::move(name), l.dimension, size, weight, nominal});
       l.dimension += size;

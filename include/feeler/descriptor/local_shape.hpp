@@ -23,9 +23,9 @@ struct LocalShape {
   std::uint32_t neighbors = 0;  ///< points within the radius, the point itself included
   /// Enough neighbours (>= min_neighbors) that are not all at one place (l1 > 0); otherwise every feature is 0.
   bool valid = false;
-  float linearity = 0;    ///< (l1 - l2) / l1
-  float surfaceness = 0;  ///< (l2 - l3) / l1
-  float scatter = 0;      ///< l3 / l1; the three sum to 1
+  float linearity = 0;              ///< (l1 - l2) / l1
+  float surfaceness = 0;            ///< (l2 - l3) / l1
+  float scatter = 0;                ///< l3 / l1; the three sum to 1
   float normal_verticality = 0;     ///< |e3 . up|: 1 on level ground, 0 on a wall; cos of the tilt of a plane
   float principal_verticality = 0;  ///< |e1 . up|: 1 along a pole, 0 along a rail
 };

@@ -82,7 +82,8 @@ inline PcdData read_pcd(const std::string& path) {
       for (const std::string& w : words) {
         char* end = nullptr;
         const unsigned long long n = std::strtoull(w.c_str(), &end, 10);
-        if (*end != '\0' || w[0] == '-') throw ReadError(path, std::string(what) + " '" + w + "' is not a count", line_no);
+        if (*end != '\0' || w[0] == '-')
+          throw ReadError(path, std::string(what) + " '" + w + "' is not a count", line_no);
         v.push_back(static_cast<std::size_t>(n));
       }
       return v;
@@ -139,8 +140,9 @@ inline PcdData read_pcd(const std::string& path) {
     std::size_t at = pos, i = 0;
     std::vector<float> row(columns);
     while (i < points) {
-      if (at >= bytes.size()) throw ReadError(path, "the file ends after " + std::to_string(i) + " of " +
-                                                        std::to_string(points) + " points", line_no);
+      if (at >= bytes.size())
+        throw ReadError(path, "the file ends after " + std::to_string(i) + " of " + std::to_string(points) + " points",
+                        line_no);
       const auto eol = std::find(bytes.begin() + static_cast<std::ptrdiff_t>(at), bytes.end(), '\n');
       std::string text(bytes.begin() + static_cast<std::ptrdiff_t>(at), eol);
       at = static_cast<std::size_t>(eol - bytes.begin()) + 1;
@@ -151,8 +153,9 @@ inline PcdData read_pcd(const std::string& path) {
       for (std::size_t k = 0; k < columns; ++k) {
         char* end = nullptr;
         const double v = std::strtod(c, &end);
-        if (end == c) throw ReadError(path, "point " + std::to_string(i) + " has fewer than " +
-                                                std::to_string(columns) + " numbers", line_no);
+        if (end == c)
+          throw ReadError(
+              path, "point " + std::to_string(i) + " has fewer than " + std::to_string(columns) + " numbers", line_no);
         row[k] = static_cast<float>(v);
         c = end;
       }
@@ -162,8 +165,10 @@ inline PcdData read_pcd(const std::string& path) {
     }
   } else if (data == "binary") {  // interleaved points
     if (points > raw_size / point_bytes)
-      throw ReadError(path, "binary data holds " + std::to_string(raw_size / point_bytes) + " of " +
-                                std::to_string(points) + " points", std::nullopt, bytes.size());
+      throw ReadError(
+          path,
+          "binary data holds " + std::to_string(raw_size / point_bytes) + " of " + std::to_string(points) + " points",
+          std::nullopt, bytes.size());
     for (std::size_t i = 0; i < points; ++i) {
       const unsigned char* p = raw + i * point_bytes;
       for (int a = 0; a < 3; ++a) {
@@ -177,8 +182,10 @@ inline PcdData read_pcd(const std::string& path) {
     std::memcpy(&compressed, raw, 4);
     std::memcpy(&size, raw + 4, 4);
     if (compressed > raw_size - 8 || size != points * point_bytes)
-      throw ReadError(path, "the compressed data's sizes (" + std::to_string(compressed) + ", " + std::to_string(size) +
-                                ") do not fit the file or the header", std::nullopt, pos);
+      throw ReadError(path,
+                      "the compressed data's sizes (" + std::to_string(compressed) + ", " + std::to_string(size) +
+                          ") do not fit the file or the header",
+                      std::nullopt, pos);
     std::vector<unsigned char> soa;
     if (const auto error = detail::lzf_decompress(raw + 8, compressed, size, soa))
       throw ReadError(path, *error, std::nullopt, pos + 8);

@@ -16,7 +16,8 @@ namespace feeler::io {
 inline Cloud<float> read_points(const std::string& path) {
   const auto dot = path.find_last_of('.');
   std::string ext = dot == std::string::npos ? "" : path.substr(dot + 1);
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   if (ext == "xyz") return read_xyz(path);
   if (ext == "pcd") return read_pcd(path).points;
   throw ReadError(path, "unknown point file type (use .xyz or .pcd)");

@@ -29,7 +29,8 @@ inline constexpr std::size_t kNoSlot = std::numeric_limits<std::size_t>::max();
 ///   - `I::name`, and a `Settings` aggregate (possibly empty).
 /// BruteForceIndex and KdTreeIndex are the models; tests/memory/index_conformance.cpp checks any index.
 template <class I, class M>
-concept MemoryIndex = Metric<M> && std::constructible_from<I, const RecordStore&, const M&, const typename I::Settings&> &&
+concept MemoryIndex = Metric<M> &&
+    std::constructible_from<I, const RecordStore&, const M&, const typename I::Settings&> &&
     requires(I& index, const I& cindex, const float* query, std::span<Neighbor> out, std::size_t skip) {
   { I::name } -> std::convertible_to<std::string_view>;
   index.sync();

@@ -66,10 +66,10 @@ struct JournalEvent {
   Label label = Label::NotTraversable;
   Source source = Source::Probe;
   std::uint32_t relabels = 0;
-  double timestamp_s = 0.0;  ///< the caller's clock
-  std::string origin{};      ///< the robot that made the record
-  RecordId origin_id = 0;    ///< its id there (== id for a record made here)
-  EventTime time{};          ///< when this event happened
+  double timestamp_s = 0.0;             ///< the caller's clock
+  std::string origin{};                 ///< the robot that made the record
+  RecordId origin_id = 0;               ///< its id there (== id for a record made here)
+  EventTime time{};                     ///< when this event happened
   std::span<const float> descriptor{};  ///< Add only; valid during the visitor call
 };
 
@@ -95,13 +95,27 @@ inline std::int64_t to_wall_ns(double timestamp_s) {
 }
 
 inline EventFields fields_of(const JournalEvent& e) {
-  return {static_cast<unsigned>(e.kind), static_cast<unsigned>(e.label), static_cast<unsigned>(e.source),
-          e.relabels, e.id, e.origin_id, e.timestamp_s, e.time.wall_ns, e.time.counter, e.origin, e.time.origin};
+  return {static_cast<unsigned>(e.kind),
+          static_cast<unsigned>(e.label),
+          static_cast<unsigned>(e.source),
+          e.relabels,
+          e.id,
+          e.origin_id,
+          e.timestamp_s,
+          e.time.wall_ns,
+          e.time.counter,
+          e.origin,
+          e.time.origin};
 }
 
 inline JournalHeaderFields header_of(const JournalFormat& f) {
-  return {static_cast<std::uint32_t>(f.dimension), f.layout, f.metric, f.metric_settings, f.similarity,
-          f.similarity_settings, f.origin};
+  return {static_cast<std::uint32_t>(f.dimension),
+          f.layout,
+          f.metric,
+          f.metric_settings,
+          f.similarity,
+          f.similarity_settings,
+          f.origin};
 }
 
 inline bool all_zero(const unsigned char* p, std::size_t n) {

@@ -18,9 +18,9 @@ namespace feeler {
 
 /// What a conversion did.
 struct JournalMigration {
-  std::size_t events = 0;       ///< format 1 frames carried over
+  std::size_t events = 0;  ///< format 1 frames carried over
   bool dropped_torn_tail = false;
-  std::string original;         ///< where the format 1 file now is (`path` + ".v1")
+  std::string original;  ///< where the format 1 file now is (`path` + ".v1")
 };
 
 /// Rewrites the format 1 journal at `path` as format 2 for `format` (the descriptor layout, metric and robot the
@@ -44,9 +44,9 @@ inline JournalMigration migrate_journal_v1(const std::string& path, const Journa
   const char* name = reinterpret_cast<const char*>(bytes.data() + 24);
   const std::string metric(name, std::find(name, name + 32, '\0'));
   if (dim != format.dimension || metric != format.metric)
-    throw JournalError("format 1 journal '" + path + "' holds " + std::to_string(dim) + "-value descriptors for metric '" +
-                       metric + "'; the target format has " + std::to_string(format.dimension) + " and '" +
-                       format.metric + "'");
+    throw JournalError("format 1 journal '" + path + "' holds " + std::to_string(dim) +
+                       "-value descriptors for metric '" + metric + "'; the target format has " +
+                       std::to_string(format.dimension) + " and '" + format.metric + "'");
 
   JournalMigration r;
   std::vector<JournalEvent> events;

@@ -124,8 +124,8 @@ class KdTreeIndex {
     const RecordStore& store = *tree_->source.store;
     tree_->source.count = store.slots();
     generation_ = store.generation();
-    tree_->kd = std::make_unique<KdTree>(store.dim(), tree_->source, nano::tree_parameters(settings_.leaf_max_size),
-                                         metric_);
+    tree_->kd =
+        std::make_unique<KdTree>(store.dim(), tree_->source, nano::tree_parameters(settings_.leaf_max_size), metric_);
     ++rebuilds_;
   }
 

@@ -142,8 +142,8 @@ class Memory {
 
   /// Many records at once (loading): the same records, ids and evictions as one `add` each, but the metric
   /// and the spread are fitted once at the end. `descriptors` holds labels.size() descriptors back to back.
-  std::vector<AddResult> add_many(std::span<const float> descriptors, std::span<const Label> labels,
-                                  double timestamp_s, Source source = Source::Probe) {
+  std::vector<AddResult> add_many(std::span<const float> descriptors, std::span<const Label> labels, double timestamp_s,
+                                  Source source = Source::Probe) {
     FEELER_CHECK(descriptors.size() == labels.size() * dim(), "Memory::add_many",
                  "descriptors must hold labels.size() x dim values");
     for (std::size_t i = 0; i < labels.size(); ++i)
@@ -363,7 +363,8 @@ class Memory {
       for (const auto& e : sample_) rows.push_back(st.descriptor(*st.find(e.second)));
       core_->metric.fit(rows);
     }
-    for (std::size_t j = 0; j < std::min(m, settings_.spread_sample); ++j) members_.push_back(nearest_of(sample_[j].second));
+    for (std::size_t j = 0; j < std::min(m, settings_.spread_sample); ++j)
+      members_.push_back(nearest_of(sample_[j].second));
     update_spread();
   }
 
@@ -391,9 +392,9 @@ class Memory {
   Sim similarity_;
   RecordId next_id_ = 1;
   float spread_ = 0;
-  bool held_ = false;                                          // replay and fold building fit once at the end
-  std::vector<std::pair<std::uint64_t, RecordId>> sample_;     // the fit sample: (sample key, id), ascending
-  std::vector<SpreadMember> members_;                          // the first spread_sample of it
+  bool held_ = false;                                       // replay and fold building fit once at the end
+  std::vector<std::pair<std::uint64_t, RecordId>> sample_;  // the fit sample: (sample key, id), ascending
+  std::vector<SpreadMember> members_;                       // the first spread_sample of it
   std::vector<float> scratch_;
 };
 

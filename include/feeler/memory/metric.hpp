@@ -52,7 +52,9 @@ concept PairedMetric = SeparableMetric<M> && requires(const M& m, const float* q
 /// their order, so a reloaded memory recalls exactly as before. A kd-tree stays valid across fits: it
 /// splits on raw values and prunes with the current terms.
 template <class M>
-concept FittedMetric = Metric<M> && requires(M& m, std::span<const float* const> rows) { m.fit(rows); };
+concept FittedMetric = Metric<M> && requires(M& m, std::span<const float* const> rows) {
+  m.fit(rows);
+};
 
 /// Optional: `m.settings_id()` describes the metric's settings in one line (journals store it).
 template <class M>

@@ -19,7 +19,8 @@ namespace feeler {
 namespace detail {
 
 /// The layout's block weights, or the user's (one per block, relative), normalised to sum 1.
-inline std::vector<float> block_weights(const DescriptorLayout& layout, std::span<const float> user, const char* where) {
+inline std::vector<float> block_weights(const DescriptorLayout& layout, std::span<const float> user,
+                                        const char* where) {
   layout.validate(where);
   FEELER_CHECK(user.empty() || user.size() == layout.blocks.size(), where,
                "give one weight per block of '" + layout.name + "' (" + std::to_string(layout.blocks.size()) +

@@ -34,9 +34,8 @@ class PersistentMemory {
   /// file and reported in `load_report()`; any other damage, or a journal for another layout, metric,
   /// similarity or robot, throws JournalError. If the memory's capacity is below what the file holds, the
   /// excess is evicted (and journalled).
-  static PersistentMemory open(const std::string& path, const Settings& s)
-    requires std::constructible_from<M, const DescriptorLayout&>
-  {
+  static PersistentMemory open(const std::string& path,
+                               const Settings& s) requires std::constructible_from<M, const DescriptorLayout&> {
     return open(path, s, M(s.memory.layout), Sim{});
   }
   static PersistentMemory open(const std::string& path, const Settings& s, M metric, Sim similarity = Sim{}) {
@@ -189,7 +188,8 @@ class PersistentMemory {
   EventTime time_of(const InternedTime& t) const { return {t.wall_ns, t.counter, origins_[t.origin]}; }
 
   RecordMeta* find_meta(RecordId id) {
-    const auto it = std::lower_bound(meta_.begin(), meta_.end(), id, [](const RecordMeta& m, RecordId x) { return m.id < x; });
+    const auto it =
+        std::lower_bound(meta_.begin(), meta_.end(), id, [](const RecordMeta& m, RecordId x) { return m.id < x; });
     return it != meta_.end() && it->id == id ? &*it : nullptr;
   }
   const RecordMeta* find_meta(RecordId id) const { return const_cast<PersistentMemory*>(this)->find_meta(id); }

@@ -34,8 +34,8 @@ struct LidarSettings {
   double azimuth_max_deg = 180;
   double min_range_m = 0.5;
   double max_range_m = 100;
-  double range_noise_m = 0.015;  ///< standard deviation of the range, along the ray
-  double dropout = 0.05;         ///< probability that a return is lost (dark, wet or grazed surfaces)
+  double range_noise_m = 0.015;    ///< standard deviation of the range, along the ray
+  double dropout = 0.05;           ///< probability that a return is lost (dark, wet or grazed surfaces)
   double mounting_height_m = 1.7;  ///< above the ground, for scenes built with lidar_pose()
 
   /// Velodyne VLP-16: 16 rings from -15 to +15 degrees, 2 degrees apart; 0.2 degree steps at 10 Hz.
@@ -73,9 +73,10 @@ struct LidarSettings {
     FEELER_CHECK(!elevations_deg.empty(), where, "give at least one ring elevation");
     for (double e : elevations_deg)
       FEELER_CHECK(std::isfinite(e) && e > -90 && e < 90, where, "ring elevations must be in (-90, 90) degrees");
-    FEELER_CHECK(std::isfinite(azimuth_step_deg) && azimuth_step_deg > 0.001, where, "azimuth_step_deg must be > 0.001");
-    FEELER_CHECK(std::isfinite(azimuth_min_deg) && std::isfinite(azimuth_max_deg) && azimuth_min_deg < azimuth_max_deg &&
-                     azimuth_max_deg - azimuth_min_deg <= 360,
+    FEELER_CHECK(std::isfinite(azimuth_step_deg) && azimuth_step_deg > 0.001, where,
+                 "azimuth_step_deg must be > 0.001");
+    FEELER_CHECK(std::isfinite(azimuth_min_deg) && std::isfinite(azimuth_max_deg) &&
+                     azimuth_min_deg < azimuth_max_deg && azimuth_max_deg - azimuth_min_deg <= 360,
                  where, "need azimuth_min_deg < azimuth_max_deg, at most 360 degrees apart");
     FEELER_CHECK(min_range_m > 0 && min_range_m < max_range_m && std::isfinite(max_range_m), where,
                  "need 0 < min_range_m < max_range_m, finite");
@@ -117,7 +118,8 @@ class SpinningLidar {
     FEELER_CHECK(T_world_sensor.matrix().allFinite(), "sim::SpinningLidar::scan", "T_world_sensor must be finite");
     detail::Rng noise = detail::Rng::derived(seed, 11), drop = detail::Rng::derived(seed, 12);
     constexpr double deg = std::numbers::pi / 180.0;
-    const auto steps = static_cast<std::size_t>(std::floor((s_.azimuth_max_deg - s_.azimuth_min_deg) / s_.azimuth_step_deg));
+    const auto steps =
+        static_cast<std::size_t>(std::floor((s_.azimuth_max_deg - s_.azimuth_min_deg) / s_.azimuth_step_deg));
     std::vector<Aabb> boxes;
     for (const Body& b : world.bodies) boxes.push_back(bounds(b.shape));
     LidarScan out;

@@ -24,19 +24,19 @@ namespace feeler::sim {
 /// One object on flat ground seen by a spinning LiDAR.
 struct LidarView {
   SimObject object;
-  double range_m = 0;               ///< from the sensor to the object's nearest point, horizontally
-  Cloud<float> segment;             ///< the returns from the object, levelled ground frame (ground y = 0, y down)
-  std::size_t ground_returns = 0;   ///< returns from the ground in the scanned sector (not in the segment)
+  double range_m = 0;              ///< from the sensor to the object's nearest point, horizontally
+  Cloud<float> segment;            ///< the returns from the object, levelled ground frame (ground y = 0, y down)
+  std::size_t ground_returns = 0;  ///< returns from the ground in the scanned sector (not in the segment)
 };
 
 struct LidarViewSettings {
-  double min_range_m = 2;   ///< drawn per seed in [min_range_m, max_range_m]
+  double min_range_m = 2;  ///< drawn per seed in [min_range_m, max_range_m]
   double max_range_m = 25;
   /// Fewer returns than this: the object is scanned again at other ranges in [min_range_m, max_range_m], nearest
   /// to the drawn one first (a low object near the sensor passes under every ring), as a labelled data set keeps
   /// only segments with enough points; the view with the most returns is kept if none has enough.
   std::size_t min_points = 20;
-  double lateral_max_m = 1.0;  ///< object offset to either side of the heading
+  double lateral_max_m = 1.0;    ///< object offset to either side of the heading
   double sector_margin_deg = 5;  ///< the scanned sector is the object's angular extent plus this on each side
 };
 
@@ -47,7 +47,8 @@ inline LidarView lidar_view(ObjectKind kind, std::uint64_t seed, std::uint64_t v
                             const LidarViewSettings& s = {}) {
   FEELER_CHECK(0 < s.min_range_m && s.min_range_m <= s.max_range_m && s.lateral_max_m >= 0 && s.sector_margin_deg >= 0,
                "sim::LidarViewSettings", "need 0 < min_range_m <= max_range_m and non-negative margins");
-  detail::Rng rng = detail::Rng::derived(seed ^ (view_seed * 0xA24BAED4963EE407ull), 2000 + static_cast<std::uint64_t>(kind));
+  detail::Rng rng =
+      detail::Rng::derived(seed ^ (view_seed * 0xA24BAED4963EE407ull), 2000 + static_cast<std::uint64_t>(kind));
   double range = rng.uniform(s.min_range_m, s.max_range_m);
   const double lateral = rng.uniform(-s.lateral_max_m, s.lateral_max_m);
   const double jitter = detail::yaw_jitter_rad(kind);

@@ -36,8 +36,8 @@ inline std::optional<std::string> lzf_decompress(const unsigned char* in, std::s
       for (std::size_t k = 0; k < len; ++k, ++op) out[op] = out[op - back];  // may overlap: byte by byte
     }
   }
-  if (op != out_size) return "LZF data decompresses to " + std::to_string(op) + " bytes, the header says " +
-                             std::to_string(out_size);
+  if (op != out_size)
+    return "LZF data decompresses to " + std::to_string(op) + " bytes, the header says " + std::to_string(out_size);
   return std::nullopt;
 }
 

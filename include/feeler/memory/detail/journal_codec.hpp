@@ -98,8 +98,8 @@ inline std::uint32_t get_u32(const unsigned char* p) { return ByteReader{p, 4}.u
 // magic[8], u32 version, u32 header length in bytes (all of it, CRC included), u32 dimension, then six texts
 // (u32 length + bytes): descriptor layout id, metric name, metric settings, similarity name, similarity
 // settings, origin (the writing robot's name); then u32 crc32 of every byte before it.
-inline constexpr std::size_t kHeaderFixedBytes = 20;          // magic, version, length, dimension
-inline constexpr std::size_t kMaxHeaderText = 1 << 16;        // any one text; a layout id is well under it
+inline constexpr std::size_t kHeaderFixedBytes = 20;    // magic, version, length, dimension
+inline constexpr std::size_t kMaxHeaderText = 1 << 16;  // any one text; a layout id is well under it
 inline constexpr std::size_t kMaxHeaderBytes = 7 * kMaxHeaderText;
 
 struct JournalHeaderFields {
@@ -113,8 +113,8 @@ inline std::vector<unsigned char> encode_header(const JournalHeaderFields& h) {
   w.u32(kJournalVersion);
   w.u32(0);  // length, patched below
   w.u32(h.dimension);
-  for (const std::string* s : {&h.layout, &h.metric, &h.metric_settings, &h.similarity, &h.similarity_settings,
-                               &h.origin})
+  for (const std::string* s :
+       {&h.layout, &h.metric, &h.metric_settings, &h.similarity, &h.similarity_settings, &h.origin})
     w.text(*s);
   const auto total = static_cast<std::uint32_t>(out.size() + 4);
   for (int i = 0; i < 4; ++i) out[12 + static_cast<std::size_t>(i)] = static_cast<unsigned char>(total >> (8 * i));
