@@ -16,11 +16,6 @@ foreach(_dir IN LISTS _feeler_test_dirs)
   endif()
 endforeach()
 
-# The scans the SSE2 block paths replace, compiled with those paths off: the scalar loops (all a
-# non-x86 robot runs) stay tested against the same references.
-feeler_add_doctest(test_cloud_scalar cloud/block_test.cpp cloud/filter_test.cpp cloud/voxel_test.cpp)
-target_compile_definitions(test_cloud_scalar PRIVATE FEELER_DISABLE_SIMD)
-
 # With FEELER_NANOFLANN_INCLUDE_DIR the kd-tree tests check that they really compiled against that copy.
 if(FEELER_NANOFLANN_INCLUDE_DIR)
   file(STRINGS ${FEELER_NANOFLANN_INCLUDE_DIR}/nanoflann.hpp _nf REGEX "^#define NANOFLANN_VERSION 0x")

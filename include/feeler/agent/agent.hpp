@@ -71,7 +71,7 @@ class Agent {
         settings_(validated(s)),
         voxels_({.leaf_size_m = s.leaf_size_m}) {
     const Point3<float> joint_C = s.T_antenna_camera.inverse() * Point3<float>::Zero();
-    region_ = {{joint_C, s.reach_m}, s.ground_y_m, s.ground_clearance_m};
+    region_ = {{joint_C, s.reach_m}, GroundPlane<float>::level(s.ground_y_m), s.ground_clearance_m};
   }
 
   const Settings& settings() const { return settings_; }

@@ -268,11 +268,11 @@ class BackgroundModel {
   struct DepthLimit {
     S max_m;
     bool contains(const Point3<S>& p) const { return p.z() > 0 && p.z() <= max_m; }
-#if FEELER_POINT_BLOCKS
-    __m128 contains(const detail::PointBlock& b) const requires std::same_as<S, float> {
-      return _mm_and_ps(_mm_cmpgt_ps(b.z, _mm_setzero_ps()), _mm_cmple_ps(b.z, _mm_set1_ps(max_m)));
+    detail::Mask4 contains(const detail::PointBlock& b) const
+      requires std::same_as<S, float>
+    {
+      return b.z > 0.0f && b.z <= max_m;
     }
-#endif
   };
   DepthLimit depth_limit() const { return {s_.max_depth_m}; }
 
@@ -284,25 +284,21 @@ class BackgroundModel {
   /// background test needs no branch. Reset whenever masks_ changes.
   using FrameBricks = detail::RecentVoxels<const Brick*>;
 
-#if FEELER_POINT_BLOCKS
   /// brick_of, bit_of and the cache slot of each lane's voxel key.
   struct BlockBricks {
-    alignas(16) std::int32_t x[4], y[4], z[4];
-    alignas(16) std::uint32_t bit[4];
+    std::int32_t x[4], y[4], z[4];
+    std::uint32_t bit[4];
     typename Bricks::BlockSlots slots;
-    explicit BlockBricks(const detail::BlockKeys& k)
-        : slots(_mm_srai_epi32(k.kx, 3), _mm_srai_epi32(k.ky, 3), _mm_srai_epi32(k.kz, 3)) {
-      _mm_store_si128(reinterpret_cast<__m128i*>(x), _mm_srai_epi32(k.kx, 3));
-      _mm_store_si128(reinterpret_cast<__m128i*>(y), _mm_srai_epi32(k.ky, 3));
-      _mm_store_si128(reinterpret_cast<__m128i*>(z), _mm_srai_epi32(k.kz, 3));
-      const __m128i seven = _mm_set1_epi32(7);
-      const __m128i b = _mm_or_si128(_mm_or_si128(_mm_and_si128(k.kx, seven), _mm_slli_epi32(_mm_and_si128(k.ky, seven), 3)),
-                                     _mm_slli_epi32(_mm_and_si128(k.kz, seven), 6));
-      _mm_store_si128(reinterpret_cast<__m128i*>(bit), b);
+    FEELER_ALWAYS_INLINE explicit BlockBricks(const detail::BlockKeys& k)
+        : slots(k.kx >> 3, k.ky >> 3, k.kz >> 3) {  // arithmetic shifts: they floor
+      (k.kx >> 3).copy_to(x, simd::stdx::element_aligned);
+      (k.ky >> 3).copy_to(y, simd::stdx::element_aligned);
+      (k.kz >> 3).copy_to(z, simd::stdx::element_aligned);
+      const detail::Int4 b = (k.kx & 7) | (k.ky & 7) << 3 | (k.kz & 7) << 6;
+      simd::stdx::static_simd_cast<simd::UInt4>(b).copy_to(bit, simd::stdx::element_aligned);
     }
     VoxelKey key(int j) const { return {x[j], y[j], z[j]}; }
   };
-#endif
 
   bool touches_background(const VoxelKey& k) const {
     // The 26 neighbours lie in at most 8 bricks: look each brick up once.
@@ -336,7 +332,6 @@ class BackgroundModel {
   FEELER_ALWAYS_INLINE void for_each_voxel(const C& cloud, detail::RegionScan<DepthLimit, S>& scan,
                                            std::size_t& out_of_range, F&& f) const {
     if constexpr (detail::BlockCloud<C>) {
-#if FEELER_POINT_BLOCKS
       detail::for_each_block(cloud, [&](std::size_t i0, const detail::PointBlock& b, unsigned lanes) FEELER_ALWAYS_INLINE {
         unsigned m = scan.inside(b, lanes);
         if (!m) return;
@@ -348,7 +343,6 @@ class BackgroundModel {
           f(bricks.slots.slot[j], bricks.key(j), bricks.bit[j], i0 + static_cast<std::size_t>(j), keys.key(j));
         }
       });
-#endif
     } else {
       detail::for_each_point(cloud, [&](std::size_t i, const Point3<S>& p) {
         if (!scan.inside(p)) return;

@@ -66,7 +66,6 @@ class VoxelGrid {
     };
     detail::RegionScan<R, S> scan(region);
     if constexpr (detail::BlockCloud<C>) {
-#if FEELER_POINT_BLOCKS
       // Two loops, each with the registers to itself: a lean scan up to a block with points
       // inside, then (out of line) the voxel work up to a block without; a frame crosses the
       // reach a few times per row. As one loop, the out-of-reach blocks measured 10% slower.
@@ -80,7 +79,6 @@ class VoxelGrid {
         });
         if (m) i = add_inside(cloud, region, at, m, scan, out_of_range);
       }
-#endif
     } else {
       const S inverse_leaf = inverse_leaf_;
       const std::size_t n = feeler::size(cloud);
@@ -119,33 +117,26 @@ class VoxelGrid {
     }
     void add(const Point3<S>& p) { add(p.data()); }
     FEELER_ALWAYS_INLINE void add(const S* p) {
-#if FEELER_POINT_BLOCKS
-      if constexpr (std::same_as<S, float>) {
-        _mm_store_pd(&x, _mm_add_pd(_mm_load_pd(&x), xy_of(p)));
-        _mm_store_pd(&z, _mm_add_pd(_mm_load_pd(&z), zn_of(p)));
-        return;
+      if constexpr (std::same_as<S, float>) {  // (x, y) and (z, 1) as two pairs of doubles
+        using simd::Double2, simd::Float2;
+        // Copies, not dereferences: a strided cloud's points may sit at any byte offset.
+        float xy[2], pz;
+        std::memcpy(xy, p, sizeof xy);
+        std::memcpy(&pz, p + 2, sizeof pz);
+        const Double2 sum_xy = Double2(&x, simd::stdx::vector_aligned) +
+                               simd::stdx::static_simd_cast<Double2>(Float2(xy, simd::stdx::element_aligned));
+        const Double2 sum_zn = Double2(&z, simd::stdx::vector_aligned) +
+                               Double2([&](auto j) { return j == 0 ? double{pz} : 1.0; });
+        sum_xy.copy_to(&x, simd::stdx::vector_aligned);
+        sum_zn.copy_to(&z, simd::stdx::vector_aligned);
+      } else {
+        x += p[0], y += p[1], z += p[2], n += 1;
       }
-#endif
-      x += p[0], y += p[1], z += p[2], n += 1;
     }
-#if FEELER_POINT_BLOCKS
-    // Copies, not dereferences: a strided cloud's points may sit at any byte offset.
-    FEELER_ALWAYS_INLINE static __m128d xy_of(const float* p) {  // the two floats x, y as one 8-byte load
-      double xy;
-      std::memcpy(&xy, p, sizeof xy);
-      return _mm_cvtps_pd(_mm_castpd_ps(_mm_set_sd(xy)));
-    }
-    FEELER_ALWAYS_INLINE static __m128d zn_of(const float* p) {
-      float z;
-      std::memcpy(&z, p + 2, sizeof z);
-      return _mm_set_pd(1.0, double{z});
-    }
-#endif
   };
 
   using Recent = detail::RecentVoxels<Sum>;
 
-#if FEELER_POINT_BLOCKS
   /// Adds the points of the block at `at` (its inside lanes: m, counted by the caller) and of
   /// the blocks after it while they have points inside (counted into scan); returns where the
   /// next block starts.
@@ -154,8 +145,9 @@ class VoxelGrid {
                                            detail::RegionScan<R, S>& scan, std::size_t& out_of_range) {
     // Inside a sphere well within the key range every key exists: skip the per-block check.
     bool bounded = false;
-    if constexpr (std::same_as<R, Sphere<S>>) {
-      bounded = (region.center.cwiseAbs().maxCoeff() + region.radius_m) * inverse_leaf_ < S(1 << 30);
+    if constexpr (requires { scan.reach(); }) {
+      const Sphere<S>& reach = scan.reach();
+      bounded = (reach.center.cwiseAbs().maxCoeff() + reach.radius_m) * inverse_leaf_ < S(1 << 30);
     }
     // Locals, not members or the caller's: they stay in registers across the rare miss call.
     // Its own scan too, merged into the caller's at the end.
@@ -196,7 +188,6 @@ class VoxelGrid {
     out_of_range += local_out_of_range;
     return next;
   }
-#endif
 
   /// A cache miss: the entry's sum moves to its voxel, and the entry takes `key` (found in or
   /// added to the table). Out of line, so the hot loop keeps its registers.

@@ -45,43 +45,40 @@ std::optional<VoxelKey> voxel_key(const Point3<S>& p, S inverse_leaf) {
 }
 
 namespace detail {
-#if FEELER_POINT_BLOCKS
 /// voxel_key for the four lanes of a block, with the same arithmetic: the keys, and the bits of
 /// the lanes whose key exists.
 struct BlockKeys {
-  __m128i kx, ky, kz;
+  Int4 kx, ky, kz;
   /// The lanes truncated toward zero: the key except for negative non-integers (one more), and
   /// ready one step before it, for a cache slot that needs to be quick, not exact.
-  __m128i tx, ty, tz;
-  alignas(16) std::int32_t x[4], y[4], z[4];
+  Int4 tx, ty, tz;
+  std::int32_t x[4], y[4], z[4];
   unsigned valid = 0;
 
   /// in_range: the caller knows every lane's key is in range (a bounded region): no check.
   FEELER_ALWAYS_INLINE BlockKeys(const PointBlock& b, float inverse_leaf, bool in_range = false) {
-    const __m128 inv = _mm_set1_ps(inverse_leaf);
-    const __m128 vx = _mm_mul_ps(b.x, inv), vy = _mm_mul_ps(b.y, inv), vz = _mm_mul_ps(b.z, inv);
+    const Float4 vx = b.x * inverse_leaf, vy = b.y * inverse_leaf, vz = b.z * inverse_leaf;
     if (in_range) {
       valid = 0xF;
     } else {
-      const __m128 limit = _mm_set1_ps(2147483520.0f), sign = _mm_set1_ps(-0.0f);
-      valid = mask_bits(_mm_and_ps(_mm_and_ps(_mm_cmplt_ps(_mm_andnot_ps(sign, vx), limit),
-                                              _mm_cmplt_ps(_mm_andnot_ps(sign, vy), limit)),
-                                   _mm_cmplt_ps(_mm_andnot_ps(sign, vz), limit)));
+      const Float4 limit = 2147483520.0f;
+      valid = bits(simd::stdx::abs(vx) < limit && simd::stdx::abs(vy) < limit && simd::stdx::abs(vz) < limit);
     }
-    tx = _mm_cvttps_epi32(vx), ty = _mm_cvttps_epi32(vy), tz = _mm_cvttps_epi32(vz);
+    tx = simd::stdx::static_simd_cast<Int4>(vx), ty = simd::stdx::static_simd_cast<Int4>(vy),
+    tz = simd::stdx::static_simd_cast<Int4>(vz);
     kx = floor_to_int(vx, tx), ky = floor_to_int(vy, ty), kz = floor_to_int(vz, tz);
-    _mm_store_si128(reinterpret_cast<__m128i*>(x), kx);
-    _mm_store_si128(reinterpret_cast<__m128i*>(y), ky);
-    _mm_store_si128(reinterpret_cast<__m128i*>(z), kz);
+    kx.copy_to(x, simd::stdx::element_aligned);
+    ky.copy_to(y, simd::stdx::element_aligned);
+    kz.copy_to(z, simd::stdx::element_aligned);
   }
   VoxelKey key(int j) const { return {x[j], y[j], z[j]}; }
 
  private:
-  FEELER_ALWAYS_INLINE static __m128i floor_to_int(__m128 v, __m128i t) {  // t: v toward zero; one less where that rounded up
-    return _mm_add_epi32(t, _mm_castps_si128(_mm_cmplt_ps(v, _mm_cvtepi32_ps(t))));
+  // t: v toward zero; one less where that rounded up.
+  FEELER_ALWAYS_INLINE static Int4 floor_to_int(const Float4& v, const Int4& t) {
+    return t + simd::minus_one_where(v < simd::stdx::static_simd_cast<Float4>(t));
   }
 };
-#endif
 }  // namespace detail
 
 }  // namespace feeler
