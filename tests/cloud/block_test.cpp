@@ -1,6 +1,7 @@
-// The four-points-at-a-time paths (SSE2 where available, else the scalar loops; CMake builds this
-// folder both ways): every cloud size around a block, NaN/Inf in any lane, user regions, and more
-// voxels than the recent-voxel cache holds, each against the brute-force references.
+// The four-points-at-a-time paths (contiguous float clouds) and the per-point loops (the other
+// models), the same tests for both: every cloud size around a block, NaN/Inf in any lane, user
+// regions, the agent's reach above a level or tilted ground plane, and more voxels than the
+// recent-voxel cache holds, each against the brute-force references.
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -92,21 +93,66 @@ TEST_CASE_TEMPLATE("crops agree with brute force at every size around a block, a
     });
     check(feeler::Everywhere{}, [](const P3<S>&) { return true; });
     check(Slab{}, [](const P3<S>& p) { return std::abs(p.y()) <= S(0.3); });
+    // The agent's crop: before the ground plane it was "reach and y < ground_y - clearance".
+    const feeler::ReachAboveGround<S> level{sphere, feeler::GroundPlane<S>::level(S(0.3)), S(0.02)};
+    check(level, [&](const P3<S>& p) {
+      return feeler::test::dist2(p, sphere.center) <= S(0.81) && p.y() < S(0.3) - S(0.02);
+    });
+    const P3<S> up = P3<S>(S(0.1), S(-1), S(0.2)).normalized();
+    const feeler::ReachAboveGround<S> tilted{sphere, {up, S(0.25)}, S(0.05)};
+    check(tilted, [&](const P3<S>& p) {
+      return feeler::test::dist2(p, sphere.center) <= S(0.81) &&
+             (up.x() * p.x() + up.y() * p.y()) + up.z() * p.z() > S(0.05) - S(0.25);
+    });
   }
+}
+
+TEST_CASE_TEMPLATE("ReachAboveGround on a level plane decides as y < ground_y - clearance, bit for bit", M,
+                   FEELER_ALL_CLOUD_MODELS) {
+  // y walks ulp by ulp across the threshold, where height = ground_y - y > clearance (rounded
+  // differently) would disagree; x and z move so every lane sees both sides.
+  using S = typename M::Scalar;
+  const S ground_y = S(0.3), clearance = S(0.02), threshold = ground_y - clearance;
+  Ref<S> ref;
+  S y = threshold;
+  for (int k = 0; k < 40; ++k) y = std::nextafter(y, S(-1));
+  for (int k = 0; k < 81; ++k, y = std::nextafter(y, S(1))) ref.push_back(P3<S>(S(k % 5) / 10, y, S(k % 3) / 10));
+  const M model(ref);
+  const feeler::ReachAboveGround<S> region{{P3<S>::Zero(), S(1)}, feeler::GroundPlane<S>::level(ground_y), clearance};
+  const auto got = feeler::crop_indices(model.cloud(), region);
+  std::vector<std::uint32_t> want;
+  for (std::size_t i = 0; i < ref.size(); ++i)
+    if (ref[i].y() < threshold) want.push_back(static_cast<std::uint32_t>(i));
+  CHECK(want.size() == 40);
+  CHECK(got.indices == want);
+  CHECK(got.counts.outside == ref.size() - want.size());
+}
+
+TEST_CASE("ReachAboveGround refuses a ground normal that is not a unit vector") {
+  feeler::ReachAboveGround<float> region;
+  region.ground.up = {0, -2, 0};
+  CHECK_THROWS_AS(feeler::crop(feeler::Cloud<float>{}, region), feeler::InvalidArgument);
+  region.ground.up = {0, -1, 0};
+  region.ground_clearance_m = -0.01f;
+  CHECK_THROWS_AS(feeler::crop(feeler::Cloud<float>{}, region), feeler::InvalidArgument);
 }
 
 TEST_CASE_TEMPLATE("VoxelGrid agrees with the map reference at every size around a block", M, FEELER_ALL_CLOUD_MODELS) {
   using S = typename M::Scalar;
   const S leaf = S(0.0625);
   const feeler::Sphere<S> sphere{.center = P3<S>(0, 0, S(0.25)), .radius_m = S(0.9)};
+  const feeler::ReachAboveGround<S> reach{sphere, feeler::GroundPlane<S>::level(S(0.3)), S(0.02)};
   feeler::VoxelGrid<S> grid({.leaf_size_m = leaf});
   for (std::size_t n = 0; n <= 37; ++n) {
+   for (const bool above_ground : {false, true}) {
     CAPTURE(n);
+    CAPTURE(above_ground);
     const Ref<S> ref = mixed_cloud<S>(n);
     const M model(ref);
-    const auto got = grid.downsample(model.cloud(), sphere);
-    const auto want = feeler::test::ref_voxels<S>(
-        ref, leaf, [&](const P3<S>& p) { return feeler::test::dist2(p, sphere.center) <= S(0.81); });
+    const auto got = above_ground ? grid.downsample(model.cloud(), reach) : grid.downsample(model.cloud(), sphere);
+    const auto want = feeler::test::ref_voxels<S>(ref, leaf, [&](const P3<S>& p) {
+      return feeler::test::dist2(p, sphere.center) <= S(0.81) && (!above_ground || p.y() < S(0.3) - S(0.02));
+    });
     REQUIRE(got.centroids.size() == want.voxels.size());
     for (std::size_t v = 0; v < want.voxels.size(); ++v) {
       CHECK(grid.keys()[v].x == want.voxels[v].x);
@@ -119,6 +165,7 @@ TEST_CASE_TEMPLATE("VoxelGrid agrees with the map reference at every size around
     CHECK(got.counts.non_finite == want.non_finite);
     CHECK(got.counts.input == n);
     CHECK(got.counts.input == got.counts.kept + got.counts.non_finite + got.counts.outside + got.out_of_range);
+   }
   }
 }
 
