@@ -69,6 +69,9 @@ class VoxelGrid {
       // Two loops, each with the registers to itself: a lean scan up to a block with points
       // inside, then (out of line) the voxel work up to a block without; a frame crosses the
       // reach a few times per row. As one loop, the out-of-reach blocks measured 10% slower.
+      // The voxel loop counts into a scan of its own: were the lean loop's scan passed to it, its
+      // counters would have to live in memory (measured 10% more instructions in that loop).
+      detail::RegionScan<R, S> voxel_scan(region);
       const std::size_t n = feeler::size(cloud);
       for (std::size_t i = 0; i < n;) {
         unsigned m = 0;
@@ -77,8 +80,9 @@ class VoxelGrid {
           m = scan.inside(b, lanes), at = i0;
           return m == 0;
         });
-        if (m) i = add_inside(cloud, region, at, m, scan, out_of_range);
+        if (m) i = add_inside(cloud, region, at, m, voxel_scan, out_of_range);
       }
+      scan.merge(voxel_scan);
     } else {
       const S inverse_leaf = inverse_leaf_;
       const std::size_t n = feeler::size(cloud);

@@ -4,7 +4,7 @@
 //
 // The Parallelism TS has no permutes and no mask-to-bits; the few helpers below that need them
 // use GCC/clang's ISA-neutral vector builtins on the simd's native type where the ABI has one
-// (`__builtin_shufflevector`, `__to_bitset`), and element-wise code otherwise. Each helper gives
+// (`__builtin_shufflevector`, bit casts, libstdc++'s `__to_bitset`), and element-wise code otherwise. Each helper gives
 // the same lanes either way; tests/core/simd_test.cpp runs both.
 #pragma once
 
@@ -45,13 +45,26 @@ using NativeFloat4 = float __attribute__((vector_size(16)));
 using NativeInt4 = std::int32_t __attribute__((vector_size(16)));
 using NativeU64x2 = std::uint64_t __attribute__((vector_size(16)));
 
-/// Whether V (a four-lane simd of 4-byte T) has a 16-byte native vector to shuffle.
-template <class V, class N>
-inline constexpr bool has_native = sizeof(typename V::value_type) == 4 && std::is_constructible_v<V, N> &&
-                                   requires(const V& v) { static_cast<N>(v); };
-
 template <class V>
 using native_of = std::conditional_t<std::is_floating_point_v<typename V::value_type>, NativeFloat4, NativeInt4>;
+
+/// Whether V (four lanes of a 4-byte T) is one 16-byte vector of the target (SSE2, NEON), which
+/// then converts to and from native_of<V> by its bits. Not for fixed_size (no vector unit): it
+/// takes the element-wise code. (A bit_cast, not libstdc++'s explicit conversion operator: that
+/// one does not compile for NEON in libstdc++ 12.)
+template <class V>
+inline constexpr bool has_native = sizeof(typename V::value_type) == 4 && V::size() == 4 && sizeof(V) == 16 &&
+                                   std::is_trivially_copyable_v<V> &&
+                                   !std::is_same_v<typename V::abi_type, stdx::simd_abi::fixed_size<4>>;
+
+template <class V>
+FEELER_ALWAYS_INLINE inline native_of<V> to_native(const V& v) {
+  return std::bit_cast<native_of<V>>(v);
+}
+template <class V>
+FEELER_ALWAYS_INLINE inline V from_native(const native_of<V>& n) {
+  return std::bit_cast<V>(n);
+}
 
 /// Bit j set for lane j set: the per-point work after a block test walks these bits.
 template <class M>
@@ -71,7 +84,7 @@ template <class I = Int4, class M>
 FEELER_ALWAYS_INLINE inline I minus_one_where(const M& m) {
   static_assert(M::size() == 4 && I::size() == 4);
   // A mask kept as a vector of 4-byte all-ones/all-zeros lanes (SSE2, NEON) is that already.
-  if constexpr (sizeof(M) == sizeof(I) && has_native<I, NativeInt4> &&
+  if constexpr (sizeof(M) == sizeof(I) && has_native<I> &&
                 requires { stdx::__proposed::simd_bit_cast<I>(m); }) {
     return stdx::__proposed::simd_bit_cast<I>(m);
   } else {
@@ -83,9 +96,9 @@ FEELER_ALWAYS_INLINE inline I minus_one_where(const M& m) {
 /// stdx::max is compiled with finite-math-only and promises nothing for NaN.
 template <class V>
 FEELER_ALWAYS_INLINE inline V max_or_second(const V& a, const V& b) {
-  if constexpr (has_native<V, NativeFloat4>) {
-    const auto na = static_cast<NativeFloat4>(a), nb = static_cast<NativeFloat4>(b);
-    return V(na > nb ? na : nb);  // maxps on x86-64: the same rule
+  if constexpr (has_native<V>) {
+    const NativeFloat4 na = to_native(a), nb = to_native(b);
+    return from_native<V>(na > nb ? na : nb);  // maxps on x86-64: the same rule
   } else {
     return V([&](auto j) { return a[j] > b[j] ? float(a[j]) : float(b[j]); });
   }
@@ -96,8 +109,8 @@ FEELER_ALWAYS_INLINE inline V max_or_second(const V& a, const V& b) {
 template <class V>
 FEELER_ALWAYS_INLINE inline void pairs(const V& s, std::uint64_t& s01, std::uint64_t& s23) {
   static_assert(std::is_same_v<typename V::value_type, std::uint32_t>);
-  if constexpr (has_native<V, NativeInt4> && std::endian::native == std::endian::little) {
-    const auto w = reinterpret_cast<NativeU64x2>(static_cast<NativeInt4>(s));
+  if constexpr (has_native<V> && std::endian::native == std::endian::little) {
+    const auto w = std::bit_cast<NativeU64x2>(to_native(s));
     s01 = w[0], s23 = w[1];
   } else {
     s01 = std::uint64_t{s[0]} | std::uint64_t{s[1]} << 32;
@@ -112,14 +125,14 @@ FEELER_ALWAYS_INLINE inline void columns3(const unsigned char* r0, const unsigne
                                           const unsigned char* r3, V& c0, V& c1, V& c2) {
   using T = typename V::value_type;
   using N = native_of<V>;
-  if constexpr (has_native<V, N> && __has_builtin(__builtin_shufflevector)) {
+  if constexpr (has_native<V> && __has_builtin(__builtin_shufflevector)) {
     N a, b, c, d;
     std::memcpy(&a, r0, 16), std::memcpy(&b, r1, 16), std::memcpy(&c, r2, 16), std::memcpy(&d, r3, 16);
     const N ab_lo = __builtin_shufflevector(a, b, 0, 4, 1, 5), cd_lo = __builtin_shufflevector(c, d, 0, 4, 1, 5);
     const N ab_hi = __builtin_shufflevector(a, b, 2, 6, 3, 7), cd_hi = __builtin_shufflevector(c, d, 2, 6, 3, 7);
-    c0 = V(__builtin_shufflevector(ab_lo, cd_lo, 0, 1, 4, 5));
-    c1 = V(__builtin_shufflevector(ab_lo, cd_lo, 2, 3, 6, 7));
-    c2 = V(__builtin_shufflevector(ab_hi, cd_hi, 0, 1, 4, 5));
+    c0 = from_native<V>(__builtin_shufflevector(ab_lo, cd_lo, 0, 1, 4, 5));
+    c1 = from_native<V>(__builtin_shufflevector(ab_lo, cd_lo, 2, 3, 6, 7));
+    c2 = from_native<V>(__builtin_shufflevector(ab_hi, cd_hi, 0, 1, 4, 5));
   } else {
     const unsigned char* rows[4] = {r0, r1, r2, r3};
     auto column = [&](std::size_t k) {
@@ -136,15 +149,15 @@ FEELER_ALWAYS_INLINE inline void columns3(const unsigned char* r0, const unsigne
 /// Four packed xyz points (12 floats at p) as x, y and z lanes: three loads and six shuffles.
 template <class V>
 FEELER_ALWAYS_INLINE inline void deinterleave3(const float* p, V& x, V& y, V& z) {
-  if constexpr (has_native<V, NativeFloat4> && __has_builtin(__builtin_shufflevector)) {
+  if constexpr (has_native<V> && __has_builtin(__builtin_shufflevector)) {
     NativeFloat4 a, b, c;  // a = x0 y0 z0 x1, b = y1 z1 x2 y2, c = z2 x3 y3 z3
     std::memcpy(&a, p, 16), std::memcpy(&b, p + 4, 16), std::memcpy(&c, p + 8, 16);
     const NativeFloat4 b2b3c0c1 = __builtin_shufflevector(b, c, 2, 3, 4, 5);
     const NativeFloat4 a1a2b0b1 = __builtin_shufflevector(a, b, 1, 2, 4, 5);
     const NativeFloat4 b3b0c1c2 = __builtin_shufflevector(b, c, 3, 0, 5, 6);
-    x = V(__builtin_shufflevector(a, b2b3c0c1, 0, 3, 4, 7));         // a0 a3 b2 c1
-    y = V(__builtin_shufflevector(a1a2b0b1, b3b0c1c2, 0, 2, 4, 7));  // a1 b0 b3 c2
-    z = V(__builtin_shufflevector(a1a2b0b1, c, 1, 3, 4, 7));         // a2 b1 c0 c3
+    x = from_native<V>(__builtin_shufflevector(a, b2b3c0c1, 0, 3, 4, 7));         // a0 a3 b2 c1
+    y = from_native<V>(__builtin_shufflevector(a1a2b0b1, b3b0c1c2, 0, 2, 4, 7));  // a1 b0 b3 c2
+    z = from_native<V>(__builtin_shufflevector(a1a2b0b1, c, 1, 3, 4, 7));         // a2 b1 c0 c3
   } else {
     x = V([&](auto j) { return p[3 * j]; });
     y = V([&](auto j) { return p[3 * j + 1]; });

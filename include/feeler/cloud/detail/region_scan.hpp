@@ -135,7 +135,7 @@ class BallScan {
   }
 
   /// Adds the counts of a scan over other points of the same cloud.
-  void merge(const BallScan& o) {
+  FEELER_ALWAYS_INLINE void merge(const BallScan& o) {
     kept_ += o.kept_, outside_ += o.outside_, infinite_distance_ += o.infinite_distance_, rejected_ += o.rejected_;
     block_points_ += o.block_points_;
     block_kept_ += o.block_kept_;
@@ -143,8 +143,10 @@ class BallScan {
     block_max_distance_ = simd::max_or_second(block_max_distance_, o.block_max_distance_);
   }
 
+  /// Always inline: an out-of-line call would take the scan's address, and its counters would
+  /// then have to live in memory throughout the loop before it.
   template <PointCloud C>
-  FilterCounts counts(const C& cloud) const {
+  FEELER_ALWAYS_INLINE FilterCounts counts(const C& cloud) const {
     std::size_t kept = kept_, rejected = rejected_, outside = outside_, infinite_distance = infinite_distance_;
     const std::size_t block_kept = lane_sum(block_kept_);
     kept += block_kept;
