@@ -20,14 +20,10 @@
 
 namespace {
 
-/// Where the antenna can reach (paper II.C: drop what is out of reach) and what is not ground.
-struct ReachAboveGround {
-  /// The antenna's 1 m reach (paper II), centred on the camera: the joint sits next to it.
-  feeler::Sphere<float> reach{.center = {0, 0, 0}, .radius_m = 1.0f};
-  float ground_y_m = 0.3f;    ///< camera-frame y of the ground (y down): the camera height (paper III: ~0.3 m)
-  float clearance_m = 0.02f;  ///< nearer the ground than this is ground (sensor noise); not in the paper
-  bool contains(const feeler::Point3<float>& p) const { return reach.contains(p) && p.y() < ground_y_m - clearance_m; }
-};
+/// Where the antenna can reach (paper II.C: drop what is out of reach) and what is not ground: the
+/// library's defaults are a 1 m reach centred on the camera (the joint sits next to it), the level
+/// ground y = 0.3 m below it (paper III) and 2 cm of clearance for sensor noise.
+using ReachAboveGround = feeler::ReachAboveGround<float>;
 
 using Histogram = feeler::LineHistogram<>;  // paper: 16 x 14 bins, 56 values
 
@@ -92,7 +88,7 @@ int main(int argc, char** argv) try {
   } else if (argc == 3 || argc == 4) {
     frame_path = argv[1];
     memory_path = argv[2];
-    if (argc == 4) region.ground_y_m = std::stof(argv[3]);
+    if (argc == 4) region.ground = feeler::GroundPlane<float>::level(std::stof(argv[3]));
   } else {
     std::printf("usage: %s [frame.pcd memory.journal [ground_y_m]]\n", argv[0]);
     return 2;

@@ -79,17 +79,12 @@ FEELER_ALWAYS_INLINE inline unsigned bits(const M& m) {
 }
 
 /// -1 in the set lanes, 0 in the others: a counter that adds this counts set lanes (negated) in
-/// one integer add, where `where(m, c) += 1` is a blend of four instructions on SSE2.
+/// one integer add (GCC compiles it to the mask itself), where `where(m, c) += 1` is a blend of
+/// four instructions on SSE2.
 template <class I = Int4, class M>
 FEELER_ALWAYS_INLINE inline I minus_one_where(const M& m) {
   static_assert(M::size() == 4 && I::size() == 4);
-  // A mask kept as a vector of 4-byte all-ones/all-zeros lanes (SSE2, NEON) is that already.
-  if constexpr (sizeof(M) == sizeof(I) && has_native<I> &&
-                requires { stdx::__proposed::simd_bit_cast<I>(m); }) {
-    return stdx::__proposed::simd_bit_cast<I>(m);
-  } else {
-    return I([&](auto j) { return m[j] ? std::int32_t{-1} : std::int32_t{0}; });
-  }
+  return I([&](auto j) { return m[j] ? std::int32_t{-1} : std::int32_t{0}; });
 }
 
 /// a > b ? a : b per lane; where a is NaN (unordered) the lane is b. Spelled out because
