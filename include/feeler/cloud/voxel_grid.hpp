@@ -69,17 +69,21 @@ class VoxelGrid {
       // Two loops, each with the registers to itself: a lean scan up to a block with points
       // inside, then (out of line) the voxel work up to a block without; a frame crosses the
       // reach a few times per row. As one loop, the out-of-reach blocks measured 10% slower.
-      // The voxel loop counts into a scan of its own: were the lean loop's scan passed to it, its
-      // counters would have to live in memory (measured 10% more instructions in that loop).
+      // Each run of the lean loop counts into a fresh local scan, merged at the hand-over, and the
+      // voxel loop into one of its own: with one scan for both, GCC kept two of the lean loop's
+      // counters in memory (a store and a reload per block, 3% more instructions per frame).
+      const detail::RegionScan<R, S> fresh(region);
       detail::RegionScan<R, S> voxel_scan(region);
       const std::size_t n = feeler::size(cloud);
       for (std::size_t i = 0; i < n;) {
         unsigned m = 0;
         std::size_t at = 0;
+        detail::RegionScan<R, S> lean = fresh;
         i = detail::for_each_block_from(cloud, i, [&](std::size_t i0, const detail::PointBlock& b, unsigned lanes) FEELER_ALWAYS_INLINE {
-          m = scan.inside(b, lanes), at = i0;
+          m = lean.inside(b, lanes), at = i0;
           return m == 0;
         });
+        scan.merge(lean);
         if (m) i = add_inside(cloud, region, at, m, voxel_scan, out_of_range);
       }
       scan.merge(voxel_scan);

@@ -7,6 +7,7 @@
 #include <concepts>
 #include <cstddef>
 #include <limits>
+#include <type_traits>
 
 #include "feeler/cloud/detail/point_block.hpp"
 #include "feeler/cloud/region.hpp"
@@ -97,11 +98,10 @@ class BallScan {
  public:
   explicit BallScan(const R& region) : region_(region) {
     validate_region(region);
-    const Sphere<S>& ball = reach();
+    const Sphere<S>& ball = reach_of(region);  // of the argument: a reference into *this would let the scan escape
     cx_ = ball.center.x(), cy_ = ball.center.y(), cz_ = ball.center.z(), r2_ = ball.radius_m * ball.radius_m;
     if constexpr (above_ground) {
-      ux_ = region.ground.up.x(), uy_ = region.ground.up.y(), uz_ = region.ground.up.z();
-      min_up_ = region.min_along_up();
+      plane_ = {region.ground.up.x(), region.ground.up.y(), region.ground.up.z(), region.min_along_up()};
     }
   }
 
@@ -111,7 +111,7 @@ class BallScan {
     const S dx = p.x() - cx_, dy = p.y() - cy_, dz = p.z() - cz_;
     const S d2 = dx * dx + dy * dy + dz * dz;
     bool in = d2 <= r2_;
-    if constexpr (above_ground) in = in && (ux_ * p.x() + uy_ * p.y()) + uz_ * p.z() > min_up_;
+    if constexpr (above_ground) in = in && (plane_.ux * p.x() + plane_.uy * p.y()) + plane_.uz * p.z() > plane_.min_up;
     if (in) return ++kept_, true;
     outside_ += d2 <= max;           // finite and outside
     infinite_distance_ += d2 > max;  // Inf somewhere, or finite but so far out that d2 overflows
@@ -126,7 +126,7 @@ class BallScan {
     const Float4 dx = b.x - cx_, dy = b.y - cy_, dz = b.z - cz_;
     const Float4 d2 = dx * dx + dy * dy + dz * dz;
     Mask4 in = d2 <= r2_;
-    if constexpr (above_ground) in = in && (ux_ * b.x + uy_ * b.y) + uz_ * b.z > min_up_;
+    if constexpr (above_ground) in = in && (plane_.ux * b.x + plane_.uy * b.y) + plane_.uz * b.z > plane_.min_up;
     count_lanes(block_kept_, in);
     count_lanes(block_finite_distance_, d2 <= std::numeric_limits<float>::max());
     block_max_distance_ = simd::max_or_second(d2, block_max_distance_);  // a NaN d2 leaves it unchanged
@@ -166,15 +166,22 @@ class BallScan {
   }
 
   /// The ball every kept point lies in.
-  const Sphere<S>& reach() const {
-    if constexpr (above_ground) return region_.reach;
-    else return region_;
+  const Sphere<S>& reach() const { return reach_of(region_); }
+  static const Sphere<S>& reach_of(const R& region) {
+    if constexpr (above_ground) return region.reach;
+    else return region;
   }
 
  private:
   const R region_;
   S cx_, cy_, cz_, r2_;
-  S ux_ = 0, uy_ = 0, uz_ = 0, min_up_ = 0;
+  struct HalfSpace {
+    S ux = 0, uy = 0, uz = 0, min_up = 0;  ///< keep up . p > min_up
+  };
+  struct Nothing {};
+  // Only the agent's region has the plane: a sphere's scan stays as small as it was (a larger
+  // object measured its loop counters moved from registers to memory).
+  [[no_unique_address]] std::conditional_t<above_ground, HalfSpace, Nothing> plane_;
   std::size_t kept_ = 0, outside_ = 0, infinite_distance_ = 0, rejected_ = 0;
   std::size_t block_points_ = 0;
   Int4 block_kept_ = 0, block_finite_distance_ = 0;
