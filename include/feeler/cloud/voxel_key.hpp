@@ -74,9 +74,12 @@ struct BlockKeys {
   VoxelKey key(int j) const { return {x[j], y[j], z[j]}; }
 
  private:
-  // t: v toward zero; one less where that rounded up.
+  // t: v toward zero; one less where that rounded up. Added as unsigned: a lane whose key does
+  // not exist (NaN, beyond 2^31: t is INT32_MIN there) wraps instead of overflowing.
   FEELER_ALWAYS_INLINE static Int4 floor_to_int(const Float4& v, const Int4& t) {
-    return t + simd::minus_one_where(v < simd::stdx::static_simd_cast<Float4>(t));
+    using simd::UInt4, simd::stdx::static_simd_cast;
+    const Int4 minus_one = simd::minus_one_where(v < static_simd_cast<Float4>(t));
+    return static_simd_cast<Int4>(static_simd_cast<UInt4>(t) + static_simd_cast<UInt4>(minus_one));
   }
 };
 }  // namespace detail
