@@ -140,7 +140,7 @@ void BM_local_geometry_views(benchmark::State& state) {
     const sim::Scene scene = sim::make_scene_view(sim::ObjectKind::Shrub, 3, 0);
     const Cloud<float> frame = sim::DepthCamera().render(scene.world, scene.T_world_camera, 3);
     VoxelGrid<float> voxels({.leaf_size_m = 0.01f});
-    const ReachAboveGround<float> region{{Point3<float>(0.05f, 0.1f, 0), 1.0f}, 0.3f, 0.02f};
+    const ReachAboveGround<float> region{{Point3<float>(0.05f, 0.1f, 0), 1.0f}, GroundPlane<float>::level(0.3f), 0.02f};
     cloud = voxels.downsample(frame, region).centroids;
     for (auto& p : cloud) p.y() -= 0.3f;
     state.SetLabel("kinect shrub");

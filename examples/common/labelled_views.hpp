@@ -52,7 +52,7 @@ inline Label truth(sim::ObjectKind k) { return sim::is_traversable(k) ? Label::T
 /// (AgentSettings' defaults, the simulated antenna's joint), moved to the ground frame (camera 0.3 m up).
 inline Cloud<float> perceive(const Cloud<float>& frame_C) {
   const Point3<float> joint_C = sim::SimAntenna::Settings{}.joint_in_camera_m.cast<float>();
-  const ReachAboveGround<float> region{{joint_C, 1.0f}, 0.3f, 0.02f};
+  const ReachAboveGround<float> region{{joint_C, 1.0f}, GroundPlane<float>::level(0.3f), 0.02f};
   VoxelGrid<float> voxels({.leaf_size_m = 0.01f});
   Cloud<float> out = voxels.downsample(frame_C, region).centroids;
   for (auto& p : out) p.y() -= 0.3f;

@@ -10,7 +10,7 @@ int main() {
   sim::DepthCamera camera;
   VoxelGrid<float> voxels({.leaf_size_m = 0.01f});  // paper II.C: 1 cm
   // What the antenna can touch: 1 m around its joint, above the ground (the camera is 0.3 m up, y down).
-  const ReachAboveGround<float> reach{{Point3<float>(0.05f, 0.1f, 0), 1.0f}, 0.3f, 0.02f};
+  const ReachAboveGround<float> reach{{Point3<float>(0.05f, 0.1f, 0), 1.0f}, GroundPlane<float>::level(0.3f), 0.02f};
   const LocalGeometry geometry;        // the recommended descriptor (the paper's is LineHistogram<16, 14>)
   Memory<> memory(geometry.layout());  // k = 5 nearest, confidence relative to the memory's own spread
 

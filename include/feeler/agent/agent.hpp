@@ -105,7 +105,7 @@ class Agent {
                  "the memory holds descriptors of layout '" + ml.id() + "' (" + std::to_string(ml.dimension) +
                      " values), the descriptor makes '" + dl.id() + "' (" + std::to_string(dl.dimension) + ")");
     const Point3<float> joint_C = s.T_antenna_camera.inverse() * Point3<float>::Zero();
-    region_ = {{joint_C, s.reach_m}, s.ground_y_m, s.ground_clearance_m};
+    region_ = {{joint_C, s.reach_m}, GroundPlane<float>::level(s.ground_y_m), s.ground_clearance_m};
     values_.resize(dl.dimension);
   }
 
