@@ -1,4 +1,4 @@
-// PCL adapter (paper II.C clouds, DESIGN.md item 1): pcl::PointCloud<PointT> as a feeler::PointCloud, no copy.
+// PCL adapter (paper II.C clouds): pcl::PointCloud<PointT> as a feeler::PointCloud, no copy.
 #pragma once
 
 #include <pcl/point_cloud.h>

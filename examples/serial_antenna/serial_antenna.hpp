@@ -1,4 +1,4 @@
-// feeler::AntennaDriver over a serial port (paper II.B antenna, DESIGN.md item 5): one MOVE per call, replies timed.
+// feeler::AntennaDriver over a serial port (paper II.B antenna): one MOVE per call, replies timed.
 #pragma once
 
 #include <cmath>

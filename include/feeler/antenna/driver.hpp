@@ -1,4 +1,4 @@
-// The antenna driver concept (DESIGN.md item 5): move to a joint target, answer Reached,
+// The antenna driver concept: move to a joint target, answer Reached,
 // Blocked (with where) or Fault. Real drivers (serial), the simulator and test fakes model it.
 #pragma once
 

@@ -1,4 +1,4 @@
-// Runs a haptic plan on any AntennaDriver (paper II.F, Fig. 5; DESIGN.md item 5): stretch to the
+// Runs a haptic plan on any AntennaDriver (paper II.F, Fig. 5): stretch to the
 // furthest target's range, then visit the targets in order. The first Blocked means "not
 // traversable", all Reached "traversable"; a Fault or a timeout is an error and never a label.
 #pragma once

@@ -1,4 +1,4 @@
-// What running a haptic plan gave (paper II.F, DESIGN.md item 5): the outcome, the label only
+// What running a haptic plan gave (paper II.F): the outcome, the label only
 // when the probe earned one, and the trace of every move with its answer and duration.
 #pragma once
 

@@ -137,7 +137,7 @@ class RigidFitter {
     S collinear_ratio = S(0.02);
     /// Planar when the third principal spread is below this share of the first. Such pairs fix
     /// the rotation only through their in-plane spread: a depth bias of the sensor tilts the
-    /// result unseen and the space off the plane is extrapolated (DESIGN.md item 7 refuses
+    /// result unseen and the space off the plane is extrapolated (the calibration refuses
     /// them). 0 accepts planar sets. Not in the paper.
     S planar_ratio = S(0.05);
     /// RANSAC over pairs (sample of 3), then the refit on the inliers. Off by default.

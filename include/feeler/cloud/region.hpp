@@ -64,7 +64,7 @@ struct GroundPlane {
   S height(const Point3<S>& p) const { return along_up(p) + offset_m; }
 };
 
-/// The agent's crop (CONTRACTS "Region"): inside the ball the antenna reaches and more than
+/// The agent's crop: inside the ball the antenna reaches and more than
 /// ground_clearance_m above the ground plane. The height test is up . p > clearance - offset, so
 /// the level plane decides exactly as y < ground_y_m - ground_clearance_m.
 template <std::floating_point S = float>

@@ -1,4 +1,4 @@
-// The point-cloud concept: anything with a size and indexable x, y, z (DESIGN.md item 1).
+// The point-cloud concept: anything with a size and indexable x, y, z.
 // A CloudTraits specialisation adapts a type without copying it; the concept turns a wrong
 // type into one readable error.
 #pragma once

@@ -1,6 +1,6 @@
 // The one seeded generator used wherever feeler draws at random (simulation, test fixtures,
 // benchmark data): splitmix64 with its own mappings, so a seed gives the same numbers with any
-// standard library (std::*_distribution is implementation-defined; DESIGN.md "Randomness").
+// standard library (std::*_distribution is implementation-defined).
 #pragma once
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// Which xy rectangle of the camera frame the descriptor grid covers (paper II.C; DESIGN.md item 2).
+// Which xy rectangle of the camera frame the descriptor grid covers (paper II.C).
 // The paper's grid follows the object (bounding box); a fixed window makes absolute size and position count.
 #pragma once
 

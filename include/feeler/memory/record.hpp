@@ -1,4 +1,4 @@
-// What the memory keeps per encounter: descriptor, label and provenance (paper II.D, DESIGN.md item 3).
+// What the memory keeps per encounter: descriptor, label and provenance (paper II.D).
 #pragma once
 
 #include <cstdint>

@@ -1,4 +1,4 @@
-// The haptic interaction planner (paper II.E-F, DESIGN.md item 4): score the object's points,
+// The haptic interaction planner (paper II.E-F): score the object's points,
 // keep the good ones at least 5 cm apart, cut below max(floor, alpha c), order them rightmost
 // first then nearest, shift each 5 cm toward the centroid, and convert to joint targets.
 #pragma once

@@ -17,7 +17,7 @@ namespace feeler {
 ///           d_max = 0): the linear inverse of distance, scaled the same way.
 ///   C_rho = n / n_max, n = points closer than neighbor_radius_m (p itself included) and n_max
 ///           its maximum over the object (the thesis' M_nn).
-/// The frame A has y down (DESIGN.md), so it must be level for joint_height_m - y to be a height.
+/// The frame A has y down, so it must be level for joint_height_m - y to be a height.
 template <std::floating_point S = float>
 struct PlannerSettings {
   S weight_height = S(0.3);       ///< a; paper: weights "defined empirically", values not given

@@ -1,4 +1,4 @@
-// Simulated telescopic antenna modelling feeler::AntennaDriver (paper II.B, II.F; DESIGN.md 5, 9).
+// Simulated telescopic antenna modelling feeler::AntennaDriver (paper II.B, II.F).
 // The tip extends along the straight line from the joint to the target and is Blocked by the first
 // rigid primitive on that line, never by bendable ones.
 //

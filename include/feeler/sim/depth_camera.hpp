@@ -1,4 +1,4 @@
-// Simulated Kinect depth camera, ray-cast, noisy, organised (paper II sensor; DESIGN.md item 9).
+// Simulated Kinect depth camera, ray-cast, noisy, organised (paper II sensor).
 // 640x480 pinhole with depth-dependent axial noise, disparity quantisation and invalid pixels
 // (out of range, depth edges, random blobs). Output: an organised cloud in the camera frame C.
 #pragma once

@@ -1,4 +1,4 @@
-// Analytic ray-primitive intersection for the simulated camera, antenna and robot (DESIGN.md 9).
+// Analytic ray-primitive intersection for the simulated camera, antenna and robot.
 // Written by hand: Eigen has only ray-plane (ParametrizedLine), and no dependency we use offers
 // boxes, finite cylinders and ellipsoids.
 #pragma once

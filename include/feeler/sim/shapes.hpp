@@ -1,4 +1,4 @@
-// Simulator primitives (box, cylinder, ellipsoid, plane) with bounds and transforms (DESIGN.md 9).
+// Simulator primitives (box, cylinder, ellipsoid, plane) with bounds and transforms.
 #pragma once
 
 #include <algorithm>

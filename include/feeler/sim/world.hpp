@@ -1,4 +1,4 @@
-// The simulated world: rigid, bendable or dense-bendable primitives on a ground (DESIGN.md item 9).
+// The simulated world: rigid, bendable or dense-bendable primitives on a ground.
 // Rigid stops the antenna and the robot, bendable stops neither, dense-bendable stops only the
 // robot (the paper's flimsy canes, object B of Fig. 11).
 //

@@ -1,4 +1,4 @@
-// The simulator's seeded generator: feeler's SplitMix64 (DESIGN.md 9: every random choice seeded).
+// The simulator's seeded generator: feeler's SplitMix64 (every random choice seeded).
 #pragma once
 
 #include "feeler/core/random.hpp"
