@@ -1,5 +1,5 @@
 # cmake -P script: compile SOURCE with CXX (syntax only) and check the outcome EXPECT:
-# "compiles", or "fails:<text>" (must fail and the diagnostic must contain <text>).
+# "compiles", or "fails:<text>[ && <text>...]" (must fail and the diagnostic must contain every <text>).
 set(_args -std=c++20 -fsyntax-only)
 foreach(_inc IN LISTS INCLUDES)
   list(APPEND _args -I${_inc})
@@ -14,10 +14,14 @@ else()
   if(_rc EQUAL 0)
     message(FATAL_ERROR "expected ${SOURCE} to be rejected, but it compiled")
   endif()
-  string(FIND "${_err}" "${_needle}" _at)
-  if(_at EQUAL -1)
-    message(FATAL_ERROR "${SOURCE} was rejected, but the diagnostic does not name ${_needle}:\n${_err}")
-  endif()
+  # Several texts may be required, separated by " && " (the concept, and the note naming the rejected type).
+  string(REPLACE " && " ";" _needles "${_needle}")
+  foreach(_n IN LISTS _needles)
+    string(FIND "${_err}" "${_n}" _at)
+    if(_at EQUAL -1)
+      message(FATAL_ERROR "${SOURCE} was rejected, but the diagnostic does not name ${_n}:\n${_err}")
+    endif()
+  endforeach()
   string(REGEX MATCHALL "error:" _errors "${_err}")
   list(LENGTH _errors _n)
   message(STATUS "${SOURCE}: rejected with ${_n} error line(s), naming ${_needle}")

@@ -30,7 +30,7 @@ function(feeler_add_header_tests)
 endfunction()
 
 # Each tests/compile_fail/*.cpp must fail to compile and name the concept in the diagnostic
-# (PointCloud, or the text of a first-line "// expect: <text>" comment);
+# (PointCloud, or the texts of a first-line "// expect: <text> && <text>" comment);
 # compile_fail/ok_*.cpp are positive controls that must compile (so the harness itself can fail).
 function(feeler_add_compile_fail_tests)
   file(GLOB _cases CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/compile_fail/*.cpp)

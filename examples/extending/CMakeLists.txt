@@ -1,7 +1,13 @@
-# "Write your own" examples: a descriptor (and, with the MemoryIndex concept, an index) of your own.
+# "Write your own" examples: a descriptor and a memory index of your own, each checked end to end.
 add_executable(feeler_custom_descriptor custom_descriptor.cpp)
 feeler_project_target(feeler_custom_descriptor)
 if(FEELER_BUILD_TESTS)
   add_test(NAME example.custom_descriptor COMMAND feeler_custom_descriptor)
   set_tests_properties(example.custom_descriptor PROPERTIES PASS_REGULAR_EXPRESSION "agent ready: memory of 37-value")
+endif()
+add_executable(feeler_custom_index custom_index.cpp)
+feeler_project_target(feeler_custom_index)
+if(FEELER_BUILD_TESTS)
+  add_test(NAME example.custom_index COMMAND feeler_custom_index)
+  set_tests_properties(example.custom_index PROPERTIES PASS_REGULAR_EXPRESSION "200 of 200 recalls")
 endif()

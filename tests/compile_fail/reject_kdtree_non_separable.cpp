@@ -11,7 +11,7 @@ struct MaxAbs {  // L-infinity: a Metric, but not separable as a sum
   }
 };
 int main() {
-  feeler::Memory<MaxAbs, feeler::KdTreeIndex> memory(feeler::Memory<MaxAbs, feeler::KdTreeIndex>::Settings{.layout = feeler::DescriptorLayout::plain(8)},
-                                                     MaxAbs{});
+  feeler::Memory<MaxAbs, feeler::KdTreeIndex> memory(
+      feeler::Memory<MaxAbs, feeler::KdTreeIndex>::Settings{.layout = feeler::DescriptorLayout::plain(8)}, MaxAbs{});
   return static_cast<int>(memory.size());
 }

@@ -15,6 +15,7 @@
 
 #include "feeler/agent/decision.hpp"
 #include "feeler/agent/object_region.hpp"
+#include "feeler/agent/slots.hpp"
 #include "feeler/antenna/driver.hpp"
 #include "feeler/antenna/executor.hpp"
 #include "feeler/cloud/transform.hpp"
@@ -29,18 +30,6 @@
 #include "feeler/planner/haptic_planner.hpp"
 
 namespace feeler {
-
-/// The memory slot of the agent: what Memory and PersistentMemory offer.
-///   - `m.layout()`: the descriptor layout its records have (the agent checks it against its descriptor's);
-///   - `m.recall(descriptor)` -> Recall; `m.add(descriptor, label, time_s, source)` -> AddResult;
-///   - `m.relabel(id, label, time_s, source)`: a correction of a stored record.
-template <class M>
-concept AgentMemory = requires(M& m, const M& cm, std::span<const float> d, RecordId id, Label l, double t, Source s) {
-  { cm.layout() } -> std::convertible_to<const DescriptorLayout&>;
-  { cm.recall(d) } -> std::same_as<Recall>;
-  { m.add(d, l, t, s) } -> std::same_as<AddResult>;
-  m.relabel(id, l, t, s);
-};
 
 struct AgentSettings {
   /// Paper II.A: "when confidence rises to a certain level the interaction is skipped altogether";
@@ -62,14 +51,14 @@ struct AgentSettings {
   std::size_t min_object_voxels = 20;  ///< fewer: no object; not in the paper
 };
 
-/// `DescriptorT`: a Descriptor (LineHistogram, LocalGeometry, Concatenation, yours). `MemoryT`: an AgentMemory (Memory,
-/// PersistentMemory) whose layout is the descriptor's. `Planner`: plan(cloud_C, T_antenna_camera, confidence)
-/// -> Plan<float> (HapticPlanner). `Executor`: execute(driver, plan) -> ProbeResult (PlanExecutor).
-/// `Gate`: start/update (GistGate). The antenna driver is a call argument: it is hardware (or a simulated
-/// world) the caller owns.
+/// The slots and their contracts (agent/slots.hpp): `DescriptorT` a Descriptor (LineHistogram, LocalGeometry,
+/// Concatenation, yours); `MemoryT` an AgentMemory (Memory, PersistentMemory) whose layout is the descriptor's;
+/// `Planner` a ProbePlanner (HapticPlanner); `Executor` a ProbeExecutor for the driver passed to `assess`
+/// (PlanExecutor); `Gate` a TraversalGate (GistGate). The antenna driver is a call argument: it is hardware
+/// (or a simulated world) the caller owns.
 template <Descriptor DescriptorT = RecommendedDescriptor, AgentMemory MemoryT = Memory<>,
-          class Planner = HapticPlanner<float>,
-          class Executor = PlanExecutor<>, class Gate = GistGate>
+          ProbePlanner Planner = HapticPlanner<float>, class Executor = PlanExecutor<>,
+          TraversalGate Gate = GistGate>
 class Agent {
  public:
   using Settings = AgentSettings;
@@ -113,15 +102,14 @@ class Agent {
   const ReachAboveGround<float>& region() const { return region_; }
 
   /// The object in `frame_C` (camera frame): its 1 cm voxel centroids within reach above the ground.
-  template <PointCloud C>
-  requires std::same_as < scalar_t<C>,
-  float > VoxelResult<float> perceive(const C& frame_C) { return voxels_.downsample(frame_C, region_); }
+  template <FloatCloud C>
+  VoxelResult<float> perceive(const C& frame_C) { return voxels_.downsample(frame_C, region_); }
 
   /// Assess the object ahead (paper Fig. 3) and learn from the probe when there is one. `time_s`
   /// stamps the record the probe adds.
-  template <PointCloud C, AntennaDriver D>
-  requires std::same_as < scalar_t<C>,
-  float > DecisionType assess(const C& frame_C, D& driver, double time_s = 0) {
+  template <FloatCloud C, AntennaDriver D>
+  requires ProbeExecutor<Executor, D>
+  DecisionType assess(const C& frame_C, D& driver, double time_s = 0) {
     DecisionType d;
     const auto t0 = Clock::now();
     auto mark = t0;
@@ -203,18 +191,16 @@ class Agent {
   }
 
   /// Traversal starts: the gist of this frame is the gate's reference (paper II.G).
-  template <PointCloud C>
-  requires std::same_as < scalar_t<C>,
-  float > Gist begin_traversal(const C& frame_C, double time_s = 0) {
+  template <FloatCloud C>
+  Gist begin_traversal(const C& frame_C, double time_s = 0) {
     const Gist g = gist_meter.measure(frame_C);
     gate.start(g, time_s);
     return g;
   }
 
   /// A progression step's frame: reassess once the gist moved more than rho from the reference.
-  template <PointCloud C>
-  requires std::same_as < scalar_t<C>,
-  float > TraverseStep traverse_step(const C& frame_C, double time_s = 0) {
+  template <FloatCloud C>
+  TraverseStep traverse_step(const C& frame_C, double time_s = 0) {
     TraverseStep step;
     step.gist = gist_meter.measure(frame_C);
     step.reassess = gate.update(step.gist, time_s);

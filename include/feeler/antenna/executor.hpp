@@ -14,9 +14,17 @@
 #include "feeler/antenna/driver.hpp"
 #include "feeler/antenna/kinematics.hpp"
 #include "feeler/antenna/probe_result.hpp"
-#include "feeler/planner/plan.hpp"
 
 namespace feeler {
+
+/// What the executor runs: `targets`, each with its `joints`, and an optional `approach` (the planner's
+/// Plan; antenna/ does not depend on planner/, so any type of that shape is accepted).
+template <class P>
+concept JointPlan = requires(const P& plan) {
+  { plan.approach } -> std::convertible_to<const std::optional<JointTarget>&>;
+  { plan.targets.size() } -> std::convertible_to<std::size_t>;
+  { plan.targets.begin()->joints } -> std::convertible_to<const JointTarget&>;
+};
 
 template <ProbeClock Clock = SteadyClock>
 class PlanExecutor {
@@ -41,8 +49,8 @@ class PlanExecutor {
 
   /// Runs `plan` (its approach move first when approach_first). Throws InvalidArgument before
   /// any motion when a command is outside the kinematics' limits.
-  template <AntennaDriver D, class S>
-  ProbeResult execute(D& driver, const Plan<S>& plan) const {
+  template <AntennaDriver D, JointPlan P>
+  ProbeResult execute(D& driver, const P& plan) const {
     std::vector<JointTarget> targets;
     targets.reserve(plan.targets.size());
     for (const auto& t : plan.targets) targets.push_back(t.joints);

@@ -46,6 +46,10 @@ concept PointCloud = requires(const std::remove_cvref_t<T>& cloud, std::size_t i
   { cloud_traits_t<T>::point(cloud, i) } -> std::convertible_to<Point3<typename cloud_traits_t<T>::Scalar>>;
 };
 
+/// A PointCloud of float points (the agent's frames: sensors deliver float).
+template <class T>
+concept FloatCloud = PointCloud<T> && std::same_as<scalar_t<T>, float>;
+
 /// A PointCloud whose points sit in memory at a fixed stride, x, y, z adjacent.
 template <class T>
 concept ContiguousCloud = PointCloud<T> && requires(const std::remove_cvref_t<T>& cloud) {

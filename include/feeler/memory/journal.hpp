@@ -217,9 +217,9 @@ inline JournalLoad scan_journal(const std::string& path, const JournalFormat& ex
     e.kind = static_cast<JournalEvent::Kind>(ef.kind);
     if (len - *values_at != (e.kind == JournalEvent::Kind::Add ? 4 * dim : 0))
       throw JournalError("memory journal record length does not match its type", off);
-    if (ef.label > static_cast<unsigned>(Label::Traversable))
+    if (!is_record_label(static_cast<Label>(ef.label)))
       throw JournalError("memory journal record has invalid label " + std::to_string(ef.label), off);
-    if (ef.source > static_cast<unsigned>(Source::External))
+    if (!is_valid(static_cast<Source>(ef.source)))
       throw JournalError("memory journal record has invalid source " + std::to_string(ef.source), off);
     e.offset = off;
     e.label = static_cast<Label>(ef.label);

@@ -28,12 +28,6 @@
 
 namespace feeler {
 
-/// What `Memory::add` did.
-struct AddResult {
-  RecordId id = 0;                  ///< the new record
-  std::optional<RecordId> evicted;  ///< the record dropped to respect the capacity, if any
-};
-
 /// Upper bound on k (not in the paper): a typo must not ask for a gigabyte of neighbours.
 inline constexpr std::size_t kMaxNeighbors = 4096;
 

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "feeler/core/label.hpp"
@@ -17,6 +18,12 @@ enum class Source : unsigned char {
   Stuck = 1,     ///< the robot got stuck while traversing (paper Fig. 3)
   External = 2,  ///< given by the user or another system
 };
+
+/// One list of the valid sources, for the memory's checks and the journal's decoder alike.
+constexpr bool is_valid(Source s) { return s == Source::Probe || s == Source::Stuck || s == Source::External; }
+
+/// A label a record can hold: Traversable or NotTraversable (never Unknown, nor a value outside the enum).
+constexpr bool is_record_label(Label l) { return l == Label::Traversable || l == Label::NotTraversable; }
 
 inline const char* to_string(Source s) {
   switch (s) {
@@ -42,6 +49,12 @@ struct Record {
   std::vector<float> descriptor;
   Label label = Label::NotTraversable;
   Provenance provenance;
+};
+
+/// What `Memory::add` did.
+struct AddResult {
+  RecordId id = 0;                  ///< the new record
+  std::optional<RecordId> evicted;  ///< the record dropped to respect the capacity, if any
 };
 
 }  // namespace feeler

@@ -35,11 +35,11 @@ inline void check_descriptor(std::span<const float> d, std::size_t dim, const ch
 /// A label a record can hold (Unknown and values outside the enum are refused).
 inline void check_record_label(Label l, const char* where) {
   FEELER_CHECK(
-      l == Label::Traversable || l == Label::NotTraversable, where,
+      is_record_label(l), where,
       "a record's label must be Traversable or NotTraversable, got " + std::to_string(static_cast<unsigned>(l)));
 }
 inline void check_source(Source s, const char* where) {
-  FEELER_CHECK(s == Source::Probe || s == Source::Stuck || s == Source::External, where,
+  FEELER_CHECK(is_valid(s), where,
                "source must be Probe, Stuck or External, got " + std::to_string(static_cast<unsigned>(s)));
 }
 }  // namespace detail

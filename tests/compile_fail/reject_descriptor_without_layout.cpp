@@ -1,0 +1,10 @@
+// expect: Descriptor && [with D = Unlaid]
+// A descriptor must state its layout (dimension and blocks): without it no memory can hold its values.
+#include "slots.hpp"
+struct Unlaid {
+  template <feeler::PointCloud C>
+  void describe(const C&, std::span<float> out) const {
+    out[0] = 0;
+  }
+};
+int main() { return static_cast<int>(feeler::describe(Unlaid{}, feeler::Cloud<float>{}).size()); }
