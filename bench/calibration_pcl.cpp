@@ -11,7 +11,7 @@
 #include <memory>
 #include <vector>
 
-#include <feeler/calibration/background_model.hpp>
+#include <feeler/cloud/background_model.hpp>
 #include <feeler/cloud.hpp>
 
 #include "../examples/pcl/feeler_pcl.hpp"

@@ -3,9 +3,9 @@
 #pragma once
 
 #include "feeler/calibration/babbling.hpp"
-#include "feeler/calibration/background_model.hpp"
 #include "feeler/calibration/calibrator.hpp"
 #include "feeler/calibration/depth_source.hpp"
 #include "feeler/calibration/ransac.hpp"
 #include "feeler/calibration/rigid_fit.hpp"
 #include "feeler/calibration/sphere_model.hpp"
+#include "feeler/cloud/background_model.hpp"  // a point-cloud operation, in cloud/

@@ -1,7 +1,10 @@
 // Everything in feeler/cloud/: the point-cloud concept, its built-in models and operations.
 #pragma once
 
+#include "feeler/cloud/background_model.hpp"
+#include "feeler/cloud/cell_grid.hpp"
 #include "feeler/cloud/filter.hpp"
+#include "feeler/cloud/for_each_point.hpp"
 #include "feeler/cloud/kdtree.hpp"
 #include "feeler/cloud/neighbor_count.hpp"
 #include "feeler/cloud/radius_grid.hpp"
@@ -11,3 +14,4 @@
 #include "feeler/cloud/transform.hpp"
 #include "feeler/cloud/voxel_grid.hpp"
 #include "feeler/cloud/voxel_key.hpp"
+#include "feeler/cloud/voxel_table.hpp"

@@ -52,7 +52,7 @@ TEST_CASE_TEMPLATE("every model reads back the reference points, through size/po
   // The loop every operation uses visits the same points in index order.
   std::size_t next = 0;
   bool same = true;
-  feeler::detail::for_each_point(cloud, [&](std::size_t i, const Eigen::Matrix<S, 3, 1>& p) {
+  feeler::for_each_point(cloud, [&](std::size_t i, const Eigen::Matrix<S, 3, 1>& p) {
     same = same && i == next++ && std::memcmp(p.data(), ref[i].data(), sizeof(S) * 3) == 0;
   });
   CHECK(same);
@@ -68,7 +68,7 @@ TEST_CASE_TEMPLATE("empty models have size 0 and a valid (null) fast path", M, F
   const M model(feeler::test::Ref<typename M::Scalar>{});
   CHECK(feeler::size(model.cloud()) == 0);
   std::size_t visits = 0;
-  feeler::detail::for_each_point(model.cloud(), [&](std::size_t, const auto&) { ++visits; });
+  feeler::for_each_point(model.cloud(), [&](std::size_t, const auto&) { ++visits; });
   CHECK(visits == 0);
 }
 

@@ -14,10 +14,10 @@
 #include "feeler/antenna/driver.hpp"
 #include "feeler/antenna/kinematics.hpp"
 #include "feeler/calibration/babbling.hpp"
-#include "feeler/calibration/background_model.hpp"
 #include "feeler/calibration/depth_source.hpp"
 #include "feeler/calibration/rigid_fit.hpp"
 #include "feeler/calibration/sphere_model.hpp"
+#include "feeler/cloud/background_model.hpp"
 #include "feeler/core/check.hpp"
 
 namespace feeler {

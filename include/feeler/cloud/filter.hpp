@@ -55,8 +55,7 @@ FilterCounts visit_inside(const C& cloud, const R& region, F&& keep) {
 
 /// The finite points inside `region`, in input order.
 template <PointCloud C, class R = Everywhere>
-  requires Region<R, scalar_t<C>>
-Filtered<scalar_t<C>> crop(const C& cloud, const R& region = {}) {
+requires Region<R, scalar_t<C>> Filtered<scalar_t<C>> crop(const C& cloud, const R& region = {}) {
   Filtered<scalar_t<C>> out;
   out.points.resize(feeler::size(cloud));  // Eigen leaves the points uninitialised: no work
   Point3<scalar_t<C>>* end = out.points.data();
@@ -67,15 +66,13 @@ Filtered<scalar_t<C>> crop(const C& cloud, const R& region = {}) {
 
 /// Indices of the finite points inside `region`, ascending.
 template <PointCloud C, class R = Everywhere>
-  requires Region<R, scalar_t<C>>
-FilteredIndices crop_indices(const C& cloud, const R& region = {}) {
+requires Region<R, scalar_t<C>> FilteredIndices crop_indices(const C& cloud, const R& region = {}) {
   FEELER_CHECK(feeler::size(cloud) <= UINT32_MAX, "crop_indices", "cloud has more than 2^32-1 points");
   FilteredIndices out;
   out.indices.resize(feeler::size(cloud));
   std::uint32_t* end = out.indices.data();
-  out.counts = detail::visit_inside(cloud, region, [&](std::size_t i, const auto&) {
-    *end++ = static_cast<std::uint32_t>(i);
-  });
+  out.counts =
+      detail::visit_inside(cloud, region, [&](std::size_t i, const auto&) { *end++ = static_cast<std::uint32_t>(i); });
   out.indices.resize(static_cast<std::size_t>(end - out.indices.data()));
   return out;
 }

@@ -24,7 +24,7 @@ struct NeighborCounts {
 namespace detail {
 template <class D>
 struct CountingResultSet {  // nanoflann's result-set interface, keeping only a count
-  using DistanceType = D;  // DistanceType, IndexType and sort(): what nanoflann >= 1.5 asks of a result set
+  using DistanceType = D;   // DistanceType, IndexType and sort(): what nanoflann >= 1.5 asks of a result set
   using IndexType = std::uint32_t;
   D radius2;
   std::uint32_t count = 0;

@@ -6,9 +6,9 @@
 #include <cstdint>
 #include <vector>
 
-#include "feeler/cloud/detail/cell_grid.hpp"
-#include "feeler/cloud/detail/voxel_table.hpp"
+#include "feeler/cloud/cell_grid.hpp"
 #include "feeler/cloud/traits.hpp"
+#include "feeler/cloud/voxel_table.hpp"
 #include "feeler/core/check.hpp"
 
 namespace feeler {
@@ -64,15 +64,15 @@ class RadiusGrid {
     for (int dx = -1; dx <= 1; ++dx)
       for (int dy = -1; dy <= 1; ++dy)
         for (int dz = -1; dz <= 1; ++dz) {
-          const std::uint32_t c = table_.find(detail::CellGrid::offset(*key, dx, dy, dz));
-          if (c != detail::VoxelTable::npos) visit(begin_[c], begin_[c + 1]);
+          const std::uint32_t c = table_.find(CellGrid::offset(*key, dx, dy, dz));
+          if (c != VoxelTable::npos) visit(begin_[c], begin_[c + 1]);
         }
   }
 
  private:
-  detail::CellGrid grid_;
+  CellGrid grid_;
   S r2_;
-  detail::VoxelTable table_;
+  VoxelTable table_;
   bool scan_all_ = false;
   std::vector<std::uint32_t> begin_;  // cell c's points are sorted_[begin_[c], begin_[c + 1])
   std::vector<std::uint32_t> order_;  // sorted position -> index in the indexed cloud

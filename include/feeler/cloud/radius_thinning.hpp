@@ -6,10 +6,10 @@
 #include <cstdint>
 #include <vector>
 
-#include "feeler/cloud/detail/cell_grid.hpp"
-#include "feeler/cloud/detail/for_each_point.hpp"
-#include "feeler/cloud/detail/voxel_table.hpp"
+#include "feeler/cloud/cell_grid.hpp"
 #include "feeler/cloud/filter.hpp"
+#include "feeler/cloud/for_each_point.hpp"
+#include "feeler/cloud/voxel_table.hpp"
 
 namespace feeler {
 
@@ -28,24 +28,24 @@ ThinningResult<scalar_t<C>> radius_thin(const C& cloud, scalar_t<C> radius_m) {
   FEELER_CHECK(std::isfinite(radius_m) && radius_m > 0, "radius_thin", "radius_m must be finite and > 0");
   FEELER_CHECK(feeler::size(cloud) <= UINT32_MAX, "radius_thin", "cloud has more than 2^32-1 points");
   ThinningResult<S> out;
-  detail::VoxelTable cells;
+  VoxelTable cells;
   std::vector<std::uint32_t> head;  // cell -> first kept point (index into out.points), or npos
   std::vector<std::uint32_t> next;  // kept point -> next kept point in the same cell
   // Cells a hair wider than r, keyed in double (CellGrid): with float keys or cells exactly r
   // wide, rounding hid kept points closer than r two cells away.
-  const detail::CellGrid grid(static_cast<double>(radius_m));
+  const CellGrid grid(static_cast<double>(radius_m));
   const S r2 = radius_m * radius_m;
-  constexpr auto npos = detail::VoxelTable::npos;
+  constexpr auto npos = VoxelTable::npos;
 
   out.counts.input = feeler::size(cloud);
-  detail::for_each_point(cloud, [&](std::size_t i, const Point3<S>& p) {
+  for_each_point(cloud, [&](std::size_t i, const Point3<S>& p) {
     if (!p.allFinite()) return void(++out.counts.non_finite);
     const auto key = grid.cell_of(p);
     if (!key) return void(++out.out_of_range);
     for (int dx = -1; dx <= 1; ++dx)
       for (int dy = -1; dy <= 1; ++dy)
         for (int dz = -1; dz <= 1; ++dz) {
-          const std::uint32_t c = cells.find(detail::CellGrid::offset(*key, dx, dy, dz));
+          const std::uint32_t c = cells.find(CellGrid::offset(*key, dx, dy, dz));
           if (c == npos) continue;
           for (std::uint32_t k = head[c]; k != npos; k = next[k])
             if ((out.points[k] - p).squaredNorm() < r2) return void(++out.counts.outside);

@@ -19,7 +19,9 @@ namespace feeler {
 /// The region that keeps every finite point.
 struct Everywhere {
   template <class S>
-  constexpr bool contains(const Point3<S>&) const { return true; }
+  constexpr bool contains(const Point3<S>&) const {
+    return true;
+  }
   detail::Mask4 contains(const detail::PointBlock&) const { return detail::Mask4(true); }
 };
 
@@ -40,10 +42,10 @@ template <class S>
 struct Box {
   Point3<S> min = Point3<S>::Constant(-1);
   Point3<S> max = Point3<S>::Constant(1);
-  bool contains(const Point3<S>& p) const { return (p.array() >= min.array()).all() && (p.array() <= max.array()).all(); }
-  detail::Mask4 contains(const detail::PointBlock& b) const
-    requires std::same_as<S, float>
-  {
+  bool contains(const Point3<S>& p) const {
+    return (p.array() >= min.array()).all() && (p.array() <= max.array()).all();
+  }
+  detail::Mask4 contains(const detail::PointBlock& b) const requires std::same_as<S, float> {
     auto within = [](const detail::Float4& v, float lo, float hi) { return v >= lo && v <= hi; };
     return within(b.x, min.x(), max.x()) && within(b.y, min.y(), max.y()) && within(b.z, min.z(), max.z());
   }

@@ -48,7 +48,8 @@ concept PointCloud = requires(const std::remove_cvref_t<T>& cloud, std::size_t i
 
 /// A PointCloud of float points (the agent's frames: sensors deliver float).
 template <class T>
-concept FloatCloud = PointCloud<T> && std::same_as<scalar_t<T>, float>;
+concept FloatCloud = PointCloud<T> && std::same_as < scalar_t<T>,
+float > ;
 
 /// A PointCloud whose points sit in memory at a fixed stride, x, y, z adjacent.
 template <class T>

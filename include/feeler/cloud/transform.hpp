@@ -16,7 +16,8 @@ Filtered<scalar_t<C>> transform(const C& cloud, const Isometry3<scalar_t<C>>& T_
   FEELER_CHECK(T_to_from.matrix().allFinite(), "transform", "transform has non-finite entries");
   Filtered<scalar_t<C>> out;
   out.points.reserve(feeler::size(cloud));
-  out.counts = detail::visit_inside(cloud, Everywhere{}, [&](std::size_t, const auto& p) { out.points.push_back(T_to_from * p); });
+  out.counts = detail::visit_inside(cloud, Everywhere{},
+                                    [&](std::size_t, const auto& p) { out.points.push_back(T_to_from * p); });
   return out;
 }
 

@@ -8,15 +8,15 @@
 #include <vector>
 
 #include "feeler/cloud/detail/recent_voxels.hpp"
-#include "feeler/cloud/detail/voxel_table.hpp"
 #include "feeler/cloud/filter.hpp"
 #include "feeler/cloud/voxel_key.hpp"
+#include "feeler/cloud/voxel_table.hpp"
 
 namespace feeler {
 
 template <class S>
 struct VoxelResult {
-  Cloud<S> centroids;                         ///< one per voxel, in order of first occupancy
+  Cloud<S> centroids;                           ///< one per voxel, in order of first occupancy
   std::vector<std::uint32_t> points_per_voxel;  ///< parallel to centroids
   FilterCounts counts;  ///< kept = points that reached a voxel; input = kept + non_finite + outside + out_of_range
   std::size_t out_of_range = 0;  ///< finite points whose voxel index overflows 32 bits (dropped)
@@ -42,8 +42,8 @@ class VoxelGrid {
 
   /// Centroids of the voxels holding finite points inside `region`.
   template <PointCloud C, class R = Everywhere>
-    requires std::same_as<scalar_t<C>, S> && Region<R, S>
-  VoxelResult<S> downsample(const C& cloud, const R& region = {}) {
+  requires std::same_as<scalar_t<C>, S> && Region<R, S> VoxelResult<S> downsample(const C& cloud,
+                                                                                  const R& region = {}) {
     VoxelResult<S> out;
     downsample_into(cloud, region, out);
     return out;
@@ -51,7 +51,7 @@ class VoxelGrid {
 
   /// As downsample, writing into `out` so its buffers are reused too.
   template <PointCloud C, class R = Everywhere>
-    requires std::same_as<scalar_t<C>, S> && Region<R, S>
+  requires std::same_as<scalar_t<C>, S> && Region<R, S>
   void downsample_into(const C& cloud, const R& region, VoxelResult<S>& out) {
     table_.clear();
     sums_.clear();
@@ -61,7 +61,8 @@ class VoxelGrid {
     // voxel as the last point": with about one change per four pixels it mispredicts too often.
     auto sum_of = [&](std::uint32_t slot, const VoxelKey& key) FEELER_ALWAYS_INLINE -> Sum& {
       typename Recent::Entry& e = recent_.at(slot);
-      if (!(e.key == key)) [[unlikely]] replace(e, key);
+      if (!(e.key == key)) [[unlikely]]
+        replace(e, key);
       return e.payload;
     };
     detail::RegionScan<R, S> scan(region);
@@ -79,10 +80,11 @@ class VoxelGrid {
         unsigned m = 0;
         std::size_t at = 0;
         detail::RegionScan<R, S> lean = fresh;
-        i = detail::for_each_block_from(cloud, i, [&](std::size_t i0, const detail::PointBlock& b, unsigned lanes) FEELER_ALWAYS_INLINE {
-          m = lean.inside(b, lanes), at = i0;
-          return m == 0;
-        });
+        i = detail::for_each_block_from(
+            cloud, i, [&](std::size_t i0, const detail::PointBlock& b, unsigned lanes) FEELER_ALWAYS_INLINE {
+              m = lean.inside(b, lanes), at = i0;
+              return m == 0;
+            });
         scan.merge(lean);
         if (m) i = add_inside(cloud, region, at, m, voxel_scan, out_of_range);
       }
@@ -94,8 +96,10 @@ class VoxelGrid {
         const Point3<S>& p = feeler::point(cloud, i);
         if (!scan.inside(p)) continue;
         const auto key = voxel_key(p, inverse_leaf);
-        if (key) sum_of(Recent::slot(*key), *key).add(p);
-        else ++out_of_range;
+        if (key)
+          sum_of(Recent::slot(*key), *key).add(p);
+        else
+          ++out_of_range;
       }
     }
     recent_.drain([&](const typename Recent::Entry& e) { sums_[e.index] += e.payload; });
@@ -133,8 +137,8 @@ class VoxelGrid {
         std::memcpy(&pz, p + 2, sizeof pz);
         const Double2 sum_xy = Double2(&x, simd::stdx::vector_aligned) +
                                simd::stdx::static_simd_cast<Double2>(Float2(xy, simd::stdx::element_aligned));
-        const Double2 sum_zn = Double2(&z, simd::stdx::vector_aligned) +
-                               Double2([&](auto j) { return j == 0 ? double{pz} : 1.0; });
+        const Double2 sum_zn =
+            Double2(&z, simd::stdx::vector_aligned) + Double2([&](auto j) { return j == 0 ? double{pz} : 1.0; });
         sum_xy.copy_to(&x, simd::stdx::vector_aligned);
         sum_zn.copy_to(&z, simd::stdx::vector_aligned);
       } else {
@@ -187,11 +191,12 @@ class VoxelGrid {
       for (; m; m &= m - 1) keep(detail::lowest_lane(m));
     };
     add_block(at, detail::load_block(cloud, at), m);
-    const std::size_t next = detail::for_each_block_from(cloud, at + 4, [&](std::size_t i0, const detail::PointBlock& b, unsigned lanes) FEELER_ALWAYS_INLINE {
-      const unsigned inside = local.inside(b, lanes);
-      if (inside) add_block(i0, b, inside);
-      return inside != 0;
-    });
+    const std::size_t next = detail::for_each_block_from(
+        cloud, at + 4, [&](std::size_t i0, const detail::PointBlock& b, unsigned lanes) FEELER_ALWAYS_INLINE {
+          const unsigned inside = local.inside(b, lanes);
+          if (inside) add_block(i0, b, inside);
+          return inside != 0;
+        });
     scan.merge(local);
     out_of_range += local_out_of_range;
     return next;
@@ -208,7 +213,7 @@ class VoxelGrid {
 
   Settings settings_;
   S inverse_leaf_;
-  detail::VoxelTable table_;
+  VoxelTable table_;
   Recent recent_;
   std::vector<Sum> sums_;
 };

@@ -90,7 +90,7 @@ class HapticPlanner {
         cut(CutReason::Unreachable, ik.reach, no_index);
         continue;
       }
-      if (const std::uint32_t c = spacing.conflict(p); c != detail::VoxelTable::npos) {
+      if (const std::uint32_t c = spacing.conflict(p); c != VoxelTable::npos) {
         cut(CutReason::TooClose, Reach::Ok, accepted[c].index);
         continue;
       }

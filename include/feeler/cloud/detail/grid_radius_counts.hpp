@@ -9,9 +9,9 @@
 #include <optional>
 #include <vector>
 
-#include "feeler/cloud/detail/cell_grid.hpp"
-#include "feeler/cloud/detail/voxel_table.hpp"
+#include "feeler/cloud/cell_grid.hpp"
 #include "feeler/cloud/traits.hpp"
+#include "feeler/cloud/voxel_table.hpp"
 
 namespace feeler::detail {
 

@@ -8,7 +8,7 @@
 #include <limits>
 #include <span>
 
-#include "feeler/cloud/detail/for_each_point.hpp"
+#include "feeler/cloud/for_each_point.hpp"
 #include "feeler/cloud/traits.hpp"
 #include "feeler/core/check.hpp"
 #include "feeler/descriptor/counts.hpp"

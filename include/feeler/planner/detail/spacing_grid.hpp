@@ -6,8 +6,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "feeler/cloud/detail/voxel_table.hpp"
-#include "feeler/cloud/detail/cell_grid.hpp"
+#include "feeler/cloud/cell_grid.hpp"
+#include "feeler/cloud/voxel_table.hpp"
 
 namespace feeler::detail {
 

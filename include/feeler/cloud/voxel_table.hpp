@@ -1,6 +1,7 @@
 // Open-addressing hash table from VoxelKey to a dense index (0, 1, 2, ... in insertion order),
 // reusable across frames without reallocating. Written by hand because the hot loop needs
 // inline keys, linear probing and an O(voxels) clear, which std::unordered_map has not.
+// Public: the voxel grid, the radius searches, the background model and the planner's spacing share it.
 #pragma once
 
 #include <cstdint>
@@ -9,7 +10,7 @@
 
 #include "feeler/cloud/voxel_key.hpp"
 
-namespace feeler::detail {
+namespace feeler {
 
 class VoxelTable {
  public:
@@ -83,4 +84,4 @@ class VoxelTable {
   std::size_t mask_ = 0;
 };
 
-}  // namespace feeler::detail
+}  // namespace feeler

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "calibration/synthetic_scene.hpp"
-#include "feeler/calibration/background_model.hpp"
+#include "feeler/cloud/background_model.hpp"
 #include "feeler/cloud/strided_view.hpp"
 
 using feeler::BackgroundModel;

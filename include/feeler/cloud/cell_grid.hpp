@@ -1,5 +1,6 @@
 // Cubic cells a hair larger than a radius, so every pair of points closer than that radius lies
 // in the same or in adjacent cells (the exact radius queries of paper II.E's planner use it).
+// Public: the radius searches here and the planner's spacing grid share it.
 #pragma once
 
 #include <array>
@@ -8,7 +9,7 @@
 
 #include "feeler/cloud/voxel_key.hpp"
 
-namespace feeler::detail {
+namespace feeler {
 
 class CellGrid {
  public:
@@ -40,4 +41,4 @@ class CellGrid {
   double inverse_cell_;
 };
 
-}  // namespace feeler::detail
+}  // namespace feeler

@@ -1,5 +1,6 @@
 // Background voxel model and foreground extraction for the calibration (paper II.B, thesis 4.3:
-// the role PCL's octree change detector plays): points in voxels the background lacks.
+// the role PCL's octree change detector plays): points in voxels the background lacks. It lives in
+// cloud/ because it is built from the cloud's own block scans, which stay private to this folder.
 #pragma once
 
 #include <bit>
@@ -8,13 +9,13 @@
 #include <cstdint>
 #include <vector>
 
-#include "feeler/cloud/detail/for_each_point.hpp"
 #include "feeler/cloud/detail/point_block.hpp"
 #include "feeler/cloud/detail/recent_voxels.hpp"
-#include "feeler/cloud/detail/voxel_table.hpp"
 #include "feeler/cloud/filter.hpp"
+#include "feeler/cloud/for_each_point.hpp"
 #include "feeler/cloud/traits.hpp"
 #include "feeler/cloud/voxel_key.hpp"
+#include "feeler/cloud/voxel_table.hpp"
 #include "feeler/core/check.hpp"
 
 namespace feeler {
@@ -102,7 +103,7 @@ class BackgroundModel {
   /// Whether the background holds voxel `key`.
   bool contains(const VoxelKey& key) const {
     const std::uint32_t b = bricks_.find(brick_of(key));
-    return b != detail::VoxelTable::npos && masks_[b].test(bit_of(key));
+    return b != VoxelTable::npos && masks_[b].test(bit_of(key));
   }
 
   /// Replaces the background with the occupancy of `cloud`.
@@ -147,7 +148,7 @@ class BackgroundModel {
   template <PointCloud C>
   requires std::same_as<scalar_t<C>, S>
   void foreground_into(const C& cloud, Foreground<S>& out) {
-    constexpr std::uint32_t npos = detail::VoxelTable::npos;
+    constexpr std::uint32_t npos = VoxelTable::npos;
     FEELER_CHECK(feeler::size(cloud) <= UINT32_MAX, "BackgroundModel::foreground", "more than 2^32-1 points");
     out.points.clear();
     out.voxels = out.voxels_cut = 0;
@@ -164,18 +165,18 @@ class BackgroundModel {
     if (pending_.size() < feeler::size(cloud)) pending_.resize(feeler::size(cloud));
     Pending* pending = pending_.data();
     std::size_t out_of_range = 0, background = 0, new_voxels = 0;
-    auto visit = [&](std::uint32_t slot, const VoxelKey& brick, unsigned bit, std::size_t i,
-                     const VoxelKey& key) FEELER_ALWAYS_INLINE {
-      auto& e = frame_bricks_.at(slot);
-      if (!(e.key == brick)) [[unlikely]] {
-        const std::uint32_t b = bricks_.find(brick);
-        e = {brick, b, b == npos ? &no_brick_ : &masks_[b]};
-      }
-      const bool in_background = e.payload->test(bit);
-      background += in_background;
-      *pending = {key, static_cast<std::uint32_t>(i)};
-      pending += !in_background;
-    };
+    auto visit = [&](std::uint32_t slot, const VoxelKey& brick, unsigned bit, std::size_t i, const VoxelKey& key)
+                     FEELER_ALWAYS_INLINE {
+                       auto& e = frame_bricks_.at(slot);
+                       if (!(e.key == brick)) [[unlikely]] {
+                         const std::uint32_t b = bricks_.find(brick);
+                         e = {brick, b, b == npos ? &no_brick_ : &masks_[b]};
+                       }
+                       const bool in_background = e.payload->test(bit);
+                       background += in_background;
+                       *pending = {key, static_cast<std::uint32_t>(i)};
+                       pending += !in_background;
+                     };
     detail::RegionScan<DepthLimit, S> scan(depth_limit());
     for_each_voxel(cloud, scan, out_of_range, visit);
     const FilterCounts scanned = scan.counts(cloud);
@@ -214,8 +215,10 @@ class BackgroundModel {
         n = n < min_points ? sparse_cut : border ? tested_cut : tested_keep;
         out.voxels += n == tested_keep;
       }
-      if (n == tested_keep) out.points.push_back(feeler::point(cloud, c.point));
-      else ++(n == tested_cut ? counts.border : counts.sparse);
+      if (n == tested_keep)
+        out.points.push_back(feeler::point(cloud, c.point));
+      else
+        ++(n == tested_cut ? counts.border : counts.sparse);
     }
     out.voxels_cut = new_voxels - out.voxels;
     counts.kept = out.points.size();
@@ -257,7 +260,9 @@ class BackgroundModel {
   static constexpr std::uint8_t sparse_cut = 253, tested_cut = 254, tested_keep = 255;
   static constexpr std::uint32_t max_min_points = 252;  // counts stay below the verdicts
   static VoxelKey counter_block_of(const VoxelKey& k) { return {k.x >> 2, k.y >> 2, k.z >> 2}; }
-  static unsigned counter_of(const VoxelKey& k) { return unsigned(k.x & 3) | unsigned(k.y & 3) << 2 | unsigned(k.z & 3) << 4; }
+  static unsigned counter_of(const VoxelKey& k) {
+    return unsigned(k.x & 3) | unsigned(k.y & 3) << 2 | unsigned(k.z & 3) << 4;
+  }
   static VoxelKey voxel_of(const VoxelKey& block, unsigned counter) {  // inverse of the two above
     return {static_cast<std::int32_t>(static_cast<std::uint32_t>(block.x) * 4u + (counter & 3)),
             static_cast<std::int32_t>(static_cast<std::uint32_t>(block.y) * 4u + (counter >> 2 & 3)),
@@ -268,9 +273,7 @@ class BackgroundModel {
   struct DepthLimit {
     S max_m;
     bool contains(const Point3<S>& p) const { return p.z() > 0 && p.z() <= max_m; }
-    detail::Mask4 contains(const detail::PointBlock& b) const
-      requires std::same_as<S, float>
-    {
+    detail::Mask4 contains(const detail::PointBlock& b) const requires std::same_as<S, float> {
       return b.z > 0.0f && b.z <= max_m;
     }
   };
@@ -316,7 +319,7 @@ class BackgroundModel {
           const VoxelKey bk = brick_of(n);
           if (!have_cached || !(bk == cached_key)) {
             const std::uint32_t b = bricks_.find(bk);
-            cached = b == detail::VoxelTable::npos ? nullptr : &masks_[b];
+            cached = b == VoxelTable::npos ? nullptr : &masks_[b];
             cached_key = bk;
             have_cached = true;
           }
@@ -332,19 +335,20 @@ class BackgroundModel {
   FEELER_ALWAYS_INLINE void for_each_voxel(const C& cloud, detail::RegionScan<DepthLimit, S>& scan,
                                            std::size_t& out_of_range, F&& f) const {
     if constexpr (detail::BlockCloud<C>) {
-      detail::for_each_block(cloud, [&](std::size_t i0, const detail::PointBlock& b, unsigned lanes) FEELER_ALWAYS_INLINE {
-        unsigned m = scan.inside(b, lanes);
-        if (!m) return;
-        const detail::BlockKeys keys(b, inverse_leaf_);
-        if (m & ~keys.valid) out_of_range += static_cast<std::size_t>(std::popcount(m & ~keys.valid));
-        const BlockBricks bricks(keys);
-        for (m &= keys.valid; m; m &= m - 1) {
-          const int j = detail::lowest_lane(m);
-          f(bricks.slots.slot[j], bricks.key(j), bricks.bit[j], i0 + static_cast<std::size_t>(j), keys.key(j));
-        }
-      });
+      detail::for_each_block(
+          cloud, [&](std::size_t i0, const detail::PointBlock& b, unsigned lanes) FEELER_ALWAYS_INLINE {
+            unsigned m = scan.inside(b, lanes);
+            if (!m) return;
+            const detail::BlockKeys keys(b, inverse_leaf_);
+            if (m & ~keys.valid) out_of_range += static_cast<std::size_t>(std::popcount(m & ~keys.valid));
+            const BlockBricks bricks(keys);
+            for (m &= keys.valid; m; m &= m - 1) {
+              const int j = detail::lowest_lane(m);
+              f(bricks.slots.slot[j], bricks.key(j), bricks.bit[j], i0 + static_cast<std::size_t>(j), keys.key(j));
+            }
+          });
     } else {
-      detail::for_each_point(cloud, [&](std::size_t i, const Point3<S>& p) {
+      for_each_point(cloud, [&](std::size_t i, const Point3<S>& p) {
         if (!scan.inside(p)) return;
         const auto key = voxel_key(p, inverse_leaf_);
         if (!key) return void(++out_of_range);
@@ -356,14 +360,14 @@ class BackgroundModel {
 
   Settings s_;
   S inverse_leaf_;
-  detail::VoxelTable bricks_;  // brick key -> index into masks_
+  VoxelTable bricks_;  // brick key -> index into masks_
   Bricks recent_bricks_;
   FrameBricks frame_bricks_;
   static inline const Brick no_brick_{};
   std::vector<Brick> masks_;
   std::size_t voxels_ = 0;
   // Scratch of foreground(), reused frame to frame.
-  detail::VoxelTable counter_table_;  // counter block key -> index into counters_
+  VoxelTable counter_table_;  // counter block key -> index into counters_
   std::vector<CounterBlock> counters_;
   Bricks recent_counters_;
   std::vector<Pending> pending_;
