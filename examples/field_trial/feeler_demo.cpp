@@ -460,8 +460,8 @@ int main(int argc, char** argv) {
       const float c = r.label == Label::Traversable ? r.confidence : 0.0f;  // a wrong recall earns no trust
       conf += c;
       for (std::size_t a = 0; a < alphas.size(); ++a) {
-        const HapticPlanner<float> planner(planner_settings(alphas[a]));
-        sum[a] += double(planner.plan(q.object, T_antenna_camera(), c).targets.size());
+        const HapticPlanner<float> planner = sim::haptic_planner(alphas[a]);
+        sum[a] += double(planner.plan(q.object, sim::T_antenna_camera(), c).targets.size());
       }
     }
     fig10_conf.push_back(conf / double(queries.size()));

@@ -1,5 +1,5 @@
-// The simulated field trial's set-up: camera, antenna mount, the agent configured for the
-// simulated robot, and one encounter (scene, frame, object voxels, descriptor).
+// The simulated field trial's set-up: the paper's agent and the robot's, configured for the simulated
+// robot, and one encounter (scene, frame, object voxels, descriptor).
 #pragma once
 
 #include <cstdint>
@@ -14,36 +14,18 @@ namespace field_trial {
 
 using namespace feeler;
 
-inline Isometry3<float> T_antenna_camera() {
-  Isometry3<float> T_camera_antenna = Isometry3<float>::Identity();
-  T_camera_antenna.translation() = sim::SimAntenna::Settings{}.joint_in_camera_m.cast<float>();
-  return T_camera_antenna.inverse();
-}
-
-inline HapticPlanner<float>::Settings planner_settings(float alpha) {
-  HapticPlanner<float>::Settings p;
-  p.joint_height_m = 0.2f;  // the simulated joint is 10 cm below the camera, 0.3 m above the ground
-  p.alpha = alpha;
-  return p;
-}
-
 /// The paper's agent: line histogram, weighted L1 with similarity 1 - d, so its rows compare with the paper's.
 using PaperAgent = Agent<LineHistogram<>, PaperMemory<>>;
 
 inline PaperAgent make_agent(float skip_confidence, float alpha, std::size_t k = 5) {
-  AgentSettings s;
-  s.skip_confidence = skip_confidence;
-  s.T_antenna_camera = T_antenna_camera();
   const LineHistogram<> histogram;
-  return PaperAgent(s, histogram, PaperMemory<>({.layout = histogram.layout(), .k = k}),
-                    HapticPlanner<float>(planner_settings(alpha)));
+  return PaperAgent(sim::agent_settings(skip_confidence), histogram,
+                    PaperMemory<>({.layout = histogram.layout(), .k = k}), sim::haptic_planner(alpha));
 }
 
 /// The robot's own agent: the recommended descriptor, the calibrated memory, the thresholds derived for them.
 inline Agent<> make_robot_agent() {
-  AgentSettings s;
-  s.T_antenna_camera = T_antenna_camera();
-  return Agent<>(s, LocalGeometry(), Memory<>(LocalGeometry().layout()), HapticPlanner<float>(planner_settings(1.0f)));
+  return Agent<>(sim::agent_settings(), LocalGeometry(), Memory<>(LocalGeometry().layout()), sim::haptic_planner());
 }
 
 /// One approach to one object: the scene, what the camera saw and what the agent made of it.

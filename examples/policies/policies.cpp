@@ -13,18 +13,6 @@ using namespace feeler;
 
 namespace {
 
-AgentSettings sim_settings() {
-  Isometry3<float> T_camera_antenna = Isometry3<float>::Identity();
-  T_camera_antenna.translation() = sim::SimAntenna::Settings{}.joint_in_camera_m.cast<float>();
-  AgentSettings s;
-  s.T_antenna_camera = T_camera_antenna.inverse();
-  return s;
-}
-
-HapticPlanner<float> sim_planner(float alpha = 1.0f) {
-  return HapticPlanner<float>({.joint_height_m = 0.2f, .alpha = alpha});
-}
-
 // Three rounds over data set 1: right decisions, antenna moves, records kept.
 template <class AgentT>
 void run(const char* name, AgentT agent) {
@@ -51,21 +39,24 @@ int main() {
   const LocalGeometry geometry;  // the recommended descriptor
   const DescriptorLayout& layout = geometry.layout();
   // The library's defaults: local geometry, scaled L1, similarity relative to the memory's spread, brute force.
-  run("default (local geometry, scaled L1)", Agent<>(sim_settings(), geometry, Memory<>(layout), sim_planner()));
+  run("default (local geometry, scaled L1)",
+      Agent<>(sim::agent_settings(), geometry, Memory<>(layout), sim::haptic_planner()));
   // The paper's descriptor and memory (line histogram, weighted L1, 1 - d) with the paper's thresholds.
-  AgentSettings paper = sim_settings();
-  paper.skip_confidence = 0.9f;
+  AgentSettings paper = sim::agent_settings(0.9f);
   paper.max_novelty = std::numeric_limits<float>::infinity();
   const LineHistogram<> histogram;
-  run("paper (line histogram, 1 - d)", Agent<LineHistogram<>, PaperMemory<>>(paper, histogram, PaperMemory<>(histogram.layout()),
-                                                                         sim_planner(0.8f)));
+  run("paper (line histogram, 1 - d)",
+      Agent<LineHistogram<>, PaperMemory<>>(paper, histogram, PaperMemory<>(histogram.layout()),
+                                            sim::haptic_planner(0.8f)));
   // Another metric: one template argument.
-  run("L2 metric", Agent<LocalGeometry, Memory<L2>>(sim_settings(), geometry, Memory<L2>(layout), sim_planner()));
+  run("L2 metric",
+      Agent<LocalGeometry, Memory<L2>>(sim::agent_settings(), geometry, Memory<L2>(layout), sim::haptic_planner()));
   // The kd-tree index: one template argument.
   using KdMemory = Memory<ScaledL1, KdTreeIndex>;
-  run("kd-tree index", Agent<LocalGeometry, KdMemory>(sim_settings(), geometry, KdMemory(layout), sim_planner()));
+  run("kd-tree index",
+      Agent<LocalGeometry, KdMemory>(sim::agent_settings(), geometry, KdMemory(layout), sim::haptic_planner()));
   // A bounded memory: one setting (the oldest record of the larger label goes).
   run("bounded memory (8 records)",
-      Agent<>(sim_settings(), geometry, Memory<>({.layout = layout, .capacity = 8}), sim_planner()));
+      Agent<>(sim::agent_settings(), geometry, Memory<>({.layout = layout, .capacity = 8}), sim::haptic_planner()));
   return 0;
 }

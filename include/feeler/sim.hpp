@@ -1,6 +1,8 @@
-// Everything in feeler/sim/: simulated world, depth camera, LiDAR, antenna, robot (paper III).
+// Everything in feeler/sim/: simulated world, depth camera, LiDAR, antenna, robot (paper III), and the
+// agent's settings for the simulated robot.
 #pragma once
 
+#include "feeler/sim/agent_setup.hpp"
 #include "feeler/sim/antenna.hpp"
 #include "feeler/sim/depth_camera.hpp"
 #include "feeler/sim/lidar.hpp"

@@ -22,29 +22,17 @@ sim::DepthCamera small_camera() {
       {.width_px = 320, .height_px = 240, .fx_px = 262.5, .fy_px = 262.5, .cx_px = 159.5, .cy_px = 119.5});
 }
 
-AgentSettings sim_settings(float skip = 0.9f) {
-  const sim::SimAntenna::Settings antenna;
-  Isometry3<float> T_camera_antenna = Isometry3<float>::Identity();
-  T_camera_antenna.translation() = antenna.joint_in_camera_m.cast<float>();
-  AgentSettings s;
-  s.skip_confidence = skip;
-  s.T_antenna_camera = T_camera_antenna.inverse();
-  return s;
-}
-
-HapticPlanner<float> sim_planner() {
-  HapticPlanner<float>::Settings p;
-  p.joint_height_m = 0.2f;  // the simulated joint is 10 cm below the 0.3 m camera
-  p.alpha = 0.8f;           // the paper's experiments' value, for the paper's confidence 1 - d
-  return HapticPlanner<float>(p);
-}
+// The paper's thresholds for its confidence 1 - d: skip at 0.9, plan with alpha = 0.8 (its experiments' value).
+constexpr float kPaperSkip = 0.9f;
+constexpr float kPaperAlpha = 0.8f;
 
 // The paper's agent (line histogram, weighted L1, similarity 1 - d): the workflow tests check the paper's
 // behaviour with the paper's confidence map.
 using PaperAgent = Agent<LineHistogram<>, PaperMemory<>>;
-PaperAgent make_agent(float skip = 0.9f) {
+PaperAgent make_agent(float skip = kPaperSkip) {
   const LineHistogram<> histogram;
-  return PaperAgent(sim_settings(skip), histogram, PaperMemory<>(histogram.layout()), sim_planner());
+  return PaperAgent(sim::agent_settings(skip), histogram, PaperMemory<>(histogram.layout()),
+                    sim::haptic_planner(kPaperAlpha));
 }
 
 struct Encounter {
@@ -290,12 +278,12 @@ TEST_CASE("the agent refuses a memory of another descriptor layout, naming both"
   const LineHistogram<> histogram;
   const DescriptorLayout other = DescriptorLayout::plain(56);
   using HistogramAgent = Agent<LineHistogram<>>;
-  CHECK_THROWS_WITH_AS((HistogramAgent(sim_settings(), histogram, Memory<>(other), sim_planner())),
+  CHECK_THROWS_WITH_AS((HistogramAgent(sim::agent_settings(), histogram, Memory<>(other), sim::haptic_planner())),
                        doctest::Contains("plain/v1[56]"), InvalidArgument);
-  CHECK_THROWS_WITH_AS((HistogramAgent(sim_settings(), histogram, Memory<>(other), sim_planner())),
+  CHECK_THROWS_WITH_AS((HistogramAgent(sim::agent_settings(), histogram, Memory<>(other), sim::haptic_planner())),
                        doctest::Contains("line_histogram/v1"), InvalidArgument);
-  CHECK_NOTHROW(HistogramAgent(sim_settings(), histogram));  // a fresh memory of the descriptor's own layout
-  CHECK_THROWS_AS((Agent<>(sim_settings(), LocalGeometry(), Memory<>(histogram.layout()))), InvalidArgument);
+  CHECK_NOTHROW(HistogramAgent(sim::agent_settings(), histogram));  // a fresh memory of the descriptor's own layout
+  CHECK_THROWS_AS((Agent<>(sim::agent_settings(), LocalGeometry(), Memory<>(histogram.layout()))), InvalidArgument);
 }
 
 namespace {
@@ -304,7 +292,9 @@ struct FailingMemory {
   Memory<> inner;
   const DescriptorLayout& layout() const { return inner.layout(); }
   Recall recall(std::span<const float> d) const { return inner.recall(d); }
-  AddResult add(std::span<const float>, Label, double, Source) { throw JournalError("cannot write 'memory.journal': No space left on device"); }
+  AddResult add(std::span<const float>, Label, double, Source) {
+    throw JournalError("cannot write 'memory.journal': No space left on device");
+  }
   void relabel(RecordId id, Label l, double t, Source s) { inner.relabel(id, l, t, s); }
 };
 static_assert(AgentMemory<FailingMemory>);
@@ -313,8 +303,9 @@ static_assert(AgentMemory<FailingMemory>);
 TEST_CASE("a probe whose record cannot be stored keeps its label and says nothing was learned") {
   const auto camera = small_camera();
   const LineHistogram<> histogram;
-  Agent<LineHistogram<>, FailingMemory> agent(sim_settings(), histogram, FailingMemory{Memory<>(histogram.layout())},
-                                              sim_planner());
+  Agent<LineHistogram<>, FailingMemory> agent(sim::agent_settings(kPaperSkip), histogram,
+                                              FailingMemory{Memory<>(histogram.layout())},
+                                              sim::haptic_planner(kPaperAlpha));
   const sim::Scene scene = sim::make_scene(sim::ObjectKind::Rock, 3);
   sim::SimAntenna antenna(scene.world, scene.T_world_camera);
   const auto d = agent.assess(camera.render(scene.world, scene.T_world_camera, 3), antenna, 0);
@@ -328,11 +319,11 @@ TEST_CASE("a probe whose record cannot be stored keeps its label and says nothin
 TEST_CASE("a novel object is probed whatever its vote") {
   const auto camera = small_camera();
   const LineHistogram<> histogram;
-  AgentSettings s = sim_settings(0.0f);  // skip on any confidence...
-  s.max_novelty = 3.0f;                  // ...unless the object is unlike what the memory holds
+  AgentSettings s = sim::agent_settings(0.0f);  // skip on any confidence...
+  s.max_novelty = 3.0f;                         // ...unless the object is unlike what the memory holds
   // Three records are enough to measure a spread here (the default waits for eight).
   Agent<LineHistogram<>> agent(s, histogram, Memory<>({.layout = histogram.layout(), .min_fit_records = 3}),
-                               sim_planner());
+                               sim::haptic_planner(kPaperAlpha));
   for (std::uint64_t seed : {1u, 2u, 3u}) {  // three rocks
     const sim::Scene rock = sim::make_scene(sim::ObjectKind::Rock, seed);
     sim::SimAntenna antenna(rock.world, rock.T_world_camera);
@@ -356,8 +347,7 @@ TEST_CASE("a novel object is probed whatever its vote") {
 TEST_CASE("the robot's default agent learns from an empty memory: fewer targets, and right when it skips") {
   // The recommended descriptor and the calibrated memory, with the defaults derived for them.
   const auto camera = small_camera();
-  Agent<> agent(sim_settings(AgentSettings{}.skip_confidence), LocalGeometry(), Memory<>(LocalGeometry().layout()),
-                HapticPlanner<float>({.joint_height_m = 0.2f}));
+  Agent<> agent(sim::agent_settings(), LocalGeometry(), Memory<>(LocalGeometry().layout()), sim::haptic_planner());
   std::vector<sim::ObjectKind> kinds(sim::kDataSet1.begin(), sim::kDataSet1.end());
   for (auto k : sim::kExtraKinds) kinds.push_back(k);
   constexpr int kRounds = 6;
@@ -376,7 +366,8 @@ TEST_CASE("the robot's default agent learns from an empty memory: fewer targets,
         skipped_right += (d.label == Label::Traversable) == scene.object.traversable;
       }
     }
-  for (int r = 0; r < kRounds; ++r) MESSAGE("round " << r << ": " << targets[static_cast<std::size_t>(r)] << " targets");
+  for (int r = 0; r < kRounds; ++r)
+    MESSAGE("round " << r << ": " << targets[static_cast<std::size_t>(r)] << " targets");
   MESSAGE(skipped << " decisions from memory, " << skipped_right << " right");
   CHECK(targets[3] + targets[4] + targets[5] < 0.8 * (targets[0] + targets[1] + targets[2]));
   CHECK(skipped >= 10);

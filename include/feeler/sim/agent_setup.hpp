@@ -1,0 +1,43 @@
+// The agent's and the haptic planner's settings for the simulated robot: where its antenna sits,
+// where its ground is, how high its joint is. Examples and tests that run an agent in simulation
+// take them from here rather than copying them.
+#pragma once
+
+#include "feeler/agent/agent.hpp"
+#include "feeler/planner/haptic_planner.hpp"
+#include "feeler/sim/antenna.hpp"
+#include "feeler/sim/scene.hpp"
+
+namespace feeler::sim {
+
+/// p_A = T_antenna_camera * p_C for SimAntenna's default mount: what calibration (paper II.B) would recover.
+inline Isometry3<float> T_antenna_camera() {
+  Isometry3<float> T_camera_antenna = Isometry3<float>::Identity();
+  T_camera_antenna.translation() = SimAntenna::Settings{}.joint_in_camera_m.cast<float>();
+  return T_camera_antenna.inverse();
+}
+
+/// `skip_confidence` differs on purpose: the paper's 1 - d wants 0.9, the calibrated memory the default 0.8.
+inline AgentSettings agent_settings(float skip_confidence = AgentSettings{}.skip_confidence) {
+  AgentSettings s;
+  s.skip_confidence = skip_confidence;
+  s.T_antenna_camera = T_antenna_camera();
+  s.ground_y_m = float(SceneSettings{}.camera_height_m);  // the scene's camera is this high (y down)
+  return s;
+}
+
+/// `alpha` differs on purpose: the paper's experiments use 0.8, the calibrated memory the default 1.
+inline PlannerSettings<float> planner_settings(float alpha = PlannerSettings<float>{}.alpha) {
+  PlannerSettings<float> p;
+  // The joint hangs below the camera by its mount's y (y down): 0.3 - 0.1 = 0.2 m above the ground.
+  p.joint_height_m = float(SceneSettings{}.camera_height_m - SimAntenna::Settings{}.joint_in_camera_m.y());
+  p.alpha = alpha;
+  return p;
+}
+
+/// The planner with planner_settings(alpha).
+inline HapticPlanner<float> haptic_planner(float alpha = PlannerSettings<float>{}.alpha) {
+  return HapticPlanner<float>(planner_settings(alpha));
+}
+
+}  // namespace feeler::sim
