@@ -45,12 +45,12 @@ constexpr double kPaperTable2Confidence[9] = {0.42, 0.37, 0.33, 0.65, 0.48, 0.49
 constexpr bool kPaperTable2Correct[9] = {true, false, true, true, true, true, true, false, false};
 constexpr double kPaperTable3[4][4] = {
     {0.019, 0.013, 0.014, 0.055}, {0.011, 0.009, 0.021, 0.031}, {0.020, 0.018, 0.008, -1}, {0.014, 0.059, -1, -1}};
-constexpr float kAlpha = 0.8f;  // planner default (paper: value not given)
-constexpr float kSkip = 0.9f;   // AgentSettings default
-constexpr float kNeverSkip = 2.0f;
+constexpr float kAlpha = 0.8f;      // the paper agent's cutoff (the planner's default, 1, suits the calibrated memory)
+constexpr float kSkip = 0.9f;       // the paper agent's skip level for 1 - d, reported in results.json
+constexpr float kNeverSkip = 2.0f;  // experiments that must probe every time
 /// Table III: the camera sits this far behind the bumper while traversing (paper Fig. 2: the Kinect
 /// is on top of the 45 cm robot; the exact mount is not in the paper).
-constexpr double kCameraSetback_m = 0.4;  // experiments that must probe every time
+constexpr double kCameraSetback_m = 0.4;
 const char* kLetters = "abcdefghi";
 
 class Progress {
