@@ -7,7 +7,7 @@
 #define FEELER_VERSION_STRING "0.1.0"
 
 namespace feeler {
-inline constexpr int version_major = FEELER_VERSION_MAJOR;
-inline constexpr int version_minor = FEELER_VERSION_MINOR;
-inline constexpr int version_patch = FEELER_VERSION_PATCH;
+inline constexpr int kVersionMajor = FEELER_VERSION_MAJOR;
+inline constexpr int kVersionMinor = FEELER_VERSION_MINOR;
+inline constexpr int kVersionPatch = FEELER_VERSION_PATCH;
 }  // namespace feeler

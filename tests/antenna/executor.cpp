@@ -53,7 +53,7 @@ TEST_CASE("all reached: traversable, full trace with durations") {
   REQUIRE(r.label.has_value());
   CHECK(*r.label == Label::Traversable);
   REQUIRE(r.trace.size() == 4);
-  CHECK(r.final_step == no_step);
+  CHECK(r.final_step == kNoStep);
   for (std::size_t i = 0; i < 4; ++i) {
     CHECK(r.trace[i].kind == ProbeStep::Kind::Target);
     CHECK(r.trace[i].target == i);

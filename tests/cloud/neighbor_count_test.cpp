@@ -134,8 +134,8 @@ TEST_CASE_TEMPLATE("radius_neighbor_counts validates the radius", S, float, doub
 
 TEST_CASE("the kd-tree engine was built against the nanoflann the build asked for") {
 #if defined(FEELER_EXPECTED_NANOFLANN_VERSION)
-  CHECK(feeler::nano::version == FEELER_EXPECTED_NANOFLANN_VERSION);
+  CHECK(feeler::nano::kVersion == FEELER_EXPECTED_NANOFLANN_VERSION);
 #else
-  CHECK(feeler::nano::version >= 0x140u);
+  CHECK(feeler::nano::kVersion >= 0x140u);
 #endif
 }

@@ -160,8 +160,8 @@ TEST_CASE("the kd-tree index really uses its tree and rebuilds as the store grow
 
 TEST_CASE("the kd-tree index was built against the nanoflann the build asked for") {
 #if defined(FEELER_EXPECTED_NANOFLANN_VERSION)
-  CHECK(nano::version == FEELER_EXPECTED_NANOFLANN_VERSION);
+  CHECK(nano::kVersion == FEELER_EXPECTED_NANOFLANN_VERSION);
 #else
-  CHECK(nano::version >= 0x140u);
+  CHECK(nano::kVersion >= 0x140u);
 #endif
 }

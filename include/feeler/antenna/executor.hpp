@@ -70,7 +70,7 @@ class PlanExecutor {
     if (do_approach) check_limits(*approach, "the approach move");
     for (std::size_t i = 0; i < targets.size(); ++i) check_limits(targets[i], "target " + std::to_string(i));
 
-    if (do_approach && !run(driver, ProbeStep::Kind::Approach, no_step, *approach, out)) return out;
+    if (do_approach && !run(driver, ProbeStep::Kind::Approach, kNoStep, *approach, out)) return out;
     for (std::size_t i = 0; i < targets.size(); ++i)
       if (!run(driver, ProbeStep::Kind::Target, i, targets[i], out)) return out;
     out.outcome = ProbeOutcome::Traversable;

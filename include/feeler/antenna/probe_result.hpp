@@ -36,12 +36,12 @@ inline const char* to_string(ProbeOutcome o) {
   return "unknown";
 }
 
-inline constexpr std::size_t no_step = static_cast<std::size_t>(-1);
+inline constexpr std::size_t kNoStep = static_cast<std::size_t>(-1);
 
 struct ProbeStep {
   enum class Kind { Approach, Target };
   Kind kind = Kind::Target;
-  std::size_t target = no_step;  ///< Target: index into the plan's targets
+  std::size_t target = kNoStep;  ///< Target: index into the plan's targets
   JointTarget command;           ///< what the driver was asked
   MoveResult result;             ///< what it answered
   double duration_s = 0;         ///< measured around move_to
@@ -52,7 +52,7 @@ struct ProbeResult {
   ProbeOutcome outcome = ProbeOutcome::NothingToProbe;
   std::optional<Label> label;        ///< set only for Traversable / NotTraversable
   std::vector<ProbeStep> trace;      ///< every move tried, in order; the last one ended the probe
-  std::size_t final_step = no_step;  ///< index in trace of the step that blocked, faulted or timed out
+  std::size_t final_step = kNoStep;  ///< index in trace of the step that blocked, faulted or timed out
   double total_s = 0;                ///< sum of the moves' durations
   std::string message;               ///< Fault / Timeout / NothingToProbe: what went wrong, for the operator
 

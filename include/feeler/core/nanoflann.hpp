@@ -9,7 +9,7 @@
 namespace feeler::nano {
 
 /// The nanoflann version this translation unit sees, as 0xMmP (1.4.3 = 0x143, 1.12.1 = 0x10C01).
-inline constexpr unsigned version = NANOFLANN_VERSION;
+inline constexpr unsigned kVersion = NANOFLANN_VERSION;
 static_assert(NANOFLANN_VERSION >= 0x140, "feeler needs nanoflann 1.4 or newer");
 
 #if NANOFLANN_VERSION >= 0x150

@@ -44,7 +44,7 @@ class HapticPlanner {
   const {
     FEELER_CHECK(std::isfinite(confidence) && confidence >= 0 && confidence <= 1, "HapticPlanner::plan",
                  "confidence must lie in [0, 1]");
-    FEELER_CHECK(feeler::size(object_A) < no_index, "HapticPlanner::plan", "object has 2^32-1 points or more");
+    FEELER_CHECK(feeler::size(object_A) < kNoIndex, "HapticPlanner::plan", "object has 2^32-1 points or more");
     Plan<S> out;
     out.confidence = confidence;
     out.cutoff = std::max(settings_.score_floor, settings_.alpha * confidence);
@@ -67,7 +67,7 @@ class HapticPlanner {
       if (scores.total[j] >= out.cutoff) {
         candidates.push_back(j);
       } else {
-        out.cut.push_back({input_index[j], points[j], scores.total[j], CutReason::BelowCutoff, Reach::Ok, no_index});
+        out.cut.push_back({input_index[j], points[j], scores.total[j], CutReason::BelowCutoff, Reach::Ok, kNoIndex});
       }
     }
     std::sort(candidates.begin(), candidates.end(), [&](std::uint32_t a, std::uint32_t b) {
@@ -78,7 +78,7 @@ class HapticPlanner {
     // reachable neighbour; then the spacing against the targets accepted so far.
     detail::SpacingGrid<S> spacing(settings_.spacing_m);
     std::vector<ProbeTarget<S>> accepted;
-    std::uint32_t at_centroid = no_index;
+    std::uint32_t at_centroid = kNoIndex;
     for (std::uint32_t j : candidates) {
       const Point3<S>& p = points[j];
       auto cut = [&](CutReason reason, Reach reach, std::uint32_t conflict) {
@@ -87,7 +87,7 @@ class HapticPlanner {
       const Point3<S> shifted = shift_toward(p, scores.centroid_A, settings_.shift_m);
       const IkResult ik = kinematics_.inverse(shifted);
       if (!ik.ok()) {
-        cut(CutReason::Unreachable, ik.reach, no_index);
+        cut(CutReason::Unreachable, ik.reach, kNoIndex);
         continue;
       }
       if (const std::uint32_t c = spacing.conflict(p); c != VoxelTable::npos) {
@@ -95,7 +95,7 @@ class HapticPlanner {
         continue;
       }
       const bool lands_on_centroid = shifted == scores.centroid_A;
-      if (lands_on_centroid && at_centroid != no_index) {
+      if (lands_on_centroid && at_centroid != kNoIndex) {
         cut(CutReason::SameTarget, Reach::Ok, at_centroid);
         continue;
       }

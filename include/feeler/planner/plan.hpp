@@ -12,11 +12,11 @@
 
 namespace feeler {
 
-inline constexpr std::uint32_t no_index = UINT32_MAX;
+inline constexpr std::uint32_t kNoIndex = UINT32_MAX;
 
 template <class S>
 struct ProbeTarget {
-  std::uint32_t index = no_index;  ///< of the object point in the planner's input cloud
+  std::uint32_t index = kNoIndex;  ///< of the object point in the planner's input cloud
   Point3<S> surface_point_A;       ///< the object point itself
   Point3<S> position_A;            ///< where the tip is sent: the point moved toward the centroid
   JointTarget joints;              ///< inverse kinematics of position_A, within the limits
@@ -49,12 +49,12 @@ inline const char* to_string(CutReason r) {
 
 template <class S>
 struct CutCandidate {
-  std::uint32_t index = no_index;  ///< of the point in the planner's input cloud
+  std::uint32_t index = kNoIndex;  ///< of the point in the planner's input cloud
   Point3<S> point_A;               ///< the object point
   S score = 0;                     ///< its C
   CutReason reason = CutReason::BelowCutoff;
   Reach reach = Reach::Ok;            ///< Unreachable: why
-  std::uint32_t conflict = no_index;  ///< TooClose, SameTarget: input index of the better target
+  std::uint32_t conflict = kNoIndex;  ///< TooClose, SameTarget: input index of the better target
 };
 
 template <class S>
