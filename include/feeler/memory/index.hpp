@@ -19,7 +19,8 @@ inline constexpr std::size_t kNoSlot = std::numeric_limits<std::size_t>::max();
 
 /// An index over a RecordStore, for metric M:
 ///   - `I(store, metric, settings)`: built once; store and metric stay at their addresses for the index's
-///     lifetime (the Memory keeps both on the heap) and the metric may be refitted between searches;
+///     lifetime (the Memory keeps both on the heap) and the metric may be refitted between searches without a
+///     call to sync(), so cache nothing that depends on the metric's fitted scales;
 ///   - `index.sync()`: called after every change to the store (append, remove, compaction);
 ///   - `index.search(query, out, skip_slot)`: writes the out.size() nearest live records, leaving out the
 ///     record in slot `skip_slot` (kNoSlot: none), into `out`, nearest first, equal distances by lowest
