@@ -3,6 +3,7 @@
 #pragma once
 
 #include <array>
+#include <concepts>
 #include <cstddef>
 #include <span>
 #include <tuple>
@@ -22,6 +23,8 @@ class Concatenation {
  public:
   static constexpr std::size_t kParts = sizeof...(Parts);
 
+  /// Default-constructed parts, each weighing 1 / kParts.
+  Concatenation() requires(std::default_initializable<Parts>&&...) : Concatenation(Parts{}...) {}
   /// Each part weighs 1 / kParts of a weighted distance (before its own blocks' weights).
   explicit Concatenation(Parts... parts) : Concatenation(equal_weights(), std::move(parts)...) {}
   /// `part_weights`: each part's share, relative (a weighted metric normalises all block weights).

@@ -1,0 +1,8 @@
+// expect: FloatCloud && [with C = std::vector<Eigen::Matrix<double
+// The agent's frames are float, as sensors deliver them (one voxel table, no silent conversion per frame):
+// a double frame is refused; convert it once where it is made.
+#include "slots.hpp"
+int main() {
+  feeler::Agent<slots::TinyDescriptor> agent;
+  return static_cast<int>(agent.perceive(feeler::Cloud<double>{}).centroids.size());
+}
