@@ -98,6 +98,9 @@ inline std::uint32_t get_u32(const unsigned char* p) { return ByteReader{p, 4}.u
 // magic[8], u32 version, u32 header length in bytes (all of it, CRC included), u32 dimension, then six texts
 // (u32 length + bytes): descriptor layout id, metric name, metric settings, similarity name, similarity
 // settings, origin (the writing robot's name); then u32 crc32 of every byte before it.
+inline constexpr std::size_t kHeaderVersionAt = 8;  // after the magic
+inline constexpr std::size_t kHeaderLengthAt = 12;
+inline constexpr std::size_t kHeaderDimensionAt = 16;
 inline constexpr std::size_t kHeaderFixedBytes = 20;    // magic, version, length, dimension
 inline constexpr std::size_t kMaxHeaderText = 1 << 16;  // any one text; a layout id is well under it
 inline constexpr std::size_t kMaxHeaderBytes = 7 * kMaxHeaderText;
@@ -117,7 +120,8 @@ inline std::vector<unsigned char> encode_header(const JournalHeaderFields& h) {
        {&h.layout, &h.metric, &h.metric_settings, &h.similarity, &h.similarity_settings, &h.origin})
     w.text(*s);
   const auto total = static_cast<std::uint32_t>(out.size() + 4);
-  for (int i = 0; i < 4; ++i) out[12 + static_cast<std::size_t>(i)] = static_cast<unsigned char>(total >> (8 * i));
+  for (int i = 0; i < 4; ++i)
+    out[kHeaderLengthAt + static_cast<std::size_t>(i)] = static_cast<unsigned char>(total >> (8 * i));
   w.u32(crc32(out.data(), out.size()));
   return out;
 }
@@ -134,15 +138,16 @@ struct HeaderDecode {
 inline HeaderDecode decode_header(const unsigned char* p, std::size_t size) {
   HeaderDecode r;
   if (size < kHeaderFixedBytes) return r.error = "too short for a memory journal header", r;
-  if (std::memcmp(p, kJournalMagic, 8) != 0) return r.error = "not a feeler memory journal (bad magic)", r;
-  ByteReader in{p, size, 8};
+  if (std::memcmp(p, kJournalMagic, kHeaderVersionAt) != 0)
+    return r.error = "not a feeler memory journal (bad magic)", r;
+  ByteReader in{p, size, kHeaderVersionAt};
   r.version = in.u32();
   if (r.version != kJournalVersion) return r.error = "unsupported version", r;
   const std::uint32_t length = in.u32();
   if (length < kHeaderFixedBytes + 6 * 4 + 4 || length > kMaxHeaderBytes || length > size)
     return r.error = "header length " + std::to_string(length) + " is impossible or beyond the file", r;
   if (crc32(p, length - 4) != get_u32(p + length - 4)) return r.error = "header is damaged (CRC mismatch)", r;
-  ByteReader h{p, length - 4, 16};
+  ByteReader h{p, length - 4, kHeaderDimensionAt};
   JournalHeaderFields f;
   f.dimension = h.u32();
   for (std::string* s : {&f.layout, &f.metric, &f.metric_settings, &f.similarity, &f.similarity_settings, &f.origin})
