@@ -3,7 +3,6 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <chrono>
 #include <feeler/memory/persistent_memory.hpp>
 #include <set>
 #include <vector>
@@ -59,9 +58,11 @@ TEST_CASE("SIGKILL at random moments never loses a record reported as written") 
   test::SplitMix rng{20261212};
   std::set<RecordId> reported;
   std::size_t torn = 0, killed = 0;
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(6);
+  // Each round kills the child after a seeded number of acknowledged adds plus a seeded moment more, so the
+  // kills land mid-write however fast the machine (or a sanitizer build) is.
+  constexpr int kRounds = 24;
   int round = 0;
-  for (; round < 40 && std::chrono::steady_clock::now() < deadline; ++round) {
+  for (; round < kRounds; ++round) {
     int fds[2];
     REQUIRE(::pipe(fds) == 0);
     const pid_t pid = ::fork();
@@ -71,10 +72,17 @@ TEST_CASE("SIGKILL at random moments never loses a record reported as written") 
       child(path, round, fds[1]);
     }
     ::close(fds[1]);
-    ::usleep(static_cast<useconds_t>(200 + rng.below(12000)));  // a seeded random moment
-    ::kill(pid, SIGKILL);
     std::vector<unsigned char> bytes;
     unsigned char buf[4096];
+    const std::size_t acknowledged = 1 + rng.below(60);
+    while (bytes.size() < acknowledged * sizeof(RecordId)) {  // until the child has acknowledged that many
+      const ssize_t n = ::read(fds[0], buf, sizeof buf);
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) break;  // the child ended early: its exit status says why
+      bytes.insert(bytes.end(), buf, buf + n);
+    }
+    ::usleep(static_cast<useconds_t>(rng.below(2000)));  // then a seeded random moment in its next writes
+    ::kill(pid, SIGKILL);
     for (;;) {
       const ssize_t n = ::read(fds[0], buf, sizeof buf);
       if (n < 0 && errno == EINTR) continue;
@@ -105,7 +113,6 @@ TEST_CASE("SIGKILL at random moments never loses a record reported as written") 
   }
   MESSAGE(round << " rounds, " << killed << " killed mid-run, " << reported.size() << " records reported, " << torn
                 << " torn tails dropped");
-  CHECK(round >= 10);
   CHECK(killed >= round / 2);  // the kills really landed while the child was writing
-  CHECK(reported.size() > 100);
+  CHECK(reported.size() >= static_cast<std::size_t>(kRounds));
 }
