@@ -42,10 +42,9 @@ Described describe(const C& frame, const ReachAboveGround& region) {
 
 using Memory = feeler::PersistentMemory<>;  // the memory file is feeler's own journal
 
-/// Opens an existing memory journal (opening a missing path would create an empty one).
+/// Opens an existing memory journal read-only: deciding writes nothing, and works beside the robot writing it.
 Memory open_memory(const std::string& path) {
-  if (!std::filesystem::exists(path)) throw std::runtime_error("no memory file " + path);
-  return Memory::open(path, {.memory = {.layout = Histogram().layout()}});
+  return Memory::open_read_only(path, {.memory = {.layout = Histogram().layout()}});
 }
 
 /// No arguments: what a robot would have learnt by probing data set 1 (paper Fig. 6), with the

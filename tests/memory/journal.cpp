@@ -1,4 +1,8 @@
 #include <doctest/doctest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <limits>
 
 #include <feeler/memory/detail/crc32.hpp>
 #include <feeler/memory/journal_v1.hpp>
@@ -63,7 +67,7 @@ TEST_CASE("journal round trip: adds, relabels, removes, provenance") {
   {
     PM pm = PM::open(path, settings(0, FsyncPolicy::EveryRecord));
     CHECK(pm.size() == 0);
-    CHECK_FALSE(pm.load_report().torn_tail);
+    CHECK(pm.load_report().tail.kind == JournalTail::Kind::None);
     for (std::uint64_t i = 1; i <= 10; ++i)
       CHECK(pm.add(test::descriptor_for(i, kDim), label_for(i), 1.5 * i, i % 2 ? Source::Probe : Source::External).id ==
             i);
@@ -78,7 +82,7 @@ TEST_CASE("journal round trip: adds, relabels, removes, provenance") {
   CHECK(load.adds == 10);
   CHECK(load.relabels == 3);
   CHECK(load.removes == 1);
-  CHECK_FALSE(load.torn_tail);
+  CHECK(load.tail.kind == JournalTail::Kind::None);
   CHECK(pm.size() == 9);
   CHECK_FALSE(pm.memory().find(7));
   for (RecordId id : {1, 2, 3, 4, 5, 6, 8, 9, 10}) check_record(pm, id);
@@ -141,8 +145,8 @@ TEST_CASE("a 37-value descriptor with values in [-5, 200] survives write and reo
   other.version = "v3";
   KdPM::Settings s2 = s;
   s2.memory.layout = other;
-  CHECK_THROWS_WITH_AS(KdPM::open(path, s2), doctest::Contains("wide/v2[37]"), JournalError);
-  CHECK_THROWS_WITH_AS(KdPM::open(path, s2), doctest::Contains("wide/v3[37]"), JournalError);
+  CHECK_THROWS_WITH_AS(KdPM::open_read_only(path, s2), doctest::Contains("wide/v2[37]"), JournalError);
+  CHECK_THROWS_WITH_AS(KdPM::open_read_only(path, s2), doctest::Contains("wide/v3[37]"), JournalError);
 }
 
 TEST_CASE("a bounded persistent memory replays its evictions and trims when the capacity shrinks") {
@@ -171,44 +175,75 @@ TEST_CASE("a bounded persistent memory replays its evictions and trims when the 
   CHECK(pm.size() == 3);  // the trim was journalled
 }
 
-TEST_CASE("a torn final record is dropped, reported and cut off") {
+TEST_CASE("a torn or damaged final record is set aside, reported and cut off") {
   test::TempDir dir;
   const std::string path = make_journal(dir, 6);
   auto bytes = test::read_bytes(path);
   const std::size_t kHeader = header_bytes(bytes);
   REQUIRE(bytes.size() == kHeader + 6 * kAddFrame);
   const std::size_t last = kHeader + 5 * kAddFrame;
+  auto kind = JournalTail::Kind::Torn;
+  bool evidence = true;
 
   SUBCASE("short write") {
     bytes.resize(bytes.size() - 7);
-    test::write_bytes(path, bytes);
   }
   SUBCASE("only part of the length prefix") {
     bytes.resize(last + 3);
-    test::write_bytes(path, bytes);
   }
-  SUBCASE("complete length but the payload never reached the disk") {
+  SUBCASE("a complete final frame failing its CRC is damage, not a tear") {
     bytes[bytes.size() - 20] ^= 0x5A;
-    test::write_bytes(path, bytes);
+    kind = JournalTail::Kind::Damaged;
   }
-  SUBCASE("zero-filled tail after a power cut") {
+  SUBCASE("zero-filled tail after a power cut: nothing to keep") {
     bytes.resize(last);
     bytes.resize(last + 300, 0);
-    test::write_bytes(path, bytes);
+    evidence = false;
   }
+  test::write_bytes(path, bytes);
+  const std::vector<unsigned char> cut(bytes.begin() + static_cast<std::ptrdiff_t>(last), bytes.end());
   {
     PM pm = PM::open(path, settings());
-    CHECK(pm.load_report().torn_tail);
-    CHECK(pm.load_report().torn_offset == last);
+    const JournalTail& t = pm.load_report().tail;
+    CHECK(t.kind == kind);
+    CHECK(t.offset == last);
+    CHECK(t.bytes == cut.size());
+    if (kind == JournalTail::Kind::Damaged) {  // its fields still decode: the report says what was lost
+      CHECK(t.event == JournalEvent::Kind::Add);
+      CHECK(t.id == RecordId{6});
+    }
+    CHECK(t.quarantine_error.empty());
+    if (evidence) {
+      CHECK(t.quarantine_path == path + ".quarantine-" + std::to_string(last));
+      CHECK(test::read_bytes(t.quarantine_path) == cut);  // the evidence is kept, byte for byte
+    } else {
+      CHECK(t.quarantine_path.empty());
+    }
     CHECK(pm.size() == 5);
     for (RecordId id = 1; id <= 5; ++id) check_record(pm, id);
     CHECK(test::read_bytes(path).size() == last);  // cut, so appends stay readable
     CHECK(pm.add(test::descriptor_for(6, kDim), label_for(6), 0.0).id == 6);
   }
   PM pm = PM::open(path, settings());
-  CHECK_FALSE(pm.load_report().torn_tail);
+  CHECK(pm.load_report().tail.kind == JournalTail::Kind::None);
   CHECK(pm.size() == 6);
   check_record(pm, 6);
+}
+
+TEST_CASE("a flipped bit in a final Remove is reported as that removal, not silently dropped") {
+  test::TempDir dir;
+  const std::string path = make_journal(dir, 4);
+  { PM::open(path, settings()).remove(2, 9.0); }
+  auto bytes = test::read_bytes(path);
+  bytes[bytes.size() - 5] ^= 0x01;  // inside the Remove's payload
+  test::write_bytes(path, bytes);
+  const PM pm = PM::open(path, settings());
+  const JournalTail& t = pm.load_report().tail;
+  CHECK(t.kind == JournalTail::Kind::Damaged);
+  CHECK(t.event == JournalEvent::Kind::Remove);
+  CHECK(t.id == RecordId{2});
+  CHECK(pm.memory().find(2).has_value());  // the removal is lost, and the report says so
+  CHECK_FALSE(t.quarantine_path.empty());
 }
 
 TEST_CASE("damage before the end is an error naming the byte offset") {
@@ -298,7 +333,7 @@ TEST_CASE("a record that cannot be applied is an error at its offset") {
   const std::string path = dir.file("j");
   { PM::open(path, settings()); }  // a header as PersistentMemory writes it
   {
-    JournalWriter w(detail::File::open_existing(path), kDim, {});
+    JournalWriter w(detail::File<>::open_existing(path), test::read_bytes(path).size(), kDim, {});
     const auto d = test::descriptor_for(1, kDim);
     const EventTime t{0, 0, "local"};
     w.append(JournalEvent{.kind = JournalEvent::Kind::Add, .id = 1, .origin = "local", .time = t, .descriptor = d});
@@ -404,4 +439,91 @@ TEST_CASE("a format 1 journal is refused with a clear message and converted once
   JournalFormat wrong = format;
   wrong.dimension = 8;
   CHECK_THROWS_AS(migrate_journal_v1(m.original, wrong), JournalError);
+}
+
+TEST_CASE("one writer per journal: a second is refused naming the holder; read-only openings go beside it") {
+  test::TempDir dir;
+  const std::string path = make_journal(dir, 3);
+  PM writer = PM::open(path, settings());
+  // flock locks belong to an open file description, so a second open in this process conflicts as another
+  // process's would.
+  const std::string holder = "open for writing by another process (pid " + std::to_string(::getpid());
+  CHECK_THROWS_WITH_AS(PM::open(path, settings()), doctest::Contains(holder.c_str()), JournalError);
+  const std::size_t before = test::read_bytes(path).size();
+  PM reader = PM::open_read_only(path, settings());
+  CHECK(reader.size() == 3);
+  CHECK_FALSE(reader.write_failure().empty());
+  CHECK_THROWS_WITH_AS(reader.add(test::descriptor_for(9, kDim), Label::Traversable, 0.0),
+                       doctest::Contains("read-only"), JournalError);
+  CHECK_THROWS_AS(reader.compact(), JournalError);
+  CHECK(writer.add(test::descriptor_for(4, kDim), label_for(4), 4.0).id == 4);
+  writer.compact();  // the lock is on a side file, so it outlives the rename
+  CHECK_THROWS_AS(PM::open(path, settings()), JournalError);
+  CHECK(test::read_bytes(path).size() != before);
+  { PM moved = std::move(writer); }  // closing releases the lock
+  PM next = PM::open(path, settings());
+  CHECK(next.size() == 4);
+  CHECK_THROWS_WITH_AS(PM::open_read_only(dir.file("absent"), settings()), doctest::Contains("no memory journal"),
+                       JournalError);
+}
+
+TEST_CASE("a read-only opening leaves a torn tail as it found it") {
+  test::TempDir dir;
+  const std::string path = make_journal(dir, 3);
+  auto bytes = test::read_bytes(path);
+  bytes.resize(bytes.size() - 5);  // a writer in the middle of a frame
+  test::write_bytes(path, bytes);
+  const PM reader = PM::open_read_only(path, settings());
+  CHECK(reader.size() == 2);
+  CHECK(reader.load_report().tail.kind == JournalTail::Kind::Torn);
+  CHECK(test::read_bytes(path) == bytes);
+  CHECK_FALSE(detail::file_exists(path + ".quarantine-" + std::to_string(reader.load_report().tail.offset)));
+}
+
+TEST_CASE("bad input changes neither the memory nor the file") {
+  test::TempDir dir;
+  const std::string path = make_journal(dir, 2);
+  PM pm = PM::open(path, settings());
+  const auto before = test::read_bytes(path);
+  const auto d = test::descriptor_for(3, kDim);
+  CHECK_THROWS_AS(pm.add(d, static_cast<Label>(7), 0.0), InvalidArgument);
+  CHECK_THROWS_AS(pm.add(d, Label::Unknown, 0.0), InvalidArgument);
+  CHECK_THROWS_AS(pm.add(d, Label::Traversable, 0.0, static_cast<Source>(9)), InvalidArgument);
+  CHECK_THROWS_AS(pm.add(d, Label::Traversable, std::nan("")), InvalidArgument);
+  CHECK_THROWS_AS(pm.relabel(1, static_cast<Label>(200), 0.0), InvalidArgument);
+  CHECK_THROWS_AS(pm.relabel(1, Label::Traversable, 0.0, static_cast<Source>(9)), InvalidArgument);
+  CHECK_THROWS_AS(pm.remove(1, std::nan("")), InvalidArgument);
+  auto bad = d;
+  bad[0] = std::numeric_limits<float>::infinity();
+  CHECK_THROWS_AS(pm.add(bad, Label::Traversable, 0.0), InvalidArgument);
+  CHECK_THROWS_AS(pm.add(std::vector<float>(kDim - 1, 0.0f), Label::Traversable, 0.0), InvalidArgument);
+  CHECK(test::read_bytes(path) == before);
+  CHECK(pm.size() == 2);
+  CHECK(pm.add(d, Label::Traversable, 0.0).id == 3);
+}
+
+TEST_CASE("record ids never wrap: a stored id of 2^64-1 is refused, and an exhausted memory refuses adds") {
+  test::TempDir dir;
+  const std::string path = dir.file("j");
+  { PM::open(path, settings()); }
+  const auto d = test::descriptor_for(1, kDim);
+  const EventTime t{0, 0, "local"};
+  SUBCASE("an Add with the last id") {
+    {
+      JournalWriter w(detail::File<>::open_existing(path), test::read_bytes(path).size(), kDim, {});
+      w.append(JournalEvent{.kind = JournalEvent::Kind::Add, .id = kLastRecordId, .origin = "local", .time = t,
+                            .descriptor = d});
+    }
+    CHECK_THROWS_WITH_AS(PM::open(path, settings()), doctest::Contains("leaves no id for the next"), JournalError);
+  }
+  SUBCASE("ids reserved up to the last") {
+    {
+      JournalWriter w(detail::File<>::open_existing(path), test::read_bytes(path).size(), kDim, {});
+      w.append(JournalEvent{.kind = JournalEvent::Kind::ReserveIds, .id = kLastRecordId});
+    }
+    PM pm = PM::open(path, settings());
+    const auto before = test::read_bytes(path);
+    CHECK_THROWS_WITH_AS(pm.add(d, Label::Traversable, 0.0), doctest::Contains("exhausted"), InvalidArgument);
+    CHECK(test::read_bytes(path) == before);
+  }
 }

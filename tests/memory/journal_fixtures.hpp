@@ -14,10 +14,13 @@ namespace feeler::test {
 
 struct TempDir {
   std::string path;
-  TempDir() {
-    std::string tmpl = (std::filesystem::temp_directory_path() / "feeler_memory_XXXXXX").string();
+  TempDir() : TempDir(std::filesystem::temp_directory_path()) {}
+  explicit TempDir(const std::filesystem::path& base) {
+    std::string tmpl = (base / "feeler_memory_XXXXXX").string();
     path = mkdtemp(tmpl.data());
   }
+  /// In memory where the system has a tmpfs: for tests about the page cache (a killed process), not the disk.
+  static TempDir in_memory() { return std::filesystem::is_directory("/dev/shm") ? TempDir("/dev/shm") : TempDir(); }
   ~TempDir() {
     std::error_code ec;
     std::filesystem::remove_all(path, ec);

@@ -33,7 +33,11 @@ PM::Settings settings_for(int round) {
 [[noreturn]] void child(const std::string& path, int round, int out) {
   try {
     PM pm = PM::open(path, settings_for(round));
-    if (round % 5 == 4) pm.compact();
+    if (round % 5 == 4) {
+      pm.compact();
+      const RecordId compacted = 0;  // a marker, not an id: the parent counts kills that came before it
+      if (::write(out, &compacted, sizeof compacted) != sizeof compacted) _exit(4);
+    }
     for (std::size_t i = 0; i < kMaxAddsPerRound; ++i) {
       const RecordId id = pm.memory().next_id();
       pm.add(test::descriptor_for(id, kDim), label_for(id), static_cast<double>(id), Source::Probe);
@@ -53,14 +57,17 @@ PM::Settings settings_for(int round) {
 }  // namespace
 
 TEST_CASE("SIGKILL at random moments never loses a record reported as written") {
-  test::TempDir dir;
+  // A killed process loses nothing the kernel has, so the page cache is the medium under test: a tmpfs
+  // (where fsync costs nothing) serves as well as a disk, and 1,000 rounds stay quick.
+  const test::TempDir dir = test::TempDir::in_memory();
   const std::string path = dir.file("kill.journal");
   test::SplitMix rng{20261212};
   std::set<RecordId> reported;
-  std::size_t torn = 0, killed = 0;
-  // Each round kills the child after a seeded number of acknowledged adds plus a seeded moment more, so the
-  // kills land mid-write however fast the machine (or a sanitizer build) is.
-  constexpr int kRounds = 24;
+  std::size_t torn = 0, killed = 0, before_compacted = 0;
+  // Each round kills the child after a seeded number of acknowledged adds (0 too: during the open, or the
+  // compaction every fifth round makes first) plus a seeded moment more, so the kills land mid-write
+  // however fast the machine (or a sanitizer build) is.
+  constexpr int kRounds = 1000;
   int round = 0;
   for (; round < kRounds; ++round) {
     int fds[2];
@@ -74,14 +81,14 @@ TEST_CASE("SIGKILL at random moments never loses a record reported as written") 
     ::close(fds[1]);
     std::vector<unsigned char> bytes;
     unsigned char buf[4096];
-    const std::size_t acknowledged = 1 + rng.below(60);
+    const std::size_t acknowledged = rng.below(8);  // the compaction's marker counts as one
     while (bytes.size() < acknowledged * sizeof(RecordId)) {  // until the child has acknowledged that many
       const ssize_t n = ::read(fds[0], buf, sizeof buf);
       if (n < 0 && errno == EINTR) continue;
       if (n <= 0) break;  // the child ended early: its exit status says why
       bytes.insert(bytes.end(), buf, buf + n);
     }
-    ::usleep(static_cast<useconds_t>(rng.below(2000)));  // then a seeded random moment in its next writes
+    ::usleep(static_cast<useconds_t>(rng.below(1500)));  // then a seeded random moment in its next writes
     ::kill(pid, SIGKILL);
     for (;;) {
       const ssize_t n = ::read(fds[0], buf, sizeof buf);
@@ -95,15 +102,24 @@ TEST_CASE("SIGKILL at random moments never loses a record reported as written") 
     REQUIRE_MESSAGE((WIFSIGNALED(status) || (WIFEXITED(status) && WEXITSTATUS(status) == 0)),
                     "child failed in round " << round << " with status " << status);
     killed += WIFSIGNALED(status);
+    bool compacted = false;
+    std::vector<RecordId> fresh;
     for (std::size_t i = 0; i + sizeof(RecordId) <= bytes.size(); i += sizeof(RecordId)) {
       RecordId id;
       std::memcpy(&id, bytes.data() + i, sizeof id);
-      reported.insert(id);
+      if (id == 0)
+        compacted = true;
+      else
+        fresh.push_back(id);
     }
+    reported.insert(fresh.begin(), fresh.end());
+    before_compacted += round % 5 == 4 && !compacted && WIFSIGNALED(status);
 
+    // This round's records every round, all of them every 100 rounds (the journal keeps growing).
     const PM pm = PM::open(path, settings_for(1));
-    torn += pm.load_report().torn_tail;
-    for (RecordId id : reported) {
+    torn += pm.load_report().tail.kind != JournalTail::Kind::None;
+    const bool all = round % 100 == 99;
+    for (RecordId id : all ? std::vector<RecordId>(reported.begin(), reported.end()) : fresh) {
       const auto r = pm.memory().find(id);
       REQUIRE_MESSAGE(r.has_value(), "record " << id << " was reported written but is missing after round " << round);
       REQUIRE(r->descriptor == test::descriptor_for(id, kDim));
@@ -111,8 +127,10 @@ TEST_CASE("SIGKILL at random moments never loses a record reported as written") 
       REQUIRE(r->provenance.timestamp_s == static_cast<double>(id));
     }
   }
-  MESSAGE(round << " rounds, " << killed << " killed mid-run, " << reported.size() << " records reported, " << torn
-                << " torn tails dropped");
+  MESSAGE(round << " rounds, " << killed << " killed mid-run (" << before_compacted
+                << " before a compaction returned), " << reported.size() << " records reported, " << torn
+                << " torn tails set aside");
   CHECK(killed >= round / 2);  // the kills really landed while the child was writing
+  CHECK(before_compacted > 0);
   CHECK(reported.size() >= static_cast<std::size_t>(kRounds));
 }

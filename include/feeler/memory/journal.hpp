@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -16,6 +17,7 @@
 #include "feeler/core/label.hpp"
 #include "feeler/memory/detail/file.hpp"
 #include "feeler/memory/detail/journal_codec.hpp"
+#include "feeler/memory/file_system.hpp"
 #include "feeler/memory/journal_error.hpp"
 #include "feeler/memory/record.hpp"
 
@@ -73,15 +75,32 @@ struct JournalEvent {
   std::span<const float> descriptor{};  ///< Add only; valid during the visitor call
 };
 
+/// The end of a journal after its last valid frame, when something is there.
+struct JournalTail {
+  enum class Kind : unsigned char {
+    None,     ///< the file ends with a valid frame
+    Torn,     ///< an incomplete final frame, or a zero-filled tail: a write that never finished
+    Damaged,  ///< a complete final frame failing its CRC: corruption, not a tear
+  };
+  Kind kind = Kind::None;
+  std::uint64_t offset = 0;  ///< where it begins
+  std::uint64_t bytes = 0;   ///< how many bytes it holds
+  /// What the damaged frame was, where its fields decode (they are not trusted: its CRC failed).
+  std::optional<JournalEvent::Kind> event{};
+  std::optional<RecordId> id{};
+  /// Set by PersistentMemory::open when it cut the tail off: the side file now holding the bytes (empty for a
+  /// zero-filled tail, which holds nothing), or why they could not be saved (the file is then left uncut).
+  std::string quarantine_path{};
+  std::string quarantine_error{};
+};
+
 /// What loading found.
 struct JournalLoad {
   std::size_t frames = 0;  ///< valid frames replayed
   std::size_t adds = 0, relabels = 0, removes = 0;
   std::uint64_t header_bytes = 0;
   std::uint64_t valid_bytes = 0;  ///< end of the last valid frame
-  bool torn_tail = false;         ///< an incomplete final frame was found and dropped
-  std::uint64_t torn_offset = 0;  ///< where it began
-  std::uint64_t torn_bytes = 0;   ///< how many bytes were dropped
+  JournalTail tail{};             ///< what follows it, not replayed
   JournalFormat written;          ///< what the header says (settings texts included)
   EventTime latest{};             ///< the latest event time in the file
 };
@@ -134,14 +153,15 @@ inline void check_format(const JournalFormat& f) {
 }  // namespace detail
 
 /// Reads the journal at `path`, checks its header against `expected` and calls `visit` for every valid frame in
-/// order. A torn final frame (short, or complete but failing its CRC at the very end of the file, or a zero-filled
-/// tail) is reported in the result, not visited. Any other damage, and any exception `visit` throws, becomes a
-/// JournalError naming the byte offset. A format 1 journal is refused with a pointer to migrate_journal_v1. The
-/// file is not modified.
-inline JournalLoad scan_journal(const std::string& path, const JournalFormat& expected,
-                                const std::function<void(const JournalEvent&)>& visit) {
+/// order. What follows the last valid frame at the very end of the file (a torn frame, a zero-filled tail, or a
+/// complete final frame failing its CRC) is described in the result's `tail`, not visited. Any other damage, and
+/// any exception `visit` throws, becomes a JournalError naming the byte offset. A format 1 journal is refused
+/// with a pointer to migrate_journal_v1. The file is not modified.
+template <FileSystem FS = PosixFileSystem>
+JournalLoad scan_journal(const std::string& path, const JournalFormat& expected,
+                         const std::function<void(const JournalEvent&)>& visit, FS fs = {}) {
   using namespace detail;
-  const std::vector<unsigned char> bytes = File::open_read(path).read_all();
+  const std::vector<unsigned char> bytes = File<FS>::open_read(path, fs).read_all();
   const std::size_t size = bytes.size();
   const HeaderDecode h = decode_header(bytes.data(), size);
   if (!h.fields) {
@@ -174,42 +194,45 @@ inline JournalLoad scan_journal(const std::string& path, const JournalFormat& ex
   std::vector<float> descriptor(dim);
   std::size_t off = h.bytes;
   r.valid_bytes = off;
-  auto torn = [&](std::size_t at) {
-    r.torn_tail = true;
-    r.torn_offset = at;
-    r.torn_bytes = size - at;
+  auto ends = [&](JournalTail::Kind kind) {
+    r.tail.kind = kind;
+    r.tail.offset = off;
+    r.tail.bytes = size - off;
   };
+  const std::size_t max_len = kPayloadFixedBytes + 2 * kMaxOriginBytes + 4 * dim;
   while (off < size) {
     const std::size_t left = size - off;
     const unsigned char* frame = bytes.data() + off;
     if (left < 8) {
-      torn(off);
+      ends(JournalTail::Kind::Torn);
       break;
     }
     const std::uint32_t len = get_u32(frame);
     if (crc32(frame, 4) != get_u32(frame + 4)) {
       if (all_zero(frame, left)) {  // pre-allocated, never written: a power cut after the size grew
-        torn(off);
+        ends(JournalTail::Kind::Torn);
         break;
       }
       throw JournalError("memory journal frame length is damaged (CRC mismatch)", off);
     }
-    if (len < kPayloadFixedBytes || len > kPayloadFixedBytes + 2 * kMaxOriginBytes + 4 * dim)
+    if (len < kPayloadFixedBytes || len > max_len)
       throw JournalError("memory journal frame has an impossible length " + std::to_string(len), off);
     if (left < len + kFrameOverhead) {
-      torn(off);
+      ends(JournalTail::Kind::Torn);
       break;
     }
     const unsigned char* p = frame + 8;
-    if (crc32(p, len) != get_u32(p + len)) {
-      if (off + len + kFrameOverhead == size) {  // the final frame never fully reached the disk
-        torn(off);
-        break;
-      }
-      throw JournalError("memory journal record is damaged (CRC mismatch)", off);
-    }
     EventFields ef;
     const auto values_at = decode_fields(p, len, ef);
+    if (crc32(p, len) != get_u32(p + len)) {
+      if (off + len + kFrameOverhead != size) throw JournalError("memory journal record is damaged (CRC mismatch)", off);
+      ends(JournalTail::Kind::Damaged);  // complete but wrong: report what it seems to be, keep it as evidence
+      if (values_at && ef.kind >= 1 && ef.kind <= JournalEvent::kLastKind) {
+        r.tail.event = static_cast<JournalEvent::Kind>(ef.kind);
+        r.tail.id = ef.id;
+      }
+      break;
+    }
     if (!values_at) throw JournalError("memory journal record's fields run past its length", off);
     if (ef.kind < 1 || ef.kind > JournalEvent::kLastKind)
       throw JournalError("memory journal record has unknown type " + std::to_string(ef.kind), off);
@@ -252,24 +275,33 @@ inline JournalLoad scan_journal(const std::string& path, const JournalFormat& ex
   return r;
 }
 
-/// Appends frames to a journal file. Not thread-safe; one writer per file.
-class JournalWriter {
- public:
-  struct Settings {
-    FsyncPolicy fsync = FsyncPolicy::EveryRecord;  ///< not in the paper: durability first, as a lifelong memory needs
-    std::size_t fsync_every_n = 32;                ///< for FsyncPolicy::EveryN (not in the paper)
-    void validate() const {
-      FEELER_CHECK(fsync != FsyncPolicy::EveryN || fsync_every_n >= 1, "JournalWriter", "fsync_every_n must be >= 1");
-    }
-  };
+/// How a journal writer makes frames durable (not in the paper: durability first, as a lifelong memory needs).
+struct JournalWriterSettings {
+  FsyncPolicy fsync = FsyncPolicy::EveryRecord;
+  std::size_t fsync_every_n = 32;  ///< for FsyncPolicy::EveryN
+  void validate() const {
+    FEELER_CHECK(fsync != FsyncPolicy::EveryN || fsync_every_n >= 1, "JournalWriter", "fsync_every_n must be >= 1");
+  }
+};
 
-  JournalWriter(detail::File file, std::size_t dim, const Settings& s) : file_(std::move(file)), dim_(dim), s_(s) {
+/// Appends frames to a journal file. Not thread-safe; one writer per file (PersistentMemory holds the lock).
+/// A failed write is cut back off the file, so no later frame lands behind a partial one; when that is not
+/// possible, or a sync fails (Linux may drop the unwritten pages and report it once: a retry proves nothing),
+/// the writer is failed: it refuses every later append, and only a rewrite or a reopen goes on.
+template <FileSystem FS = PosixFileSystem>
+class BasicJournalWriter {
+ public:
+  using Settings = JournalWriterSettings;
+
+  /// `end` is where the file's last valid frame ends (its size).
+  BasicJournalWriter(detail::File<FS> file, std::uint64_t end, std::size_t dim, const Settings& s)
+      : file_(std::move(file)), end_(end), dim_(dim), s_(s) {
     s.validate();
   }
-  JournalWriter(JournalWriter&&) noexcept = default;
-  JournalWriter& operator=(JournalWriter&&) noexcept = default;
-  ~JournalWriter() {
-    if (file_.is_open() && pending_ > 0) {
+  BasicJournalWriter(BasicJournalWriter&&) noexcept = default;
+  BasicJournalWriter& operator=(BasicJournalWriter&&) noexcept = default;
+  ~BasicJournalWriter() {
+    if (file_.is_open() && pending_ > 0 && failure_.empty()) {
       try {
         file_.sync();
       } catch (...) {  // a destructor must not throw; sync() reports errors to callers who ask
@@ -277,60 +309,125 @@ class JournalWriter {
     }
   }
 
-  /// Writes the frame (one write call) and applies the fsync policy before returning.
-  void append(const JournalEvent& e) {
-    FEELER_ASSERT((e.kind == JournalEvent::Kind::Add) == (e.descriptor.size() == dim_));
-    const auto frame = detail::encode_frame(detail::fields_of(e), e.descriptor);
-    file_.write_all(frame.data(), frame.size());
-    ++pending_;
+  /// Writes the frames of one change in one write call and applies the fsync policy before returning. Throws
+  /// JournalError when they are not stored; the file then ends where it ended before, unless failed() says the
+  /// writer could not make sure of that.
+  void append(std::span<const JournalEvent> events) {
+    refuse_if_failed();
+    std::vector<unsigned char> buf;
+    for (const JournalEvent& e : events) {
+      FEELER_ASSERT((e.kind == JournalEvent::Kind::Add) == (e.descriptor.size() == dim_));
+      const auto frame = detail::encode_frame(detail::fields_of(e), e.descriptor);
+      buf.insert(buf.end(), frame.begin(), frame.end());
+    }
+    try {
+      file_.write_all(buf.data(), buf.size());
+    } catch (const JournalError& e) {
+      try {
+        file_.truncate(end_);
+      } catch (const JournalError& cut) {
+        fail(std::string(e.what()) + ", then " + cut.what());
+      }
+      throw;
+    }
+    end_ += buf.size();
+    pending_ += events.size();
     if (s_.fsync == FsyncPolicy::EveryRecord || (s_.fsync == FsyncPolicy::EveryN && pending_ >= s_.fsync_every_n))
       sync();
   }
-  /// Forces every written frame to stable storage now.
+  void append(const JournalEvent& e) { append(std::span<const JournalEvent>(&e, 1)); }
+
+  /// Forces every written frame to stable storage now; a failure makes the writer failed().
   void sync() {
-    file_.sync();
+    refuse_if_failed();
+    try {
+      file_.sync();
+    } catch (const JournalError& e) {
+      fail(e.what());
+      throw;
+    }
     pending_ = 0;
   }
+
+  /// Why the writer refuses appends (empty while it works).
+  const std::string& failure() const { return failure_; }
+  bool failed() const { return !failure_.empty(); }
+  /// Refuses appends from now on, for the owner's reasons (a rename not known to be durable, say).
+  void fail(std::string why) {
+    if (failure_.empty()) failure_ = std::move(why);
+  }
+  std::uint64_t end() const { return end_; }
+  /// The file was replaced (compaction, a rewrite): nothing written to it needs syncing any more.
+  void abandon() { pending_ = 0; }
+  /// Frames written since the last sync.
+  std::size_t pending() const { return pending_; }
+  bool is_open() const { return file_.is_open(); }
   const Settings& settings() const { return s_; }
 
   /// Creates a journal holding only the header, atomically (temp file, fsync, rename, directory fsync).
-  static void create(const std::string& path, const JournalFormat& format) { write_atomically(path, format, {}); }
+  static void create(const std::string& path, const JournalFormat& format, FS fs = {}) {
+    Replacement r = write_atomically(path, format, {}, fs);
+    if (!r.directory_error.empty()) throw JournalError(r.directory_error);
+  }
 
-  /// Replaces `path` atomically by a journal holding `events` (compaction): the old file stays intact until the
-  /// new one is complete and on disk.
-  static void write_atomically(const std::string& path, const JournalFormat& format,
-                               const std::vector<JournalEvent>& events) {
+  /// A journal file that replaced another, open for appending.
+  struct Replacement {
+    detail::File<FS> file;
+    std::uint64_t end = 0;
+    std::string directory_error{};  ///< the rename happened but the directory sync failed: it may not last
+  };
+  /// Replaces `path` atomically by a journal holding `events` (compaction, a rewrite after a failed sync): until
+  /// the rename nothing changes and a failure throws; after it the returned file is the new one, already open,
+  /// so a writer never follows the replaced (unlinked) file.
+  static Replacement write_atomically(const std::string& path, const JournalFormat& format,
+                                      std::span<const JournalEvent> events, FS fs = {}) {
     detail::check_format(format);
     const std::string tmp = path + ".tmp";
-    {
-      detail::File f = detail::File::create(tmp);
-      try {
-        std::vector<unsigned char> buf = detail::encode_header(detail::header_of(format));
-        for (const JournalEvent& e : events) {
-          const auto frame = detail::encode_frame(detail::fields_of(e), e.descriptor);
-          buf.insert(buf.end(), frame.begin(), frame.end());
-          if (buf.size() > (1u << 20)) {
-            f.write_all(buf.data(), buf.size());
-            buf.clear();
-          }
+    Replacement r{detail::File<FS>::create(tmp, fs)};
+    try {
+      std::vector<unsigned char> buf = detail::encode_header(detail::header_of(format));
+      for (const JournalEvent& e : events) {
+        const auto frame = detail::encode_frame(detail::fields_of(e), e.descriptor);
+        buf.insert(buf.end(), frame.begin(), frame.end());
+        if (buf.size() > (1u << 20)) {
+          r.file.write_all(buf.data(), buf.size());
+          r.end += buf.size();
+          buf.clear();
         }
-        f.write_all(buf.data(), buf.size());
-        f.sync();
-      } catch (...) {
-        f.close();
-        detail::remove_file(tmp);
-        throw;
       }
+      r.file.write_all(buf.data(), buf.size());
+      r.end += buf.size();
+      r.file.sync();
+      detail::rename_file(fs, tmp, path);
+      r.file.renamed(path);
+    } catch (...) {
+      r.file.close();
+      detail::remove_file(fs, tmp);
+      throw;
     }
-    detail::rename_file(tmp, path);
-    detail::sync_parent_dir(path);
+    try {
+      detail::sync_parent_dir(fs, path);
+    } catch (const JournalError& e) {
+      r.directory_error = e.what();
+    }
+    return r;
   }
 
  private:
-  detail::File file_;
+  void refuse_if_failed() const {
+    if (!failure_.empty())
+      throw JournalError("memory journal '" + file_.path() + "' refuses writes since an earlier failure (" + failure_ +
+                         "); reopen it");
+  }
+
+  detail::File<FS> file_;
+  std::uint64_t end_ = 0;
   std::size_t dim_;
   Settings s_;
   std::size_t pending_ = 0;
+  std::string failure_;
 };
+
+using JournalWriter = BasicJournalWriter<>;
 
 }  // namespace feeler

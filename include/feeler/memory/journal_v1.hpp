@@ -32,7 +32,7 @@ struct JournalMigration {
 inline JournalMigration migrate_journal_v1(const std::string& path, const JournalFormat& format) {
   using namespace detail;
   detail::check_format(format);
-  const std::vector<unsigned char> bytes = File::open_read(path).read_all();
+  const std::vector<unsigned char> bytes = File<>::open_read(path).read_all();
   // Format 1 header, 128 bytes: magic[8], u32 version, u32 dim, u32 layout code, u32 0, char metric[32],
   // char layout_tag[64], u32 crc32 of bytes [0, 120), u32 0.
   constexpr std::size_t header = 128, fixed = 24;
@@ -102,12 +102,14 @@ inline JournalMigration migrate_journal_v1(const std::string& path, const Journa
   if (file_exists(r.original))
     throw JournalError("'" + r.original + "' exists already: move it away before converting '" + path + "'");
   if (::link(path.c_str(), r.original.c_str()) != 0) {  // no hard links here: copy the bytes
-    File copy = File::create(r.original);
+    File<> copy = File<>::create(r.original);
     copy.write_all(bytes.data(), bytes.size());
     copy.sync();
   }
-  sync_parent_dir(r.original);
-  JournalWriter::write_atomically(path, format, events);
+  PosixFileSystem fs;
+  sync_parent_dir(fs, r.original);
+  const auto replaced = JournalWriter::write_atomically(path, format, events);
+  if (!replaced.directory_error.empty()) throw JournalError(replaced.directory_error);
   return r;
 }
 

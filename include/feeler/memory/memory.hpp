@@ -225,6 +225,7 @@ class Memory {
     detail::check_record_label(label, where);
     detail::check_source(source, where);
     FEELER_CHECK(!std::isnan(timestamp_s), where, "timestamp_s must not be NaN");
+    FEELER_CHECK(next_id_ < kLastRecordId, where, "record ids are exhausted");
   }
 
   void recall_skipping(const float* query, std::size_t k, std::size_t skip_slot, Recall& out) const {
@@ -403,11 +404,18 @@ namespace detail {
 struct MemoryAccess {
   template <class Mem>
   static void restore(Mem& m, const Provenance& p, std::span<const float> descriptor, Label label) {
+    FEELER_CHECK(p.id < kLastRecordId, "Memory", "record id " + std::to_string(p.id) + " leaves no id for the next");
     m.append(p, descriptor, label);
   }
   template <class Mem>
   static void reserve_ids(Mem& m, RecordId id) {
     m.next_id_ = std::max(m.next_id_, id);
+  }
+  /// The checks `add` makes before it changes anything.
+  template <class Mem>
+  static void check_new(const Mem& m, std::span<const float> d, Label label, double timestamp_s, Source source,
+                        const char* where) {
+    m.check_new(d, label, timestamp_s, source, where);
   }
   template <class Mem>
   static std::optional<RecordId> eviction_victim(const Mem& m, Label label) {

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <vector>
 
@@ -11,6 +12,8 @@ namespace feeler {
 
 /// Monotonic record identifier; never reused, kept across relabels, compaction and reloads.
 using RecordId = std::uint64_t;
+/// No record gets this id: the one after it would wrap to 0.
+inline constexpr RecordId kLastRecordId = std::numeric_limits<RecordId>::max();
 
 /// Where a label came from.
 enum class Source : unsigned char {
