@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "protocol.hpp"
+#include "serial_port.hpp"
 
 namespace feeler::serial {
 
@@ -215,8 +216,14 @@ class FirmwareSimulator {
 
   /// Waits `seconds` unless asked to stop; true when asked to stop.
   bool wait_s(double seconds) {
-    pollfd p{stop_pipe_[0], POLLIN, 0};
-    return ::poll(&p, 1, static_cast<int>(std::ceil(seconds * 1000))) > 0;
+    // Through the saturating deadline: a plain int cast of seconds * 1000 overflows for long delays.
+    const Clock::time_point deadline = deadline_after(Clock::now(), seconds);
+    for (;;) {
+      pollfd p{stop_pipe_[0], POLLIN, 0};
+      const int r = ::poll(&p, 1, poll_timeout_ms(Clock::now(), deadline));
+      if (r > 0) return true;
+      if ((r < 0 && errno != EINTR) || Clock::now() >= deadline) return false;
+    }
   }
 
   Settings s_;

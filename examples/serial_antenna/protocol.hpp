@@ -11,6 +11,7 @@
 #include <vector>
 
 #include <feeler/antenna/kinematics.hpp>
+#include <feeler/core/check.hpp>
 
 namespace feeler::serial {
 
@@ -19,6 +20,10 @@ inline constexpr int kProtocolVersion = 1;
 
 /// Longest line either side may send, '\n' included (both sides reject longer ones).
 inline constexpr std::size_t kMaxLineBytes = 128;
+
+/// Largest |value| a number field may carry. The fields are joint angles (rad) and extensions (m),
+/// so 1e6 is far beyond any antenna; it keeps "-1000000.000000" within the formatting buffer.
+inline constexpr double kMaxFieldMagnitude = 1e6;
 
 enum class ReplyKind { Reached, Blocked, Error, Version };
 
@@ -40,11 +45,16 @@ struct Command {
 
 namespace detail {
 
+/// Throws feeler::InvalidArgument for a non-finite value or one above kMaxFieldMagnitude: such a
+/// value would not fit the buffer, and a failed to_chars leaves it uninitialised (never send that).
 inline void append_number(std::string& out, double v) {
+  FEELER_CHECK(std::isfinite(v) && std::abs(v) <= kMaxFieldMagnitude, "serial protocol",
+               "a number field must be finite with |value| <= 1e6, got " + std::to_string(v));
   char buf[32];
   // Fixed 6 decimals: micro-radians and micrometres, far below the hardware's resolution.
   // to_chars, not printf: independent of the process locale (no decimal commas).
   const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, 6);
+  FEELER_CHECK(r.ec == std::errc{}, "serial protocol", "cannot format " + std::to_string(v));
   out.append(buf, r.ptr);
 }
 
@@ -71,6 +81,7 @@ inline std::optional<double> parse_number(std::string_view s) {
   double v = 0;
   const auto r = std::from_chars(s.data(), s.data() + s.size(), v, std::chars_format::fixed);
   if (s.empty() || r.ec != std::errc{} || r.ptr != s.data() + s.size() || !std::isfinite(v)) return std::nullopt;
+  if (std::abs(v) > kMaxFieldMagnitude) return std::nullopt;  // as the formatters: whatever parses formats back
   return v;
 }
 

@@ -23,6 +23,10 @@ struct VersionResult {
   std::string message;   ///< when !ok: what went wrong
 };
 
+/// Longest reply or move timeout the driver accepts: a day. Longer is a configuration mistake, not
+/// a wait a robot should make (the deadline arithmetic saturates anyway: deadline_after).
+inline constexpr double kMaxTimeoutS = 86400.0;
+
 class SerialAntenna {
  public:
   struct Settings {
@@ -106,8 +110,10 @@ class SerialAntenna {
     const char* where = "SerialAntenna::Settings";
     FEELER_CHECK(!s.device_path.empty(), where, "device_path is empty");
     FEELER_CHECK(baud_constant(s.baud) != B0, where, "baud is not a standard rate (9600 ... 921600)");
-    FEELER_CHECK(std::isfinite(s.reply_timeout_s) && s.reply_timeout_s > 0, where, "reply_timeout_s must be > 0");
-    FEELER_CHECK(std::isfinite(s.move_timeout_s) && s.move_timeout_s > 0, where, "move_timeout_s must be > 0");
+    FEELER_CHECK(s.reply_timeout_s > 0 && s.reply_timeout_s <= kMaxTimeoutS, where,
+                 "reply_timeout_s must be in (0, 86400] s (one day)");
+    FEELER_CHECK(s.move_timeout_s > 0 && s.move_timeout_s <= kMaxTimeoutS, where,
+                 "move_timeout_s must be in (0, 86400] s (one day)");
     FEELER_CHECK(s.max_line_bytes >= 16, where, "max_line_bytes must be >= 16");
     FEELER_CHECK(std::isfinite(s.blocked_tolerance_m) && s.blocked_tolerance_m >= 0, where,
                  "blocked_tolerance_m must be finite and >= 0");
@@ -144,8 +150,7 @@ class SerialAntenna {
     const std::string name = std::string(what) + ' ' + std::to_string(seq);
     if (!disconnected_.empty()) return "device disconnected earlier (" + disconnected_ + "); call reopen()";
     port_.discard_input();
-    const auto deadline =
-        Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_s));
+    const auto deadline = deadline_after(Clock::now(), timeout_s);
     if (auto error = port_.write_all(line, deadline); !error.empty()) {
       if (!port_.write_timed_out()) disconnected_ = error;
       return "cannot send " + name + ": " + error;

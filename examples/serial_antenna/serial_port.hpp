@@ -9,6 +9,7 @@
 #include <cerrno>
 #include <chrono>
 #include <cstring>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -17,6 +18,26 @@
 namespace feeler::serial {
 
 using Clock = std::chrono::steady_clock;
+
+/// now + seconds, saturated at Clock::time_point::max(): casting a duration<double> beyond the
+/// clock's range to Clock::duration is undefined (1e10 s overflows nanoseconds). NaN or <= 0: now.
+inline Clock::time_point deadline_after(Clock::time_point now, double seconds) {
+  if (!(seconds > 0)) return now;
+  const double left_s = std::chrono::duration<double>(Clock::time_point::max() - now).count();
+  if (seconds >= left_s - 1.0) return Clock::time_point::max();  // 1 s margin for the double's rounding
+  return now + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
+}
+
+/// poll()'s timeout for a wait from now until deadline: the milliseconds left, rounded up, clamped
+/// to [0, INT_MAX]. A longer wait is polled in INT_MAX chunks; a plain cast of 30 days (2.6e9 ms)
+/// would wrap negative, which poll() takes as "wait forever".
+inline int poll_timeout_ms(Clock::time_point now, Clock::time_point deadline) {
+  constexpr auto kMaxPoll = std::chrono::milliseconds(std::numeric_limits<int>::max());
+  if (now >= deadline) return 0;
+  const Clock::duration left = deadline - now;  // no overflow: both lie after the clock's epoch
+  if (left >= kMaxPoll) return std::numeric_limits<int>::max();
+  return static_cast<int>(std::chrono::ceil<std::chrono::milliseconds>(left).count());
+}
 
 /// termios speed constant for a baud rate in bits per second; B0 when the rate is not standard.
 inline speed_t baud_constant(int baud) {
@@ -193,10 +214,8 @@ class SerialPort {
   /// poll() for `events` until `deadline`: 1 ready, 0 timed out, -1 error or hang-up (errno set or 0).
   int wait(short events, Clock::time_point deadline) {
     for (;;) {
-      const auto now = Clock::now();
-      const auto left_ms = now >= deadline ? 0 : std::chrono::ceil<std::chrono::milliseconds>(deadline - now).count();
       pollfd p{fd_, events, 0};
-      const int r = ::poll(&p, 1, static_cast<int>(left_ms));
+      const int r = ::poll(&p, 1, poll_timeout_ms(Clock::now(), deadline));
       if (r < 0 && errno == EINTR) continue;
       if (r < 0) return -1;
       if (r == 0) {

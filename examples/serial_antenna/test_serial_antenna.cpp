@@ -3,6 +3,7 @@
 #define DOCTEST_CONFIG_IMPLEMENT
 #include <doctest/doctest.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -247,6 +248,73 @@ TEST_CASE("settings are validated, and a missing device is a clear error") {
   CHECK_THROWS_AS(SerialAntenna(S{.device_path = "/dev/null", .reply_timeout_s = 0}), feeler::InvalidArgument);
   CHECK_THROWS_WITH_AS(SerialAntenna(S{.device_path = "/nonexistent/ttyACM9"}),
                        doctest::Contains("/nonexistent/ttyACM9"), std::runtime_error);
+}
+
+TEST_CASE("number fields beyond 1e6 or not finite are refused, never sent as garbage") {
+  // to_chars cannot fit |v| above about 1e24 in the buffer; the line then carried uninitialised bytes.
+  const double inf = std::numeric_limits<double>::infinity(), nan = std::numeric_limits<double>::quiet_NaN();
+  for (double bad : {1e25, -1e25, 1e300, 1000000.000001, inf, -inf, nan}) {
+    CAPTURE(bad);
+    CHECK_THROWS_WITH_AS(format_move(1, {bad, 0, 0.5}), doctest::Contains("1e6"), feeler::InvalidArgument);
+    CHECK_THROWS_AS(format_move(1, {0, bad, 0.5}), feeler::InvalidArgument);
+    CHECK_THROWS_AS(format_move(1, {0, 0, bad}), feeler::InvalidArgument);
+    CHECK_THROWS_AS(
+        format_reply({.kind = ReplyKind::Blocked, .seq = 2, .blocked_at_extension_m = bad, .protocol = 0, .text = {}}),
+        feeler::InvalidArgument);
+  }
+  // At the bound: exact text, within the line limit, and it parses back.
+  const std::string line = format_move(3, {1e6, -1e6, 0.5});
+  CHECK(line == "MOVE 3 1000000.000000 -1000000.000000 0.500000\n");
+  CHECK(line.size() <= kMaxLineBytes);
+  const auto back = parse_command(line.substr(0, line.size() - 1));
+  REQUIRE(back);
+  CHECK(back->target.pan_rad == 1e6);
+  CHECK(back->target.tilt_rad == -1e6);
+  // The parsers hold to the same bound, so whatever parses formats back.
+  CHECK(parse_reply("BLOCKED 1 1000000.000000"));
+  CHECK(!parse_reply("BLOCKED 1 1000000.5"));
+  CHECK(!parse_command("MOVE 1 0 0 -1000000000000000000000000.0"));
+}
+
+TEST_CASE("timeouts: at most a day, and deadlines and poll() timeouts saturate") {
+  using S = SerialAntenna::Settings;
+  const char* path = "/nonexistent/ttyACM9";  // settings are validated before the port is opened
+  // 1e10 s overflowed the deadline's nanoseconds (undefined); 30 days wrapped poll()'s int to "forever".
+  for (double bad : {1e10, 30 * 86400.0, 86400.5, std::numeric_limits<double>::infinity()}) {
+    CAPTURE(bad);
+    CHECK_THROWS_WITH_AS(SerialAntenna(S{.device_path = path, .move_timeout_s = bad}),
+                         doctest::Contains("move_timeout_s must be in (0, 86400]"), feeler::InvalidArgument);
+    CHECK_THROWS_WITH_AS(SerialAntenna(S{.device_path = path, .reply_timeout_s = bad}),
+                         doctest::Contains("reply_timeout_s must be in (0, 86400]"), feeler::InvalidArgument);
+  }
+  // A day is accepted: the settings pass and the missing device is what fails.
+  CHECK_THROWS_AS(
+      SerialAntenna(S{.device_path = path, .reply_timeout_s = kMaxTimeoutS, .move_timeout_s = kMaxTimeoutS}),
+      std::runtime_error);
+
+  const Clock::time_point now = Clock::now(), max = Clock::time_point::max();
+  using std::chrono::milliseconds, std::chrono::seconds;
+  for (double huge : {1e10, 1e300, std::numeric_limits<double>::infinity()}) CHECK(deadline_after(now, huge) == max);
+  CHECK(deadline_after(now, std::numeric_limits<double>::quiet_NaN()) == now);
+  CHECK(deadline_after(now, -1) == now);
+  CHECK(deadline_after(now, 0.5) - now == milliseconds(500));
+  CHECK(deadline_after(now, 30 * 86400.0) - now == seconds(30 * 86400));
+
+  constexpr int kIntMax = std::numeric_limits<int>::max();
+  CHECK(poll_timeout_ms(now, now) == 0);
+  CHECK(poll_timeout_ms(now, now - seconds(1)) == 0);
+  CHECK(poll_timeout_ms(now, now + std::chrono::nanoseconds(1)) == 1);  // rounded up: never a busy 0
+  CHECK(poll_timeout_ms(now, now + milliseconds(1500)) == 1500);
+  CHECK(poll_timeout_ms(now, now + milliseconds(kIntMax - 1)) == kIntMax - 1);
+  CHECK(poll_timeout_ms(now, now + seconds(30 * 86400)) == kIntMax);  // 2.6e9 ms: clamped, not wrapped
+  CHECK(poll_timeout_ms(now, max) == kIntMax);
+
+  // A driver with day-long timeouts still moves at once when the device answers.
+  PtyPair pty = open_pty_pair();
+  FirmwareSimulator device(pty.master_fd, {});
+  SerialAntenna driver(
+      S{.device_path = pty.slave_path, .reply_timeout_s = kMaxTimeoutS, .move_timeout_s = kMaxTimeoutS});
+  CHECK(driver.move_to(kTarget).status == MoveStatus::Reached);
 }
 
 // Its own main: without pseudo-terminals (a chroot without /dev/pts) the tests cannot run at all,

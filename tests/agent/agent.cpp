@@ -266,6 +266,8 @@ TEST_CASE("settings are validated with the field's name") {
   AgentSettings s;
   s.reach_m = 0;
   CHECK_THROWS_WITH_AS(Agent<>{s}, doctest::Contains("reach_m"), InvalidArgument);
+  s.reach_m = 1e20f;  // finite, but its square is not: refused at construction, not at the first frame
+  CHECK_THROWS_WITH_AS(Agent<>{s}, doctest::Contains("reach_m^2"), InvalidArgument);
   s = {};
   s.skip_confidence = -1;
   CHECK_THROWS_WITH_AS(Agent<>{s}, doctest::Contains("skip_confidence"), InvalidArgument);

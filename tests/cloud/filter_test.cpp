@@ -2,6 +2,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <type_traits>
 #include <vector>
 
 #include <doctest/doctest.h>
@@ -190,6 +191,35 @@ TEST_CASE_TEMPLATE("region validation: bad spheres and boxes throw", S, float, d
   CHECK_THROWS_WITH_AS(feeler::crop(ref, feeler::Box<S>{.min = P3<S>(0, 2, 0), .max = P3<S>(1, 1, 1)}),
                        doctest::Contains("Box"), feeler::InvalidArgument);
   CHECK_THROWS_AS(feeler::crop(ref, feeler::Box<S>{.min = P3<S>(0, nan, 0)}), feeler::InvalidArgument);
+}
+
+TEST_CASE_TEMPLATE("a sphere whose squared radius overflows is refused: infinite points never pass a crop", M,
+                   FEELER_ALL_CLOUD_MODELS) {
+  using S = typename M::Scalar;
+  const S nan = std::numeric_limits<S>::quiet_NaN(), inf = std::numeric_limits<S>::infinity();
+  const S root_max = std::sqrt(std::numeric_limits<S>::max());  // about 1.8e19 for float
+  const Ref<S> ref = {P3<S>(inf, 0, 0), P3<S>(0, -inf, 0), P3<S>(0, 0, nan), P3<S>(1, 2, 3), P3<S>(inf, inf, inf),
+                      P3<S>(root_max / 4, 0, 0)};
+  const M model(ref);
+  // radius^2 = Inf would make d^2 = Inf <= r^2 true for the infinite points: refused.
+  for (S radius : {S(2) * root_max, std::is_same_v<S, float> ? S(1e20) : S(1e155), std::numeric_limits<S>::max()}) {
+    CAPTURE(radius);
+    const feeler::Sphere<S> huge{.radius_m = radius};
+    CHECK_THROWS_WITH_AS(feeler::crop(model.cloud(), huge), doctest::Contains("radius_m^2"), feeler::InvalidArgument);
+    CHECK_THROWS_AS(feeler::crop_indices(model.cloud(), huge), feeler::InvalidArgument);
+    const feeler::ReachAboveGround<S> reach{huge, feeler::GroundPlane<S>::level(S(0.3)), S(0.02)};
+    CHECK_THROWS_WITH_AS(feeler::crop(model.cloud(), reach), doctest::Contains("radius_m^2"), feeler::InvalidArgument);
+    feeler::VoxelGrid<S> voxels;
+    CHECK_THROWS_AS(voxels.downsample(model.cloud(), huge), feeler::InvalidArgument);
+  }
+  // Just below the bound the crop is defined: exactly the finite points are kept, the rest non-finite.
+  const feeler::Sphere<S> largest{.radius_m = root_max * S(0.99)};
+  const auto f = feeler::crop_indices(model.cloud(), largest);
+  CHECK(f.indices == std::vector<std::uint32_t>{3, 5});
+  CHECK(f.counts.non_finite == 4);
+  CHECK(f.counts.outside == 0);
+  const feeler::ReachAboveGround<S> reach{largest, feeler::GroundPlane<S>::level(S(1e9)), S(0)};
+  CHECK(feeler::crop_indices(model.cloud(), reach).indices == std::vector<std::uint32_t>{3, 5});
 }
 
 TEST_CASE_TEMPLATE("transform applies R p + t to the finite points, in input order", M, FEELER_ALL_CLOUD_MODELS) {

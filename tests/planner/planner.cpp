@@ -245,3 +245,35 @@ TEST_CASE("spacing 0 keeps every reachable point above the cutoff") {
   CHECK(plan.cut[0].index == 3);
   CHECK(plan.cut[0].reason == CutReason::Unreachable);
 }
+
+// Decided: points beyond kMaxPlannerCoordinateM are dropped, counted as outside; the rest plan as without them.
+TEST_CASE_TEMPLATE("two finite points 1e20 m apart: scores stay finite and the others' plan is unchanged", S, float,
+                   double) {
+  const Cloud<S> bush = test::random_bush<S>(600, 13);
+  Cloud<S> with_pair = bush;
+  with_pair.emplace_back(S(5e19), S(0.2), S(0.6));  // appended: the bush's indices stay the same
+  with_pair.emplace_back(S(-5e19), S(0.2), S(0.6));
+  const HapticPlanner<S> planner({.score_floor = S(0.3)});
+  const Plan<S> want = planner.plan(bush, S(0.1)), got = planner.plan(with_pair, S(0.1));
+  REQUIRE(want.targets.size() > 3);
+  CHECK(got.points.input == bush.size() + 2);
+  CHECK(got.points.outside == 2);
+  CHECK(got.points.kept == bush.size());
+  CHECK(got.centroid_A == want.centroid_A);
+  REQUIRE(got.targets.size() == want.targets.size());
+  for (std::size_t i = 0; i < want.targets.size(); ++i) {
+    CHECK(std::isfinite(got.targets[i].score));
+    CHECK(got.targets[i].index == want.targets[i].index);
+    CHECK(got.targets[i].position_A == want.targets[i].position_A);
+    CHECK(got.targets[i].score == want.targets[i].score);
+  }
+  REQUIRE(got.cut.size() == want.cut.size());
+  for (std::size_t i = 0; i < want.cut.size(); ++i) {
+    CHECK(std::isfinite(got.cut[i].score));
+    CHECK(got.cut[i].index == want.cut[i].index);
+    CHECK(got.cut[i].reason == want.cut[i].reason);
+  }
+  // score_points itself refuses such points rather than return NaN scores.
+  CHECK_THROWS_WITH_AS(score_points(Cloud<S>{{0, 0, 1}, {S(1e20), 0, 1}}, PlannerSettings<S>{}),
+                       doctest::Contains("1e6 m"), InvalidArgument);
+}

@@ -241,6 +241,8 @@ class Agent {
                  "max_novelty must be > 0 (infinity: never novel)");
     FEELER_CHECK(s.T_antenna_camera.matrix().allFinite(), where, "T_antenna_camera must be finite");
     FEELER_CHECK(std::isfinite(s.reach_m) && s.reach_m > 0, where, "reach_m must be finite and > 0");
+    // The crop compares squared distances with reach_m^2: an infinite one would keep infinite points.
+    FEELER_CHECK(std::isfinite(s.reach_m * s.reach_m), where, "reach_m^2 must be finite (reach_m <= about 1.8e19)");
     FEELER_CHECK(std::isfinite(s.ground_y_m) && std::isfinite(s.ground_clearance_m) && s.ground_clearance_m >= 0, where,
                  "ground_y_m must be finite and ground_clearance_m finite and >= 0");
     FEELER_CHECK(std::isfinite(s.leaf_size_m) && s.leaf_size_m > 0, where, "leaf_size_m must be finite and > 0");

@@ -25,7 +25,7 @@ struct Everywhere {
   detail::Mask4 contains(const detail::PointBlock&) const { return detail::Mask4(true); }
 };
 
-/// Closed ball: |p - center| <= radius_m.
+/// Closed ball: |p - center| <= radius_m. The crops refuse a radius whose square is not finite.
 template <class S>
 struct Sphere {
   Point3<S> center = Point3<S>::Zero();
@@ -90,6 +90,9 @@ template <class S>
 void validate_region(const Sphere<S>& s) {
   FEELER_CHECK(s.center.allFinite(), "Sphere", "center must be finite");
   FEELER_CHECK(std::isfinite(s.radius_m) && s.radius_m >= 0, "Sphere", "radius_m must be finite and >= 0");
+  // The tests compare squared distances with radius_m^2: were it Inf, an infinite point (d^2 = Inf) would be inside.
+  FEELER_CHECK(std::isfinite(s.radius_m * s.radius_m), "Sphere",
+               "radius_m^2 must be finite (radius_m <= sqrt of the scalar's max, about 1.8e19 for float)");
 }
 template <class S>
 void validate_region(const Box<S>& b) {

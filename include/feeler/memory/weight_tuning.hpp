@@ -23,10 +23,19 @@
 namespace feeler {
 
 struct WeightTuning {
+  /// Bounds of the search, so a setting can neither overflow the weights nor run for hours: each factor is one
+  /// candidate per block per round, and a factor multiplies a weight (above 1000 one block alone decides).
+  static constexpr std::size_t kMaxFactors = 100;
+  static constexpr float kMaxFactor = 1000.0f;
+  /// The pair table holds records * (records - 1) / 2 * blocks floats: at most 2^28 (1 GiB), else it is refused
+  /// rather than aborting on allocation.
+  static constexpr std::size_t kMaxPairValues = std::size_t{1} << 28;
+
   struct Settings {
     std::size_t k = 5;       ///< neighbours per recall
     std::size_t rounds = 4;  ///< passes over the blocks; the search stops earlier when a pass changes nothing
-    /// Each pass tries these multiples of one block's weight (a zero weight tries the mean weight instead).
+    /// Each pass tries these multiples of one block's weight (a zero weight tries the mean weight instead);
+    /// at most kMaxFactors of them, each in [0, kMaxFactor].
     std::vector<float> factors{0.0f, 0.25f, 0.5f, 2.0f, 4.0f};
     std::uint64_t seed = 1;  ///< the order in which each pass visits the blocks
     /// The search keeps one distance per block for every pair of records; larger memories are refused.
@@ -56,13 +65,23 @@ WeightTuning tune_weights(const MemoryT& memory, const WeightTuning::Settings& s
   const char* where = "tune_weights";
   FEELER_CHECK(s.k >= 1 && s.k <= kMaxNeighbors, where, "k must be in [1, 4096]");
   FEELER_CHECK(s.rounds >= 1 && s.rounds <= 100, where, "rounds must be in [1, 100]");
-  for (float f : s.factors) FEELER_CHECK(std::isfinite(f) && f >= 0, where, "factors must be finite and >= 0");
+  FEELER_CHECK(s.factors.size() <= WeightTuning::kMaxFactors, where,
+               "factors holds " + std::to_string(s.factors.size()) + " values, more than the 100 allowed");
+  for (float f : s.factors) {
+    FEELER_CHECK(std::isfinite(f) && f >= 0 && f <= WeightTuning::kMaxFactor, where,
+                 "factors must be finite and in [0, 1000], got " + std::to_string(f));
+  }
   const RecordStore& st = memory.store();
   FEELER_CHECK(st.size() <= s.max_records, where,
                "memory holds " + std::to_string(st.size()) + " records, more than max_records");
   const DescriptorLayout& layout = memory.layout();
   const std::size_t blocks = layout.blocks.size();
   const M& metric = memory.metric();
+  // In double: the product may not fit 64 bits for absurd sizes.
+  const double pair_values = double(st.size()) * (double(st.size()) - 1) / 2 * double(blocks);
+  FEELER_CHECK(pair_values <= double(WeightTuning::kMaxPairValues), where,
+               std::to_string(st.size()) + " records of " + std::to_string(blocks) +
+                   " blocks need a pair table above 2^28 values (1 GiB): tune on fewer records");
 
   std::vector<std::size_t> live;
   std::vector<std::uint64_t> group;

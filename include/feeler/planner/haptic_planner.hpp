@@ -37,7 +37,9 @@ class HapticPlanner {
   const AntennaKinematics& kinematics() const { return kinematics_; }
 
   /// Plan for an object given in the antenna frame A, with the memory's recall confidence c in
-  /// [0, 1] (0: probe everything above the floor). Non-finite points are dropped and counted.
+  /// [0, 1] (0: probe everything above the floor). Non-finite points, and finite ones with a
+  /// |coordinate| above kMaxPlannerCoordinateM (their arithmetic would overflow), are dropped and
+  /// counted (points.non_finite, points.outside): the plan of the others is as without them.
   /// Ties in score, x or distance go to the smaller input index.
   template <PointCloud C>
   requires std::same_as<scalar_t<C>, S> Plan<S> plan(const C& object_A, S confidence)
@@ -53,7 +55,9 @@ class HapticPlanner {
     std::vector<std::uint32_t> input_index;
     points.reserve(feeler::size(object_A));
     input_index.reserve(feeler::size(object_A));
-    out.points = detail::visit_inside(object_A, Everywhere{}, [&](std::size_t i, const Point3<S>& p) {
+    const Box<S> scored{Point3<S>::Constant(S(-kMaxPlannerCoordinateM)),
+                        Point3<S>::Constant(S(kMaxPlannerCoordinateM))};
+    out.points = detail::visit_inside(object_A, scored, [&](std::size_t i, const Point3<S>& p) {
       points.push_back(p);
       input_index.push_back(static_cast<std::uint32_t>(i));
     });

@@ -65,7 +65,9 @@ struct Plan {
   Point3<S> centroid_A = Point3<S>::Zero();
   S confidence = 0;     ///< the recall confidence c the plan was made for
   S cutoff = 0;         ///< max(score_floor, alpha * c)
-  FilterCounts points;  ///< input points: kept = finite (scored), non_finite = dropped
+  /// Input points: kept = scored, non_finite = dropped, outside = finite but beyond
+  /// kMaxPlannerCoordinateM, dropped.
+  FilterCounts points;
 
   bool empty() const { return targets.empty(); }
   std::size_t cut_count(CutReason r) const {

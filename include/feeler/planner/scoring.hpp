@@ -25,14 +25,18 @@ struct PointScores {
   std::uint32_t max_neighbors = 0;           ///< n_max
 };
 
-/// Scores `points` (in A, all finite; see crop/finite). Empty input gives empty scores.
+/// Scores `points` (in A, all finite with |coordinates| <= kMaxPlannerCoordinateM; see crop).
+/// Empty input gives empty scores.
 template <class S>
 PointScores<S> score_points(const Cloud<S>& points, const PlannerSettings<S>& s) {
   validate(s);
   PointScores<S> out;
   const std::size_t n = points.size();
   if (n == 0) return out;
-  for (const auto& p : points) FEELER_CHECK(p.allFinite(), "score_points", "points must be finite (filter them first)");
+  for (const auto& p : points) {
+    FEELER_CHECK(p.allFinite() && double(p.cwiseAbs().maxCoeff()) <= kMaxPlannerCoordinateM, "score_points",
+                 "points must be finite with |coordinates| <= 1e6 m (filter them first)");
+  }
 
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();  // double: exact for any realistic object
   for (const auto& p : points) sum += p.template cast<double>();

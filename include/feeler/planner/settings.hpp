@@ -9,6 +9,10 @@
 
 namespace feeler {
 
+/// The largest |coordinate| (m) the planner scores. Beyond it squared distances overflow float
+/// (two points 1e20 m apart made every score NaN); no object an antenna touches is 1000 km away.
+inline constexpr double kMaxPlannerCoordinateM = 1e6;
+
 /// Score of an object point p (paper II.E): C = a C_h + b C_d + g C_rho, each parcel in [0, 1]:
 ///   C_h   = 1 - h / h_max, h = max(0, joint_height_m - y_A) the height above the ground and
 ///           h_max its maximum over the object (C_h = 1 everywhere when h_max = 0): the linear
