@@ -8,7 +8,7 @@ feeler_project_target(feeler_doctest_main)
 
 file(GLOB _feeler_test_dirs LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(_dir IN LISTS _feeler_test_dirs)
-  if(IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${_dir} AND NOT _dir STREQUAL "compile_fail")
+  if(IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${_dir} AND NOT _dir MATCHES "^(compile_fail|fuzz)$")
     file(GLOB _sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${_dir}/*.cpp)
     if(_sources)
       feeler_add_doctest(test_${_dir} ${_sources})

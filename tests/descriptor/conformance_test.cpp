@@ -71,6 +71,14 @@ TEST_CASE_TEMPLATE("a descriptor meets the Descriptor contract", D, LineHistogra
     check_values(d, blob(500, 1.0, 1));
     check_values(d, blob(300, 25.0, 2));  // a LiDAR's far object
   }
+  SUBCASE("absurd coordinates still give values a memory takes (|v| <= 1e15)") {  // found by tests/fuzz/cloud
+    Cloud<double> c = blob(200, 1.0, 4);
+    c.emplace_back(0.0, -0.1, 2e18);
+    c.emplace_back(-1e30, 0.0, 1.0);
+    c.emplace_back(0.1, -3e20, 0.9);
+    check_values(d, c);
+    for (float v : describe(d, c)) CHECK(std::abs(v) <= 1e15f);
+  }
   SUBCASE("different objects give different values") {
     CHECK(describe(d, blob(500, 1.0, 1)) != describe(d, Cloud<double>{{0.0, -0.2, 1.0}}));
   }

@@ -73,7 +73,8 @@ TEST_CASE("descriptor equals the reference built from the paper's definitions") 
   std::uint64_t seed = 1;
   for (Shape shape : kShapes)
     for (std::size_t n : kSizes)
-      for (auto [columns, lines] : {std::pair<std::size_t, std::size_t>{16, 14}, {5, 3}, {1, 1}, {33, 2}}) {
+      for (const auto& grid : {std::pair<std::size_t, std::size_t>{16, 14}, {5, 3}, {1, 1}, {33, 2}}) {
+        const std::size_t columns = grid.first, lines = grid.second;  // not a structured binding: CAPTURE is a lambda
         const auto pts = object_cloud(seed++, n, shape);
         const DynamicLineHistogram<> h({.columns = columns, .lines = lines});
         const auto r = h.compute(pts);

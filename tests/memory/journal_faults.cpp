@@ -418,11 +418,16 @@ TEST_CASE("power loss: whatever follows the last successful sync may vanish, not
       }
       const PM back = PM::open(path, plain(s));
       const Model got = loaded(back);
-      for (const auto& [id, syncs] : acked_at) {
-        const bool durable = fs.f->journal_syncs > syncs;  // a sync completed after the add began
+      // Pairs, not structured bindings: clang 14 cannot capture those in CHECK_MESSAGE's lambda.
+      for (const auto& acked : acked_at) {
+        const RecordId id = acked.first;
+        const bool durable = fs.f->journal_syncs > acked.second;  // a sync completed after the add began
         if (durable) CHECK_MESSAGE(got.count(id) == 1, "record " << id << " was synced but is gone");
       }
-      for (const auto& [id, l] : got) CHECK_MESSAGE(acked_at.count(id) == 1, "record " << id << " never acknowledged");
+      for (const auto& record : got) {
+        const RecordId id = record.first;
+        CHECK_MESSAGE(acked_at.count(id) == 1, "record " << id << " never acknowledged");
+      }
     }
   }
   MESSAGE(rounds << " power cuts, " << cut_bytes << " unsynced bytes dropped");

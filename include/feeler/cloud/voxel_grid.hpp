@@ -155,12 +155,6 @@ class VoxelGrid {
   template <class C, class R>
   [[gnu::noinline]] std::size_t add_inside(const C& cloud, const R& region, std::size_t at, unsigned m,
                                            detail::RegionScan<R, S>& scan, std::size_t& out_of_range) {
-    // Inside a sphere well within the key range every key exists: skip the per-block check.
-    bool bounded = false;
-    if constexpr (requires { scan.reach(); }) {
-      const Sphere<S>& reach = scan.reach();
-      bounded = (reach.center.cwiseAbs().maxCoeff() + reach.radius_m) * inverse_leaf_ < S(1 << 30);
-    }
     // Locals, not members or the caller's: they stay in registers across the rare miss call.
     // Its own scan too, merged into the caller's at the end.
     detail::RegionScan<R, S> local(region);
@@ -170,7 +164,7 @@ class VoxelGrid {
     const std::size_t stride = cloud_traits_t<C>::stride_bytes(cloud);
     const float inverse_leaf = inverse_leaf_;
     auto add_block = [&](std::size_t i0, const detail::PointBlock& b, unsigned m) FEELER_ALWAYS_INLINE {
-      const detail::BlockKeys keys(b, inverse_leaf, bounded);
+      const detail::BlockKeys keys(b, inverse_leaf);
       if (m & ~keys.valid) local_out_of_range += static_cast<std::size_t>(std::popcount(m & ~keys.valid));
       m &= keys.valid;
       const typename Recent::BlockLookup lookup(recent, keys);

@@ -55,14 +55,17 @@ struct BlockKeys {
   std::int32_t x[4], y[4], z[4];
   unsigned valid = 0;
 
-  /// in_range: the caller knows every lane's key is in range (a bounded region): no check.
-  FEELER_ALWAYS_INLINE BlockKeys(const PointBlock& b, float inverse_leaf, bool in_range = false) {
-    const Float4 vx = b.x * inverse_leaf, vy = b.y * inverse_leaf, vz = b.z * inverse_leaf;
-    if (in_range) {
-      valid = 0xF;
-    } else {
-      const Float4 limit = 2147483520.0f;
-      valid = bits(simd::stdx::abs(vx) < limit && simd::stdx::abs(vy) < limit && simd::stdx::abs(vz) < limit);
+  FEELER_ALWAYS_INLINE BlockKeys(const PointBlock& b, float inverse_leaf) {
+    Float4 vx = b.x * inverse_leaf, vy = b.y * inverse_leaf, vz = b.z * inverse_leaf;
+    const Float4 limit = 2147483520.0f;
+    const auto ok = simd::stdx::abs(vx) < limit && simd::stdx::abs(vy) < limit && simd::stdx::abs(vz) < limit;
+    valid = bits(ok);
+    // Converting NaN or a value beyond int32 is undefined (lanes outside a region bring any value): such
+    // lanes, whose keys are never used, become 0 first.
+    if (valid != 0xF) {
+      simd::stdx::where(!ok, vx) = 0.0f;
+      simd::stdx::where(!ok, vy) = 0.0f;
+      simd::stdx::where(!ok, vz) = 0.0f;
     }
     tx = simd::stdx::static_simd_cast<Int4>(vx), ty = simd::stdx::static_simd_cast<Int4>(vy),
     tz = simd::stdx::static_simd_cast<Int4>(vz);
@@ -74,8 +77,7 @@ struct BlockKeys {
   VoxelKey key(int j) const { return {x[j], y[j], z[j]}; }
 
  private:
-  // t: v toward zero; one less where that rounded up. Added as unsigned: a lane whose key does
-  // not exist (NaN, beyond 2^31: t is INT32_MIN there) wraps instead of overflowing.
+  // t: v toward zero; one less where that rounded up. Added as unsigned, so no lane can overflow.
   FEELER_ALWAYS_INLINE static Int4 floor_to_int(const Float4& v, const Int4& t) {
     using simd::UInt4, simd::stdx::static_simd_cast;
     const Int4 minus_one = simd::minus_one_where(v < static_simd_cast<Float4>(t));

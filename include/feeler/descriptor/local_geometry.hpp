@@ -68,7 +68,7 @@ class LocalGeometry {
   /// The descriptor and what went into it.
   struct Result {
     std::vector<float> values;
-    std::size_t points = 0;            ///< finite input points
+    std::size_t points = 0;            ///< finite input points within kMaxCoordinateM
     std::vector<std::size_t> queries;  ///< per radius: neighbourhoods described (voxel centroids)
     std::vector<std::size_t> sparse;   ///< per radius: of those, too sparse to describe
   };
@@ -110,6 +110,10 @@ class LocalGeometry {
     std::copy(r.values.begin(), r.values.end(), out.begin());
   }
 
+  /// Points with a coordinate beyond this are dropped like non-finite ones: no sensor sees them, and their
+  /// extents and squares would give values no memory takes (above 1e15).
+  static constexpr double kMaxCoordinateM = 1e6;
+
   /// No finite point: all zeros. Points in the levelled ground frame (Descriptor concept).
   template <PointCloud C>
   Result compute(const C& cloud) const {
@@ -119,7 +123,8 @@ class LocalGeometry {
     points.reserve(feeler::size(cloud));
     for (std::size_t i = 0; i < feeler::size(cloud); ++i) {
       const auto p = feeler::point(cloud, i);
-      if (detail::finite3(p)) points.push_back(Point3<float>(p.template cast<float>()));
+      if (detail::finite3(p) && p.cwiseAbs().maxCoeff() <= kMaxCoordinateM)
+        points.push_back(Point3<float>(p.template cast<float>()));
     }
     r.points = points.size();
     window(points);
