@@ -237,7 +237,7 @@ TEST_CASE("every file-system call of a scripted run can fail: acknowledged chang
       const auto s = settings(policy, 6);
       std::size_t total = 0;
       {
-        test::TempDir dir;
+        const test::TempDir dir = test::TempDir::in_memory();
         FaultyFs clean;
         const ScriptResult r = run_script(dir.file("j"), s, clean);
         REQUIRE_FALSE(r.failed_once);
@@ -247,7 +247,7 @@ TEST_CASE("every file-system call of a scripted run can fail: acknowledged chang
       REQUIRE(total > 25);
       std::size_t failures_seen = 0;
       for (std::size_t at = 1; at <= total; ++at) {
-        test::TempDir dir;
+        const test::TempDir dir = test::TempDir::in_memory();  // the faults are injected: no disk needed
         const std::string path = dir.file("j");
         FaultyFs fs;
         fs.f->fail_at = at;
@@ -391,7 +391,7 @@ TEST_CASE("power loss: whatever follows the last successful sync may vanish, not
   std::size_t rounds = 0, cut_bytes = 0;
   for (const FsyncPolicy policy : {FsyncPolicy::EveryRecord, FsyncPolicy::EveryN, FsyncPolicy::Never}) {
     for (int round = 0; round < 120; ++round, ++rounds) {
-      test::TempDir dir;
+      const test::TempDir dir = test::TempDir::in_memory();  // the power cut is modelled: no disk needed
       const std::string path = dir.file("j");
       FaultyFs fs;
       const auto s = settings(policy);
