@@ -127,6 +127,10 @@ FaultyPM::Settings settings(FsyncPolicy policy, std::size_t capacity = 0) {
 }
 PM::Settings plain(const FaultyPM::Settings& s) { return {s.memory, s.journal, s.origin}; }
 
+FaultyPM open_faulty(const std::string& path, const FaultyPM::Settings& s, const FaultyFs& fs) {
+  return FaultyPM::open(path, s, ScaledL1(s.memory.layout), {}, fs);
+}
+
 Label label_for(std::uint64_t id) { return id % 3 == 0 ? Label::NotTraversable : Label::Traversable; }
 
 // What the caller was told: the live records and their labels (descriptors follow from the ids).
@@ -144,7 +148,7 @@ ScriptResult run_script(const std::string& path, const FaultyPM::Settings& s, Fa
   ScriptResult r;
   std::optional<FaultyPM> pm;
   try {
-    pm.emplace(FaultyPM::open(path, s, ScaledL1(s.memory.layout), {}, fs));
+    pm.emplace(open_faulty(path, s, fs));
   } catch (const JournalError&) {
     r.failed_once = true;
     return r;
@@ -288,7 +292,7 @@ TEST_CASE("a failed fdatasync is not retried: the journal is rewritten and the s
   const std::string path = dir.file("j");
   FaultyFs fs;
   const auto s = settings(FsyncPolicy::EveryRecord);
-  auto pm = FaultyPM::open(path, s, ScaledL1(s.memory.layout), {}, fs);
+  auto pm = open_faulty(path, s, fs);
   pm.add(test::descriptor_for(1, kDim), label_for(1), 1.0);
   fs.f->fail_at = fs.f->counted + 2;  // the add's write, then its fdatasync
   const std::string error = journal_error_of([&] { pm.add(test::descriptor_for(2, kDim), label_for(2), 2.0); });
@@ -307,7 +311,7 @@ TEST_CASE("a full disk leaves no partial frame behind: later records stay loadab
   const std::string path = dir.file("j");
   FaultyFs fs;
   const auto s = settings(FsyncPolicy::Never);
-  auto pm = FaultyPM::open(path, s, ScaledL1(s.memory.layout), {}, fs);
+  auto pm = open_faulty(path, s, fs);
   pm.add(test::descriptor_for(1, kDim), label_for(1), 1.0);
   const auto before = test::read_bytes(path);
   fs.f->fail_at = fs.f->counted + 1;  // the write: half of it lands, then ENOSPC
@@ -331,14 +335,14 @@ TEST_CASE("compaction failing after its rename: the writer follows the new file 
     test::TempDir dir;
     const std::string path = dir.file("j");
     FaultyFs fs;
-    auto pm = FaultyPM::open(path, s, ScaledL1(s.memory.layout), {}, fs);
+    auto pm = open_faulty(path, s, fs);
     for (RecordId id = 1; id <= 5; ++id) pm.add(test::descriptor_for(id, kDim), label_for(id), 1.0 * id);
     pm.remove(3, 9.0);
     // Find the first call of that kind inside compact() by a dry run on a copy of the counters.
     FaultyFs probe;
     {
       test::TempDir d2;
-      auto twin = FaultyPM::open(d2.file("j"), s, ScaledL1(s.memory.layout), {}, probe);
+      auto twin = open_faulty(d2.file("j"), s, probe);
       const std::size_t from = probe.f->calls;
       twin.compact();
       std::size_t k = from;
@@ -375,7 +379,7 @@ TEST_CASE("a tail that cannot be set aside stays in place and writes are refused
   FaultyFs fs;
   fs.f->only = "create";
   fs.f->fail_at = 2;  // the lock file, then the side file
-  auto pm = FaultyPM::open(path, s, ScaledL1(s.memory.layout), {}, fs);
+  auto pm = open_faulty(path, s, fs);
   CHECK(pm.size() == 2);
   CHECK(pm.load_report().tail.kind == JournalTail::Kind::Torn);
   CHECK(pm.load_report().tail.quarantine_path.empty());
@@ -397,7 +401,7 @@ TEST_CASE("power loss: whatever follows the last successful sync may vanish, not
       const auto s = settings(policy);
       std::map<RecordId, std::size_t> acked_at;  // id -> successful syncs when its add began
       {
-        auto pm = FaultyPM::open(path, s, ScaledL1(s.memory.layout), {}, fs);
+        auto pm = open_faulty(path, s, fs);
         const std::size_t n = 3 + g.below(20);
         for (std::size_t i = 0; i < n; ++i) {
           const RecordId id = pm.memory().next_id();
@@ -488,7 +492,7 @@ TEST_CASE("when neither the cut nor the rewrite works, writes stop until the mem
   const std::string path = dir.file("j");
   FaultyFs fs;
   const auto s = settings(FsyncPolicy::EveryRecord);
-  auto pm = FaultyPM::open(path, s, ScaledL1(s.memory.layout), {}, fs);
+  auto pm = open_faulty(path, s, fs);
   for (RecordId id = 1; id <= 3; ++id) pm.add(test::descriptor_for(id, kDim), label_for(id), 1.0 * id);
   fs.f->fail_at = fs.f->counted + 2;  // the add's fdatasync and everything after it (the rewrite too)
   fs.f->persistent = true;
