@@ -151,6 +151,16 @@ TEST_CASE("bad PCD files are errors naming the file and where") {
   error("FIELDS x y z\nSIZE 4 4\nTYPE F F F\nWIDTH 1\nDATA ascii\n1 2 3\n");                 // SIZE short
   error("FIELDS x y z\nSIZE 4 4 2\nTYPE F F F\nWIDTH 1\nDATA ascii\n1 2 3\n");               // a 2-byte z
   error(kHeader + "DATA lzma\n");
+  // A header claiming 65 million points over a few bytes of data is refused, and before anything that size is
+  // allocated: the fuzzer's finding (7.8 GB for a 200-byte file) is in its corpus, where the allocation limit
+  // catches it; here, the errors.
+  const std::string huge = "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 4\nHEIGHT 16254363\n";
+  CHECK(error(huge + "DATA binary\n" + std::string(24, '\xff')).offset().has_value());
+  CHECK(error(huge + "DATA binary_compressed\n" + raw(std::uint32_t(4)) + raw(std::uint32_t(4 * 16254363 * 12)) +
+              "\x1f\x01\x02\x03")
+            .offset()
+            .has_value());
+  CHECK(std::string(error(huge + "DATA ascii\n1 2 3\n").what()).find("ends after 1 of") != std::string::npos);
   CHECK_THROWS_AS(io::read_pcd("/nonexistent/file.pcd"), io::ReadError);
 }
 

@@ -133,12 +133,14 @@ inline PcdData read_pcd(const std::string& path) {
   }
   if (xyz[0] < 0 || xyz[1] < 0 || xyz[2] < 0) throw ReadError(path, "the file has no x, y and z fields");
 
-  PcdData out{width, height, Cloud<float>(points)};
+  // The header alone never sizes an allocation: each branch first checks that the data can hold `points`.
+  PcdData out{width, height, {}};
   const unsigned char* raw = bytes.data() + pos;
   const std::size_t raw_size = bytes.size() - pos;
   if (data == "ascii") {
     std::size_t at = pos, i = 0;
     std::vector<float> row(columns);
+    out.points.reserve(std::min(points, raw_size / (columns + 1) + 1));  // a point is >= one byte per number + '\n'
     while (i < points) {
       if (at >= bytes.size())
         throw ReadError(path, "the file ends after " + std::to_string(i) + " of " + std::to_string(points) + " points",
@@ -159,9 +161,10 @@ inline PcdData read_pcd(const std::string& path) {
         row[k] = static_cast<float>(v);
         c = end;
       }
-      out.points[i++] = {row[fields[static_cast<std::size_t>(xyz[0])].offset],
-                         row[fields[static_cast<std::size_t>(xyz[1])].offset],
-                         row[fields[static_cast<std::size_t>(xyz[2])].offset]};
+      out.points.emplace_back(row[fields[static_cast<std::size_t>(xyz[0])].offset],
+                              row[fields[static_cast<std::size_t>(xyz[1])].offset],
+                              row[fields[static_cast<std::size_t>(xyz[2])].offset]);
+      ++i;
     }
   } else if (data == "binary") {  // interleaved points
     if (points > raw_size / point_bytes)
@@ -169,6 +172,7 @@ inline PcdData read_pcd(const std::string& path) {
           path,
           "binary data holds " + std::to_string(raw_size / point_bytes) + " of " + std::to_string(points) + " points",
           std::nullopt, bytes.size());
+    out.points.resize(points);
     for (std::size_t i = 0; i < points; ++i) {
       const unsigned char* p = raw + i * point_bytes;
       for (int a = 0; a < 3; ++a) {
@@ -181,7 +185,9 @@ inline PcdData read_pcd(const std::string& path) {
     std::uint32_t compressed, size;
     std::memcpy(&compressed, raw, 4);
     std::memcpy(&size, raw + 4, 4);
-    if (compressed > raw_size - 8 || size != points * point_bytes)
+    constexpr std::uint64_t kLzfMaxExpansion = 88;  // a 3-byte back reference copies at most 264 bytes
+    if (compressed > raw_size - 8 || size != points * point_bytes ||
+        size > std::uint64_t{compressed} * kLzfMaxExpansion)
       throw ReadError(path,
                       "the compressed data's sizes (" + std::to_string(compressed) + ", " + std::to_string(size) +
                           ") do not fit the file or the header",
@@ -189,6 +195,7 @@ inline PcdData read_pcd(const std::string& path) {
     std::vector<unsigned char> soa;
     if (const auto error = detail::lzf_decompress(raw + 8, compressed, size, soa))
       throw ReadError(path, *error, std::nullopt, pos + 8);
+    out.points.resize(points);
     for (int a = 0; a < 3; ++a) {
       const PcdField& f = fields[static_cast<std::size_t>(xyz[a])];
       const unsigned char* column = soa.data() + points * f.offset;  // a field's array starts after the earlier ones
