@@ -25,8 +25,9 @@ const feeler::Sphere<float> reach{.center = {0, 0, 0}, .radius_m = 1.0f};
 Cloud<float> tip_points(feeler::SplitMix64& rng, const Eigen::Vector3d& c, double r, std::size_t n) {
   Cloud<float> out;
   while (out.size() < n) {
-    Eigen::Vector3d u(rng.normal(), rng.normal(), rng.normal());
-    u.normalize();
+    // Every draw into a local (here and below): the order of a call's arguments is unspecified.
+    const double uz = rng.normal(), uy = rng.normal(), ux = rng.normal();
+    const Eigen::Vector3d u = Eigen::Vector3d(ux, uy, uz).normalized();
     const Eigen::Vector3d p = c + r * u;
     if (u.dot(p) >= 0) continue;
     const double sigma = 0.0012 + 0.0019 * (p.z() - 0.4) * (p.z() - 0.4);
@@ -127,9 +128,10 @@ const Cloud<float>& tip_cloud() {
   static const Cloud<float> c = [] {
     feeler::SplitMix64 rng{5};
     Cloud<float> out = tip_points(rng, kTip, 0.02, 700);
-    for (int i = 0; i < 300; ++i)
-      out.push_back((kTip + 0.1 * Eigen::Vector3d(2 * rng.uniform() - 1, 2 * rng.uniform() - 1, 2 * rng.uniform() - 1))
-                        .cast<float>());
+    for (int i = 0; i < 300; ++i) {
+      const double z = 2 * rng.uniform() - 1, y = 2 * rng.uniform() - 1, x = 2 * rng.uniform() - 1;
+      out.push_back((kTip + 0.1 * Eigen::Vector3d(x, y, z)).cast<float>());
+    }
     for (std::size_t i = out.size(); i > 1; --i) std::swap(out[i - 1], out[rng.next() % i]);
     return out;
   }();
@@ -186,9 +188,11 @@ const Pairs& pairs_50() {
         Eigen::Translation3d(0.08, 0.1, 0.05) * Eigen::AngleAxisd(0.05, Eigen::Vector3d(1, 2, 3).normalized());
     Pairs out;
     for (int i = 0; i < 50; ++i) {
-      const Eigen::Vector3d a(rng.uniform() - 0.5, 0.4 * rng.uniform() - 0.2, 0.5 + 0.5 * rng.uniform());
+      const double az = 0.5 + 0.5 * rng.uniform(), ay = 0.4 * rng.uniform() - 0.2, ax = rng.uniform() - 0.5;
+      const Eigen::Vector3d a(ax, ay, az);
       out.antenna.push_back(a);
-      out.camera.push_back(truth.inverse() * a + 3e-4 * Eigen::Vector3d(rng.normal(), rng.normal(), rng.normal()));
+      const double nz = rng.normal(), ny = rng.normal(), nx = rng.normal();
+      out.camera.push_back(truth.inverse() * a + 3e-4 * Eigen::Vector3d(nx, ny, nz));
     }
     for (int i : {5, 17, 33}) out.camera[i] += Eigen::Vector3d(0.05, -0.04, 0.03);  // three bad tips
     return out;

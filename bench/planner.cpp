@@ -35,7 +35,8 @@ feeler::Cloud<float> bush_volume(std::size_t n) {
   feeler::Cloud<float> out;
   for (std::size_t i = 0; i < n; ++i) {
     const double h = 0.4 * g.uniform() * std::sqrt(g.uniform());
-    out.emplace_back(float(-0.25 + 0.5 * g.uniform()), float(0.3 - h), float(0.5 + 0.3 * g.uniform()));
+    const double z = 0.5 + 0.3 * g.uniform(), x = -0.25 + 0.5 * g.uniform();  // locals: argument order is unspecified
+    out.emplace_back(float(x), float(0.3 - h), float(z));
   }
   return out;
 }

@@ -39,13 +39,17 @@ function(feeler_add_compile_fail_tests)
     if(_name MATCHES "^ok_")
       set(_expect compiles)
     else()
-      # A first line "// expect: <text>" names the text the diagnostic must contain (default: PointCloud).
-      file(STRINGS ${_case} _first LIMIT_COUNT 1)
-      if(_first MATCHES "^// expect: (.+)$")
-        set(_expect "fails:${CMAKE_MATCH_1}")
-      else()
-        set(_expect "fails:PointCloud")
-      endif()
+      # A first line "// expect: <text>" names the text gcc's diagnostic must contain (default: PointCloud); a
+      # line "// expect-clang: <text>" after it, clang's, where the two compilers word it differently.
+      file(STRINGS ${_case} _head LIMIT_COUNT 2)
+      set(_expect "fails:PointCloud")
+      foreach(_line IN LISTS _head)
+        if(_line MATCHES "^// expect: (.+)$")
+          set(_expect "fails:${CMAKE_MATCH_1}")
+        elseif(_line MATCHES "^// expect-clang: (.+)$" AND CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+          set(_expect "fails:${CMAKE_MATCH_1}")
+        endif()
+      endforeach()
     endif()
     add_test(NAME compile_fail.${_name}
       COMMAND ${CMAKE_COMMAND}

@@ -30,13 +30,15 @@ CloudXyz sphere_in_clutter(std::uint64_t seed, const Eigen::Vector3d& center, do
   feeler::SplitMix64 rng{seed};
   CloudXyz cloud;
   for (int i = 0; i < on_sphere; ++i) {
-    Eigen::Vector3d d(rng.normal(), rng.normal(), rng.normal());
+    // Every draw into a local (here and below): the order of a call's arguments is unspecified.
+    const double dz = rng.normal(), dy = rng.normal(), dx = rng.normal();
+    const Eigen::Vector3d d(dx, dy, dz);
     const Eigen::Vector3d p = center + (radius_m + 0.001 * rng.normal()) * d.normalized();
     cloud.push_back(pcl::PointXYZ(float(p.x()), float(p.y()), float(p.z())));
   }
   for (int i = 0; i < clutter; ++i) {
-    const Eigen::Vector3d p =
-        center + Eigen::Vector3d(rng.uniform(-0.2, 0.2), rng.uniform(-0.2, 0.2), rng.uniform(-0.2, 0.2));
+    const double z = rng.uniform(-0.2, 0.2), y = rng.uniform(-0.2, 0.2), x = rng.uniform(-0.2, 0.2);
+    const Eigen::Vector3d p = center + Eigen::Vector3d(x, y, z);
     cloud.push_back(pcl::PointXYZ(float(p.x()), float(p.y()), float(p.z())));
   }
   return cloud;
@@ -101,14 +103,16 @@ TEST_CASE_TEMPLATE("rigid fit equals TransformationEstimationSVD on the same pai
     CAPTURE(seed);
     feeler::SplitMix64 rng{seed};
     Eigen::Isometry3d truth = Eigen::Isometry3d::Identity();
-    truth.linear() =
-        Eigen::AngleAxisd(rng.uniform(-1, 1), Eigen::Vector3d(rng.normal(), rng.normal(), rng.normal()).normalized())
-            .toRotationMatrix();
-    truth.translation() = Eigen::Vector3d(rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3), rng.uniform(0, 0.5));
+    const double az = rng.normal(), ay = rng.normal(), ax = rng.normal(), angle = rng.uniform(-1, 1);
+    truth.linear() = Eigen::AngleAxisd(angle, Eigen::Vector3d(ax, ay, az).normalized()).toRotationMatrix();
+    const double tz = rng.uniform(0, 0.5), ty = rng.uniform(-0.3, 0.3), tx = rng.uniform(-0.3, 0.3);
+    truth.translation() = Eigen::Vector3d(tx, ty, tz);
     CloudXyz src, dst;
     for (int i = 0; i < 40; ++i) {
-      const Eigen::Vector3d a(rng.uniform(-0.4, 0.4), rng.uniform(-0.3, 0.3), rng.uniform(0.4, 1.0));
-      const Eigen::Vector3d b = truth * a + 0.002 * Eigen::Vector3d(rng.normal(), rng.normal(), rng.normal());
+      const double az = rng.uniform(0.4, 1.0), ay = rng.uniform(-0.3, 0.3), ax = rng.uniform(-0.4, 0.4);
+      const Eigen::Vector3d a(ax, ay, az);
+      const double nz = rng.normal(), ny = rng.normal(), nx = rng.normal();
+      const Eigen::Vector3d b = truth * a + 0.002 * Eigen::Vector3d(nx, ny, nz);
       src.push_back(pcl::PointXYZ(float(a.x()), float(a.y()), float(a.z())));
       dst.push_back(pcl::PointXYZ(float(b.x()), float(b.y()), float(b.z())));
     }

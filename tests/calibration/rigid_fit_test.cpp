@@ -7,6 +7,7 @@
 
 #include "calibration/synthetic_scene.hpp"
 #include "feeler/calibration/rigid_fit.hpp"
+#include "support/draws.hpp"
 
 using feeler::Cloud;
 using feeler::RigidFitStatus;
@@ -16,17 +17,15 @@ using feeler::test::Rng;
 namespace {
 
 Eigen::Isometry3d random_transform(Rng& rng) {
-  Eigen::Quaterniond q(rng.normal(), rng.normal(), rng.normal(), rng.normal());
-  q.normalize();
   Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
-  t.linear() = q.toRotationMatrix();
-  t.translation() = Eigen::Vector3d(rng.uniform(-2, 2), rng.uniform(-2, 2), rng.uniform(-2, 2));
+  t.linear() = feeler::test::random_quaternion(rng).toRotationMatrix();
+  t.translation() = feeler::test::uniform3(rng, -2, 2);
   return t;
 }
 
 Cloud<double> random_points(Rng& rng, std::size_t n) {
   Cloud<double> p;
-  for (std::size_t i = 0; i < n; ++i) p.emplace_back(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
+  for (std::size_t i = 0; i < n; ++i) p.push_back(feeler::test::uniform3(rng, -1, 1));
   return p;
 }
 
@@ -98,7 +97,7 @@ TEST_CASE("rigid fit refuses degenerate pair sets") {
   }
   SUBCASE("planar: refused by default, accepted with planar_ratio = 0") {
     Cloud<double> plane;
-    for (int i = 0; i < 10; ++i) plane.emplace_back(rng.uniform(-1, 1), rng.uniform(-1, 1), 0.001 * rng.uniform());
+    for (int i = 0; i < 10; ++i) plane.push_back(feeler::test::uniform3(rng, {-1, -1, 0}, {1, 1, 0.001}));
     const auto refused = fit(plane);
     CHECK(refused.status == RigidFitStatus::Planar);
     CHECK(refused.spread_m[2] < 0.05 * refused.spread_m[0]);
@@ -123,7 +122,7 @@ TEST_CASE("rigid fit with outlier rejection drops bad pairs and refits on the re
   Cloud<double> dst = apply<double>(truth, src);
   for (std::size_t i : {3u, 7u, 19u, 20u, 28u}) dst[i] += Eigen::Vector3d(0.2, -0.1, 0.15) * (1 + rng.uniform());
   // Small noise on the others, so the refit is a real least-squares problem.
-  for (auto& p : dst) p += 1e-4 * Eigen::Vector3d(rng.normal(), rng.normal(), rng.normal());
+  for (auto& p : dst) p += 1e-4 * feeler::test::normal3(rng);
 
   const auto plain = RigidFitter<double>().fit(src, dst);
   REQUIRE(plain.ok());

@@ -8,6 +8,7 @@
 #include "calibration/synthetic_scene.hpp"
 #include "feeler/calibration/ransac.hpp"
 #include "feeler/calibration/sphere_model.hpp"
+#include "support/draws.hpp"
 
 using feeler::Cloud;
 using feeler::Point3;
@@ -32,8 +33,7 @@ Cloud<S> noisy_sphere(const Eigen::Vector3d& c, double r, std::size_t surface, s
     out.push_back((p * (1 + feeler::test::kinect_sigma_m(z) * rng.normal() / z)).cast<S>());
   }
   for (std::size_t i = 0; i < outliers; ++i)
-    out.push_back((c + Eigen::Vector3d(rng.uniform(-0.15, 0.15), rng.uniform(-0.15, 0.15), rng.uniform(-0.15, 0.15)))
-                      .template cast<S>());
+    out.push_back((c + feeler::test::uniform3(rng, -0.15, 0.15)).template cast<S>());
   for (std::size_t i = out.size(); i > 1; --i) std::swap(out[i - 1], out[rng.next() % i]);
   return out;
 }
@@ -88,8 +88,7 @@ TEST_CASE("sphere RANSAC refuses when there is no sphere") {
     // (With radii up to 25 cm a sphere inside the cube would hold ~10% of the clutter by chance.)
     Cloud<float> clutter;
     for (int i = 0; i < 1000; ++i)
-      clutter.push_back(Point3<float>(float(rng.uniform(-0.15, 0.15)), float(rng.uniform(-0.15, 0.15)),
-                                      float(rng.uniform(0.7, 1.0))));
+      clutter.push_back(feeler::test::uniform3(rng, {-0.15, -0.15, 0.7}, {0.15, 0.15, 1.0}).cast<float>());
     const auto r = feeler::find_sphere(clutter, {.radius_min_m = 0.005f, .radius_max_m = 0.05f}, Ransac{}, 1);
     CHECK(r.status == RansacStatus::NoConsensus);
     CHECK_FALSE(r.model.has_value());
@@ -97,9 +96,10 @@ TEST_CASE("sphere RANSAC refuses when there is no sphere") {
   }
   SUBCASE("a noisy plane, tip-sized radius limits") {
     Cloud<float> plane;
-    for (int i = 0; i < 1000; ++i)
-      plane.push_back(Point3<float>(float(rng.uniform(-0.3, 0.3)), float(rng.uniform(-0.3, 0.3)),
-                                    float(1.0 + 0.0017 * rng.normal())));
+    for (int i = 0; i < 1000; ++i) {
+      const double z = 1.0 + 0.0017 * rng.normal(), y = rng.uniform(-0.3, 0.3), x = rng.uniform(-0.3, 0.3);
+      plane.push_back(Point3<float>(float(x), float(y), float(z)));
+    }
     const auto r = feeler::find_sphere(plane, {.radius_min_m = 0.005f, .radius_max_m = 0.1f}, Ransac{}, 1);
     CHECK(r.status == RansacStatus::NoConsensus);
   }

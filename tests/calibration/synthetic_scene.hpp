@@ -17,13 +17,13 @@
 #include "feeler/antenna/driver.hpp"
 #include "feeler/antenna/kinematics.hpp"
 #include "feeler/cloud/traits.hpp"
+#include "support/draws.hpp"
 
 namespace feeler::test {
 
 using Rng = feeler::SplitMix64;  // seeded, portable (core/random.hpp)
 inline Eigen::Vector3d unit_vector(Rng& rng) {
-  Eigen::Vector3d v(rng.normal(), rng.normal(), rng.normal());
-  return v.normalized();
+  return normal3(rng).normalized();
 }
 
 /// Kinect axial noise (Khoshelham and Elberink 2012 style): sigma_z = 0.0012 + 0.0019 (z - 0.4)^2.

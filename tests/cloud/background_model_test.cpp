@@ -11,6 +11,7 @@
 #include "calibration/synthetic_scene.hpp"
 #include "feeler/cloud/background_model.hpp"
 #include "feeler/cloud/strided_view.hpp"
+#include "support/draws.hpp"
 
 using feeler::BackgroundModel;
 using feeler::Cloud;
@@ -55,10 +56,10 @@ Cloud<float> reference_foreground(const Cloud<float>& bg, const Cloud<float>& fr
 Cloud<float> clustered(Rng& rng, std::size_t clusters, std::size_t per_cluster) {
   Cloud<float> out;
   for (std::size_t c = 0; c < clusters; ++c) {
-    const Eigen::Vector3d centre(rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3), rng.uniform(0.2, 1.7));
+    const Eigen::Vector3d centre = feeler::test::uniform3(rng, {-0.3, -0.3, 0.2}, {0.3, 0.3, 1.7});
     const std::size_t n = 1 + rng.next() % per_cluster;
     for (std::size_t i = 0; i < n; ++i)
-      out.push_back((centre + 0.015 * Eigen::Vector3d(rng.normal(), rng.normal(), rng.normal())).cast<float>());
+      out.push_back((centre + 0.015 * feeler::test::normal3(rng)).cast<float>());
   }
   out.push_back(Point3<float>::Constant(std::nanf("")));
   out.push_back(Point3<float>(0, 0, -1));

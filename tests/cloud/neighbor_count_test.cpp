@@ -7,6 +7,7 @@
 
 #include "feeler/cloud.hpp"
 #include "support/cloud_fixtures.hpp"
+#include "support/draws.hpp"
 
 namespace {
 
@@ -115,10 +116,8 @@ TEST_CASE_TEMPLATE("neighbour counts on empty, single, all-NaN, Inf, duplicate a
     Ref<S> ref;
     feeler::test::Rng rng{53};
     for (int c = 0; c < 10; ++c) {
-      const Eigen::Vector3d centre(rng.uniform(-far, far), rng.uniform(-far, far), rng.uniform(-far, far));
-      for (int k = 0; k < 40; ++k)
-        ref.push_back(
-            (centre + 0.03 * Eigen::Vector3d(rng.uniform(), rng.uniform(), rng.uniform())).template cast<S>());
+      const Eigen::Vector3d centre = feeler::test::uniform3(rng, -far, far);
+      for (int k = 0; k < 40; ++k) ref.push_back((centre + 0.03 * feeler::test::uniform3(rng)).template cast<S>());
     }
     const M model(ref);
     check_against_reference(ref, feeler::radius_neighbor_counts(model.cloud(), r), r);

@@ -14,9 +14,13 @@ namespace {
 void check(const Cloud<float>& pts, float r, SplitMix64& g, float spread) {
   const RadiusGrid<float> grid(pts, r);
   for (int q = 0; q < 200; ++q) {
-    const Point3<float> c = q % 2 && !pts.empty()
-                                ? pts[g.below(pts.size())]
-                                : Point3<float>(spread * g.uniformf(), spread * g.uniformf(), spread * g.uniformf());
+    Point3<float> c;
+    if (q % 2 && !pts.empty()) {
+      c = pts[g.below(pts.size())];
+    } else {  // drawn into locals: the order of a call's arguments is unspecified
+      const float z = g.uniformf(), y = g.uniformf(), x = g.uniformf();
+      c = spread * Point3<float>(x, y, z);
+    }
     std::vector<std::uint32_t> got, want;
     grid.for_each_within(c, [&](std::uint32_t j, float d2) {
       got.push_back(j);

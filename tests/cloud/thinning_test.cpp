@@ -8,6 +8,7 @@
 
 #include "feeler/cloud.hpp"
 #include "support/cloud_fixtures.hpp"
+#include "support/draws.hpp"
 
 namespace {
 
@@ -141,10 +142,9 @@ TEST_CASE_TEMPLATE("radius_thin on empty, single, all-NaN, Inf, duplicate and hu
     Ref<S> ref;
     feeler::test::Rng rng{43};
     for (int c = 0; c < 20; ++c) {
-      const Eigen::Vector3d centre(rng.uniform(-far, far), rng.uniform(-far, far), rng.uniform(-far, far));
+      const Eigen::Vector3d centre = feeler::test::uniform3(rng, -far, far);
       for (int k = 0; k < 30; ++k)
-        ref.push_back((centre + 3.0 * double(rr) * Eigen::Vector3d(rng.uniform(), rng.uniform(), rng.uniform()))
-                          .template cast<S>());
+        ref.push_back((centre + 3.0 * double(rr) * feeler::test::uniform3(rng)).template cast<S>());
     }
     const M model(ref);
     check_against_reference(ref, feeler::radius_thin(model.cloud(), rr), rr);

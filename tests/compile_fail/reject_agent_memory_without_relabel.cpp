@@ -1,4 +1,5 @@
 // expect: AgentMemory && [with MemoryT = AppendOnly]
+// expect-clang: 'AppendOnly' does not satisfy 'AgentMemory'
 // The agent relabels the record of an object it got stuck in (paper II.G): a memory without relabel is refused.
 #include "slots.hpp"
 struct AppendOnly {

@@ -1,4 +1,5 @@
 // expect: DepthSource && [with D = DepthImage]
+// expect-clang: 'DepthImage' does not satisfy 'DepthSource'
 // The calibrator reads point clouds from the camera (DepthSource): a source returning a raw depth image is
 // refused.
 #include <feeler/calibration/calibrator.hpp>

@@ -1,4 +1,5 @@
 // expect: Descriptor && [with D = Unlaid]
+// expect-clang: 'Unlaid' does not satisfy 'Descriptor'
 // A descriptor must state its layout (dimension and blocks): without it no memory can hold its values.
 #include "slots.hpp"
 struct Unlaid {

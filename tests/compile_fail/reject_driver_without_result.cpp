@@ -1,4 +1,5 @@
 // expect: AntennaDriver && [with D = Fire]
+// expect-clang: 'Fire' does not satisfy 'AntennaDriver'
 // A driver must say how a move ended (Reached, Blocked or Fault: the haptic cue): one that returns nothing is
 // refused.
 #include <feeler/antenna/executor.hpp>

@@ -1,4 +1,5 @@
 // expect: ProbeExecutor && [with Executor = Driverless
+// expect-clang: 'ProbeExecutor<Driverless, slots::StillDriver>' evaluated to false
 // An executor runs a plan on the driver the caller passes to assess(): one that takes no driver is refused.
 #include "slots.hpp"
 struct Driverless {

@@ -1,4 +1,5 @@
 // expect: TraversalGate && [with Gate = Forgetful]
+// expect-clang: 'Forgetful' does not satisfy 'TraversalGate'
 // The agent reports how far the gist moved from the gate's reference: a gate without reference() is refused.
 #include "slots.hpp"
 struct Forgetful {

@@ -1,4 +1,5 @@
 // expect: Metric && [with M = Unnamed]
+// expect-clang: 'Unnamed' does not satisfy 'Metric'
 // A metric's name goes into the journal header (a memory file says how its distances were taken): a metric
 // without one is refused.
 #include <feeler/memory/memory.hpp>

@@ -1,4 +1,5 @@
 // expect: JointPlan && [with P = Waypoints]
+// expect-clang: 'Waypoints' does not satisfy 'JointPlan'
 // The executor moves the antenna to joint targets: a plan of Cartesian points without joints is refused.
 #include <feeler/antenna/executor.hpp>
 #include <optional>

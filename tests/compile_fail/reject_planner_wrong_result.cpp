@@ -1,4 +1,5 @@
 // expect: ProbePlanner && [with Planner = PointsOnly]
+// expect-clang: 'PointsOnly' does not satisfy 'ProbePlanner'
 // A planner must return a Plan<float> the executor can run: a list of points is refused.
 #include "slots.hpp"
 struct PointsOnly {

@@ -1,4 +1,5 @@
 // expect: RansacModel && [with M = NoRefit]
+// expect-clang: 'NoRefit' does not satisfy 'RansacModel'
 // RANSAC refits the best model on its inliers (RansacModel::refine): a model without that step is refused.
 #include <feeler/calibration/ransac.hpp>
 struct NoRefit {

@@ -1,4 +1,5 @@
 // expect: Region && [with R = Centre
+// expect-clang: 'Region<Centre,
 // A crop region answers "is this point inside?" (Region): one that only knows its centre is refused.
 #include <feeler/cloud/filter.hpp>
 struct Centre {

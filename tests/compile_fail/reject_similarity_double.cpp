@@ -1,4 +1,5 @@
 // expect: Similarity && [with S = DoubleKernel]
+// expect-clang: 'DoubleKernel' does not satisfy 'Similarity'
 // A similarity maps (distance, spread) floats to a float the recall sums: one of another signature is refused.
 #include <feeler/memory/memory.hpp>
 struct DoubleKernel {

@@ -1,4 +1,5 @@
 // expect: GridWindow && [with W = Anonymous]
+// expect-clang: 'Anonymous' does not satisfy 'GridWindow'
 // A descriptor window is named in the descriptor's layout id (memories never mix two windows): one without
 // id() is refused.
 #include <feeler/descriptor/line_histogram.hpp>

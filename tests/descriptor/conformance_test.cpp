@@ -24,8 +24,10 @@ using LineAndGeometry = Concatenation<LineHistogram<>, LocalGeometry>;
 Cloud<double> blob(std::size_t n, double range_m, std::uint64_t seed) {
   SplitMix64 rng(seed);
   Cloud<double> c;
-  for (std::size_t i = 0; i < n; ++i)
-    c.emplace_back(rng.uniform(-0.3, 0.3), -rng.uniform(0.0, 0.6), range_m + rng.uniform(-0.2, 0.2));
+  for (std::size_t i = 0; i < n; ++i) {
+    const double z = range_m + rng.uniform(-0.2, 0.2), y = -rng.uniform(0.0, 0.6), x = rng.uniform(-0.3, 0.3);
+    c.emplace_back(x, y, z);  // drawn into locals: the order of a call's arguments is unspecified
+  }
   return c;
 }
 

@@ -8,6 +8,7 @@
 #include <feeler/memory/detail/crc32.hpp>
 #include <limits>
 #include <vector>
+#include "support/draws.hpp"
 
 using namespace feeler;
 
@@ -19,7 +20,8 @@ Cloud<float> seeded_cloud(std::uint64_t seed) {
   const std::size_t n = 50 + g.below(3000);
   const float sx = 0.05f + g.uniformf(), sy = 0.05f + g.uniformf(), sz = 0.05f + g.uniformf();
   for (std::size_t i = 0; i < n; ++i) {
-    Point3<float> p(sx * float(g.normal()), sy * float(g.normal()) - 0.2f, 0.7f + sz * float(g.normal()));
+    const Eigen::Vector3d n = test::normal3(g);
+    Point3<float> p(sx * float(n.x()), sy * float(n.y()) - 0.2f, 0.7f + sz * float(n.z()));
     if (g.chance(0.02)) p.x() = std::numeric_limits<float>::quiet_NaN();
     c.push_back(p);
   }

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include <Eigen/Eigenvalues>
+#include "support/draws.hpp"
 
 using namespace feeler;
 
@@ -47,7 +48,7 @@ Cloud<double> line(SplitMix64& g, std::size_t n) {  // along (1, -2, 0.5), 1 mm 
   Cloud<double> c;
   for (std::size_t i = 0; i < n; ++i)
     c.push_back(Eigen::Vector3d(0, -0.5, 2) + g.uniform(-0.5, 0.5) * dir +
-                0.001 * Eigen::Vector3d(g.normal(), g.normal(), g.normal()));
+                0.001 * test::normal3(g));
   return c;
 }
 
@@ -56,10 +57,11 @@ Cloud<double> plane(SplitMix64& g, double tilt_rad) {
   const Eigen::Matrix3d R = Eigen::AngleAxisd(tilt_rad, Eigen::Vector3d::UnitX()).toRotationMatrix();
   Cloud<double> c;
   for (int i = 0; i <= 50; ++i)
-    for (int j = 0; j <= 50; ++j)
-      c.push_back(Eigen::Vector3d(0, -0.5, 2) + R * Eigen::Vector3d(-0.5 + 0.02 * i + 0.002 * g.normal(),
-                                                                    0.0005 * g.normal(),
-                                                                    -0.5 + 0.02 * j + 0.002 * g.normal()));
+    for (int j = 0; j <= 50; ++j) {
+      const Eigen::Vector3d n = test::normal3(g);
+      c.push_back(Eigen::Vector3d(0, -0.5, 2) + R * Eigen::Vector3d(-0.5 + 0.02 * i + 0.002 * n.x(), 0.0005 * n.y(),
+                                                                    -0.5 + 0.02 * j + 0.002 * n.z()));
+    }
   return c;
 }
 // Within 0.3 m of the fixtures' centre (so a neighbourhood is a whole disc or ball, not cut by an edge).
@@ -68,7 +70,7 @@ bool interior(const Eigen::Vector3d& p) { return (p - Eigen::Vector3d(0, -0.5, 2
 Cloud<double> blob(SplitMix64& g, std::size_t n) {  // uniform in a ball
   Cloud<double> c;
   while (c.size() < n) {
-    const Eigen::Vector3d p(g.uniform(-1, 1), g.uniform(-1, 1), g.uniform(-1, 1));
+    const Eigen::Vector3d p = test::uniform3(g, -1, 1);
     if (p.norm() <= 1) c.push_back(Eigen::Vector3d(0, -0.5, 2) + 0.6 * p);
   }
   return c;
@@ -197,8 +199,10 @@ TEST_CASE("extent, height and depth spread of known shapes") {
 TEST_CASE("turning the scene about the sensor's vertical changes nothing; no points gives zeros") {
   SplitMix64 g(3);
   Cloud<double> shrub;
-  for (int i = 0; i < 2000; ++i)
-    shrub.push_back(Eigen::Vector3d(g.uniform(-0.3, 0.3), -g.uniform(0, 0.5), 1.5 + g.uniform(0, 0.3)));
+  for (int i = 0; i < 2000; ++i) {
+    const double z = 1.5 + g.uniform(0, 0.3), y = -g.uniform(0, 0.5), x = g.uniform(-0.3, 0.3);
+    shrub.push_back(Eigen::Vector3d(x, y, z));
+  }
   const LocalGeometry lg;
   const auto a = lg.compute(shrub).values;
   Cloud<double> turned;
@@ -265,8 +269,10 @@ TEST_CASE("a concatenation writes its parts side by side; its blocks keep their 
   CHECK(lh_share / total == doctest::Approx(0.25));
   SplitMix64 g(5);
   Cloud<float> c;
-  for (int i = 0; i < 500; ++i)
-    c.push_back(Point3<float>(float(g.uniform(-0.3, 0.3)), float(-g.uniform(0, 0.5)), 1.0f));
+  for (int i = 0; i < 500; ++i) {
+    const double y = -g.uniform(0, 0.5), x = g.uniform(-0.3, 0.3);
+    c.push_back(Point3<float>(float(x), float(y), 1.0f));
+  }
   const auto v = describe(both, c), a = describe(lh, c), b = describe(lg, c);
   CHECK(std::equal(a.begin(), a.end(), v.begin()));
   CHECK(std::equal(b.begin(), b.end(), v.begin() + static_cast<std::ptrdiff_t>(a.size())));

@@ -8,6 +8,7 @@
 
 #include "feeler/sim/detail/rng.hpp"
 #include "feeler/sim/ray.hpp"
+#include "support/draws.hpp"
 
 using namespace feeler::sim;
 
@@ -39,7 +40,7 @@ double march(const Ray& r, const S& s, double t_max, double dt) {
 }
 
 Eigen::Matrix3d random_rotation(detail::Rng& rng) {
-  return Eigen::Quaterniond(rng.normal(), rng.normal(), rng.normal(), rng.normal()).normalized().toRotationMatrix();
+  return feeler::test::random_quaternion(rng).toRotationMatrix();
 }
 
 template <class S>
@@ -48,8 +49,8 @@ void check_against_march(const S& shape, std::uint64_t seed) {
   int hits = 0, misses = 0;
   for (int k = 0; k < 300; ++k) {
     // Rays from a shell 3 m out aimed near the centre: hits, misses and grazes.
-    const Eigen::Vector3d o = Eigen::Vector3d(rng.normal(), rng.normal(), rng.normal()).normalized() * 3.0;
-    const Eigen::Vector3d aim(rng.uniform(-0.6, 0.6), rng.uniform(-0.6, 0.6), rng.uniform(-0.6, 0.6));
+    const Eigen::Vector3d o = feeler::test::normal3(rng).normalized() * 3.0;
+    const Eigen::Vector3d aim = feeler::test::uniform3(rng, -0.6, 0.6);
     const Ray r{o, (aim - o).normalized()};
     const double dt = 1e-3;
     const double ref = march(r, shape, 6.0, dt);

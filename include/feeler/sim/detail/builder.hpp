@@ -1,5 +1,8 @@
 // Building blocks the object generators share: stems, leaves, bushes (paper III objects).
 // In an object's local frame: x right, y down, z away from the robot, origin at the base centre.
+// Every random draw is a named local of its own: C++ leaves the order of a call's arguments unspecified (gcc
+// evaluates them right to left, clang left to right), and a draw inside an argument list would give each
+// compiler a different world. The locals keep the order of earlier releases, so seeded worlds are unchanged.
 #pragma once
 
 #include <cmath>
@@ -35,6 +38,18 @@ struct Builder {
   double u(double lo, double hi) { return rng.uniform(lo, hi); }
   double angle() { return rng.uniform(-std::numbers::pi, std::numbers::pi); }
 
+  /// A direction tilted by a uniform angle in [lo, hi] rad from straight up, toward a uniform heading.
+  Eigen::Vector3d tilted(double lo, double hi) {
+    const double heading = angle(), tilt = u(lo, hi);
+    return upward(tilt, heading);
+  }
+
+  /// A point on the ground, uniform in [x_lo, x_hi] x [z_lo, z_hi].
+  Eigen::Vector3d on_ground(double x_lo, double x_hi, double z_lo, double z_hi) {
+    const double z = u(z_lo, z_hi), x = u(x_lo, x_hi);
+    return at(x, 0, z);
+  }
+
   void cylinder(const Eigen::Vector3d& base, const Eigen::Vector3d& dir, double length_m, double radius_m, Material m) {
     bodies.push_back({Cylinder{base + dir * (0.5 * length_m), dir, radius_m, 0.5 * length_m}, m});
   }
@@ -49,9 +64,9 @@ struct Builder {
   /// A flat leaf (ellipsoid, thin along its local y) at `center`, turned every way a leaf hangs.
   void leaf(const Eigen::Vector3d& center, double length_m, double width_m, double thickness_m,
             Material m = Material::Bendable) {
-    const Eigen::Matrix3d R = yaw(angle()) *
-                              Eigen::AngleAxisd(u(-1.4, 1.4), Eigen::Vector3d::UnitX()).toRotationMatrix() *
-                              Eigen::AngleAxisd(u(-0.6, 0.6), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    const double roll = u(-0.6, 0.6), pitch = u(-1.4, 1.4), heading = angle();
+    const Eigen::Matrix3d R = yaw(heading) * Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitX()).toRotationMatrix() *
+                              Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitZ()).toRotationMatrix();
     bodies.push_back({Ellipsoid{center, R, {0.5 * length_m, 0.5 * thickness_m, 0.5 * width_m}}, m});
   }
 
@@ -60,8 +75,10 @@ struct Builder {
                     Material m = Material::Bendable) {
     for (int i = 0; i < count; ++i) {
       const Eigen::Vector3d c = base + (top - base) * u(0.4, 1.0);
-      const Eigen::Vector3d off(u(-0.5, 0.5) * length_m, u(-0.2, 0.2) * length_m, u(-0.5, 0.5) * length_m);
-      leaf(c + off, length_m * u(0.7, 1.3), width_m * u(0.7, 1.3), 0.004, m);
+      const double oz = u(-0.5, 0.5), oy = u(-0.2, 0.2), ox = u(-0.5, 0.5);
+      const Eigen::Vector3d off = Eigen::Vector3d(ox, oy, oz) * length_m;
+      const double width = width_m * u(0.7, 1.3), length = length_m * u(0.7, 1.3);
+      leaf(c + off, length, width, 0.004, m);
     }
   }
 
@@ -69,9 +86,10 @@ struct Builder {
   void bush(const Eigen::Vector3d& base, int stems, double height_m, double leaf_m, int leaves_per_stem,
             Material m = Material::Bendable) {
     for (int i = 0; i < stems; ++i) {
-      const Eigen::Vector3d b = base + at(u(-0.05, 0.05), 0, u(-0.05, 0.05));
-      const Eigen::Vector3d dir = upward(u(0.1, 0.75), angle());
-      const Eigen::Vector3d top = stem(b, dir, height_m * u(0.6, 1.1), u(0.003, 0.006), m);
+      const Eigen::Vector3d b = base + on_ground(-0.05, 0.05, -0.05, 0.05);
+      const Eigen::Vector3d dir = tilted(0.1, 0.75);
+      const double radius = u(0.003, 0.006), length = height_m * u(0.6, 1.1);
+      const Eigen::Vector3d top = stem(b, dir, length, radius, m);
       leaves_along(b, top, leaves_per_stem, leaf_m, 0.6 * leaf_m, m);
     }
   }

@@ -19,7 +19,8 @@ inline void make_wall(Builder& b) {
 }
 
 inline void make_rock(Builder& b) {
-  const Eigen::Vector3d r(b.u(0.18, 0.3), b.u(0.12, 0.22), b.u(0.15, 0.26));
+  const double rz = b.u(0.15, 0.26), ry = b.u(0.12, 0.22), rx = b.u(0.18, 0.3);
+  const Eigen::Vector3d r(rx, ry, rz);
   const Eigen::Vector3d c = at(0, r.y() * b.u(0.5, 0.8), 0);  // partly buried
   b.bodies.push_back({Ellipsoid{c, yaw(b.angle()), r}, Material::Rigid});
   const int lumps = b.rng.integer(1, 3);
@@ -34,15 +35,15 @@ inline void make_rock(Builder& b) {
 inline void make_big_plant(Builder& b) {
   // Dense and rigid at the base (trunk, root ball, branches); foliage bends.
   const double trunk_h = b.u(0.35, 0.55), trunk_r = b.u(0.05, 0.08);
-  b.cylinder(at(0, 0, 0), upward(b.u(0, 0.08), b.angle()), trunk_h, trunk_r, Material::Rigid);
+  b.cylinder(at(0, 0, 0), b.tilted(0, 0.08), trunk_h, trunk_r, Material::Rigid);
   b.bodies.push_back(
       {Ellipsoid{at(0, 0.02, 0), Eigen::Matrix3d::Identity(), {b.u(0.15, 0.22), b.u(0.08, 0.12), b.u(0.15, 0.22)}},
        Material::Rigid});
   const Eigen::Vector3d crown = at(0, trunk_h, 0);
   const int branches = b.rng.integer(4, 6);
   for (int i = 0; i < branches; ++i) {
-    b.stem(crown + at(0, -0.05, 0), upward(b.u(0.7, 1.2), b.angle()), b.u(0.2, 0.35), b.u(0.015, 0.025),
-           Material::Rigid);
+    const double radius = b.u(0.015, 0.025), length = b.u(0.2, 0.35);
+    b.stem(crown + at(0, -0.05, 0), b.tilted(0.7, 1.2), length, radius, Material::Rigid);
   }
   const double crown_r = b.u(0.28, 0.38);
   const int leaves = b.rng.integer(50, 70);
@@ -50,7 +51,8 @@ inline void make_big_plant(Builder& b) {
     const double a = b.angle(), e = b.u(-0.3, 1.2), rr = crown_r * std::cbrt(b.u(0.2, 1.0));
     const Eigen::Vector3d p =
         crown + rr * Eigen::Vector3d(std::cos(a) * std::cos(e), -std::sin(e), std::sin(a) * std::cos(e));
-    b.leaf(p, b.u(0.08, 0.14), b.u(0.05, 0.08), 0.006);
+    const double width = b.u(0.05, 0.08), length = b.u(0.08, 0.14);
+    b.leaf(p, length, width, 0.006);
   }
 }
 
@@ -61,12 +63,13 @@ inline void make_shrub(Builder& b, bool small) {
 }
 
 inline void tall_plant(Builder& b, const Eigen::Vector3d& base, double height_m, int side_stems, int leaves) {
-  const Eigen::Vector3d dir = upward(b.u(0, 0.2), b.angle());
+  const Eigen::Vector3d dir = b.tilted(0, 0.2);
   const Eigen::Vector3d top = b.stem(base, dir, height_m, b.u(0.005, 0.008));
   b.leaves_along(base, top, leaves, b.u(0.06, 0.09), 0.025);
   for (int i = 0; i < side_stems; ++i) {
     const Eigen::Vector3d from = base + (top - base) * b.u(0.3, 0.7);
-    const Eigen::Vector3d side_top = b.stem(from, upward(b.u(0.4, 0.9), b.angle()), height_m * b.u(0.2, 0.4), 0.004);
+    const double length = height_m * b.u(0.2, 0.4);
+    const Eigen::Vector3d side_top = b.stem(from, b.tilted(0.4, 0.9), length, 0.004);
     b.leaves_along(from, side_top, 2, 0.06, 0.02);
   }
 }
@@ -75,20 +78,24 @@ inline void make_tall_plants(Builder& b) {
   const int plants = b.rng.integer(3, 5);
   for (int i = 0; i < plants; ++i) {
     const double x = -0.25 + 0.5 * (i + b.u(0.2, 0.8)) / plants;
-    tall_plant(b, at(x, 0, b.u(-0.1, 0.1)), b.u(0.55, 0.9), b.rng.integer(0, 2), b.rng.integer(6, 10));
+    const int leaves = b.rng.integer(6, 10), side_stems = b.rng.integer(0, 2);
+    const double height = b.u(0.55, 0.9), z = b.u(-0.1, 0.1);
+    tall_plant(b, at(x, 0, z), height, side_stems, leaves);
   }
 }
 
 inline void make_tall_plant(Builder& b) {
-  tall_plant(b, at(0, 0, 0), b.u(0.7, 1.0), b.rng.integer(2, 4), b.rng.integer(12, 18));
+  const int leaves = b.rng.integer(12, 18), side_stems = b.rng.integer(2, 4);
+  tall_plant(b, at(0, 0, 0), b.u(0.7, 1.0), side_stems, leaves);
 }
 
 inline void make_vertical_logs(Builder& b) {
   const int logs = b.rng.integer(3, 6);
   for (int i = 0; i < logs; ++i) {
     const double x = -0.25 + 0.5 * (i + 0.5) / logs + b.u(-0.03, 0.03);
-    b.cylinder(at(x, 0, b.u(-0.08, 0.08)), upward(b.u(0, 0.09), b.angle()), b.u(0.3, 0.6), b.u(0.04, 0.08),
-               Material::Rigid);
+    const double radius = b.u(0.04, 0.08), length = b.u(0.3, 0.6);
+    const Eigen::Vector3d dir = b.tilted(0, 0.09);
+    b.cylinder(at(x, 0, b.u(-0.08, 0.08)), dir, length, radius, Material::Rigid);
   }
 }
 
@@ -111,9 +118,9 @@ inline void make_horizontal_logs(Builder& b) {
 inline void make_grass_tuft(Builder& b) {
   const int blades = b.rng.integer(25, 40);
   for (int i = 0; i < blades; ++i) {
-    const Eigen::Vector3d dir = upward(b.u(0.15, 0.7), b.angle());
+    const Eigen::Vector3d dir = b.tilted(0.15, 0.7);
     const double len = b.u(0.25, 0.45);
-    const Eigen::Vector3d base = at(b.u(-0.06, 0.06), 0, b.u(-0.06, 0.06));
+    const Eigen::Vector3d base = b.on_ground(-0.06, 0.06, -0.06, 0.06);
     b.bodies.push_back(
         {Ellipsoid{base + dir * (0.5 * len), y_onto(dir), {b.u(0.004, 0.008), 0.5 * len, 0.002}}, Material::Bendable});
   }
@@ -121,7 +128,7 @@ inline void make_grass_tuft(Builder& b) {
 
 inline void make_stump(Builder& b) {
   const double r = b.u(0.12, 0.2), h = b.u(0.25, 0.45);
-  b.cylinder(at(0, 0, 0), upward(b.u(0, 0.06), b.angle()), h, r, Material::Rigid);
+  b.cylinder(at(0, 0, 0), b.tilted(0, 0.06), h, r, Material::Rigid);
   const int roots = b.rng.integer(2, 4);
   for (int i = 0; i < roots; ++i) {
     const double a = b.angle();
@@ -132,7 +139,8 @@ inline void make_stump(Builder& b) {
   for (int i = 0; i < sprouts; ++i) {
     const double a = b.angle();
     const Eigen::Vector3d base = at(std::cos(a) * r * 0.6, h, std::sin(a) * r * 0.6);
-    const Eigen::Vector3d top = b.stem(base, upward(b.u(0.1, 0.6), b.angle()), b.u(0.1, 0.25), 0.003);
+    const double length = b.u(0.1, 0.25);
+    const Eigen::Vector3d top = b.stem(base, b.tilted(0.1, 0.6), length, 0.003);
     b.leaves_along(base, top, 2, 0.04, 0.025);
   }
 }
@@ -141,16 +149,18 @@ inline void make_shrub_patch(Builder& b) {
   // An extended patch of small shrubs, about as wide as the robot and 0.5 m deep, to drive through.
   const int bushes = b.rng.integer(4, 6);
   for (int i = 0; i < bushes; ++i) {
-    b.bush(at(b.u(-0.3, 0.3), 0, b.u(-0.25, 0.25)), b.rng.integer(5, 8), b.u(0.15, 0.3), 0.05, 3);
+    const double height = b.u(0.15, 0.3);
+    const int stems = b.rng.integer(5, 8);
+    b.bush(b.on_ground(-0.3, 0.3, -0.25, 0.25), stems, height, 0.05, 3);
   }
 }
 
 inline void make_flimsy_canes(Builder& b) {
   const int canes = b.rng.integer(25, 40);
   for (int i = 0; i < canes; ++i) {
-    const Eigen::Vector3d base = at(b.u(-0.3, 0.3), 0, b.u(-0.25, 0.25));
-    const Eigen::Vector3d top =
-        b.stem(base, upward(b.u(0, 0.25), b.angle()), b.u(0.6, 1.0), b.u(0.006, 0.01), Material::DenseBendable);
+    const Eigen::Vector3d base = b.on_ground(-0.3, 0.3, -0.25, 0.25);
+    const double radius = b.u(0.006, 0.01), length = b.u(0.6, 1.0);
+    const Eigen::Vector3d top = b.stem(base, b.tilted(0, 0.25), length, radius, Material::DenseBendable);
     if (b.rng.chance(0.5)) b.leaves_along(base, top, 1, 0.06, 0.02);
   }
 }
@@ -158,8 +168,9 @@ inline void make_flimsy_canes(Builder& b) {
 inline void make_twigs(Builder& b) {
   const int twigs = b.rng.integer(15, 25);
   for (int i = 0; i < twigs; ++i) {
-    const Eigen::Vector3d base = at(b.u(-0.3, 0.3), 0, b.u(-0.2, 0.2));
-    const Eigen::Vector3d top = b.stem(base, upward(b.u(0.1, 0.6), b.angle()), b.u(0.3, 0.6), b.u(0.002, 0.004));
+    const Eigen::Vector3d base = b.on_ground(-0.3, 0.3, -0.2, 0.2);
+    const double radius = b.u(0.002, 0.004), length = b.u(0.3, 0.6);
+    const Eigen::Vector3d top = b.stem(base, b.tilted(0.1, 0.6), length, radius);
     b.leaves_along(base, top, 3, 0.02, 0.008);
   }
 }
@@ -201,7 +212,7 @@ inline void make_car_body(Builder& b) {
 
 inline void make_pole(Builder& b) {
   const double r = b.u(0.04, 0.12), h = b.u(2.0, 4.0);
-  b.cylinder(at(0, 0, 0), upward(b.u(0, 0.03), b.angle()), h, r, Material::Rigid);
+  b.cylinder(at(0, 0, 0), b.tilted(0, 0.03), h, r, Material::Rigid);
   if (b.rng.chance(0.4))  // a sign
     b.bodies.push_back({Box{at(0, h * b.u(0.6, 0.85), -r - 0.02), Eigen::Matrix3d::Identity(), {0.3, 0.25, 0.01}},
                         Material::Rigid});
@@ -209,12 +220,13 @@ inline void make_pole(Builder& b) {
 
 inline void make_trunk(Builder& b) {
   const double r = b.u(0.12, 0.35), h = b.u(2.0, 3.0);
-  const Eigen::Vector3d top = b.stem(at(0, 0, 0), upward(b.u(0, 0.08), b.angle()), h, r, Material::Rigid);
+  const Eigen::Vector3d top = b.stem(at(0, 0, 0), b.tilted(0, 0.08), h, r, Material::Rigid);
   b.bodies.push_back({Ellipsoid{at(0, 0.05, 0), Eigen::Matrix3d::Identity(), {r * 1.5, 0.1, r * 1.5}}, Material::Rigid});
   const int branches = b.rng.integer(2, 4);
   for (int i = 0; i < branches; ++i) {
     const Eigen::Vector3d from = at(0, 0, 0) + (top - at(0, 0, 0)) * b.u(0.55, 0.95);
-    b.stem(from, upward(b.u(0.6, 1.2), b.angle()), b.u(0.6, 1.2), r * b.u(0.2, 0.35), Material::Rigid);
+    const double radius = r * b.u(0.2, 0.35), length = b.u(0.6, 1.2);
+    b.stem(from, b.tilted(0.6, 1.2), length, radius, Material::Rigid);
   }
 }
 
@@ -222,13 +234,16 @@ inline void make_hedge(Builder& b) {
   // Leaves fill the front of the hedge's volume more densely than its inside; thin twigs hold them.
   const double width = b.u(1.5, 3.0), height = b.u(0.8, 1.4), depth = b.u(0.5, 0.9);
   const int twigs = b.rng.integer(12, 20);
-  for (int i = 0; i < twigs; ++i)
-    b.stem(at(b.u(-width / 2, width / 2), 0, b.u(0.1, depth)), upward(b.u(0, 0.4), b.angle()), height * b.u(0.7, 1.0),
-           b.u(0.006, 0.012));
+  for (int i = 0; i < twigs; ++i) {
+    const double radius = b.u(0.006, 0.012), length = height * b.u(0.7, 1.0);
+    const Eigen::Vector3d dir = b.tilted(0, 0.4);
+    b.stem(b.on_ground(-width / 2, width / 2, 0.1, depth), dir, length, radius);
+  }
   const int leaves = b.rng.integer(160, 180);
   for (int i = 0; i < leaves; ++i) {
     const double front = std::pow(b.u(0, 1), 2.0);  // most leaves near the front face
-    b.leaf(at(b.u(-width / 2, width / 2), b.u(0.05, height), front * depth), b.u(0.1, 0.18), b.u(0.06, 0.12), 0.006);
+    const double leaf_w = b.u(0.06, 0.12), leaf_l = b.u(0.1, 0.18), h = b.u(0.05, height), x = b.u(-width / 2, width / 2);
+    b.leaf(at(x, h, front * depth), leaf_l, leaf_w, 0.006);
   }
 }
 
@@ -236,9 +251,9 @@ inline void make_grass_patch(Builder& b) {
   const double w = b.u(1.0, 2.0), d = b.u(0.8, 1.6), height = b.u(0.15, 0.45);
   const int blades = b.rng.integer(150, 200);
   for (int i = 0; i < blades; ++i) {
-    const Eigen::Vector3d dir = upward(b.u(0.05, 0.6), b.angle());
+    const Eigen::Vector3d dir = b.tilted(0.05, 0.6);
     const double len = height * b.u(0.6, 1.2);
-    const Eigen::Vector3d base = at(b.u(-w / 2, w / 2), 0, b.u(0, d));
+    const Eigen::Vector3d base = b.on_ground(-w / 2, w / 2, 0, d);
     b.bodies.push_back(
         {Ellipsoid{base + dir * (0.5 * len), y_onto(dir), {b.u(0.004, 0.008), 0.5 * len, 0.002}}, Material::Bendable});
   }
