@@ -1,10 +1,22 @@
 # Runs the demo twice in --quick mode with the same seed and fails unless results.json is identical.
-foreach(run a b)
+# With -DRUNS=1 (the sanitizer build) it runs once: that pass looks for memory errors on the demo's path,
+# and the plain build has already compared two runs.
+if(NOT DEFINED RUNS)
+  set(RUNS 2)
+endif()
+set(_runs a b)
+if(RUNS EQUAL 1)
+  set(_runs a)
+endif()
+foreach(run IN LISTS _runs)
   execute_process(COMMAND ${DEMO} --quick --seed 7 --out ${OUT}/${run} RESULT_VARIABLE rc OUTPUT_QUIET)
   if(NOT rc EQUAL 0)
     message(FATAL_ERROR "feeler_demo run ${run} failed (${rc})")
   endif()
 endforeach()
+if(RUNS EQUAL 1)
+  return()
+endif()
 execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files ${OUT}/a/results.json ${OUT}/b/results.json RESULT_VARIABLE diff)
 if(NOT diff EQUAL 0)
   message(FATAL_ERROR "results.json differs between two runs with the same seed")

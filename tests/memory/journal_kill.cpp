@@ -56,6 +56,20 @@ PM::Settings settings_for(int round) {
 }
 }  // namespace
 
+// Under AddressSanitizer a fork copies the page tables of its shadow memory (0.13 s a round here), so the
+// sanitizer pass, which looks for memory errors, kills 200 writers; the plain build kills all 1,000.
+#if defined(__SANITIZE_ADDRESS__)  // gcc
+constexpr bool kUnderAddressSanitizer = true;
+#elif defined(__has_feature)  // clang
+#if __has_feature(address_sanitizer)
+constexpr bool kUnderAddressSanitizer = true;
+#else
+constexpr bool kUnderAddressSanitizer = false;
+#endif
+#else
+constexpr bool kUnderAddressSanitizer = false;
+#endif
+
 TEST_CASE("SIGKILL at random moments never loses a record reported as written") {
   // A killed process loses nothing the kernel has, so the page cache is the medium under test: a tmpfs
   // (where fsync costs nothing) serves as well as a disk, and 1,000 rounds stay quick.
@@ -67,7 +81,7 @@ TEST_CASE("SIGKILL at random moments never loses a record reported as written") 
   // Each round kills the child after a seeded number of acknowledged adds (0 too: during the open, or the
   // compaction every fifth round makes first) plus a seeded moment more, so the kills land mid-write
   // however fast the machine (or a sanitizer build) is.
-  constexpr int kRounds = 1000;
+  constexpr int kRounds = kUnderAddressSanitizer ? 200 : 1000;
   int round = 0;
   for (; round < kRounds; ++round) {
     int fds[2];
