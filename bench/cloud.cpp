@@ -49,6 +49,16 @@ void BM_voxel_1cm_full_frame(benchmark::State& state) {
 }
 BENCHMARK(BM_voxel_1cm_full_frame)->Unit(benchmark::kMicrosecond);
 
+// The gist's count (paper II.G): the same voxels as above, without their centroids.
+void BM_voxel_count_1cm_full_frame(benchmark::State& state) {
+  feeler::VoxelCounter<float> counter({.leaf_size_m = 0.01f});
+  feeler::VoxelCount out;
+  for (auto _ : state) benchmark::DoNotOptimize(out = counter.count(frame()));
+  per_point(state, frame().size());
+  state.counters["voxels"] = static_cast<double>(out.voxels);
+}
+BENCHMARK(BM_voxel_count_1cm_full_frame)->Unit(benchmark::kMicrosecond);
+
 void BM_voxel_1cm_cropped(benchmark::State& state) {
   feeler::VoxelGrid<float> grid({.leaf_size_m = 0.01f});
   feeler::VoxelResult<float> out;

@@ -12,6 +12,7 @@
 #include "feeler/cloud/strided_view.hpp"
 #include "feeler/cloud/traits.hpp"
 #include "feeler/cloud/transform.hpp"
+#include "feeler/cloud/voxel_count.hpp"
 #include "feeler/cloud/voxel_grid.hpp"
 #include "feeler/cloud/voxel_key.hpp"
 #include "feeler/cloud/voxel_table.hpp"

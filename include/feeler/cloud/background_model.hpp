@@ -11,6 +11,7 @@
 
 #include "feeler/cloud/detail/point_block.hpp"
 #include "feeler/cloud/detail/recent_voxels.hpp"
+#include "feeler/cloud/detail/voxel_bricks.hpp"
 #include "feeler/cloud/filter.hpp"
 #include "feeler/cloud/for_each_point.hpp"
 #include "feeler/cloud/traits.hpp"
@@ -52,9 +53,8 @@ struct BackgroundCounts {
 /// Learning and extraction are one pass each over the points, with buffers reused across frames
 /// (no per-point allocation). Not thread-safe: foreground() uses member scratch buffers.
 ///
-/// Storage: one bit per voxel in 8 x 8 x 8 bricks (64 bytes, one cache line), the bricks found
-/// through the voxel table. Neighbouring pixels mostly fall in the same brick, so a full frame's
-/// 150,000 background voxels cost ~20,000 cache lines instead of a table far larger than cache.
+/// Storage: one bit per voxel in 8 x 8 x 8 bricks (detail/voxel_bricks.hpp), the bricks found
+/// through the voxel table.
 template <std::floating_point S = float>
 class BackgroundModel {
  public:
@@ -225,22 +225,9 @@ class BackgroundModel {
   }
 
  private:
-  /// 8 x 8 x 8 occupancy bits.
-  struct Brick {
-    std::uint64_t words[8] = {};
-    bool test(unsigned bit) const { return (words[bit >> 6] >> (bit & 63)) & 1u; }
-    bool set(unsigned bit) {  // true if newly set
-      const std::uint64_t m = std::uint64_t{1} << (bit & 63);
-      const bool fresh = !(words[bit >> 6] & m);
-      words[bit >> 6] |= m;
-      return fresh;
-    }
-  };
-  // Arithmetic shift (C++20) floors negative indices too.
-  static VoxelKey brick_of(const VoxelKey& k) { return {k.x >> 3, k.y >> 3, k.z >> 3}; }
-  static unsigned bit_of(const VoxelKey& k) {
-    return unsigned(k.x & 7) | unsigned(k.y & 7) << 3 | unsigned(k.z & 7) << 6;
-  }
+  using Brick = detail::Brick;
+  static VoxelKey brick_of(const VoxelKey& k) { return detail::brick_of(k); }
+  static unsigned bit_of(const VoxelKey& k) { return detail::bit_of(k); }
 
   /// A point not in the background, from pass 1.
   struct Pending {

@@ -5,7 +5,7 @@
 #include <concepts>
 #include <cstddef>
 
-#include "feeler/cloud/voxel_grid.hpp"
+#include "feeler/cloud/voxel_count.hpp"
 
 namespace feeler {
 
@@ -16,7 +16,8 @@ struct Gist {
   FilterCounts points;          ///< the frame: kept, non_finite, and voxel indices out of range
 };
 
-/// Measures the gist of successive frames, reusing one voxel grid's memory.
+/// Measures the gist of successive frames, reusing one voxel counter's memory. The voxels are VoxelGrid's
+/// (the same keys), counted without their centroids: the gist needs only how many there are.
 template <std::floating_point S = float>
 class GistMeter {
  public:
@@ -26,7 +27,7 @@ class GistMeter {
   };
 
   GistMeter() : GistMeter(Settings{}) {}
-  explicit GistMeter(const Settings& settings) : settings_(settings), grid_({.leaf_size_m = settings.leaf_size_m}) {}
+  explicit GistMeter(const Settings& settings) : settings_(settings), counter_({.leaf_size_m = settings.leaf_size_m}) {}
 
   const Settings& settings() const { return settings_; }
 
@@ -34,19 +35,18 @@ class GistMeter {
   /// against any real reference it reads as a change: the robot should look again.
   template <PointCloud C>
   requires std::same_as<scalar_t<C>, S> Gist measure(const C& frame) {
-    grid_.downsample_into(frame, Everywhere{}, scratch_);
+    const VoxelCount c = counter_.count(frame);
     Gist g;
-    g.points = scratch_.counts;
-    g.point_count = scratch_.counts.kept;
-    g.voxel_count = scratch_.centroids.size();
+    g.points = c.counts;
+    g.point_count = c.counts.kept;
+    g.voxel_count = c.voxels;
     g.value = g.point_count ? double(g.voxel_count) / double(g.point_count) : 0.0;
     return g;
   }
 
  private:
   Settings settings_;
-  VoxelGrid<S> grid_;
-  VoxelResult<S> scratch_;
+  VoxelCounter<S> counter_;
 };
 
 }  // namespace feeler
