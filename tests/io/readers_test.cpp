@@ -140,6 +140,7 @@ TEST_CASE("bad PCD files are errors naming the file and where") {
             error("VERSION 0.7\nFIELDS a b c\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nPOINTS 1\nDATA ascii\n1 2 3\n").what())
             .find("no x, y and z") != std::string::npos);
   CHECK(error(kHeader).what() != std::string());  // no DATA line
+  CHECK(std::string(error("").what()).find("no DATA line") != std::string::npos);  // an empty file
   const io::ReadError short_ascii = error(kHeader + "DATA ascii\n0.5 0.25 255 1 7.5\n-1.25 2 0\n");
   CHECK(short_ascii.line() == 13);
   CHECK(error(kHeader + "DATA binary\n" + std::string(30, '\0')).offset().has_value());
@@ -182,4 +183,11 @@ TEST_CASE("XYZ text files: comments, blank lines and extra columns are fine, a b
     CHECK(e.line() == 2);
   }
   CHECK_THROWS_AS(io::read_points("segment.ply"), io::ReadError);
+  // An empty file: no points (a segment with nothing in it), not an error.
+  f.write("");
+  CHECK(io::read_xyz(f.path).empty());
+  // A value beyond float's range is an infinite coordinate, which the cloud front end drops like NaN.
+  f.write("1e39 0 1\n");
+  REQUIRE(io::read_xyz(f.path).size() == 1);
+  CHECK(std::isinf(io::read_xyz(f.path)[0].x()));
 }

@@ -2,6 +2,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <filesystem>
 #include <limits>
 
 #include <feeler/memory/detail/crc32.hpp>
@@ -526,4 +527,23 @@ TEST_CASE("record ids never wrap: a stored id of 2^64-1 is refused, and an exhau
     CHECK_THROWS_WITH_AS(pm.add(d, Label::Traversable, 0.0), doctest::Contains("exhausted"), InvalidArgument);
     CHECK(test::read_bytes(path) == before);
   }
+}
+
+TEST_CASE("journal settings are validated before a file is created: origin 1 to 255 bytes, fsync_every_n >= 1") {
+  test::TempDir dir;
+  const std::string path = dir.file("refused.journal");
+  for (const std::string& origin : {std::string(), std::string(256, 'r')}) {
+    CAPTURE(origin.size());
+    PM::Settings s = settings();
+    s.origin = origin;
+    CHECK_THROWS_WITH_AS(PM::open(path, s), doctest::Contains("origin"), InvalidArgument);
+  }
+  PM::Settings every_zero = settings(0, FsyncPolicy::EveryN);
+  every_zero.journal.fsync_every_n = 0;
+  CHECK_THROWS_WITH_AS(PM::open(path, every_zero), doctest::Contains("fsync_every_n"), InvalidArgument);
+  CHECK_FALSE(std::filesystem::exists(path));  // nothing was created, not even the lock
+  CHECK_FALSE(std::filesystem::exists(path + ".lock"));
+  PM::Settings longest = settings();
+  longest.origin = std::string(255, 'r');
+  CHECK(PM::open(path, longest).load_report().written.origin == longest.origin);
 }
