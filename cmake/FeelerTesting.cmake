@@ -41,15 +41,15 @@ function(feeler_add_compile_fail_tests)
     else()
       # A first line "// expect: <text>" names the text gcc's diagnostic must contain (default: PointCloud); a
       # line "// expect-clang: <text>" after it, clang's, where the two compilers word it differently.
-      file(STRINGS ${_case} _head LIMIT_COUNT 2)
+      # Read one line at a time: a needle may hold an unbalanced "[", which would keep a CMake list from splitting.
+      file(STRINGS ${_case} _first LIMIT_COUNT 1)
+      file(STRINGS ${_case} _clang LIMIT_COUNT 1 REGEX "^// expect-clang: ")
       set(_expect "fails:PointCloud")
-      foreach(_line IN LISTS _head)
-        if(_line MATCHES "^// expect: (.+)$")
-          set(_expect "fails:${CMAKE_MATCH_1}")
-        elseif(_line MATCHES "^// expect-clang: (.+)$" AND CMAKE_CXX_COMPILER_ID MATCHES "Clang")
-          set(_expect "fails:${CMAKE_MATCH_1}")
-        endif()
-      endforeach()
+      if(_clang MATCHES "^// expect-clang: (.+)$" AND CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+        set(_expect "fails:${CMAKE_MATCH_1}")
+      elseif(_first MATCHES "^// expect: (.+)$")
+        set(_expect "fails:${CMAKE_MATCH_1}")
+      endif()
     endif()
     add_test(NAME compile_fail.${_name}
       COMMAND ${CMAKE_COMMAND}
