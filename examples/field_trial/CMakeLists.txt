@@ -12,4 +12,6 @@ if(FEELER_BUILD_TESTS)
   add_test(NAME example.field_trial_deterministic
            COMMAND ${CMAKE_COMMAND} -DDEMO=$<TARGET_FILE:feeler_demo> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/determinism
                    -DRUNS=${_runs} -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_runs.cmake)
+  # The longest test (3.5 min under the sanitizers): started first, so the others run beside it.
+  set_tests_properties(example.field_trial_deterministic PROPERTIES COST 1000)
 endif()
