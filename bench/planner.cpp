@@ -34,8 +34,10 @@ feeler::Cloud<float> bush_volume(std::size_t n) {
   feeler::SplitMix64 g{7};
   feeler::Cloud<float> out;
   for (std::size_t i = 0; i < n; ++i) {
-    const double h = 0.4 * g.uniform() * std::sqrt(g.uniform());
-    const double z = 0.5 + 0.3 * g.uniform(), x = -0.25 + 0.5 * g.uniform();  // locals: argument order is unspecified
+    // Every draw into a local: the order of a call's arguments, or an operator's operands, is unspecified.
+    const double a = g.uniform(), b = g.uniform();
+    const double h = 0.4 * a * std::sqrt(b);
+    const double z = 0.5 + 0.3 * g.uniform(), x = -0.25 + 0.5 * g.uniform();
     out.emplace_back(float(x), float(0.3 - h), float(z));
   }
   return out;

@@ -46,9 +46,11 @@ LocalShape oracle(const Cloud<double>& pts, std::size_t i, double r, std::size_t
 Cloud<double> line(SplitMix64& g, std::size_t n) {  // along (1, -2, 0.5), 1 mm of jitter across
   const Eigen::Vector3d dir = Eigen::Vector3d(1, -2, 0.5).normalized();
   Cloud<double> c;
-  for (std::size_t i = 0; i < n; ++i)
-    c.push_back(Eigen::Vector3d(0, -0.5, 2) + g.uniform(-0.5, 0.5) * dir +
-                0.001 * test::normal3(g));
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector3d jitter = test::normal3(g);
+    const double along = g.uniform(-0.5, 0.5);
+    c.push_back(Eigen::Vector3d(0, -0.5, 2) + along * dir + 0.001 * jitter);
+  }
   return c;
 }
 

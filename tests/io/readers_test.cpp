@@ -157,10 +157,25 @@ TEST_CASE("bad PCD files are errors naming the file and where") {
   // catches it; here, the errors.
   const std::string huge = "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 4\nHEIGHT 16254363\n";
   CHECK(error(huge + "DATA binary\n" + std::string(24, '\xff')).offset().has_value());
-  CHECK(error(huge + "DATA binary_compressed\n" + raw(std::uint32_t(4)) + raw(std::uint32_t(4 * 16254363 * 12)) +
-              "\x1f\x01\x02\x03")
-            .offset()
-            .has_value());
+  CHECK(std::string(error(huge + "DATA binary_compressed\n" + raw(std::uint32_t(4)) +
+                          raw(std::uint32_t(4 * 16254363 * 12)) + "\x1f\x01\x02\x03")
+                        .what())
+            .find("do not fit") != std::string::npos);
+  // 2^31 points of exactly 2^33 bytes: their product wraps to 0, which an empty compressed block matched,
+  // and 24 GB were asked for. Refused.
+  std::string fields = "FIELDS x y z p", sizes = "SIZE 4 4 4 4", types = "TYPE F F F F", counts = "COUNT 1 1 1 1";
+  for (int i = 0; i < 16384; ++i) {  // 16,383 x 524,288 + 524,272 bytes: 2^33 with x, y, z and p
+    fields += " f" + std::to_string(i), sizes += " 8", types += " F";
+    counts += i < 16383 ? " 65536" : " 65534";
+  }
+  CHECK(std::string(error(fields + "\n" + sizes + "\n" + types + "\n" + counts +
+                          "\nWIDTH 2147483648\nDATA binary_compressed\n" + raw(std::uint32_t(0)) +
+                          raw(std::uint32_t(0)))
+                        .what())
+            .find("do not fit in memory") != std::string::npos);
+  CHECK(std::string(error("FIELDS x y z w\nSIZE 4 4 4 4\nTYPE F F F F\nCOUNT 1 1 1 60000\nWIDTH 1\nDATA ascii\n1 2 3 4\n")
+                        .what())
+            .find("cannot hold one point") != std::string::npos);
   CHECK(std::string(error(huge + "DATA ascii\n1 2 3\n").what()).find("ends after 1 of") != std::string::npos);
   CHECK_THROWS_AS(io::read_pcd("/nonexistent/file.pcd"), io::ReadError);
 }

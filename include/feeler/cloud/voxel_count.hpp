@@ -48,7 +48,8 @@ class VoxelCounter {
   /// The voxels holding finite points of `cloud` inside `region`.
   template <PointCloud C, class R = Everywhere>
   requires std::same_as<scalar_t<C>, S> && Region<R, S> VoxelCount count(const C& cloud, const R& region = {}) {
-    std::fill_n(masks_.begin(), bricks_.size(), detail::Brick{});  // the bricks of the last call; the rest are clear
+    // The bricks of the last call; the rest are clear. (min: a failed push_back may have left one without a mask.)
+    std::fill_n(masks_.begin(), std::min<std::size_t>(bricks_.size(), masks_.size()), detail::Brick{});
     bricks_.clear();
     recent_.reset();
     VoxelCount out;

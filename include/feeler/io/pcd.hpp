@@ -132,6 +132,9 @@ inline PcdData read_pcd(const std::string& path) {
     columns += f.count;
   }
   if (xyz[0] < 0 || xyz[1] < 0 || xyz[2] < 0) throw ReadError(path, "the file has no x, y and z fields");
+  if (point_bytes > std::numeric_limits<std::size_t>::max() / points)  // points * point_bytes must not wrap
+    throw ReadError(path, std::to_string(points) + " points of " + std::to_string(point_bytes) +
+                              " bytes do not fit in memory");
 
   // The header alone never sizes an allocation: each branch first checks that the data can hold `points`.
   PcdData out{width, height, {}};
@@ -139,6 +142,8 @@ inline PcdData read_pcd(const std::string& path) {
   const std::size_t raw_size = bytes.size() - pos;
   if (data == "ascii") {
     std::size_t at = pos, i = 0;
+    if (columns > raw_size)  // a point needs a character per number
+      throw ReadError(path, "the data cannot hold one point of " + std::to_string(columns) + " numbers", line_no);
     std::vector<float> row(columns);
     out.points.reserve(std::min(points, raw_size / (columns + 1) + 1));  // a point is >= one byte per number + '\n'
     while (i < points) {
