@@ -40,7 +40,8 @@ TEST_CASE_TEMPLATE("VoxelCounter counts the voxels of the std::map reference, wi
     for (S leaf : {S(0.25), S(0.0625), S(0.01), S(0.3)}) {
       CAPTURE(leaf);
       feeler::VoxelCounter<S> counter({.leaf_size_m = leaf});
-      check_count(counter.count(model.cloud()), feeler::test::ref_voxels<S>(ref, leaf, everywhere), ref.size());
+      const auto counted = counter.count(model.cloud());
+      check_count(counted, feeler::test::ref_voxels<S>(ref, leaf, everywhere), ref.size());
       const feeler::Sphere<S> sphere{.center = P3<S>(S(0.125), 0, S(-0.25)), .radius_m = S(0.625)};
       check_count(counter.count(model.cloud(), sphere),
                   feeler::test::ref_voxels<S>(ref, leaf, [&](const P3<S>& p) { return sphere.contains(p); }),
@@ -48,7 +49,6 @@ TEST_CASE_TEMPLATE("VoxelCounter counts the voxels of the std::map reference, wi
       // The same voxels as VoxelGrid's, the same counts.
       feeler::VoxelGrid<S> grid({.leaf_size_m = leaf});
       const auto voxels = grid.downsample(model.cloud());
-      const auto counted = counter.count(model.cloud());
       CHECK(counted.voxels == voxels.centroids.size());
       CHECK(counted.counts.outside == voxels.counts.outside);
     }
