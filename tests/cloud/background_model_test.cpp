@@ -3,7 +3,9 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <limits>
 #include <map>
+#include <optional>
 #include <set>
 #include <tuple>
 #include <vector>
@@ -26,10 +28,13 @@ Key key_of(const Point3<float>& p, double leaf) {
           long(std::floor(double(p.z()) / leaf))};
 }
 
-/// The rule written out the slow way, with std::set and std::map.
-Cloud<float> reference_foreground(const Cloud<float>& bg, const Cloud<float>& frame, double leaf, double max_depth,
-                                  unsigned min_points, bool border) {
-  auto usable = [&](const Point3<float>& p) { return p.allFinite() && p.z() > 0 && p.z() <= float(max_depth); };
+/// The rule written out the slow way, with std::set and std::map: the indices of the foreground points.
+/// No max_depth: every finite point is usable.
+std::vector<std::uint32_t> reference_indices(const Cloud<float>& bg, const Cloud<float>& frame, double leaf,
+                                             std::optional<double> max_depth, unsigned min_points, bool border) {
+  auto usable = [&](const Point3<float>& p) {
+    return p.allFinite() && (!max_depth || (p.z() > 0 && p.z() <= float(*max_depth)));
+  };
   std::set<Key> background;
   for (const auto& p : bg)
     if (usable(p)) background.insert(key_of(p, leaf));
@@ -43,13 +48,21 @@ Cloud<float> reference_foreground(const Cloud<float>& bg, const Cloud<float>& fr
           if (background.count({std::get<0>(k) + dx, std::get<1>(k) + dy, std::get<2>(k) + dz})) return true;
     return false;
   };
-  Cloud<float> out;
-  for (const auto& p : frame) {
+  std::vector<std::uint32_t> out;
+  for (std::uint32_t i = 0; i < frame.size(); ++i) {
+    const Point3<float>& p = frame[i];
     if (!usable(p)) continue;
     const Key k = key_of(p, leaf);
     if (background.count(k) || count[k] < min_points || (border && touches(k))) continue;
-    out.push_back(p);
+    out.push_back(i);
   }
+  return out;
+}
+
+Cloud<float> reference_foreground(const Cloud<float>& bg, const Cloud<float>& frame, double leaf, double max_depth,
+                                  unsigned min_points, bool border) {
+  Cloud<float> out;
+  for (std::uint32_t i : reference_indices(bg, frame, leaf, max_depth, min_points, border)) out.push_back(frame[i]);
   return out;
 }
 
@@ -89,6 +102,34 @@ TEST_CASE("foreground matches a brute-force reference") {
         CHECK(c.non_finite == 1);
         if (!border) CHECK(c.border == 0);
       }
+  }
+}
+
+TEST_CASE("foreground indices point into the input; without a depth limit every finite point takes part") {
+  Rng rng{10};
+  for (int trial = 0; trial < 10; ++trial) {
+    Cloud<float> bg = clustered(rng, 60, 40), frame = clustered(rng, 60, 40);
+    // Points the 1.5 m limit cuts: behind the camera and far away, in new voxels of several points.
+    for (int i = 0; i < 4; ++i) {
+      frame.push_back(Point3<float>(0.105f, 0.105f, -0.5f - 0.001f * float(i)));
+      frame.push_back(Point3<float>(0.105f, 0.105f, 7.0f + 0.001f * float(i)));
+    }
+    for (std::optional<float> limit : {std::optional<float>(1.5f), std::optional<float>()}) {
+      BackgroundModel<float> model({.max_depth_m = limit});
+      model.learn(bg);
+      const auto fg = model.foreground(frame);
+      const auto want = reference_indices(bg, frame, 0.01,
+                                          limit ? std::optional<double>(*limit) : std::nullopt, 3, true);
+      CHECK(fg.indices == want);
+      REQUIRE(fg.indices.size() == fg.points.size());
+      for (std::size_t i = 0; i < fg.indices.size(); ++i) CHECK(fg.points[i] == frame[fg.indices[i]]);
+      const auto& c = fg.counts;
+      CHECK(c.input == c.non_finite + c.beyond_depth + c.out_of_range + c.background + c.border + c.sparse + c.kept);
+      if (!limit) {
+        CHECK(c.beyond_depth == 0);
+        CHECK(c.kept >= 8);  // the two clusters of four behind and beyond
+      }
+    }
   }
 }
 
@@ -160,6 +201,9 @@ TEST_CASE("on a rendered scene only the new ball is foreground") {
 TEST_CASE("background settings are validated") {
   CHECK_THROWS_AS(BackgroundModel<float>({.leaf_size_m = 0}), feeler::InvalidArgument);
   CHECK_THROWS_AS(BackgroundModel<float>({.max_depth_m = -1}), feeler::InvalidArgument);
+  CHECK_THROWS_AS(BackgroundModel<float>({.max_depth_m = std::numeric_limits<float>::infinity()}),
+                  feeler::InvalidArgument);  // "no limit" is nullopt, not a magic number
+  CHECK_NOTHROW(BackgroundModel<float>({.max_depth_m = std::nullopt}));
   CHECK_THROWS_AS(BackgroundModel<float>({.min_points_per_voxel = 0}), feeler::InvalidArgument);
   CHECK_THROWS_AS(BackgroundModel<float>({.min_points_per_voxel = 253}), feeler::InvalidArgument);  // counters are 8-bit
   CHECK_NOTHROW(BackgroundModel<float>({.min_points_per_voxel = 252}));

@@ -7,6 +7,8 @@
 #include <cmath>
 #include <concepts>
 #include <cstdint>
+#include <limits>
+#include <optional>
 #include <vector>
 
 #include "feeler/cloud/detail/point_block.hpp"
@@ -26,7 +28,7 @@ namespace feeler {
 struct ForegroundCounts {
   std::size_t input = 0;
   std::size_t non_finite = 0;    ///< NaN or Inf (invalid pixels)
-  std::size_t beyond_depth = 0;  ///< z <= 0 or z > max_depth_m: the paper's depth filter
+  std::size_t beyond_depth = 0;  ///< z <= 0 or z > max_depth_m: the paper's depth filter (0 without a limit)
   std::size_t out_of_range = 0;  ///< voxel index overflows 32 bits
   std::size_t background = 0;    ///< in a voxel the background holds
   std::size_t border = 0;        ///< in a voxel touching a background voxel (reject_border_voxels)
@@ -37,6 +39,7 @@ struct ForegroundCounts {
 template <class S>
 struct Foreground {
   Cloud<S> points;             ///< foreground points, in input order
+  std::vector<std::uint32_t> indices;  ///< parallel to points: each one's index in the input cloud (its pixel)
   std::size_t voxels = 0;      ///< foreground voxels kept
   std::size_t voxels_cut = 0;  ///< new voxels rejected as border or sparse
   ForegroundCounts counts;
@@ -65,7 +68,9 @@ class BackgroundModel {
     /// The paper's depth filter d (Algorithm 1): points with z beyond it are dropped from the
     /// background and from every new frame. Paper: "the maximum estimated range from the robot's
     /// arm in the sensor frame"; 1.5 m (1 m antenna plus mounting offset) is not in the paper.
-    S max_depth_m = S(1.5);
+    /// nullopt: no depth filter at all, every finite point takes part (any sign of z), as in PCL's
+    /// change detector.
+    std::optional<S> max_depth_m = S(1.5);
     /// The paper's "second procedure to reduce false positives": a new voxel is foreground only
     /// with at least this many points; lone flying pixels and speckle stay out. Not in the paper.
     std::uint32_t min_points_per_voxel = 3;
@@ -81,7 +86,8 @@ class BackgroundModel {
   explicit BackgroundModel(const Settings& s) : s_(s) {
     const char* where = "BackgroundModel::Settings";
     FEELER_CHECK(std::isfinite(s.leaf_size_m) && s.leaf_size_m > 0, where, "leaf_size_m must be finite and > 0");
-    FEELER_CHECK(std::isfinite(s.max_depth_m) && s.max_depth_m > 0, where, "max_depth_m must be finite and > 0");
+    FEELER_CHECK(!s.max_depth_m || (std::isfinite(*s.max_depth_m) && *s.max_depth_m > 0), where,
+                 "max_depth_m must be finite and > 0 (nullopt: no depth limit)");
     FEELER_CHECK(s.min_points_per_voxel >= 1 && s.min_points_per_voxel <= max_min_points, where,
                  "min_points_per_voxel must be in [1, 252]");
     inverse_leaf_ = S(1) / s.leaf_size_m;
@@ -151,6 +157,7 @@ class BackgroundModel {
     constexpr std::uint32_t npos = VoxelTable::npos;
     FEELER_CHECK(feeler::size(cloud) <= UINT32_MAX, "BackgroundModel::foreground", "more than 2^32-1 points");
     out.points.clear();
+    out.indices.clear();
     out.voxels = out.voxels_cut = 0;
     ForegroundCounts& counts = out.counts;
     counts = {};
@@ -207,6 +214,7 @@ class BackgroundModel {
     // Pass 3 over the candidates, in input order: a voxel's noise tests run at its first
     // candidate and are remembered in its counter, then every candidate is kept or cut.
     out.points.reserve(candidates_.size());
+    out.indices.reserve(candidates_.size());
     for (const Candidate& c : candidates_) {
       std::uint8_t& n = counters_[c.block].n[c.counter];
       if (n < sparse_cut) {  // not tested yet: a count, not a verdict
@@ -215,9 +223,10 @@ class BackgroundModel {
         n = n < min_points ? sparse_cut : border ? tested_cut : tested_keep;
         out.voxels += n == tested_keep;
       }
-      if (n == tested_keep)
+      if (n == tested_keep) {
         out.points.push_back(feeler::point(cloud, c.point));
-      else
+        out.indices.push_back(c.point);
+      } else
         ++(n == tested_cut ? counts.border : counts.sparse);
     }
     out.voxels_cut = new_voxels - out.voxels;
@@ -256,15 +265,19 @@ class BackgroundModel {
             static_cast<std::int32_t>(static_cast<std::uint32_t>(block.z) * 4u + (counter >> 4 & 3))};
   }
 
-  /// The paper's depth filter as a region: 0 < z <= max_depth_m.
+  /// The paper's depth filter as a region: 0 < z <= max_depth_m; without a limit, any finite z
+  /// (-inf < z <= inf: the same two compares, so the scan does not branch on the setting).
   struct DepthLimit {
-    S max_m;
-    bool contains(const Point3<S>& p) const { return p.z() > 0 && p.z() <= max_m; }
+    S min_m, max_m;
+    bool contains(const Point3<S>& p) const { return p.z() > min_m && p.z() <= max_m; }
     detail::Mask4 contains(const detail::PointBlock& b) const requires std::same_as<S, float> {
-      return b.z > 0.0f && b.z <= max_m;
+      return b.z > min_m && b.z <= max_m;
     }
   };
-  DepthLimit depth_limit() const { return {s_.max_depth_m}; }
+  DepthLimit depth_limit() const {
+    constexpr S inf = std::numeric_limits<S>::infinity();
+    return s_.max_depth_m ? DepthLimit{S(0), *s_.max_depth_m} : DepthLimit{-inf, inf};
+  }
 
   struct NoPayload {};
   /// Brick key -> index into masks_ (npos: the background has no such brick), for recent bricks:
