@@ -1,17 +1,21 @@
 // Calibration stages (paper II.B): background build + foreground extraction on a cropped and on a
 // full Kinect-like frame, sphere RANSAC on a tip with 30% outliers, rigid fit on 50 pairs.
 // PCL figures on the same kind of input (issue 5): OctreePointCloudChangeDetector 5.3 ms cropped,
-// 74 ms full frame; SACSegmentation SACMODEL_SPHERE 0.29 ms; Eigen::umeyama about 1 us.
+// 74 ms full frame; Eigen::umeyama about 1 us. PCL's SACSegmentation on the same tip cloud runs
+// side by side with feeler in bench_calibration_pcl (issue 13).
 #include <benchmark/benchmark.h>
 
+#include <array>
 #include <cmath>
 #include <cstdint>
+#include <random>
 #include <vector>
 
 #include <feeler/calibration.hpp>
 #include <feeler/cloud.hpp>
 
 #include "kinect_frame.hpp"
+#include "tip_cloud.hpp"
 
 namespace {
 
@@ -20,21 +24,7 @@ using feeler::Point3;
 
 const feeler::Sphere<float> reach{.center = {0, 0, 0}, .radius_m = 1.0f};
 
-/// A 2 cm tip at 0.6 m seen from the origin: its camera-facing cap, Kinect-noisy (~290 points
-/// at 640x480), appended to a frame as the antenna would add it.
-Cloud<float> tip_points(feeler::SplitMix64& rng, const Eigen::Vector3d& c, double r, std::size_t n) {
-  Cloud<float> out;
-  while (out.size() < n) {
-    // Every draw into a local (here and below): the order of a call's arguments is unspecified.
-    const double uz = rng.normal(), uy = rng.normal(), ux = rng.normal();
-    const Eigen::Vector3d u = Eigen::Vector3d(ux, uy, uz).normalized();
-    const Eigen::Vector3d p = c + r * u;
-    if (u.dot(p) >= 0) continue;
-    const double sigma = 0.0012 + 0.0019 * (p.z() - 0.4) * (p.z() - 0.4);
-    out.push_back((p * (1 + sigma * rng.normal() / p.z())).cast<float>());
-  }
-  return out;
-}
+using feeler::bench::tip_points;
 
 struct FramePair {
   Cloud<float> background, frame;
@@ -121,25 +111,11 @@ BENCHMARK(BM_foreground_only_full_frame)->Unit(benchmark::kMicrosecond);
 
 // ---- sphere RANSAC --------------------------------------------------------------------------
 
-const Eigen::Vector3d kTip(0.05, -0.04, 0.85);
+using feeler::bench::kTip;
+using feeler::bench::tip_cloud;
 
-/// ~1,000 points: 700 on a 2 cm tip's visible cap (Kinect noise), 300 uniform in a 20 cm cube.
-const Cloud<float>& tip_cloud() {
-  static const Cloud<float> c = [] {
-    feeler::SplitMix64 rng{5};
-    Cloud<float> out = tip_points(rng, kTip, 0.02, 700);
-    for (int i = 0; i < 300; ++i) {
-      const double z = 2 * rng.uniform() - 1, y = 2 * rng.uniform() - 1, x = 2 * rng.uniform() - 1;
-      out.push_back((kTip + 0.1 * Eigen::Vector3d(x, y, z)).cast<float>());
-    }
-    for (std::size_t i = out.size(); i > 1; --i) std::swap(out[i - 1], out[rng.next() % i]);
-    return out;
-  }();
-  return c;
-}
-
-void sphere_ransac(benchmark::State& state, const feeler::SphereModel<float>::Settings& settings) {
-  const feeler::Ransac ransac;  // 5 mm band, confidence 0.99, refit on the inliers
+void sphere_ransac(benchmark::State& state, const feeler::SphereModel<float>::Settings& settings,
+                   const feeler::Ransac& ransac = {}) {  // default: 5 mm band, confidence 0.99, refit
   std::uint64_t seed = 0;
   double error_sum_m = 0, radius_error_sum_m = 0, iterations = 0;
   std::size_t found = 0;
@@ -165,6 +141,11 @@ void BM_sphere_ransac_free_radius_1000pts_30pct_outliers(benchmark::State& state
 }
 BENCHMARK(BM_sphere_ransac_free_radius_1000pts_30pct_outliers)->Unit(benchmark::kMicrosecond);
 
+void BM_sphere_ransac_free_radius_fixed_1000_hypotheses(benchmark::State& state) {  // confidence 1
+  sphere_ransac(state, {.radius_min_m = 0.005f, .radius_max_m = 0.25f}, feeler::Ransac({.confidence = 1}));
+}
+BENCHMARK(BM_sphere_ransac_free_radius_fixed_1000_hypotheses)->Unit(benchmark::kMicrosecond);
+
 void BM_sphere_ransac_known_radius_1000pts_30pct_outliers(benchmark::State& state) {
   sphere_ransac(state, {.radius_min_m = 0.015f, .radius_max_m = 0.025f, .known_radius_m = 0.02f});
 }
@@ -174,6 +155,68 @@ void BM_sphere_ransac_calibrator_tip_settings(benchmark::State& state) {
   sphere_ransac(state, feeler::Calibrator<float>().settings().tip);
 }
 BENCHMARK(BM_sphere_ransac_calibrator_tip_settings)->Unit(benchmark::kMicrosecond);
+
+// Where sphere RANSAC's time goes (issue 13), one part at a time on the same tip cloud: a
+// minimal sample's draw and fit, a full inlier count of a good hypothesis, the early-exit count of
+// the wrong hypotheses a run mostly draws, and the least-squares refit on the inliers.
+const feeler::SphereModel<float>& tip_model() {
+  static const feeler::SphereModel<float> m(tip_cloud(), {});
+  return m;
+}
+
+void BM_sphere_minimal_sample_fit(benchmark::State& state) {
+  std::mt19937_64 rng(1);
+  std::array<std::uint32_t, 4> sample{};
+  std::size_t fitted = 0;
+  for (auto _ : state) {
+    tip_model().draw_sample(rng, sample);
+    const auto h = tip_model().fit(sample);
+    benchmark::DoNotOptimize(h);
+    fitted += h.has_value();
+  }
+  state.counters["fitted_share"] = double(fitted) / double(state.iterations());
+}
+BENCHMARK(BM_sphere_minimal_sample_fit);
+
+const feeler::Sphere<float> tip_truth{kTip.cast<float>(), 0.02f};
+
+void BM_sphere_count_inliers_full(benchmark::State& state) {  // no early exit: a hypothesis to keep
+  std::size_t count = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(count = tip_model().count_inliers(tip_truth, 0.005, 0));
+  per_point(state, tip_cloud().size());
+  state.counters["inliers"] = double(count);
+}
+BENCHMARK(BM_sphere_count_inliers_full);
+
+void BM_sphere_count_inliers_reference(benchmark::State& state) {  // distance() per point, as before
+  std::size_t count = 0;
+  for (auto _ : state) {
+    count = 0;
+    for (std::size_t i = 0; i < tip_cloud().size(); ++i) count += tip_model().distance(tip_truth, i) <= 0.005;
+    benchmark::DoNotOptimize(count);
+  }
+  per_point(state, tip_cloud().size());
+  state.counters["inliers"] = double(count);
+}
+BENCHMARK(BM_sphere_count_inliers_reference);
+
+void BM_sphere_count_inliers_wrong_hypothesis(benchmark::State& state) {  // stops early against the truth's count
+  const std::size_t best = tip_model().count_inliers(tip_truth, 0.005, 0);
+  const feeler::Sphere<float> wrong{(kTip + Eigen::Vector3d(0.03, 0.01, 0)).cast<float>(), 0.025f};
+  std::size_t count = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(count = tip_model().count_inliers(wrong, 0.005, best));
+  per_point(state, tip_cloud().size());
+  state.counters["count_at_exit"] = double(count);
+}
+BENCHMARK(BM_sphere_count_inliers_wrong_hypothesis);
+
+void BM_sphere_refit_on_inliers(benchmark::State& state) {
+  std::vector<std::uint32_t> inliers;
+  tip_model().collect_inliers(tip_truth, 0.005, inliers);
+  for (auto _ : state) benchmark::DoNotOptimize(tip_model().refine(tip_truth, inliers));
+  state.counters["inliers"] = double(inliers.size());
+}
+BENCHMARK(BM_sphere_refit_on_inliers)->Unit(benchmark::kMicrosecond);
 
 // ---- rigid fit ------------------------------------------------------------------------------
 

@@ -1,13 +1,20 @@
 // RANSAC and the sphere model: recovery under Kinect noise and outliers, determinism, refusal,
-// the stopping rule, and the refit's constraint re-check.
+// the stopping rule, and the refit's constraint re-check; the square-root-free inlier scans
+// against distance() point for point, any PointCloud (strided, non-contiguous) against the packed
+// cloud, and the tip benchmark's accuracy over 50 seeds.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
+#include <numbers>
 #include <vector>
 
+#include "../../bench/tip_cloud.hpp"  // the benchmarks' tip fixture: the accuracy they report is checked here
 #include "calibration/synthetic_scene.hpp"
 #include "feeler/calibration/ransac.hpp"
 #include "feeler/calibration/sphere_model.hpp"
+#include "feeler/cloud/strided_view.hpp"
 #include "support/draws.hpp"
 
 using feeler::Cloud;
@@ -168,11 +175,184 @@ TEST_CASE("RANSAC stopping rule: log(1 - confidence) / log(1 - w^s)") {
 
 TEST_CASE("RANSAC and sphere settings are validated") {
   CHECK_THROWS_AS(Ransac({.inlier_threshold = 0}), feeler::InvalidArgument);
-  CHECK_THROWS_AS(Ransac({.confidence = 1.0}), feeler::InvalidArgument);
+  CHECK_THROWS_AS(Ransac({.confidence = 0.0}), feeler::InvalidArgument);
+  CHECK_THROWS_AS(Ransac({.confidence = 1.5}), feeler::InvalidArgument);
+  CHECK_NOTHROW(Ransac({.confidence = 1.0}));  // a fixed budget
   CHECK_THROWS_AS(Ransac({.max_iterations = 0}), feeler::InvalidArgument);
   CHECK_THROWS_AS(Ransac({.min_inlier_ratio = 1.5}), feeler::InvalidArgument);
   const Cloud<float> none;
   CHECK_THROWS_AS(SphereModel<float>(none, {.radius_min_m = 0.1f, .radius_max_m = 0.05f}), feeler::InvalidArgument);
   CHECK_THROWS_AS(SphereModel<float>(none, {.radius_min_m = 0.01f, .radius_max_m = 0.05f, .known_radius_m = 0.2f}),
                   feeler::InvalidArgument);
+}
+
+TEST_CASE("RANSAC confidence 1 draws the whole budget") {
+  std::vector<double> x(100, 1.0);
+  const auto r = Ransac({.inlier_threshold = 0.1, .confidence = 1, .max_iterations = 57}).run(ConstantModel{x}, 1);
+  REQUIRE(r.found());
+  CHECK(r.iterations == 57);
+}
+
+// ---- the inlier scans: exactly distance() <= threshold ----------------------------------------
+//
+// What is exact: SphereModel::count_inliers and collect_inliers give, for every point, the verdict
+// of distance(sphere, i) <= threshold, bit for bit, for finite coordinates of ordinary magnitude
+// (no product under float's normal range). The squared test decides a point only when it is
+// clear of a band edge by 64 epsilons of r + t (1024 on the viewpoint's half-space test); a point
+// nearer an edge goes to distance() itself. The checks below put points on the edges (within a few
+// ulps) and confirm that some of them do take that way.
+
+namespace {
+
+template <class S>
+std::size_t brute_count(const SphereModel<S>& m, const feeler::Sphere<S>& sphere, double t) {
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < m.size(); ++i) n += m.distance(sphere, i) <= t;
+  return n;
+}
+
+template <class S>
+std::vector<std::uint32_t> brute_inliers(const SphereModel<S>& m, const feeler::Sphere<S>& sphere, double t) {
+  std::vector<std::uint32_t> out;
+  for (std::size_t i = 0; i < m.size(); ++i)
+    if (m.distance(sphere, i) <= t) out.push_back(static_cast<std::uint32_t>(i));
+  return out;
+}
+
+/// Points at |p - c| = r - t and r + t (and a few ulps either side), points on the viewpoint's
+/// cone |(p - c).(v - p)| = 0.2 |p - c| |v - p| found by bisection, and random points in and around
+/// the band; a NaN and an infinite point.
+template <class S>
+Cloud<S> edge_cloud(const Point3<S>& c, S r, double t, const Point3<S>& view, Rng& rng) {
+  Cloud<S> out;
+  for (int k = 0; k < 200; ++k) {
+    const Eigen::Vector3d u = feeler::test::unit_vector(rng);
+    for (const double len : {double(r) - t, double(r) + t}) {
+      if (len < 0) continue;
+      Point3<S> p = (c.template cast<double>() + len * u).template cast<S>();
+      for (int step = 0; step < 3; ++step) {  // nudge along x by ulps: both sides of the edge
+        out.push_back(p);
+        p.x() = std::nextafter(p.x(), std::numeric_limits<S>::infinity());
+      }
+    }
+  }
+  // The half-space edge on the sphere's surface: bisect the angle between a visible and a hidden point.
+  const Eigen::Vector3d cd = c.template cast<double>(), vd = view.template cast<double>();
+  const Eigen::Vector3d w = (vd - cd).normalized();
+  auto hidden = [&](const Eigen::Vector3d& p) {
+    return (p - cd).dot(vd - p) < -0.2 * (p - cd).norm() * (vd - p).norm();
+  };
+  for (int k = 0; k < 100; ++k) {
+    const Eigen::Vector3d side = feeler::test::unit_vector(rng);
+    const Eigen::Vector3d across = (side - w * w.dot(side)).normalized();
+    const double radius = double(r) + t * rng.uniform(-0.9, 0.9);
+    auto at = [&](double a) { return Eigen::Vector3d(cd + radius * (std::cos(a) * w + std::sin(a) * across)); };
+    double lo = 0, hi = std::numbers::pi;  // at(0) faces the viewpoint, at(pi) faces away
+    if (hidden(at(lo)) || !hidden(at(hi))) continue;
+    for (int it = 0; it < 60; ++it) (hidden(at(0.5 * (lo + hi))) ? hi : lo) = 0.5 * (lo + hi);
+    out.push_back(at(lo).template cast<S>());
+    out.push_back(at(hi).template cast<S>());
+  }
+  for (int k = 0; k < 300; ++k) {
+    const Eigen::Vector3d u = feeler::test::unit_vector(rng);
+    out.push_back((c.template cast<double>() + rng.uniform(0, 2 * (double(r) + t)) * u).template cast<S>());
+  }
+  out.push_back(Point3<S>::Constant(std::numeric_limits<S>::quiet_NaN()));
+  out.push_back(Point3<S>(std::numeric_limits<S>::infinity(), 0, 0));
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE_TEMPLATE("the sphere's inlier scans decide every point as distance() <= threshold does", S, float, double) {
+  Rng rng{77};
+  std::size_t unsure = 0, edge_points = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    CAPTURE(trial);
+    const Point3<S> c = feeler::test::uniform3(rng, {-0.5, -0.5, 0.3}, {0.5, 0.5, 2.0}).cast<S>();
+    const S r = S(rng.uniform(0.005, 0.25));
+    // The threshold: feeler's 5 mm, a hair-thin band, and one wider than the radius (no lower edge).
+    const double t = trial % 3 == 0 ? 0.005 : trial % 3 == 1 ? 1e-4 : 1.5 * double(r);
+    const Point3<S> view = trial % 2 ? Point3<S>(Point3<S>::Zero()) : Point3<S>(c + Point3<S>(S(0.1), S(-0.2), S(-0.5)));
+    const Cloud<S> cloud = edge_cloud<S>(c, r, t, view, rng);
+    for (const bool with_view : {false, true}) {
+      CAPTURE(with_view);
+      typename SphereModel<S>::Settings settings;
+      if (with_view) settings.viewpoint = view;
+      const SphereModel<S> model(cloud, settings);
+      const feeler::Sphere<S> sphere{c, r};
+      const std::size_t truth = brute_count(model, sphere, t);
+      CHECK(model.count_inliers(sphere, t, 0) == truth);
+      std::vector<std::uint32_t> collected;
+      model.collect_inliers(sphere, t, collected);
+      CHECK(collected == brute_inliers(model, sphere, t));
+      // The early exit: the exact count whenever it beats to_beat, else a bound at most to_beat.
+      for (const std::size_t to_beat : {std::size_t{0}, truth / 2, truth ? truth - 1 : 0, truth, truth + 7}) {
+        const std::size_t got = model.count_inliers(sphere, t, to_beat);
+        if (truth > to_beat) {
+          CHECK(got == truth);
+        } else {
+          CHECK(got <= to_beat);
+        }
+      }
+      const auto band = feeler::detail::make_band(c, r, t, settings.viewpoint);
+      for (const auto& p : cloud) unsure += feeler::detail::classify(band, p) == feeler::detail::BandVerdict::Unsure;
+      edge_points += cloud.size();
+    }
+  }
+  MESSAGE("points left to distance(): " << unsure << " of " << edge_points);
+  CHECK(unsure > 0);  // the edge points do take the exact way
+}
+
+TEST_CASE("sphere RANSAC reads a StridedView and a non-contiguous cloud as the packed cloud") {
+  Rng rng{31};
+  const Cloud<float> packed = noisy_sphere<float>(kCenter, 0.03, 500, 400, rng);
+  // x, y, z inside 20-byte records (an intensity and a ring number after them), as a sensor buffer.
+  std::vector<float> records;
+  for (const auto& p : packed) records.insert(records.end(), {p.x(), p.y(), p.z(), 7.0f, -1.0f});
+  const feeler::StridedView<float> strided(records.data(), packed.size(), 5 * sizeof(float));
+  // Row-major 3 x n: a PointCloud with no fixed-stride xyz, read point by point.
+  Eigen::Matrix<float, 3, Eigen::Dynamic, Eigen::RowMajor> rows(3, Eigen::Index(packed.size()));
+  for (std::size_t i = 0; i < packed.size(); ++i) rows.col(Eigen::Index(i)) = packed[i];
+  static_assert(!feeler::ContiguousCloud<decltype(rows)>);
+
+  for (const auto& settings : {SphereModel<float>::Settings{},
+                               SphereModel<float>::Settings{.viewpoint = Point3<float>::Zero(),
+                                                            .sample_radius_m = 0.06f}}) {
+    for (const double confidence : {0.99, 1.0}) {
+      const Ransac ransac({.confidence = confidence});
+      const auto a = feeler::find_sphere(packed, settings, ransac, 9);
+      const auto b = feeler::find_sphere(strided, settings, ransac, 9);
+      const auto c = feeler::find_sphere(rows, settings, ransac, 9);
+      REQUIRE(a.found());
+      for (const auto* other : {&b, &c}) {
+        REQUIRE(other->found());
+        CHECK(other->model->center == a.model->center);
+        CHECK(other->model->radius_m == a.model->radius_m);
+        CHECK(other->inliers == a.inliers);
+        CHECK(other->iterations == a.iterations);
+        CHECK(other->sampled_inliers == a.sampled_inliers);
+      }
+    }
+  }
+}
+
+TEST_CASE("the tip benchmark's cloud: worst centre error over 50 seeds under 1 mm") {
+  // bench/tip_cloud.hpp: 700 Kinect-noisy points of a 2 cm tip's visible cap and 300 in a 20 cm
+  // cube; the settings bench_calibration_pcl gives feeler and PCL. Accuracy only, no timing.
+  const SphereModel<float>::Settings sphere{.radius_min_m = 0.005f, .radius_max_m = 0.25f};
+  for (const double confidence : {0.99, 1.0}) {
+    CAPTURE(confidence);
+    const Ransac ransac({.inlier_threshold = 0.005, .confidence = confidence, .max_iterations = 1000});
+    double worst_m = 0, sum_m = 0;
+    for (std::uint64_t seed = 1; seed <= 50; ++seed) {
+      const auto r = feeler::find_sphere(feeler::bench::tip_cloud(seed), sphere, ransac, seed);
+      REQUIRE(r.found());
+      const double error_m = (r.model->center.cast<double>() - feeler::bench::kTip).norm();
+      worst_m = std::max(worst_m, error_m);
+      sum_m += error_m;
+    }
+    MESSAGE("centre error over 50 seeds: worst " << 1e3 * worst_m << " mm, mean " << 1e3 * sum_m / 50 << " mm");
+    CHECK(worst_m <= 0.001);
+  }
 }

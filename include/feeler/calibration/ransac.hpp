@@ -56,6 +56,20 @@ concept RansacModelWithAccept = RansacModel<M> &&
   { m.accept(params, idx) } -> std::convertible_to<bool>;
 };
 
+/// Optional, both or neither (the inlier scans; without them RANSAC calls distance per point):
+///   std::size_t count_inliers(const Params&, double threshold, std::size_t to_beat) const;
+///     the points with distance <= threshold when there are more than to_beat, else any number
+///     <= to_beat (the scan may stop once the rest cannot lift the count above to_beat);
+///   void collect_inliers(const Params&, double threshold, std::vector<std::uint32_t>& out) const;
+///     their indices, ascending, in out (cleared first).
+/// Both must decide point for point as distance(params, i) <= threshold: a faster test, not another.
+template <class M>
+concept RansacModelWithCount = RansacModel<M> && requires(const M& m, const typename M::Params& params, double t,
+                                                          std::size_t to_beat, std::vector<std::uint32_t>& out) {
+  { m.count_inliers(params, t, to_beat) } -> std::convertible_to<std::size_t>;
+  m.collect_inliers(params, t, out);
+};
+
 enum class RansacStatus {
   Found,         ///< a model with enough inliers
   TooFewPoints,  ///< fewer points than a minimal sample or than min_inliers
@@ -102,7 +116,8 @@ class Ransac {
     double inlier_threshold = 0.005;
     /// Stop once the chance that a better hypothesis was missed drops below 1 - confidence:
     /// iterations = log(1 - confidence) / log(1 - w^s), w the best inlier ratio so far, s the
-    /// sample size (Fischler and Bolles). Not in the paper; 0.99 as PCL.
+    /// sample size (Fischler and Bolles). Not in the paper; 0.99 as PCL. 1: no adaptive stop,
+    /// every one of max_iterations hypotheses is drawn (a fixed budget, as PCL at probability 1).
     double confidence = 0.99;
     std::size_t max_iterations = 1000;  ///< hard cap. Not in the paper.
     /// Acceptance: the best model needs at least this many inliers and this share of the points;
@@ -122,7 +137,7 @@ class Ransac {
     const char* where = "Ransac::Settings";
     FEELER_CHECK(std::isfinite(s.inlier_threshold) && s.inlier_threshold > 0, where,
                  "inlier_threshold must be finite and > 0");
-    FEELER_CHECK(s.confidence > 0 && s.confidence < 1, where, "confidence must lie in (0, 1)");
+    FEELER_CHECK(s.confidence > 0 && s.confidence <= 1, where, "confidence must lie in (0, 1]");
     FEELER_CHECK(s.max_iterations >= 1, where, "max_iterations must be >= 1");
     FEELER_CHECK(s.min_inlier_ratio >= 0 && s.min_inlier_ratio <= 1, where, "min_inlier_ratio must lie in [0, 1]");
     FEELER_CHECK(s.refine_min_kept_ratio >= 0 && s.refine_min_kept_ratio <= 1, where,
@@ -220,6 +235,7 @@ class Ransac {
  private:
   /// Iterations after which a better sample is missed with probability below 1 - confidence.
   std::size_t iterations_for(double inlier_ratio, std::size_t sample_size) const {
+    if (s_.confidence >= 1) return s_.max_iterations;  // a fixed budget
     const double all_inliers = std::pow(inlier_ratio, double(sample_size));
     if (all_inliers >= 1) return 1;
     const double denominator = std::log1p(-all_inliers);
@@ -232,6 +248,7 @@ class Ransac {
   /// points cannot lift the count above to_beat.
   template <class M>
   std::size_t count_inliers(const M& model, const typename M::Params& params, std::size_t to_beat) const {
+    if constexpr (RansacModelWithCount<M>) return model.count_inliers(params, s_.inlier_threshold, to_beat);
     const std::size_t n = model.size();
     std::size_t count = 0;
     for (std::size_t i = 0; i < n; ++i) {
@@ -243,6 +260,10 @@ class Ransac {
 
   template <class M>
   void collect_inliers(const M& model, const typename M::Params& params, std::vector<std::uint32_t>& out) const {
+    if constexpr (RansacModelWithCount<M>) {
+      model.collect_inliers(params, s_.inlier_threshold, out);
+      return;
+    }
     out.clear();
     for (std::size_t i = 0; i < model.size(); ++i)
       if (model.distance(params, i) <= s_.inlier_threshold) out.push_back(static_cast<std::uint32_t>(i));
