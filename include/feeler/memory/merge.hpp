@@ -1,0 +1,419 @@
+// Merging the journals of several memories (robots) into one canonical set of records (paper II.D persistence;
+// examples/memory_tool/README.md "Merge semantics").
+//
+// Semantics, which the tests check on seeded random histories against a brute-force oracle:
+// - A record's identity is (origin, origin_id): the robot that first learned it and its id there. Local ids
+//   are the file's business and are not part of the merge. The same identity arriving several times (the
+//   same journal twice, a record that reached a robot through another merge, a redelivered frame, a compacted
+//   copy of it) is one record.
+// - A record's current label is the label of its latest Add or Relabel event by hybrid logical clock
+//   (EventTime: wall ns, counter, origin: a total order). Two label events at the same clock with different
+//   labels (only a damaged or hand-made input does that) resolve to NotTraversable, the safe side.
+// - A Remove is a tombstone with its own clock: the record is removed when its latest Remove is later than
+//   its latest label event, and live again when a relabel is later than every removal.
+// - Descriptor, source and timestamp_s are the record's (the Add's); two Adds of one identity that disagree
+//   are a conflict: refused by default (InvalidArgument naming the record), or resolved to the smaller one
+//   (by source, timestamp bits, descriptor bits) with Settings::on_conflict = KeepSmallest (conflicts() lists them).
+// - The relabel count of a record is the most corrections any one input knew of: within one history, the
+//   count its Add carries plus the distinct Relabel events later than that Add; across histories, the maximum
+//   (informational, a lower bound when robots corrected a record concurrently; the label is what merges).
+// Every part of a record's state is a join (maximum, minimum or union) over its events, so merging is
+// idempotent, commutative and associative, and independent of the order of events inside a history.
+// canonical_dump() is the byte-exact text of the state (sorted by origin, then origin_id) that the tests
+// compare. write_journal() writes the state as a format 2 journal that PersistentMemory opens (temp file,
+// fsync, rename): reading it back gives the same canonical dump, so merged files merge on.
+#pragma once
+
+#include <algorithm>
+#include <cstdint>
+#include <cstring>
+#include <limits>
+#include <map>
+#include <optional>
+#include <span>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "feeler/core/check.hpp"
+#include "feeler/core/label.hpp"
+#include "feeler/memory/detail/file.hpp"
+#include "feeler/memory/detail/journal_codec.hpp"
+#include "feeler/memory/journal.hpp"
+#include "feeler/memory/journal_error.hpp"
+#include "feeler/memory/record.hpp"
+
+namespace feeler {
+
+/// The header of the journal at `path` (no frame is read; the file is not modified). Throws JournalError for a
+/// file that is not a format 2 journal.
+inline JournalFormat read_journal_format(const std::string& path) {
+  const std::vector<unsigned char> bytes = detail::File<>::open_read(path).read_all();
+  const detail::HeaderDecode h = detail::decode_header(bytes.data(), bytes.size());
+  if (!h.fields) {
+    if (h.version != 0 && h.version != detail::kJournalVersion)
+      throw JournalError("'" + path + "' is a format " + std::to_string(h.version) +
+                         " memory journal; this build reads format 2 (convert a format 1 file with "
+                         "feeler::migrate_journal_v1)");
+    throw JournalError("'" + path + "': " + h.error, 0);
+  }
+  const detail::JournalHeaderFields& f = *h.fields;
+  return {f.dimension, f.layout, f.metric, f.metric_settings, f.similarity, f.similarity_settings, f.origin};
+}
+
+/// One record of a merge, as of every event seen.
+struct MergedRecord {
+  std::string origin;          ///< the robot that first learned it
+  RecordId origin_id = 0;      ///< its id there
+  Label label = Label::NotTraversable;
+  EventTime label_time{};      ///< the clock of the label event that set `label`
+  std::optional<EventTime> removed_time{};  ///< the latest Remove, if any
+  Source source = Source::Probe;            ///< of the Add
+  double timestamp_s = 0.0;                 ///< of the Add (the caller's clock)
+  std::uint32_t relabels = 0;
+  std::vector<float> descriptor{};  ///< empty when no Add of it was seen (only a truncated history does that)
+  bool has_add = false;
+  RecordId local_id = 0;  ///< the smallest local id an Add of it had in an input (informational, not merged state)
+
+  bool removed() const { return removed_time && label_time < *removed_time; }
+  /// The clock of the event that decided its state (the Remove when removed, else the label event).
+  const EventTime& latest() const { return removed() ? *removed_time : label_time; }
+};
+
+/// Merges event histories (journals) into one canonical state; see the file comment for the semantics.
+class MemoryMerge {
+ public:
+  struct Settings {
+    enum class OnConflict : unsigned char {
+      Refuse,        ///< two Adds of one record that disagree throw InvalidArgument naming it
+      KeepSmallest,  ///< keep the smaller (by source, timestamp bits, descriptor bits); listed in conflicts()
+    };
+    OnConflict on_conflict = OnConflict::Refuse;
+    void validate() const {
+      FEELER_CHECK(on_conflict == OnConflict::Refuse || on_conflict == OnConflict::KeepSmallest, "MemoryMerge",
+                   "on_conflict must be Refuse or KeepSmallest");
+    }
+  };
+  using Identity = std::pair<std::string, RecordId>;
+
+  MemoryMerge() : MemoryMerge(Settings{}) {}
+  explicit MemoryMerge(const Settings& s) : s_(s) { s.validate(); }
+
+  /// Adds every valid frame of the journal at `path` (read-only). A torn or damaged tail is not read (the
+  /// returned load report says what it is); damage before the last frame throws JournalError with its offset.
+  /// A journal of another dimension, layout, metric or similarity than the inputs so far throws naming both.
+  JournalLoad add_journal(const std::string& path) {
+    const JournalFormat f = read_journal_format(path);
+    MemoryMerge h(s_);
+    h.adopt_format(f, path);
+    HistoryCounts counts;
+    const JournalLoad load = scan_journal(path, f, [&](const JournalEvent& e) { h.accumulate(e, f.origin, counts); });
+    h.finish(counts);
+    join(h);
+    return load;
+  }
+
+  /// Adds one history: the events of a journal written with `format` (in any order; duplicates are harmless).
+  /// `name` names it in errors. Add events must hold `format.dimension` values.
+  void add_history(const JournalFormat& format, std::span<const JournalEvent> events, const std::string& name = "") {
+    MemoryMerge h(s_);
+    h.adopt_format(format, name);
+    HistoryCounts counts;
+    for (const JournalEvent& e : events) h.accumulate(e, format.origin, counts);
+    h.finish(counts);
+    join(h);
+  }
+
+  /// Joins another merge into this one (the same as adding its inputs here).
+  void join(const MemoryMerge& other) {
+    if (!other.format_) return;
+    adopt_format(*other.format_, other.format_name_);
+    for (const auto& [key, r] : other.records_) {
+      auto [it, fresh] = records_.try_emplace(key, r);
+      if (!fresh) combine(it->second, r);
+    }
+    for (const auto& [origin, next] : other.next_ids_) next_ids_[origin] = std::max(next_ids_[origin], next);
+    for (const Identity& c : other.conflicts_) note_conflict(c);
+  }
+
+  bool empty() const { return records_.empty(); }
+  std::size_t size() const { return records_.size(); }
+  /// The format of the inputs (the first input's settings texts and origin); nullopt before any input.
+  const std::optional<JournalFormat>& format() const { return format_; }
+  /// Records by identity, in canonical order.
+  const std::map<Identity, MergedRecord>& records() const { return records_; }
+  /// Records whose Adds disagreed (with OnConflict::KeepSmallest), sorted.
+  const std::vector<Identity>& conflicts() const { return conflicts_; }
+  /// The next local id each robot's inputs would hand out (their ReserveIds and ids), by header origin.
+  const std::map<std::string, RecordId>& next_ids() const { return next_ids_; }
+
+  /// Byte-exact text of the state: one line per record in (origin, origin_id) order, with its label, removed
+  /// flag, latest event clock, label clock, source, timestamp bits, relabel count and descriptor bits.
+  std::string canonical_dump() const {
+    std::string out;
+    for (const auto& [key, r] : records_) {
+      out += escape(r.origin) + ' ' + std::to_string(r.origin_id) + ' ' +
+             (r.label == Label::Traversable ? "T" : "N") + ' ' + (r.removed() ? "removed" : "live") + ' ' +
+             clock(r.latest()) + ' ' + clock(r.label_time) + ' ' + std::to_string(static_cast<unsigned>(r.source)) +
+             ' ' + hex(bits(r.timestamp_s)) + ' ' + std::to_string(r.relabels) + ' ';
+      if (!r.has_add) out += '-';
+      for (float v : r.descriptor) out += hex(bits(v));
+      out += '\n';
+    }
+    return out;
+  }
+
+  /// What write_journal wrote.
+  struct Written {
+    std::size_t records = 0;  ///< Add frames (live and removed records)
+    std::size_t removed = 0;  ///< of which followed by their Remove
+    std::size_t skipped = 0;  ///< records without an Add (no descriptor to write)
+    RecordId next_id = 1;
+    std::string directory_error{};  ///< the rename happened but the directory sync failed: it may not last
+  };
+
+  /// The journal frames of the state for a memory of robot `origin`: a ReserveIds, then per record one Add
+  /// (current label, its clock, the relabel count), followed by a Remove for a removed record. Records of
+  /// `origin` keep their ids as local ids; the others get ids above every id `origin` has handed out, in
+  /// canonical order. Descriptor views point into this merge.
+  std::vector<JournalEvent> journal_events(const std::string& origin, Written* report = nullptr) const {
+    FEELER_CHECK(format_.has_value(), "MemoryMerge::journal_events", "nothing was merged");
+    FEELER_CHECK(!origin.empty() && origin.size() <= detail::kMaxOriginBytes, "MemoryMerge::journal_events",
+                 "origin must be 1 to 255 bytes");
+    Written w;
+    RecordId next = 1;
+    if (const auto it = next_ids_.find(origin); it != next_ids_.end()) next = std::max(next, it->second);
+    for (const auto& [key, r] : records_)
+      if (r.origin == origin && r.has_add) next = std::max(next, r.origin_id + 1);
+    std::vector<const MergedRecord*> order;
+    for (const auto& [key, r] : records_)
+      if (r.has_add && r.origin == origin) order.push_back(&r);
+    for (const auto& [key, r] : records_)
+      if (r.has_add && r.origin != origin) order.push_back(&r);
+    std::vector<JournalEvent> events;
+    events.reserve(order.size() + 1);
+    events.push_back(JournalEvent{.kind = JournalEvent::Kind::ReserveIds});
+    for (const MergedRecord* r : order) {
+      const RecordId id = r->origin == origin ? r->origin_id : next++;
+      FEELER_CHECK(next < kLastRecordId, "MemoryMerge::journal_events", "record ids are exhausted");
+      events.push_back(JournalEvent{.kind = JournalEvent::Kind::Add,
+                                    .id = id,
+                                    .label = r->label,
+                                    .source = r->source,
+                                    .relabels = r->relabels,
+                                    .timestamp_s = r->timestamp_s,
+                                    .origin = r->origin,
+                                    .origin_id = r->origin_id,
+                                    .time = r->label_time,
+                                    .descriptor = r->descriptor});
+      ++w.records;
+      if (r->removed()) {
+        events.push_back(JournalEvent{.kind = JournalEvent::Kind::Remove,
+                                      .id = id,
+                                      .timestamp_s = r->timestamp_s,
+                                      .origin = r->origin,
+                                      .origin_id = r->origin_id,
+                                      .time = *r->removed_time});
+        ++w.removed;
+      }
+    }
+    w.skipped = records_.size() - order.size();
+    w.next_id = next;
+    events.front().id = next;
+    if (report) *report = w;
+    return events;
+  }
+
+  /// Writes the state to `path` as the journal of robot `origin` (journal_events), atomically: a temp file
+  /// beside it, fsync, rename, directory fsync. The header is the inputs' format with that origin. Throws
+  /// JournalError (and leaves `path` as it was) when the file cannot be written.
+  Written write_journal(const std::string& path, const std::string& origin) const {
+    Written w;
+    const std::vector<JournalEvent> events = journal_events(origin, &w);
+    JournalFormat f = *format_;
+    f.origin = origin;
+    auto r = JournalWriter::write_atomically(path, f, events);
+    w.directory_error = r.directory_error;
+    return w;
+  }
+
+ private:
+  // Within one history: the relabels its Adds carry (with their clocks) and its distinct Relabel clocks.
+  struct Counts {
+    std::vector<std::pair<EventTime, std::uint32_t>> adds;
+    std::vector<EventTime> relabels;
+  };
+  using HistoryCounts = std::map<Identity, Counts>;
+
+  static bool later_label(const EventTime& ta, Label la, const EventTime& tb, Label lb) {
+    if (ta != tb) return tb < ta;
+    return la == Label::NotTraversable && lb == Label::Traversable;
+  }
+
+  // The Add's part of a record, ordered for KeepSmallest; equal when the Adds agree.
+  static int compare_add(const MergedRecord& a, const MergedRecord& b) {
+    if (a.source != b.source) return a.source < b.source ? -1 : 1;
+    if (bits(a.timestamp_s) != bits(b.timestamp_s)) return bits(a.timestamp_s) < bits(b.timestamp_s) ? -1 : 1;
+    if (a.descriptor.size() != b.descriptor.size()) return a.descriptor.size() < b.descriptor.size() ? -1 : 1;
+    for (std::size_t i = 0; i < a.descriptor.size(); ++i)
+      if (bits(a.descriptor[i]) != bits(b.descriptor[i])) return bits(a.descriptor[i]) < bits(b.descriptor[i]) ? -1 : 1;
+    return 0;
+  }
+
+  void adopt_format(const JournalFormat& f, const std::string& name) {
+    detail::check_format(f);
+    if (!format_) {
+      format_ = f;
+      format_name_ = name;
+      return;
+    }
+    const auto refuse = [&](const char* what, const std::string& mine, const std::string& theirs) {
+      throw JournalError("cannot merge '" + name + "' with '" + format_name_ + "': " + what + " '" + theirs +
+                         "' against '" + mine + "'");
+    };
+    if (f.dimension != format_->dimension || f.layout != format_->layout)
+      refuse("descriptors of layout", format_->layout, f.layout);
+    if (f.metric != format_->metric) refuse("records for metric", format_->metric, f.metric);
+    if (f.similarity != format_->similarity) refuse("records for similarity", format_->similarity, f.similarity);
+  }
+
+  void accumulate(const JournalEvent& e, const std::string& history_origin, HistoryCounts& counts) {
+    RecordId& next = next_ids_[history_origin];
+    if (e.kind == JournalEvent::Kind::ReserveIds) {
+      next = std::max(next, e.id);
+      return;
+    }
+    FEELER_CHECK(!e.origin.empty(), "MemoryMerge", "an event without an origin (local id " + std::to_string(e.id) + ")");
+    next = std::max(next, e.id + 1);
+    const Identity key{e.origin, e.origin_id};
+    MergedRecord r;
+    r.origin = e.origin;
+    r.origin_id = e.origin_id;
+    Counts& c = counts[key];
+    switch (e.kind) {
+      case JournalEvent::Kind::Add:
+        FEELER_CHECK(e.descriptor.size() == format_->dimension, "MemoryMerge",
+                     "an Add of record (" + e.origin + ", " + std::to_string(e.origin_id) + ") holds " +
+                         std::to_string(e.descriptor.size()) + " values, the format " +
+                         std::to_string(format_->dimension));
+        r.has_add = true;
+        r.descriptor.assign(e.descriptor.begin(), e.descriptor.end());
+        r.source = e.source;
+        r.timestamp_s = e.timestamp_s;
+        r.local_id = e.id;
+        r.label = e.label;
+        r.label_time = e.time;
+        c.adds.emplace_back(e.time, e.relabels);
+        break;
+      case JournalEvent::Kind::Relabel:
+        r.label = e.label;
+        r.label_time = e.time;
+        c.relabels.push_back(e.time);
+        break;
+      case JournalEvent::Kind::Remove:
+        // no label event: the lowest clock, so any label event wins the comparison
+        r.label_time = EventTime{std::numeric_limits<std::int64_t>::min(), 0, {}};
+        r.removed_time = e.time;
+        break;
+      case JournalEvent::Kind::ReserveIds:
+        break;
+    }
+    auto [it, fresh] = records_.try_emplace(key, std::move(r));
+    if (!fresh) combine(it->second, r);
+  }
+
+  void finish(HistoryCounts& counts) {
+    for (auto& [key, c] : counts) {
+      std::sort(c.relabels.begin(), c.relabels.end());
+      c.relabels.erase(std::unique(c.relabels.begin(), c.relabels.end()), c.relabels.end());
+      std::size_t n = c.adds.empty() ? c.relabels.size() : 0;
+      for (const auto& [t, carried] : c.adds) {
+        const auto later = static_cast<std::size_t>(c.relabels.end() -
+                                                    std::upper_bound(c.relabels.begin(), c.relabels.end(), t));
+        n = std::max(n, static_cast<std::size_t>(carried) + later);
+      }
+      records_.at(key).relabels = static_cast<std::uint32_t>(std::min<std::size_t>(n, UINT32_MAX));
+    }
+  }
+
+  void combine(MergedRecord& a, const MergedRecord& b) {
+    if (later_label(b.label_time, b.label, a.label_time, a.label)) {
+      a.label = b.label;
+      a.label_time = b.label_time;
+    }
+    if (b.removed_time && (!a.removed_time || *a.removed_time < *b.removed_time)) a.removed_time = b.removed_time;
+    a.relabels = std::max(a.relabels, b.relabels);
+    if (b.has_add) {
+      if (!a.has_add) {
+        a.has_add = true;
+        a.descriptor = b.descriptor;
+        a.source = b.source;
+        a.timestamp_s = b.timestamp_s;
+        a.local_id = b.local_id;
+      } else {
+        a.local_id = std::min(a.local_id, b.local_id);
+        const int c = compare_add(a, b);
+        if (c != 0) {
+          FEELER_CHECK(s_.on_conflict == Settings::OnConflict::KeepSmallest, "MemoryMerge",
+                       "record (" + a.origin + ", " + std::to_string(a.origin_id) +
+                           ") has two different Adds (descriptor, source or timestamp)" +
+                           (format_name_.empty() ? std::string() : " (merging into '" + format_name_ + "')") +
+                           "; two robots with one name, or a damaged input");
+          note_conflict({a.origin, a.origin_id});
+          if (c > 0) {
+            a.descriptor = b.descriptor;
+            a.source = b.source;
+            a.timestamp_s = b.timestamp_s;
+          }
+        }
+      }
+    }
+  }
+
+  void note_conflict(const Identity& k) {
+    const auto it = std::lower_bound(conflicts_.begin(), conflicts_.end(), k);
+    if (it == conflicts_.end() || *it != k) conflicts_.insert(it, k);
+  }
+
+  static std::uint64_t bits(double v) {
+    std::uint64_t b;
+    std::memcpy(&b, &v, 8);
+    return b;
+  }
+  static std::uint32_t bits(float v) {
+    std::uint32_t b;
+    std::memcpy(&b, &v, 4);
+    return b;
+  }
+  template <class U>
+  static std::string hex(U v) {
+    static constexpr char digits[] = "0123456789abcdef";
+    std::string s(2 * sizeof(U), '0');
+    for (std::size_t i = s.size(); i-- > 0; v = static_cast<U>(v >> 4)) s[i] = digits[v & 0xf];
+    return s;
+  }
+  // Origins are any bytes: everything but [A-Za-z0-9_.-] as %XX, so the dump stays one token per field.
+  static std::string escape(const std::string& s) {
+    std::string out;
+    for (unsigned char c : s) {
+      if ((c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '.' ||
+          c == '-')
+        out += static_cast<char>(c);
+      else
+        out += '%' + hex(static_cast<unsigned char>(c));
+    }
+    return out.empty() ? "%" : out;
+  }
+  static std::string clock(const EventTime& t) {
+    return std::to_string(t.wall_ns) + ':' + std::to_string(t.counter) + ':' + escape(t.origin);
+  }
+
+  Settings s_;
+  std::optional<JournalFormat> format_;
+  std::string format_name_;
+  std::map<Identity, MergedRecord> records_;
+  std::map<std::string, RecordId> next_ids_;
+  std::vector<Identity> conflicts_;
+};
+
+}  // namespace feeler
