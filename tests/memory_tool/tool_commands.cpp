@@ -317,3 +317,31 @@ TEST_CASE("memory tool: merge") {
   CHECK(r.err.find("wide.journal") != std::string::npos);
   CHECK_FALSE(std::filesystem::exists(dir.file("bad.journal")));
 }
+
+TEST_CASE("memory tool: a compaction or merge that cannot finish leaves every file as it was") {
+  test::TempDir dir;
+  make_journals(dir);
+  const std::string a = dir.file("alpha.journal"), b = dir.file("beta.journal");
+  const auto a_bytes = test::read_bytes(a);
+  // the temp file cannot be created (a directory is in its way): nothing is renamed over the journal
+  std::filesystem::create_directory(a + ".tmp");
+  Run r = run({"compact", a});
+  CHECK(r.code == memory_tool::kFailed);
+  CHECK(r.err.find("cannot create") != std::string::npos);
+  CHECK(test::read_bytes(a) == a_bytes);
+  CHECK(run({"verify", a}).code == 0);
+  std::filesystem::remove(a + ".tmp");
+
+  const std::string out = dir.file("out.journal");
+  std::filesystem::create_directory(out + ".tmp");
+  r = run({"merge", a, b, "-o", out});
+  CHECK(r.code == memory_tool::kFailed);
+  CHECK_FALSE(std::filesystem::exists(out));
+  CHECK(test::read_bytes(a) == a_bytes);
+  std::filesystem::remove(out + ".tmp");
+  REQUIRE(run({"merge", a, b, "-o", out}).code == 0);
+  const auto out_bytes = test::read_bytes(out);
+  std::filesystem::create_directory(out + ".tmp");
+  CHECK(run({"merge", b, "-o", out, "--force"}).code == memory_tool::kFailed);
+  CHECK(test::read_bytes(out) == out_bytes);  // the old OUT survives
+}
