@@ -371,7 +371,13 @@ TEST_CASE("merge: two different Adds of one record are refused, or resolved to t
   const JournalEvent e1 = add(d1), e2 = add(d2);
   MemoryMerge refuse;
   refuse.add_history(test_format("a"), std::span(&e1, 1));
-  CHECK_THROWS_AS(refuse.add_history(test_format("b"), std::span(&e2, 1)), InvalidArgument);
+  const std::string before = refuse.canonical_dump();
+  const JournalEvent other{.kind = JournalEvent::Kind::Add, .id = 2, .origin = "b", .origin_id = 7,
+                           .time = {6, 0, "b"}, .descriptor = d1};
+  const JournalEvent both[] = {other, e2};
+  CHECK_THROWS_WITH_AS(refuse.add_history(test_format("b"), both), doctest::Contains("record (a, 1)"), InvalidArgument);
+  CHECK(refuse.canonical_dump() == before);  // refused before anything changed
+  CHECK(refuse.size() == 1);
 
   MemoryMerge::Settings s;
   s.on_conflict = MemoryMerge::Settings::OnConflict::KeepSmallest;

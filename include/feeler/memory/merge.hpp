@@ -128,6 +128,12 @@ class MemoryMerge {
   void join(const MemoryMerge& other) {
     if (!other.format_) return;
     adopt_format(*other.format_, other.format_name_);
+    if (s_.on_conflict == Settings::OnConflict::Refuse) {  // refuse before changing anything
+      for (const auto& [key, r] : other.records_) {
+        const auto it = records_.find(key);
+        if (it != records_.end() && it->second.has_add && r.has_add) check_agree(it->second, r);
+      }
+    }
     for (const auto& [key, r] : other.records_) {
       auto [it, fresh] = records_.try_emplace(key, r);
       if (!fresh) combine(it->second, r);
@@ -354,11 +360,7 @@ class MemoryMerge {
         a.local_id = std::min(a.local_id, b.local_id);
         const int c = compare_add(a, b);
         if (c != 0) {
-          FEELER_CHECK(s_.on_conflict == Settings::OnConflict::KeepSmallest, "MemoryMerge",
-                       "record (" + a.origin + ", " + std::to_string(a.origin_id) +
-                           ") has two different Adds (descriptor, source or timestamp)" +
-                           (format_name_.empty() ? std::string() : " (merging into '" + format_name_ + "')") +
-                           "; two robots with one name, or a damaged input");
+          check_agree(a, b);
           note_conflict({a.origin, a.origin_id});
           if (c > 0) {
             a.descriptor = b.descriptor;
@@ -368,6 +370,14 @@ class MemoryMerge {
         }
       }
     }
+  }
+
+  void check_agree(const MergedRecord& a, const MergedRecord& b) const {
+    FEELER_CHECK(s_.on_conflict == Settings::OnConflict::KeepSmallest || compare_add(a, b) == 0, "MemoryMerge",
+                 "record (" + a.origin + ", " + std::to_string(a.origin_id) +
+                     ") has two different Adds (descriptor, source or timestamp)" +
+                     (format_name_.empty() ? std::string() : " (merging into '" + format_name_ + "')") +
+                     "; two robots with one name, or a damaged input");
   }
 
   void note_conflict(const Identity& k) {
