@@ -129,8 +129,14 @@ TEST_CASE("memory tool: verify finds the first bad frame and never writes") {
   test::TempDir dir;
   make_journals(dir);
   const std::string a = dir.file("alpha.journal");
+  const std::vector<unsigned char> original = test::read_bytes(a);
+  struct timespec old_times[2] = {{1000000000, 0}, {1000000000, 0}};
+  REQUIRE(::utimensat(AT_FDCWD, a.c_str(), old_times, 0) == 0);
+  const struct timespec original_mtime = mtime_of(a);
   Run r = run({"verify", a});
   CHECK(r.code == 0);
+  CHECK(test::read_bytes(a) == original);
+  CHECK(same(mtime_of(a), original_mtime));
   CHECK(r.out.find("ok: ") == 0);
   CHECK(r.out.find("8 frames") != std::string::npos);
 
