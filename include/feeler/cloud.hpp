@@ -5,6 +5,7 @@
 #include "feeler/cloud/cell_grid.hpp"
 #include "feeler/cloud/filter.hpp"
 #include "feeler/cloud/for_each_point.hpp"
+#include "feeler/cloud/frame_voxels.hpp"
 #include "feeler/cloud/kdtree.hpp"
 #include "feeler/cloud/neighbor_count.hpp"
 #include "feeler/cloud/radius_grid.hpp"

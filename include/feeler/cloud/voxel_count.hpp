@@ -3,7 +3,6 @@
 // 8 x 8 x 8 bricks: no sums to add, and a frame's voxels fit in cache. Buffers are reused across frames.
 #pragma once
 
-#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <concepts>
@@ -12,12 +11,10 @@
 #include <vector>
 
 #include "feeler/cloud/detail/point_block.hpp"
-#include "feeler/cloud/detail/recent_voxels.hpp"
-#include "feeler/cloud/detail/voxel_bricks.hpp"
+#include "feeler/cloud/detail/voxel_bits.hpp"
 #include "feeler/cloud/filter.hpp"
 #include "feeler/cloud/for_each_point.hpp"
 #include "feeler/cloud/voxel_key.hpp"
-#include "feeler/cloud/voxel_table.hpp"
 #include "feeler/core/check.hpp"
 
 namespace feeler {
@@ -48,22 +45,9 @@ class VoxelCounter {
   /// The voxels holding finite points of `cloud` inside `region`.
   template <PointCloud C, class R = Everywhere>
   requires std::same_as<scalar_t<C>, S> && Region<R, S> VoxelCount count(const C& cloud, const R& region = {}) {
-    // The bricks of the last call; the rest are clear. (min: a failed push_back may have left one without a mask.)
-    std::fill_n(masks_.begin(), std::min<std::size_t>(bricks_.size(), masks_.size()), detail::Brick{});
-    bricks_.clear();
-    recent_.reset();
+    bits_.clear();
     VoxelCount out;
-    // A voxel's brick is found through the recent-brick cache, and a miss through the table.
-    auto mark = [&](const VoxelKey& key) FEELER_ALWAYS_INLINE {
-      const VoxelKey brick = detail::brick_of(key);
-      typename Recent::Entry& e = recent_.at(Recent::slot(brick));
-      if (!(e.key == brick)) [[unlikely]] {
-        const auto [index, inserted] = bricks_.insert(brick);
-        if (inserted && index == masks_.size()) masks_.push_back({});
-        Recent::assign(e, brick, index);
-      }
-      out.voxels += masks_[e.index].set(detail::bit_of(key));
-    };
+    auto mark = [&](const VoxelKey& key) FEELER_ALWAYS_INLINE { out.voxels += bits_.mark(key); };
     detail::RegionScan<R, S> scan(region);
     if constexpr (detail::BlockCloud<C>) {
       const float inverse_leaf = inverse_leaf_;
@@ -71,8 +55,9 @@ class VoxelCounter {
         unsigned m = scan.inside(b, lanes);
         if (!m) return;
         const detail::BlockKeys keys(b, inverse_leaf);
-        out.out_of_range += static_cast<std::size_t>(std::popcount(m & ~keys.valid));
-        for (m &= keys.valid; m; m &= m - 1) mark(keys.key(detail::lowest_lane(m)));
+        if (m & ~keys.valid) [[unlikely]]  // rare, and popcount is a library call on baseline x86-64
+          out.out_of_range += static_cast<std::size_t>(std::popcount(m & ~keys.valid));
+        out.voxels += bits_.mark_block(keys, m & keys.valid);
       });
     } else {
       for_each_point(cloud, [&](std::size_t, const Point3<S>& p) {
@@ -89,14 +74,9 @@ class VoxelCounter {
   }
 
  private:
-  struct NoPayload {};
-  using Recent = detail::RecentVoxels<NoPayload>;
-
   Settings settings_;
   S inverse_leaf_;
-  VoxelTable bricks_;                // brick key -> index into masks_
-  std::vector<detail::Brick> masks_;  // kept across calls, cleared brick by brick
-  Recent recent_;
+  detail::VoxelBits bits_;  // kept across calls
 };
 
 }  // namespace feeler

@@ -7,7 +7,7 @@
 #include <cstring>
 #include <vector>
 
-#include "feeler/cloud/detail/recent_voxels.hpp"
+#include "feeler/cloud/detail/centroid_sums.hpp"
 #include "feeler/cloud/filter.hpp"
 #include "feeler/cloud/voxel_key.hpp"
 #include "feeler/cloud/voxel_table.hpp"
@@ -53,18 +53,8 @@ class VoxelGrid {
   template <PointCloud C, class R = Everywhere>
   requires std::same_as<scalar_t<C>, S> && Region<R, S>
   void downsample_into(const C& cloud, const R& region, VoxelResult<S>& out) {
-    table_.clear();
     sums_.clear();
     std::size_t out_of_range = 0;
-    // Each point adds into its voxel's entry in the recent-voxel cache (L1); a miss moves the
-    // evicted entry's sum into sums_ and finds the new key in the table. No branch on "same
-    // voxel as the last point": with about one change per four pixels it mispredicts too often.
-    auto sum_of = [&](std::uint32_t slot, const VoxelKey& key) FEELER_ALWAYS_INLINE -> Sum& {
-      typename Recent::Entry& e = recent_.at(slot);
-      if (!(e.key == key)) [[unlikely]]
-        replace(e, key);
-      return e.payload;
-    };
     detail::RegionScan<R, S> scan(region);
     if constexpr (detail::BlockCloud<C>) {
       // Two loops, each with the registers to itself: a lean scan up to a block with points
@@ -97,58 +87,21 @@ class VoxelGrid {
         if (!scan.inside(p)) continue;
         const auto key = voxel_key(p, inverse_leaf);
         if (key)
-          sum_of(Recent::slot(*key), *key).add(p);
+          sums_.add(p, *key);
         else
           ++out_of_range;
       }
     }
-    recent_.drain([&](const typename Recent::Entry& e) { sums_[e.index] += e.payload; });
+    sums_.finish(out.centroids, out.points_per_voxel);
     out.counts = scan.counts(cloud);
     out.counts.kept -= out_of_range;
     out.out_of_range = out_of_range;
-    out.centroids.resize(sums_.size());
-    out.points_per_voxel.resize(sums_.size());
-    for (std::size_t v = 0; v < sums_.size(); ++v) {
-      const Sum& s = sums_[v];
-      const double inv = 1.0 / s.n;
-      out.centroids[v] = Point3<S>(static_cast<S>(s.x * inv), static_cast<S>(s.y * inv), static_cast<S>(s.z * inv));
-      out.points_per_voxel[v] = static_cast<std::uint32_t>(s.n);
-    }
   }
 
   /// Occupied voxel keys of the last call, parallel to its centroids.
-  const std::vector<VoxelKey>& keys() const { return table_.keys(); }
+  const std::vector<VoxelKey>& keys() const { return sums_.keys(); }
 
  private:
-  struct alignas(16) Sum {
-    // double: exact enough for any coordinate; the count too, as the pair (z, n) adds at once.
-    double x = 0, y = 0, z = 0, n = 0;
-    Sum& operator+=(const Sum& o) {
-      x += o.x, y += o.y, z += o.z, n += o.n;
-      return *this;
-    }
-    void add(const Point3<S>& p) { add(p.data()); }
-    FEELER_ALWAYS_INLINE void add(const S* p) {
-      if constexpr (std::same_as<S, float>) {  // (x, y) and (z, 1) as two pairs of doubles
-        using simd::Double2, simd::Float2;
-        // Copies, not dereferences: a strided cloud's points may sit at any byte offset.
-        float xy[2], pz;
-        std::memcpy(xy, p, sizeof xy);
-        std::memcpy(&pz, p + 2, sizeof pz);
-        const Double2 sum_xy = Double2(&x, simd::stdx::vector_aligned) +
-                               simd::stdx::static_simd_cast<Double2>(Float2(xy, simd::stdx::element_aligned));
-        const Double2 sum_zn =
-            Double2(&z, simd::stdx::vector_aligned) + Double2([&](auto j) { return j == 0 ? double{pz} : 1.0; });
-        sum_xy.copy_to(&x, simd::stdx::vector_aligned);
-        sum_zn.copy_to(&z, simd::stdx::vector_aligned);
-      } else {
-        x += p[0], y += p[1], z += p[2], n += 1;
-      }
-    }
-  };
-
-  using Recent = detail::RecentVoxels<Sum>;
-
   /// Adds the points of the block at `at` (its inside lanes: m, counted by the caller) and of
   /// the blocks after it while they have points inside (counted into scan); returns where the
   /// next block starts.
@@ -159,30 +112,14 @@ class VoxelGrid {
     // Its own scan too, merged into the caller's at the end.
     detail::RegionScan<R, S> local(region);
     std::size_t local_out_of_range = 0;
-    typename Recent::Entry* const recent = recent_.entries();
+    auto* const recent = sums_.entries();
     const auto* const base = reinterpret_cast<const unsigned char*>(cloud_traits_t<C>::data(cloud));
     const std::size_t stride = cloud_traits_t<C>::stride_bytes(cloud);
     const float inverse_leaf = inverse_leaf_;
     auto add_block = [&](std::size_t i0, const detail::PointBlock& b, unsigned m) FEELER_ALWAYS_INLINE {
       const detail::BlockKeys keys(b, inverse_leaf);
       if (m & ~keys.valid) local_out_of_range += static_cast<std::size_t>(std::popcount(m & ~keys.valid));
-      m &= keys.valid;
-      const typename Recent::BlockLookup lookup(recent, keys);
-      unsigned hits = lookup.hits_of(keys);
-      const unsigned char* const p = base + i0 * stride;
-      auto keep = [&](int j) FEELER_ALWAYS_INLINE {
-        typename Recent::Entry* const e = lookup.entry[j];
-        if (!((hits >> j) & 1)) [[unlikely]] {
-          replace(*e, keys.key(j));
-          hits = lookup.hits_of(keys);  // a later lane may share the entry: it holds key j now
-        }
-        e->payload.add(reinterpret_cast<const float*>(p + static_cast<std::size_t>(j) * stride));
-      };
-      if (m == 0xF) {  // the common case, unrolled: a loop over the bits mispredicts its exit
-        keep(0), keep(1), keep(2), keep(3);
-        return;
-      }
-      for (; m; m &= m - 1) keep(detail::lowest_lane(m));
+      sums_.add_block(recent, base + i0 * stride, stride, keys, m & keys.valid);
     };
     add_block(at, detail::load_block(cloud, at), m);
     const std::size_t next = detail::for_each_block_from(
@@ -196,20 +133,9 @@ class VoxelGrid {
     return next;
   }
 
-  /// A cache miss: the entry's sum moves to its voxel, and the entry takes `key` (found in or
-  /// added to the table). Out of line, so the hot loop keeps its registers.
-  [[gnu::noinline]] void replace(typename Recent::Entry& e, VoxelKey key) {
-    if (e.index != Recent::npos) sums_[e.index] += e.payload;
-    const auto [index, inserted] = table_.insert(key);
-    if (inserted) sums_.push_back({});
-    Recent::assign(e, key, index);
-  }
-
   Settings settings_;
   S inverse_leaf_;
-  VoxelTable table_;
-  Recent recent_;
-  std::vector<Sum> sums_;
+  detail::CentroidSums<S> sums_;
 };
 
 /// One-shot voxel downsampling of the finite points of `cloud`.
