@@ -1,5 +1,6 @@
-// What the agent runs on every frame (paper II.C): Agent::perceive, the 1 cm voxel centroids of
-// the points within the antenna's reach and above the ground, on the 640x480 Kinect-like frame.
+// What the agent runs on every frame (paper II.C, II.G): Agent::perceive, the 1 cm voxel centroids of
+// the points within the antenna's reach and above the ground, and Agent::look, which adds the gist of
+// the whole frame in the same read; on the 640x480 Kinect-like frame.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -49,6 +50,30 @@ void BM_reach_above_tilted_ground(benchmark::State& state) {
   counters(state, out);
 }
 BENCHMARK(BM_reach_above_tilted_ground)->Unit(benchmark::kMicrosecond);
+
+// Agent::look, what assess and traverse_step read a frame with: the gist of the whole frame and the
+// object within reach, in one pass. Beside it, the two passes it replaces.
+void BM_agent_look_gist_and_object(benchmark::State& state) {
+  feeler::Agent<> agent;
+  for (auto _ : state) benchmark::DoNotOptimize(agent.look(frame()).object.centroids.data());
+  const auto& seen = agent.look(frame());
+  counters(state, seen.object);
+  state.counters["frame_voxels"] = static_cast<double>(seen.frame.voxels);
+}
+BENCHMARK(BM_agent_look_gist_and_object)->Unit(benchmark::kMicrosecond);
+
+void BM_gist_then_perceive_two_passes(benchmark::State& state) {
+  feeler::Agent<> agent;
+  feeler::GistMeter<float> meter;
+  feeler::VoxelResult<float> out;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(meter.measure(frame()).value);
+    out = agent.perceive(frame());
+    benchmark::DoNotOptimize(out.centroids.data());
+  }
+  counters(state, out);
+}
+BENCHMARK(BM_gist_then_perceive_two_passes)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

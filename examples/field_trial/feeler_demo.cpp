@@ -545,7 +545,7 @@ Table3Row traverse(const sim::DepthCamera& camera, const char* name, ObjectKind 
     // No progress: the robot is stuck. Nothing moved, so nothing is evaluated (the gate stays
     // as it was); the difference is still recorded for the table. The paper's B: three tries.
     row.stuck = true;
-    row.stuck_differences.push_back(std::abs(agent.gist_meter.measure(frame).value - agent.gate.reference()));
+    row.stuck_differences.push_back(std::abs(agent.gist(frame).value - agent.gate.reference()));
     if (++attempts_stuck == 3) break;
   }
   if (row.stuck) row.relabelled = agent.stuck(double(max_evaluations)).changed();

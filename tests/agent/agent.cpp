@@ -247,6 +247,44 @@ TEST_CASE("the gist gate opens when the robot leaves a shrub for open space") {
   CHECK(agent.gate.series().back().difference > agent.gate.settings().rho);
 }
 
+TEST_CASE("one read of a frame gives assess and traverse_step what the separate passes give") {
+  const auto camera = small_camera();
+  const sim::Scene scene = sim::make_scene(sim::ObjectKind::ShrubPatch, 5);
+  const Cloud<float> frame = camera.render(scene.world, scene.T_world_camera, 3);
+  PaperAgent agent = make_agent(2.0f);  // never skips: every assessment plans and probes
+  PaperAgent separate = make_agent(2.0f);
+  CountingDriver driver;
+  // Nothing looked at yet: reassess has no object.
+  CHECK(agent.reassess(driver).action == Action::NoObject);
+  CHECK(driver.calls == 0);
+
+  const Decision<float> d = agent.assess(frame, driver);
+  const VoxelResult<float> object = separate.perceive(frame);
+  const Gist gist = GistMeter<float>().measure(frame);
+  CHECK(d.voxels == object.centroids.size());
+  CHECK(d.frame.kept == object.counts.kept);
+  CHECK(d.gist.voxel_count == gist.voxel_count);
+  CHECK(d.gist.point_count == gist.point_count);
+  CHECK(d.gist.value == gist.value);
+  const std::span<const float> described = separate.describe(object.centroids);
+  CHECK(d.descriptor == std::vector<float>(described.begin(), described.end()));
+
+  // Traversal from the decision's gist, then a step on the same frame: no change, and its object stays.
+  CHECK(agent.begin_traversal(d.gist).value == gist.value);
+  const TraverseStep step = agent.traverse_step(frame, 1);
+  CHECK(step.gist.value == gist.value);
+  CHECK(step.difference == 0);
+  CHECK_FALSE(step.reassess);
+  CHECK(step.object_voxels == object.centroids.size());
+  // reassess() assesses that object without the frame: the same object and descriptor.
+  const Decision<float> again = agent.reassess(driver, 2);
+  CHECK(again.action != Action::NoObject);
+  CHECK(again.voxels == d.voxels);
+  CHECK(again.descriptor == d.descriptor);
+  CHECK(again.gist.value == gist.value);
+  CHECK(agent.gist(frame).voxel_count == gist.voxel_count);
+}
+
 TEST_CASE("the same seeds give the same decisions") {
   const auto camera = small_camera();
   auto run = [&] {

@@ -18,6 +18,7 @@
 #include "feeler/agent/slots.hpp"
 #include "feeler/antenna/driver.hpp"
 #include "feeler/antenna/executor.hpp"
+#include "feeler/cloud/frame_voxels.hpp"
 #include "feeler/cloud/transform.hpp"
 #include "feeler/cloud/voxel_grid.hpp"
 #include "feeler/core/check.hpp"
@@ -69,7 +70,6 @@ class Agent {
   Planner planner;
   Executor executor;
   Gate gate;
-  GistMeter<float> gist_meter;
 
   Agent()
     requires std::default_initializable<DescriptorT> && std::constructible_from<MemoryT, const DescriptorLayout&>
@@ -85,9 +85,9 @@ class Agent {
         planner(std::move(p)),
         executor(std::move(e)),
         gate(std::move(g)),
-        gist_meter({.leaf_size_m = s.leaf_size_m}),
         settings_(validated(s)),
-        voxels_({.leaf_size_m = s.leaf_size_m}) {
+        voxels_({.leaf_size_m = s.leaf_size_m}),
+        frame_voxels_({.leaf_size_m = s.leaf_size_m}) {
     const DescriptorLayout& dl = descriptor.layout();
     const DescriptorLayout& ml = memory.layout();
     FEELER_CHECK(dl.dimension == ml.dimension && dl.id() == ml.id(), "Agent",
@@ -105,13 +105,99 @@ class Agent {
   template <FloatCloud C>
   VoxelResult<float> perceive(const C& frame_C) { return voxels_.downsample(frame_C, region_); }
 
+  /// One read of `frame_C`: the gist of the whole finite frame and the object within reach above the
+  /// ground (cloud/frame_voxels.hpp). assess, traverse_step and begin_traversal all look through it;
+  /// the result stays for reassess().
+  template <FloatCloud C>
+  const FrameVoxelsResult<float>& look(const C& frame_C) {
+    frame_voxels_.measure_into(frame_C, region_, seen_);
+    return seen_;
+  }
+
   /// Assess the object ahead (paper Fig. 3) and learn from the probe when there is one. `time_s`
   /// stamps the record the probe adds.
   template <FloatCloud C, AntennaDriver D>
   requires ProbeExecutor<Executor, D>
   DecisionType assess(const C& frame_C, D& driver, double time_s = 0) {
-    DecisionType d;
     const auto t0 = Clock::now();
+    look(frame_C);
+    return decide(driver, time_s, t0);
+  }
+
+  /// Assess the object of the last frame looked at (traverse_step's, when its gate opened) without
+  /// reading the frame again. Nothing looked at yet: a NoObject decision.
+  template <AntennaDriver D>
+  requires ProbeExecutor<Executor, D>
+  DecisionType reassess(D& driver, double time_s = 0) {
+    return decide(driver, time_s, Clock::now());
+  }
+
+  /// The descriptor of an object's points `object_C` (camera frame), computed in the levelled ground frame the
+  /// Descriptor concept specifies: the level camera's ground_y_m below the camera is y = 0.
+  template <PointCloud C>
+  std::span<const float> describe(const C& object_C) {
+    ground_points_.resize(feeler::size(object_C));
+    const Point3<float> shift(0, settings_.ground_y_m, 0);
+    for (std::size_t i = 0; i < ground_points_.size(); ++i)
+      ground_points_[i] = Point3<float>(feeler::point(object_C, i).template cast<float>()) - shift;
+    descriptor.describe(ground_points_, std::span<float>(values_));
+    return values_;
+  }
+
+  /// The gist of a whole frame, without touching the gate (say, of a frame where the robot made no progress).
+  template <FloatCloud C>
+  Gist gist(const C& frame_C) { return gist_of(look(frame_C).frame); }
+
+  /// Traversal starts: the gist of this frame is the gate's reference (paper II.G).
+  template <FloatCloud C>
+  Gist begin_traversal(const C& frame_C, double time_s = 0) { return begin_traversal(gist(frame_C), time_s); }
+  /// The same from a gist already measured: the Decision of the assessment that let the robot go.
+  Gist begin_traversal(const Gist& g, double time_s = 0) {
+    gate.start(g, time_s);
+    return g;
+  }
+
+  /// A progression step's frame: reassess once the gist moved more than rho from the reference.
+  /// The frame's object stays for reassess().
+  template <FloatCloud C>
+  TraverseStep traverse_step(const C& frame_C, double time_s = 0) {
+    TraverseStep step;
+    step.gist = gist(frame_C);
+    step.object_voxels = seen_.object.centroids.size();
+    step.reassess = gate.update(step.gist, time_s);
+    step.difference = std::abs(step.gist.value - gate.reference());
+    return step;
+  }
+
+  /// The robot got stuck in the object of the last assessment: it is not traversable. Its record
+  /// is corrected in place; an encounter decided from memory had none, so one is added.
+  StuckReport stuck(double time_s = 0) {
+    StuckReport r;
+    if (!current_.assessed) return r;
+    if (current_.record) {
+      memory.relabel(*current_.record, Label::NotTraversable, time_s, Source::Stuck);
+      r.relabelled = current_.record;
+    } else {
+      current_.record =
+          memory.add(std::span<const float>(current_.descriptor), Label::NotTraversable, time_s, Source::Stuck).id;
+      r.added = current_.record;
+    }
+    return r;
+  }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+
+  struct Encounter {
+    std::vector<float> descriptor;
+    std::optional<RecordId> record;
+    bool assessed = false;
+  };
+
+  /// Fig. 3 from the object of the last look: recall, probe if unsure, learn.
+  template <AntennaDriver D>
+  DecisionType decide(D& driver, double time_s, Clock::time_point t0) {
+    DecisionType d;
     auto mark = t0;
     auto lap = [&mark]() {
       const auto now = Clock::now();
@@ -121,9 +207,10 @@ class Agent {
     };
     current_ = Encounter{};
 
-    const VoxelResult<float> object = perceive(frame_C);
+    const VoxelResult<float>& object = seen_.object;
     d.frame = object.counts;
     d.voxels = object.centroids.size();
+    d.gist = gist_of(seen_.frame);
     d.times.perceive_s = lap();
     if (d.voxels < settings_.min_object_voxels) {
       d.reason = std::to_string(d.voxels) + " voxels in reach, fewer than min_object_voxels";
@@ -178,61 +265,6 @@ class Agent {
     return finish(d, t0);
   }
 
-  /// The descriptor of an object's points `object_C` (camera frame), computed in the levelled ground frame the
-  /// Descriptor concept specifies: the level camera's ground_y_m below the camera is y = 0.
-  template <PointCloud C>
-  std::span<const float> describe(const C& object_C) {
-    ground_points_.resize(feeler::size(object_C));
-    const Point3<float> shift(0, settings_.ground_y_m, 0);
-    for (std::size_t i = 0; i < ground_points_.size(); ++i)
-      ground_points_[i] = Point3<float>(feeler::point(object_C, i).template cast<float>()) - shift;
-    descriptor.describe(ground_points_, std::span<float>(values_));
-    return values_;
-  }
-
-  /// Traversal starts: the gist of this frame is the gate's reference (paper II.G).
-  template <FloatCloud C>
-  Gist begin_traversal(const C& frame_C, double time_s = 0) {
-    const Gist g = gist_meter.measure(frame_C);
-    gate.start(g, time_s);
-    return g;
-  }
-
-  /// A progression step's frame: reassess once the gist moved more than rho from the reference.
-  template <FloatCloud C>
-  TraverseStep traverse_step(const C& frame_C, double time_s = 0) {
-    TraverseStep step;
-    step.gist = gist_meter.measure(frame_C);
-    step.reassess = gate.update(step.gist, time_s);
-    step.difference = std::abs(step.gist.value - gate.reference());
-    return step;
-  }
-
-  /// The robot got stuck in the object of the last assessment: it is not traversable. Its record
-  /// is corrected in place; an encounter decided from memory had none, so one is added.
-  StuckReport stuck(double time_s = 0) {
-    StuckReport r;
-    if (!current_.assessed) return r;
-    if (current_.record) {
-      memory.relabel(*current_.record, Label::NotTraversable, time_s, Source::Stuck);
-      r.relabelled = current_.record;
-    } else {
-      current_.record =
-          memory.add(std::span<const float>(current_.descriptor), Label::NotTraversable, time_s, Source::Stuck).id;
-      r.added = current_.record;
-    }
-    return r;
-  }
-
- private:
-  using Clock = std::chrono::steady_clock;
-
-  struct Encounter {
-    std::vector<float> descriptor;
-    std::optional<RecordId> record;
-    bool assessed = false;
-  };
-
   static const Settings& validated(const Settings& s) {
     const char* where = "AgentSettings";
     FEELER_CHECK(!std::isnan(s.skip_confidence) && s.skip_confidence >= 0, where,
@@ -258,7 +290,9 @@ class Agent {
   }
 
   Settings settings_;
-  VoxelGrid<float> voxels_;
+  VoxelGrid<float> voxels_;              // perceive(): the object alone
+  FrameVoxels<float> frame_voxels_;      // look(): the object and the gist in one read
+  FrameVoxelsResult<float> seen_;        // the last look (empty before the first), reused between frames
   ReachAboveGround<float> region_;
   Encounter current_;
   Cloud<float> ground_points_;  // the object in the ground frame, reused between frames

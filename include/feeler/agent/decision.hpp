@@ -40,7 +40,7 @@ inline const char* to_string(Action a) {
 
 /// Wall-clock seconds per stage (steady_clock); zero for stages that did not run.
 struct StageTimes {
-  double perceive_s = 0;  ///< crop to reach + 1 cm voxels
+  double perceive_s = 0;  ///< one read of the frame: crop to reach + 1 cm voxels, and the gist
   double describe_s = 0;
   double recall_s = 0;
   double plan_s = 0;
@@ -56,6 +56,7 @@ struct Decision {
   std::string reason;            ///< one sentence for the operator
   FilterCounts frame;            ///< the frame: kept = in reach above the ground, outside, non_finite
   std::size_t voxels = 0;        ///< object voxels (the descriptor's and the planner's input)
+  Gist gist;                     ///< of the whole frame, read in the same pass: begin_traversal(gist) takes it
   std::vector<float> descriptor;
   Recall recall;                     ///< neighbours, their votes and the confidence
   std::optional<Plan<S>> plan;       ///< when the agent planned
@@ -70,6 +71,7 @@ struct Decision {
 /// One progression step while traversing (paper II.G).
 struct TraverseStep {
   Gist gist;
+  std::size_t object_voxels = 0;  ///< within reach above the ground, in the same frame: what reassess() assesses
   double difference = 0;  ///< |gist - reference|
   bool reassess = false;  ///< the gate is open: stop and assess again
 };

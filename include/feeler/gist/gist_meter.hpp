@@ -16,7 +16,19 @@ struct Gist {
   FilterCounts points;          ///< the frame: kept, non_finite, and voxel indices out of range
 };
 
-/// Measures the gist of successive frames, reusing one voxel counter's memory. The voxels are VoxelGrid's
+/// The gist of a voxel count over a whole frame. A frame with no finite point (a blinded sensor) has gist 0,
+/// so against any real reference it reads as a change: the robot should look again.
+inline Gist gist_of(const VoxelCount& c) {
+  Gist g;
+  g.points = c.counts;
+  g.point_count = c.counts.kept;
+  g.voxel_count = c.voxels;
+  g.value = g.point_count ? double(g.voxel_count) / double(g.point_count) : 0.0;
+  return g;
+}
+
+/// Measures the gist of successive frames, reusing one voxel counter's memory. (The agent reads the gist
+/// and the object in one pass instead: cloud/frame_voxels.hpp.) The voxels are VoxelGrid's
 /// (the same keys), counted without their centroids: the gist needs only how many there are.
 template <std::floating_point S = float>
 class GistMeter {
@@ -31,18 +43,9 @@ class GistMeter {
 
   const Settings& settings() const { return settings_; }
 
-  /// The gist of a whole frame. A frame with no finite point (a blinded sensor) has gist 0, so
-  /// against any real reference it reads as a change: the robot should look again.
+  /// The gist of a whole frame (gist_of its voxel count).
   template <PointCloud C>
-  requires std::same_as<scalar_t<C>, S> Gist measure(const C& frame) {
-    const VoxelCount c = counter_.count(frame);
-    Gist g;
-    g.points = c.counts;
-    g.point_count = c.counts.kept;
-    g.voxel_count = c.voxels;
-    g.value = g.point_count ? double(g.voxel_count) / double(g.point_count) : 0.0;
-    return g;
-  }
+  requires std::same_as<scalar_t<C>, S> Gist measure(const C& frame) { return gist_of(counter_.count(frame)); }
 
  private:
   Settings settings_;
