@@ -14,3 +14,24 @@ foreach(_src IN LISTS _feeler_benches)
     target_include_directories(bench_${_name} SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
   endif()
 endforeach()
+
+# The side-by-side suite also times Faiss's flat indices when Faiss is found (Debian's libfaiss-dev, a static
+# library whose CMake config needs OpenMP first).
+if(TARGET bench_side_by_side_pcl)
+  find_package(OpenMP QUIET)
+  if(OpenMP_CXX_FOUND)
+    find_package(faiss CONFIG QUIET)
+  endif()
+  if(faiss_FOUND)
+    target_link_libraries(bench_side_by_side_pcl PRIVATE faiss OpenMP::OpenMP_CXX)
+    target_compile_definitions(bench_side_by_side_pcl PRIVATE FEELER_HAVE_FAISS=1)
+  else()
+    message(STATUS "feeler: Faiss not found: bench_side_by_side_pcl runs without its Faiss rows")
+  endif()
+endif()
+
+# CI runs the side-by-side suite in its quick mode: every output check in full, short timings.
+if(TARGET bench_side_by_side_pcl AND FEELER_BUILD_TESTS)
+  add_test(NAME side_by_side_quick COMMAND bench_side_by_side_pcl --quick)
+  set_tests_properties(side_by_side_quick PROPERTIES LABELS bench)
+endif()
