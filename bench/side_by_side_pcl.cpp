@@ -2,7 +2,8 @@
 // PCL 1.13 for the cloud stages, FLANN's exact kd-tree, Faiss's flat indices and a plain loop for kNN,
 // a streaming read as the memory-bandwidth anchor. Before timing, every pair's outputs are checked
 // (voxel counts, foreground indices, neighbour counts, kNN ids); a mismatch fails the run. Benchmarks
-// are named <stage>:<input>/<implementation>; the table at the end is peer time / feeler time (CPU).
+// are named <stage>:<input>/<implementation>; the table at the end is peer time / feeler time (CPU; the
+// median with --benchmark_repetitions).
 //   bench_side_by_side_pcl [--quick] [Google Benchmark flags]
 // --quick: the checks in full, then short timings on the smaller memories (what CI runs).
 #include <benchmark/benchmark.h>
@@ -684,9 +685,10 @@ class TableReporter : public benchmark::ConsoleReporter {
   std::map<std::string, std::map<std::string, double>> us;  // stage -> implementation -> CPU us
   void ReportRuns(const std::vector<Run>& runs) override {
     ConsoleReporter::ReportRuns(runs);
-    for (const Run& r : runs) {
-      if (r.error_occurred || r.run_type == Run::RT_Aggregate) continue;
-      const std::string name = r.benchmark_name();
+    for (const Run& r : runs) {  // with repetitions, the median; otherwise the one run
+      const bool median = r.run_type == Run::RT_Aggregate && r.aggregate_name == "median";
+      if (r.error_occurred || (r.run_type == Run::RT_Aggregate && !median)) continue;
+      const std::string name = r.run_name.str();
       const auto slash = name.rfind('/');
       us[name.substr(0, slash)][name.substr(slash + 1)] = r.GetAdjustedCPUTime();
     }

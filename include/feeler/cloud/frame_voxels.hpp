@@ -1,12 +1,14 @@
 // One read of a frame for the two things the agent takes from it (paper II.C and II.G): the voxel
 // count of the whole finite frame (the gist) and the voxel centroids of the points inside a region
-// (the object within reach). Each block's voxel keys are computed once and serve both; the results
-// are those of VoxelCounter::count(frame) and VoxelGrid::downsample(frame, region), bit for bit.
+// (the object within reach). The frame is read once; only the blocks holding object points are read
+// again, from cache, for their sums. The results are those of VoxelCounter::count(frame) and
+// VoxelGrid::downsample(frame, region), bit for bit.
 #pragma once
 
 #include <bit>
 #include <concepts>
 #include <cstddef>
+#include <vector>
 
 #include "feeler/cloud/detail/centroid_sums.hpp"
 #include "feeler/cloud/detail/point_block.hpp"
@@ -59,22 +61,30 @@ class FrameVoxels {
     detail::RegionScan<Everywhere, S> finite(Everywhere{});
     detail::RegionScan<R, S> inside(region);
     if constexpr (detail::BlockCloud<C>) {
-      auto* const recent = sums_.entries();
-      const auto* const base = reinterpret_cast<const unsigned char*>(cloud_traits_t<C>::data(frame));
-      const std::size_t stride = cloud_traits_t<C>::stride_bytes(frame);
+      // The gist's loop marks every block and only notes the blocks with object lanes; the object's
+      // sums follow over those (a few percent of the frame, still in cache). Adding them in the same
+      // loop measured slower than the two passes apart: its state no longer fit the registers.
+      object_blocks_.clear();
       const float inverse_leaf = inverse_leaf_;
       detail::for_each_block(frame, [&](std::size_t i0, const detail::PointBlock& b, unsigned lanes) FEELER_ALWAYS_INLINE {
         const unsigned in = inside.inside(b, lanes);  // before the early return: it counts every block
-        unsigned m = finite.inside(b, lanes);
+        const unsigned m = finite.inside(b, lanes);
         if (!m) return;
         const detail::BlockKeys keys(b, inverse_leaf);
-        if (m & ~keys.valid) [[unlikely]] {  // rare, and popcount is a library call on baseline x86-64
+        if (m & ~keys.valid) [[unlikely]]  // rare, and popcount is a library call on baseline x86-64
           frame_out_of_range += static_cast<std::size_t>(std::popcount(m & ~keys.valid));
-          object_out_of_range += static_cast<std::size_t>(std::popcount(in & ~keys.valid));
-        }
-        if (const unsigned kept = in & keys.valid) add_object_block(recent, base + i0 * stride, stride, keys, kept);
+        if (in) object_blocks_.push_back({i0, in});
         voxels += bits_.mark_block(keys, m & keys.valid);
       });
+      auto* const recent = sums_.entries();
+      const auto* const base = reinterpret_cast<const unsigned char*>(cloud_traits_t<C>::data(frame));
+      const std::size_t stride = cloud_traits_t<C>::stride_bytes(frame);
+      for (const ObjectBlock& o : object_blocks_) {
+        const detail::BlockKeys keys(detail::load_block(frame, o.start), inverse_leaf);
+        if (o.lanes & ~keys.valid) [[unlikely]]
+          object_out_of_range += static_cast<std::size_t>(std::popcount(o.lanes & ~keys.valid));
+        if (const unsigned kept = o.lanes & keys.valid) sums_.add_block(recent, base + o.start * stride, stride, keys, kept);
+      }
     } else {
       const std::size_t n = feeler::size(frame);
       for (std::size_t i = 0; i < n; ++i) {
@@ -101,18 +111,16 @@ class FrameVoxels {
   }
 
  private:
-  // Out of line: most of a frame's blocks hold no object point, and the gist's loop keeps its
-  // registers (inlined, the fused pass measured slower than the two passes it replaces).
-  [[gnu::noinline]] void add_object_block(typename detail::CentroidSums<S>::Recent::Entry* recent,
-                                          const unsigned char* p, std::size_t stride, const detail::BlockKeys& keys,
-                                          unsigned m) {
-    sums_.add_block(recent, p, stride, keys, m);
-  }
+  struct ObjectBlock {
+    std::size_t start;  ///< the block's first point
+    unsigned lanes;     ///< its lanes inside the region
+  };
 
   Settings settings_;
   S inverse_leaf_;
   detail::VoxelBits bits_;
   detail::CentroidSums<S> sums_;
+  std::vector<ObjectBlock> object_blocks_;  // the blocks with object lanes, reused frame to frame
 };
 
 }  // namespace feeler
