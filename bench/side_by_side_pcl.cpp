@@ -249,7 +249,8 @@ struct FeelerKnn {
   feeler::Memory<Metric> memory;
   feeler::Recall recall;
   feeler::RecordId first = 0;
-  explicit FeelerKnn(const Records& r) : memory(typename feeler::Memory<Metric>::Settings{.layout = knn_layout(), .k = kK}) {
+  explicit FeelerKnn(const Records& r)
+      : memory(typename feeler::Memory<Metric>::Settings{.layout = knn_layout(), .k = kK}) {
     std::vector<feeler::Label> labels(r.n);
     for (std::size_t i = 0; i < r.n; ++i) labels[i] = i % 2 ? feeler::Label::Traversable : feeler::Label::NotTraversable;
     first = memory.add_many(r.values, labels, 0.0).front().id;

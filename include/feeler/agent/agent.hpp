@@ -46,7 +46,7 @@ struct AgentSettings {
   /// p_A = T_antenna_camera * p_C (calibration, paper II.B).
   Isometry3<float> T_antenna_camera = Isometry3<float>::Identity();
   float reach_m = 1.0f;                ///< crop radius around the joint; paper II: the antenna stretches to 1 m
-  float ground_y_m = 0.3f;             ///< camera-frame y of the ground (y down); not in the paper (it gives no camera height)
+  float ground_y_m = 0.3f;             ///< camera-frame y of the ground (y down); not in the paper (no height given)
   float ground_clearance_m = 0.02f;    ///< points nearer the ground are ground (sensor noise); not in the paper
   float leaf_size_m = 0.01f;           ///< paper II.C: 1 cm voxels
   std::size_t min_object_voxels = 20;  ///< fewer: no object; not in the paper

@@ -66,7 +66,7 @@ class FrameVoxels {
       // loop measured slower than the two passes apart: its state no longer fit the registers.
       object_blocks_.clear();
       const float inverse_leaf = inverse_leaf_;
-      detail::for_each_block(frame, [&](std::size_t i0, const detail::PointBlock& b, unsigned lanes) FEELER_ALWAYS_INLINE {
+      auto mark = [&](std::size_t i0, const detail::PointBlock& b, unsigned lanes) FEELER_ALWAYS_INLINE {
         const unsigned in = inside.inside(b, lanes);  // before the early return: it counts every block
         const unsigned m = finite.inside(b, lanes);
         if (!m) return;
@@ -75,7 +75,8 @@ class FrameVoxels {
           frame_out_of_range += static_cast<std::size_t>(std::popcount(m & ~keys.valid));
         if (in) object_blocks_.push_back({i0, in});
         voxels += bits_.mark_block(keys, m & keys.valid);
-      });
+      };
+      detail::for_each_block(frame, mark);
       auto* const recent = sums_.entries();
       const auto* const base = reinterpret_cast<const unsigned char*>(cloud_traits_t<C>::data(frame));
       const std::size_t stride = cloud_traits_t<C>::stride_bytes(frame);
@@ -83,7 +84,8 @@ class FrameVoxels {
         const detail::BlockKeys keys(detail::load_block(frame, o.start), inverse_leaf);
         if (o.lanes & ~keys.valid) [[unlikely]]
           object_out_of_range += static_cast<std::size_t>(std::popcount(o.lanes & ~keys.valid));
-        if (const unsigned kept = o.lanes & keys.valid) sums_.add_block(recent, base + o.start * stride, stride, keys, kept);
+        if (const unsigned kept = o.lanes & keys.valid)
+          sums_.add_block(recent, base + o.start * stride, stride, keys, kept);
       }
     } else {
       const std::size_t n = feeler::size(frame);

@@ -53,7 +53,8 @@ class VoxelBits {
     std::size_t fresh = 0;
     if ((m & ~same) == 0) [[likely]] {
       Brick& b = *last_mask_;  // m == 0 never reaches it before the first mark: same is then 0 too
-      if (m == 0xF) return b.set(unsigned(bit[0])) + b.set(unsigned(bit[1])) + b.set(unsigned(bit[2])) + b.set(unsigned(bit[3]));
+      if (m == 0xF)
+        return b.set(unsigned(bit[0])) + b.set(unsigned(bit[1])) + b.set(unsigned(bit[2])) + b.set(unsigned(bit[3]));
       for (; m; m &= m - 1) fresh += b.set(unsigned(bit[lowest_lane(m)]));
       return fresh;
     }
