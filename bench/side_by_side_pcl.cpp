@@ -192,6 +192,24 @@ bool differ_only_at_faces(const std::vector<std::uint32_t>& ours, const PclForeg
   });
 }
 
+// The sphere RANSAC both sides run: one configuration, given to each in its own terms.
+constexpr double kInlierBand = 0.005;                 // 5 mm: Kinect noise at 1 m
+constexpr float kRadiusMin = 0.005f, kRadiusMax = 0.25f;
+constexpr double kConfidence = 0.99;                 // PCL's default probability
+constexpr int kMaxHypotheses = 1000;                 // PCL's default cap
+
+feeler::Ransac feeler_ransac() {
+  return feeler::Ransac({.inlier_threshold = kInlierBand, .confidence = kConfidence,
+                         .max_iterations = std::size_t(kMaxHypotheses)});
+}
+feeler::SphereModel<float>::Settings feeler_sphere() { return {.radius_min_m = kRadiusMin, .radius_max_m = kRadiusMax}; }
+
+void configure_pcl_sphere(pcl::SACSegmentation<pcl::PointXYZ>& seg, const CloudXyz::Ptr& cloud) {
+  seg.setModelType(pcl::SACMODEL_SPHERE), seg.setMethodType(pcl::SAC_RANSAC);
+  seg.setDistanceThreshold(kInlierBand), seg.setRadiusLimits(kRadiusMin, kRadiusMax), seg.setProbability(kConfidence);
+  seg.setMaxIterations(kMaxHypotheses), seg.setOptimizeCoefficients(true), seg.setInputCloud(cloud);
+}
+
 feeler::BackgroundModel<float>::Settings pcl_like_background() {
   // No depth filter, no border rule: exactly the octree's rule.
   return {.leaf_size_m = kLeaf, .max_depth_m = std::nullopt, .min_points_per_voxel = 3, .reject_border_voxels = false};
@@ -244,6 +262,12 @@ float stream_read(const float* a, std::size_t n) {
   return sum;
 }
 
+std::vector<feeler::Label> alternating_labels(std::size_t n) {
+  std::vector<feeler::Label> labels(n);
+  for (std::size_t i = 0; i < n; ++i) labels[i] = i % 2 ? feeler::Label::Traversable : feeler::Label::NotTraversable;
+  return labels;
+}
+
 template <class Metric>
 struct FeelerKnn {
   feeler::Memory<Metric> memory;
@@ -251,9 +275,7 @@ struct FeelerKnn {
   feeler::RecordId first = 0;
   explicit FeelerKnn(const Records& r)
       : memory(typename feeler::Memory<Metric>::Settings{.layout = knn_layout(), .k = kK}) {
-    std::vector<feeler::Label> labels(r.n);
-    for (std::size_t i = 0; i < r.n; ++i) labels[i] = i % 2 ? feeler::Label::Traversable : feeler::Label::NotTraversable;
-    first = memory.add_many(r.values, labels, 0.0).front().id;
+    first = memory.add_many(r.values, alternating_labels(r.n), 0.0).front().id;
   }
   std::vector<std::size_t> ids(const std::vector<float>& q) {
     memory.recall_into(q, recall);
@@ -338,9 +360,7 @@ WholeFrameAgent whole_frame_agent() {
   s.max_novelty = std::numeric_limits<float>::infinity();
   WholeFrameAgent agent(s);
   const Records& r = records(10000);
-  std::vector<feeler::Label> labels(r.n);
-  for (std::size_t i = 0; i < r.n; ++i) labels[i] = i % 2 ? feeler::Label::Traversable : feeler::Label::NotTraversable;
-  agent.memory.add_many(r.values, labels, 0.0);
+  agent.memory.add_many(r.values, alternating_labels(r.n), 0.0);
   return agent;
 }
 
@@ -439,7 +459,7 @@ void check_outputs() {
       same = same && counts.counts[i] == std::uint32_t(tree.radiusSearch(pcl_object->points[i], 0.05, idx, d2));
     check(same, "neighbour_counts:" + f.name + ": 5 cm counts of " + std::to_string(object.size()) + " voxels");
   }
-  if (frames().size() >= 1) {
+  {
     // Background = frame 1 of the synthetic sensor, frame = frame 2 (other noise): the noise is the foreground.
     for (const bool cropped : {true, false}) {
       Cloud<float> bg = feeler::bench::kinect_frame(1), fr = feeler::bench::kinect_frame(2);
@@ -509,16 +529,13 @@ void check_outputs() {
     }
   }
   {
-    const feeler::Ransac ransac({.inlier_threshold = 0.005, .confidence = 0.99, .max_iterations = 1000});
-    const feeler::SphereModel<float>::Settings sphere{.radius_min_m = 0.005f, .radius_max_m = 0.25f};
+    const feeler::Ransac ransac = feeler_ransac();
     double worst_ours = 0, worst_pcl = 0;
     for (std::uint64_t seed = 1; seed <= 50; ++seed) {
       auto cloud = std::make_shared<CloudXyz>(feeler::pcl_adapter::to_pcl(feeler::bench::tip_cloud(seed)));
-      const auto ours = feeler::find_sphere(*cloud, sphere, ransac, seed);
+      const auto ours = feeler::find_sphere(*cloud, feeler_sphere(), ransac, seed);
       pcl::SACSegmentation<pcl::PointXYZ> seg;
-      seg.setModelType(pcl::SACMODEL_SPHERE), seg.setMethodType(pcl::SAC_RANSAC);
-      seg.setDistanceThreshold(0.005), seg.setRadiusLimits(0.005, 0.25), seg.setProbability(0.99);
-      seg.setMaxIterations(1000), seg.setOptimizeCoefficients(true), seg.setInputCloud(cloud);
+      configure_pcl_sphere(seg, cloud);
       pcl::PointIndices inliers;
       pcl::ModelCoefficients c;
       seg.segment(inliers, c);
@@ -599,17 +616,13 @@ void register_all() {
   {
     const auto tip = std::make_shared<CloudXyz>(feeler::pcl_adapter::to_pcl(feeler::bench::tip_cloud()));
     reg("sphere_ransac:tip/feeler", [tip](benchmark::State& s) {
-      const feeler::Ransac ransac({.inlier_threshold = 0.005, .confidence = 0.99, .max_iterations = 1000});
+      const feeler::Ransac ransac = feeler_ransac();
       std::uint64_t seed = 0;
-      for (auto _ : s)
-        benchmark::DoNotOptimize(
-            feeler::find_sphere(*tip, {.radius_min_m = 0.005f, .radius_max_m = 0.25f}, ransac, ++seed).model);
+      for (auto _ : s) benchmark::DoNotOptimize(feeler::find_sphere(*tip, feeler_sphere(), ransac, ++seed).model);
     });
     reg("sphere_ransac:tip/pcl", [tip](benchmark::State& s) {
       pcl::SACSegmentation<pcl::PointXYZ> seg;
-      seg.setModelType(pcl::SACMODEL_SPHERE), seg.setMethodType(pcl::SAC_RANSAC);
-      seg.setDistanceThreshold(0.005), seg.setRadiusLimits(0.005, 0.25), seg.setProbability(0.99);
-      seg.setMaxIterations(1000), seg.setOptimizeCoefficients(true), seg.setInputCloud(tip);
+      configure_pcl_sphere(seg, tip);
       pcl::PointIndices inliers;
       pcl::ModelCoefficients c;
       for (auto _ : s) seg.segment(inliers, c);

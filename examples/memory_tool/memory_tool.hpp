@@ -435,16 +435,7 @@ inline int compact(const std::string& path, std::ostream& out) {
       ++dropped;
       continue;
     }
-    events.push_back(JournalEvent{.kind = JournalEvent::Kind::Add,
-                                  .id = id,
-                                  .label = r->label,
-                                  .source = r->source,
-                                  .relabels = r->relabels,
-                                  .timestamp_s = r->timestamp_s,
-                                  .origin = r->origin,
-                                  .origin_id = r->origin_id,
-                                  .time = r->label_time,
-                                  .descriptor = r->descriptor});
+    events.push_back(r->add_event(id));
   }
   const auto w = JournalWriter::write_atomically(path, ed.l.format, events);
   out << "compacted " << path << ": " << events.size() - 1 << " records kept, " << dropped << " removed dropped, "

@@ -78,6 +78,19 @@ struct MergedRecord {
   bool removed() const { return removed_time && label_time < *removed_time; }
   /// The clock of the event that decided its state (the Remove when removed, else the label event).
   const EventTime& latest() const { return removed() ? *removed_time : label_time; }
+  /// The journal's Add event of this record under local id `id`, carrying its current label.
+  JournalEvent add_event(RecordId id) const {
+    return JournalEvent{.kind = JournalEvent::Kind::Add,
+                        .id = id,
+                        .label = label,
+                        .source = source,
+                        .relabels = relabels,
+                        .timestamp_s = timestamp_s,
+                        .origin = origin,
+                        .origin_id = origin_id,
+                        .time = label_time,
+                        .descriptor = descriptor};
+  }
 };
 
 /// Merges event histories (journals) into one canonical state; see the file comment for the semantics.
@@ -202,16 +215,7 @@ class MemoryMerge {
     for (const MergedRecord* r : order) {
       const RecordId id = r->origin == origin ? r->origin_id : next++;
       FEELER_CHECK(next < kLastRecordId, "MemoryMerge::journal_events", "record ids are exhausted");
-      events.push_back(JournalEvent{.kind = JournalEvent::Kind::Add,
-                                    .id = id,
-                                    .label = r->label,
-                                    .source = r->source,
-                                    .relabels = r->relabels,
-                                    .timestamp_s = r->timestamp_s,
-                                    .origin = r->origin,
-                                    .origin_id = r->origin_id,
-                                    .time = r->label_time,
-                                    .descriptor = r->descriptor});
+      events.push_back(r->add_event(id));
       ++w.records;
       if (r->removed()) {
         events.push_back(JournalEvent{.kind = JournalEvent::Kind::Remove,
