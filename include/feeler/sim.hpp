@@ -6,6 +6,7 @@
 #include "feeler/sim/antenna.hpp"
 #include "feeler/sim/depth_camera.hpp"
 #include "feeler/sim/lidar.hpp"
+#include "feeler/sim/mission_rig.hpp"
 #include "feeler/sim/object_kind.hpp"
 #include "feeler/sim/objects.hpp"
 #include "feeler/sim/ray.hpp"
