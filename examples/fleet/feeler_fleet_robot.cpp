@@ -24,8 +24,14 @@
 #include <string>
 #include <vector>
 
-#include <feeler/feeler.hpp>
-#include <feeler/sim.hpp>
+#include <feeler/cloud/region.hpp>
+#include <feeler/cloud/voxel_grid.hpp>
+#include <feeler/core/random.hpp>
+#include <feeler/descriptor/descriptor.hpp>
+#include <feeler/descriptor/local_geometry.hpp>
+#include <feeler/sim/depth_camera.hpp>
+#include <feeler/sim/object_kind.hpp>
+#include <feeler/sim/scene.hpp>
 
 #include "crash_plan.hpp"
 #include "mqtt_link.hpp"
