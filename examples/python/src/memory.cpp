@@ -1,0 +1,318 @@
+// Bindings of memory/ (paper II.D): the robot's memory and the paper's, recall with neighbours and confidence,
+// relabel, remove, leave-one-out, and the journal-backed PersistentMemory (save and load).
+#include <optional>
+#include <unordered_map>
+
+#include <feeler/memory/evaluation.hpp>
+#include <feeler/memory/memory.hpp>
+#include <feeler/memory/persistent_memory.hpp>
+
+#include "common.hpp"
+
+namespace feeler::python {
+
+namespace {
+
+using RobotMemory = Memory<>;
+using PaperMemoryType = PaperMemory<>;
+using Persistent = PersistentMemory<>;
+
+template <class Mem>
+typename Mem::Settings memory_settings(const DescriptorLayout& layout, std::size_t k, std::size_t capacity,
+                                       std::size_t fit_sample, std::size_t spread_sample, std::size_t min_fit_records,
+                                       std::uint64_t sample_seed, float min_spread) {
+  typename Mem::Settings s;
+  s.layout = layout;
+  s.k = k;
+  s.capacity = capacity;
+  s.fit_sample = fit_sample;
+  s.spread_sample = spread_sample;
+  s.min_fit_records = min_fit_records;
+  s.sample_seed = sample_seed;
+  s.min_spread = min_spread;
+  return s;
+}
+
+/// Live record ids, in slot order (ascending ids).
+template <class Mem>
+py::array_t<RecordId> live_ids(const Mem& m) {
+  std::vector<RecordId> ids;
+  const RecordStore& st = m.store();
+  for (std::size_t s = 0; s < st.slots(); ++s)
+    if (st.alive(s)) ids.push_back(st.id(s));
+  return to_numpy(std::move(ids));
+}
+
+template <class Mem>
+std::vector<Recall> recall_many(const Mem& m, const py::handle& queries, std::optional<std::size_t> k) {
+  std::size_t rows = 0;
+  const std::span<const float> q = float_rows(queries, m.dim(), "recall_many", rows);
+  std::vector<Recall> out(rows);
+  py::gil_scoped_release release;
+  for (std::size_t i = 0; i < rows; ++i) m.recall_into(q.subspan(i * m.dim(), m.dim()), out[i], k.value_or(m.settings().k));
+  return out;
+}
+
+/// Leave-one-out with `groups` (a dict id -> group: views of one object leave together) or each record alone.
+template <class Mem>
+LeaveOneOut leave_one_out_of(const Mem& m, std::optional<std::size_t> k, const std::optional<py::dict>& groups) {
+  const std::size_t kk = k.value_or(m.settings().k);
+  if (!groups) {
+    py::gil_scoped_release release;
+    return feeler::leave_one_out(m, kk);
+  }
+  std::unordered_map<RecordId, std::uint64_t> group_of;
+  for (const auto& [id, g] : *groups) group_of[py::cast<RecordId>(id)] = py::cast<std::uint64_t>(g);
+  const RecordStore& st = m.store();
+  for (std::size_t s = 0; s < st.slots(); ++s)
+    if (st.alive(s) && !group_of.count(st.id(s)))
+      value_error("leave_one_out: groups has no entry for record " + std::to_string(st.id(s)));
+  py::gil_scoped_release release;
+  return feeler::leave_one_out(m, kk, [&](RecordId id) { return group_of.at(id); });
+}
+
+/// Read access shared by Memory, PaperMemory and PersistentMemory (`get` returns the library Memory).
+template <class Py, class Get>
+void read_methods(Py& c, Get get) {
+  c.def("recall",
+        [get](const typename Py::type& self, const py::handle& query, std::optional<std::size_t> k) {
+          const auto& m = get(self);
+          const std::span<const float> q = float_vector(query, "recall");
+          py::gil_scoped_release release;
+          return m.recall(q, k.value_or(m.settings().k));
+        },
+        py::arg("query"), py::arg("k") = py::none(), "The k nearest records voted by the paper's rule")
+      .def("recall_many",
+           [get](const typename Py::type& self, const py::handle& queries, std::optional<std::size_t> k) {
+             return recall_many(get(self), queries, k);
+           },
+           py::arg("queries"), py::arg("k") = py::none(), "One Recall per row of a float32 (M, dim) array")
+      .def("find", [get](const typename Py::type& self, RecordId id) { return get(self).find(id); }, py::arg("id"))
+      .def("ids", [get](const typename Py::type& self) { return live_ids(get(self)); }, "uint64 ids of live records")
+      .def("count", [get](const typename Py::type& self, Label l) { return get(self).count(l); }, py::arg("label"))
+      .def("__len__", [get](const typename Py::type& self) { return get(self).size(); })
+      .def_property_readonly("size", [get](const typename Py::type& self) { return get(self).size(); })
+      .def_property_readonly("next_id", [get](const typename Py::type& self) { return get(self).next_id(); })
+      .def_property_readonly("spread", [get](const typename Py::type& self) { return get(self).spread(); })
+      .def_property_readonly("k", [get](const typename Py::type& self) { return get(self).settings().k; })
+      .def_property_readonly("layout", [get](const typename Py::type& self) { return get(self).layout(); })
+      .def_property_readonly(
+          "metric_weights",
+          [get](const typename Py::type& self) {
+            const auto w = get(self).metric().per_value_weights();
+            return to_numpy(std::vector<float>(w.begin(), w.end()));
+          },
+          "The weight of each value's |a_i - b_i| in the current distance (block weights, scales folded in)")
+      .def("leave_one_out",
+           [get](const typename Py::type& self, std::optional<std::size_t> k, const std::optional<py::dict>& groups) {
+             return leave_one_out_of(get(self), k, groups);
+           },
+           py::arg("k") = py::none(), py::arg("groups") = py::none(),
+           "Recall every record from the memory without its group (a dict id -> group; default: itself)");
+}
+
+template <class Mem>
+void bind_memory_type(py::module_& m, const char* name, const char* doc) {
+  py::class_<Mem> c(m, name, doc);
+  c.def(py::init([](const DescriptorLayout& layout, std::size_t k, std::size_t capacity, std::size_t fit_sample,
+                    std::size_t spread_sample, std::size_t min_fit_records, std::uint64_t sample_seed,
+                    float min_spread) {
+          return Mem(memory_settings<Mem>(layout, k, capacity, fit_sample, spread_sample, min_fit_records, sample_seed,
+                                          min_spread));
+        }),
+        py::arg("layout"), py::arg("k") = 5, py::arg("capacity") = 0, py::arg("fit_sample") = 1024,
+        py::arg("spread_sample") = 64, py::arg("min_fit_records") = 8, py::arg("sample_seed") = 1,
+        py::arg("min_spread") = 1e-6f)
+      .def(
+          "add",
+          [](Mem& self, const py::handle& d, Label label, double timestamp_s, Source source) {
+            return self.add(float_vector(d, "Memory.add"), label, timestamp_s, source);
+          },
+          py::arg("descriptor"), py::arg("label"), py::arg("timestamp_s") = 0.0, py::arg("source") = Source::Probe)
+      .def(
+          "add_many",
+          [](Mem& self, const py::handle& ds, const std::vector<Label>& labels, double timestamp_s, Source source) {
+            std::size_t rows = 0;
+            const auto values = float_rows(ds, self.dim(), "Memory.add_many", rows);
+            if (rows != labels.size()) value_error("Memory.add_many: one label per descriptor row");
+            return self.add_many(values, labels, timestamp_s, source);
+          },
+          py::arg("descriptors"), py::arg("labels"), py::arg("timestamp_s") = 0.0, py::arg("source") = Source::Probe)
+      .def("relabel", &Mem::relabel, py::arg("id"), py::arg("label"), py::arg("timestamp_s") = 0.0,
+           py::arg("source") = Source::Stuck)
+      .def("remove", &Mem::remove, py::arg("id"));
+  read_methods(c, [](const Mem& self) -> const Mem& { return self; });
+}
+
+/// PersistentMemory with an explicit close (Python's del is not a destructor call one can rely on).
+class PyPersistent {
+ public:
+  explicit PyPersistent(Persistent&& pm) : pm_(std::move(pm)) {}
+  Persistent& get() {
+    if (!pm_) value_error("PersistentMemory: the journal is closed");
+    return *pm_;
+  }
+  const Persistent& get() const { return const_cast<PyPersistent*>(this)->get(); }
+  void close() { pm_.reset(); }
+  bool closed() const { return !pm_; }
+
+ private:
+  std::optional<Persistent> pm_;
+};
+
+Persistent::Settings persistent_settings(const DescriptorLayout& layout, const std::string& origin, std::size_t k,
+                                         std::size_t capacity, const std::string& fsync, std::size_t every_n) {
+  Persistent::Settings s;
+  s.memory = memory_settings<RobotMemory>(layout, k, capacity, 1024, 64, 8, 1, 1e-6f);
+  s.origin = origin;
+  if (fsync == "every_record") s.journal.fsync = FsyncPolicy::EveryRecord;
+  else if (fsync == "every_n") s.journal.fsync = FsyncPolicy::EveryN;
+  else if (fsync == "never") s.journal.fsync = FsyncPolicy::Never;
+  else value_error("PersistentMemory: fsync must be 'every_record', 'every_n' or 'never', got '" + fsync + "'");
+  s.journal.fsync_every_n = every_n;
+  return s;
+}
+
+const char* tail_kind(JournalTail::Kind k) {
+  switch (k) {
+    case JournalTail::Kind::None: return "none";
+    case JournalTail::Kind::Torn: return "torn";
+    case JournalTail::Kind::Damaged: return "damaged";
+  }
+  return "unknown";
+}
+
+}  // namespace
+
+void bind_memory(py::module_& m) {
+  py::class_<Neighbor>(m, "Neighbor", "One of the k nearest records")
+      .def_readonly("id", &Neighbor::id)
+      .def_readonly("label", &Neighbor::label)
+      .def_readonly("similarity", &Neighbor::similarity)
+      .def_readonly("distance", &Neighbor::distance);
+  py::class_<Recall>(m, "Recall", "What a recall answers (paper II.D vote)")
+      .def_readonly("label", &Recall::label)
+      .def_readonly("confidence", &Recall::confidence)
+      .def_readonly("neighbors", &Recall::neighbors, "nearest first; equal distances by lowest id")
+      .def_readonly("novelty", &Recall::novelty)
+      .def_readonly("spread", &Recall::spread)
+      .def_readonly("traversable_score", &Recall::traversable_score)
+      .def_readonly("not_traversable_score", &Recall::not_traversable_score)
+      .def_readonly("k_requested", &Recall::k_requested)
+      .def_readonly("tie", &Recall::tie)
+      .def_property_readonly("neighbor_ids",
+                             [](const Recall& r) {
+                               std::vector<RecordId> v;
+                               for (const Neighbor& n : r.neighbors) v.push_back(n.id);
+                               return to_numpy(std::move(v));
+                             })
+      .def_property_readonly("neighbor_distances", [](const Recall& r) {
+        std::vector<float> v;
+        for (const Neighbor& n : r.neighbors) v.push_back(n.distance);
+        return to_numpy(std::move(v));
+      });
+  py::class_<Provenance>(m, "Provenance")
+      .def_readonly("id", &Provenance::id)
+      .def_readonly("timestamp_s", &Provenance::timestamp_s)
+      .def_readonly("source", &Provenance::source)
+      .def_readonly("relabels", &Provenance::relabels);
+  py::class_<Record>(m, "Record", "A copy of one stored record")
+      .def_property_readonly("descriptor", [](const Record& r) { return to_numpy(std::vector<float>(r.descriptor)); })
+      .def_readonly("label", &Record::label)
+      .def_readonly("provenance", &Record::provenance);
+  py::class_<AddResult>(m, "AddResult")
+      .def_readonly("id", &AddResult::id)
+      .def_readonly("evicted", &AddResult::evicted);
+
+  py::class_<Prediction>(m, "Prediction", "One held-out record and what the memory without its group made of it")
+      .def_readonly("id", &Prediction::id)
+      .def_readonly("group", &Prediction::group)
+      .def_readonly("truth", &Prediction::truth)
+      .def_readonly("predicted", &Prediction::predicted)
+      .def_readonly("confidence", &Prediction::confidence)
+      .def_readonly("novelty", &Prediction::novelty);
+  py::class_<LeaveOneOut>(m, "LeaveOneOut", "Grouped leave-one-out scores and every prediction")
+      .def_readonly("evaluated", &LeaveOneOut::evaluated)
+      .def_readonly("correct", &LeaveOneOut::correct)
+      .def_readonly("accuracy", &LeaveOneOut::accuracy)
+      .def_readonly("balanced_accuracy", &LeaveOneOut::balanced_accuracy)
+      .def_readonly("confusion", &LeaveOneOut::confusion,
+                    "confusion[truth][predicted]; rows NotTraversable, Traversable; columns also Unknown")
+      .def_readonly("k", &LeaveOneOut::k)
+      .def_readonly("folds", &LeaveOneOut::folds)
+      .def_readonly("predictions", &LeaveOneOut::predictions);
+  py::class_<Interval>(m, "Interval").def_readonly("low", &Interval::low).def_readonly("high", &Interval::high);
+  m.def(
+      "bootstrap_balanced_accuracy",
+      [](const std::vector<Prediction>& p, std::size_t resamples, double level, std::uint64_t seed) {
+        return feeler::bootstrap_balanced_accuracy(p, {resamples, level, seed});
+      },
+      py::arg("predictions"), py::arg("resamples") = 1000, py::arg("level") = 0.95, py::arg("seed") = 1,
+      "Percentile interval of the balanced accuracy over resamples of whole groups");
+
+  bind_memory_type<RobotMemory>(m, "Memory",
+                                "The robot's memory: scaled L1 over the descriptor's blocks, similarity relative "
+                                "to the memory's spread, brute-force kNN");
+  bind_memory_type<PaperMemoryType>(m, "PaperMemory", "The paper's memory: weighted L1 and similarity 1 - d");
+
+  py::class_<JournalLoad>(m, "JournalLoad", "What opening a journal replayed")
+      .def_readonly("frames", &JournalLoad::frames)
+      .def_readonly("adds", &JournalLoad::adds)
+      .def_readonly("relabels", &JournalLoad::relabels)
+      .def_readonly("removes", &JournalLoad::removes)
+      .def_readonly("valid_bytes", &JournalLoad::valid_bytes)
+      .def_property_readonly("tail_kind", [](const JournalLoad& l) { return tail_kind(l.tail.kind); })
+      .def_property_readonly("tail_offset", [](const JournalLoad& l) { return l.tail.offset; });
+
+  py::class_<PyPersistent> pm(m, "PersistentMemory",
+                              "A Memory kept in a crash-safe journal: open() replays it, every change is written "
+                              "before it is applied. Use as a context manager or call close().");
+  pm.def_static(
+        "open",
+        [](const std::string& path, const DescriptorLayout& layout, const std::string& origin, std::size_t k,
+           std::size_t capacity, const std::string& fsync, std::size_t fsync_every_n) {
+          const auto s = persistent_settings(layout, origin, k, capacity, fsync, fsync_every_n);
+          py::gil_scoped_release release;
+          return PyPersistent(Persistent::open(path, s));
+        },
+        py::arg("path"), py::arg("layout"), py::arg("origin") = "local", py::arg("k") = 5, py::arg("capacity") = 0,
+        py::arg("fsync") = "every_record", py::arg("fsync_every_n") = 32,
+        "Opens (or creates) the journal at `path` for writing and replays it")
+      .def_static(
+          "open_read_only",
+          [](const std::string& path, const DescriptorLayout& layout, const std::string& origin, std::size_t k) {
+            const auto s = persistent_settings(layout, origin, k, 0, "every_record", 32);
+            py::gil_scoped_release release;
+            return PyPersistent(Persistent::open_read_only(path, s));
+          },
+          py::arg("path"), py::arg("layout"), py::arg("origin") = "local", py::arg("k") = 5,
+          "Opens an existing journal for reading beside its writer; every change raises JournalError")
+      .def(
+          "add",
+          [](PyPersistent& self, const py::handle& d, Label label, double timestamp_s, Source source) {
+            return self.get().add(float_vector(d, "PersistentMemory.add"), label, timestamp_s, source);
+          },
+          py::arg("descriptor"), py::arg("label"), py::arg("timestamp_s") = 0.0, py::arg("source") = Source::Probe)
+      .def(
+          "relabel",
+          [](PyPersistent& self, RecordId id, Label label, double t, Source source) {
+            self.get().relabel(id, label, t, source);
+          },
+          py::arg("id"), py::arg("label"), py::arg("timestamp_s") = 0.0, py::arg("source") = Source::Stuck)
+      .def(
+          "remove", [](PyPersistent& self, RecordId id, double t) { self.get().remove(id, t); }, py::arg("id"),
+          py::arg("timestamp_s") = 0.0)
+      .def("sync", [](PyPersistent& self) { self.get().sync(); })
+      .def("compact", [](PyPersistent& self) { self.get().compact(); }, "Rewrites the journal with the live records")
+      .def("close", &PyPersistent::close, "Syncs and closes the journal (later calls raise ValueError)")
+      .def_property_readonly("closed", &PyPersistent::closed)
+      .def("__enter__", [](PyPersistent& self) -> PyPersistent& { return self; }, py::return_value_policy::reference)
+      .def("__exit__", [](PyPersistent& self, const py::args&) { self.close(); })
+      .def_property_readonly("path", [](const PyPersistent& self) { return self.get().path(); })
+      .def_property_readonly("origin", [](const PyPersistent& self) { return self.get().origin(); })
+      .def_property_readonly("write_failure", [](const PyPersistent& self) { return self.get().write_failure(); })
+      .def_property_readonly("load_report", [](const PyPersistent& self) { return self.get().load_report(); });
+  read_methods(pm, [](const PyPersistent& self) -> const RobotMemory& { return self.get().memory(); });
+}
+
+}  // namespace feeler::python
