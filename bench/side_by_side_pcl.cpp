@@ -347,7 +347,7 @@ struct FaissKnn {
 
 /// A driver the whole-frame rows never reach (the memory is trusted): assess needs one.
 struct UnusedDriver {
-  feeler::MoveResult move_to(const feeler::JointTarget&) { return {feeler::MoveStatus::Fault, 0, "not probing here"}; }
+  feeler::MoveResult move_to(const feeler::JointTarget&) { return feeler::MoveResult::fault("not probing here"); }
 };
 
 using WholeFrameAgent = feeler::Agent<feeler::LineHistogram<>, feeler::PaperMemory<>>;

@@ -57,13 +57,13 @@ class SerialAntenna {
     const Reply& r = std::get<Reply>(answer);
     switch (r.kind) {
       case ReplyKind::Reached:
-        return {MoveStatus::Reached, 0, {}};
+        return MoveResult::reached();
       case ReplyKind::Blocked:
         if (r.blocked_at_extension_m < 0 || r.blocked_at_extension_m > target.extension_m + s_.blocked_tolerance_m) {
           return fault("device reported BLOCKED at " + std::to_string(r.blocked_at_extension_m) +
                        " m, outside [0, target extension " + std::to_string(target.extension_m) + " m]");
         }
-        return {MoveStatus::Blocked, r.blocked_at_extension_m, {}};
+        return MoveResult::blocked(r.blocked_at_extension_m);
       case ReplyKind::Error:
         return fault("device error: " + r.text);
       case ReplyKind::Version:
@@ -120,7 +120,7 @@ class SerialAntenna {
     return s;
   }
 
-  static MoveResult fault(std::string message) { return {MoveStatus::Fault, 0, std::move(message)}; }
+  static MoveResult fault(std::string message) { return MoveResult::fault(std::move(message)); }
 
   std::uint32_t next_seq() {
     seq_ = seq_ == UINT32_MAX ? 1 : seq_ + 1;

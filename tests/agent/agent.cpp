@@ -74,8 +74,8 @@ struct FaultingDriver {
   int calls = 0;
   MoveResult move_to(const JointTarget&) {
     ++calls;
-    if (calls <= reached) return {MoveStatus::Reached, 0, {}};
-    return {MoveStatus::Fault, 0, "simulated link loss"};
+    if (calls <= reached) return MoveResult::reached();
+    return MoveResult::fault("simulated link loss");
   }
 };
 static_assert(AntennaDriver<FaultingDriver>);
@@ -84,7 +84,7 @@ struct CountingDriver {
   int calls = 0;
   MoveResult move_to(const JointTarget&) {
     ++calls;
-    return {MoveStatus::Reached, 0, {}};
+    return MoveResult::reached();
   }
 };
 

@@ -39,7 +39,7 @@ struct FakeCamera {
 static_assert(FrameSource<FakeCamera>);
 
 struct FakeAntenna {
-  MoveResult move_to(const JointTarget&) { return {MoveStatus::Reached, 0, {}}; }
+  MoveResult move_to(const JointTarget&) { return MoveResult::reached(); }
 };
 
 // An agent that answers from scripts: the labels of its assessments and, per step, whether the gate opens.

@@ -174,13 +174,13 @@ struct FakeAntenna {
     switch (what) {
       case Script::Blocked:
         world.actual = {t.pan_rad, t.tilt_rad, t.extension_m * 0.5};
-        return {MoveStatus::Blocked, t.extension_m * 0.5, ""};
+        return MoveResult::blocked(t.extension_m * 0.5);
       case Script::Fault:
-        return {MoveStatus::Fault, 0, "scripted: encoder timeout"};
+        return MoveResult::fault("scripted: encoder timeout");
       case Script::Slipped:  // claims Reached, but the tip is elsewhere
         world.actual = t;
         world.slip_offset_m = Eigen::Vector3d(0.04, -0.03, 0.02);
-        return {MoveStatus::Reached, 0, ""};
+        return MoveResult::reached();
       case Script::Passerby:  // reaches, but something else moves into view in that frame
         world.distractor = AaBox{{-0.35, -0.1, 0.7}, {-0.2, 0.3, 0.8}};
         break;
@@ -188,7 +188,7 @@ struct FakeAntenna {
         break;
     }
     world.actual = t;
-    return {MoveStatus::Reached, 0, ""};
+    return MoveResult::reached();
   }
 };
 static_assert(AntennaDriver<FakeAntenna>);

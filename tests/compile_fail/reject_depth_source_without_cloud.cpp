@@ -8,7 +8,7 @@ struct DepthImage {
   std::vector<float> capture() { return {}; }
 };
 struct Still {
-  feeler::MoveResult move_to(const feeler::JointTarget&) { return {feeler::MoveStatus::Reached, 0, {}}; }
+  feeler::MoveResult move_to(const feeler::JointTarget&) { return feeler::MoveResult::reached(); }
 };
 int main() {
   feeler::Calibrator<float> calibrator;

@@ -9,7 +9,7 @@ struct Waypoints {
   std::vector<Eigen::Vector3f> targets;
 };
 struct Still {
-  feeler::MoveResult move_to(const feeler::JointTarget&) { return {feeler::MoveStatus::Reached, 0, {}}; }
+  feeler::MoveResult move_to(const feeler::JointTarget&) { return feeler::MoveResult::reached(); }
 };
 int main() {
   Still driver;

@@ -32,6 +32,6 @@ struct NeverGate {  // a TraversalGate that never opens
 };
 
 struct StillDriver {  // an AntennaDriver
-  MoveResult move_to(const JointTarget&) { return {MoveStatus::Reached, 0, {}}; }
+  MoveResult move_to(const JointTarget&) { return MoveResult::reached(); }
 };
 }  // namespace slots

@@ -29,7 +29,7 @@ static_assert(AntennaDriver<SimAntenna>);
 
 TEST_CASE("a rigid slab blocks the antenna where the slab begins") {
   const World w = slab(Material::Rigid);
-  SimAntenna antenna(w, kIdentity);
+  SimAntenna antenna(w, kIdentity, {.sweep = false});  // each rod at its target alone: the end-pose geometry
   const MoveResult r = antenna.move_to({0, 0, 0.9});
   CHECK(r.status == MoveStatus::Blocked);
   CHECK(r.blocked_at_extension_m == doctest::Approx(0.5));
@@ -129,4 +129,73 @@ TEST_CASE("in scenes: probes at rigid parts block, probes into traversable objec
       }
     }
   }
+}
+
+namespace {
+
+// A rigid vertical pole of 2 cm diameter, `distance` from the joint along pan angle `pan` (tilt 0).
+World pole(double pan, double distance, Material m = Material::Rigid) {
+  World w;
+  const Eigen::Vector3d joint(0.05, 0.10, 0);
+  const Eigen::Vector3d centre = joint + distance * Eigen::Vector3d(std::sin(pan), 0, std::cos(pan));
+  w.add({Cylinder{centre, Eigen::Vector3d::UnitY(), 0.01, 0.5}, m});
+  return w;
+}
+
+constexpr double kPoleDistance = 0.5;
+const JointTarget kLeft{-0.3, 0, 0.8}, kRight{0.3, 0, 0.8};
+
+}  // namespace
+
+TEST_CASE("sweep: a 2 cm pole between two targets blocks the rod on its way, and where it stands") {
+  const double half_width = std::asin(0.01 / kPoleDistance);  // the pole's angular half-width at the joint
+  const double step = (kRight.pan_rad - kLeft.pan_rad) / std::ceil(0.8 * 0.6 / 0.01);  // tips 1 cm apart
+  int blocked = 0, tried = 0;
+  for (int k = -50; k <= 50; ++k) {
+    const double at = 0.005 * k;
+    const World w = pole(at, kPoleDistance);
+    CAPTURE(at);
+    SimAntenna end_pose_only(w, kIdentity, {.sweep = false});
+    REQUIRE(end_pose_only.move_to(kLeft).status == MoveStatus::Reached);  // nothing blocks at either target
+    REQUIRE(end_pose_only.move_to(kRight).status == MoveStatus::Reached);
+
+    SimAntenna antenna(w, kIdentity);
+    REQUIRE(antenna.move_to({kLeft.pan_rad, 0, 0.05}).status == MoveStatus::Reached);  // retracted: clear of it
+    REQUIRE(antenna.move_to(kLeft).status == MoveStatus::Reached);
+    const MoveResult r = antenna.move_to(kRight);
+    ++tried;
+    if (r.status != MoveStatus::Blocked) continue;
+    ++blocked;
+    REQUIRE(r.contact_joints);
+    // The first pose whose rod touches the pole: at most one step past the pole's near edge.
+    CHECK(r.contact_joints->pan_rad >= at - half_width - 1e-9);
+    CHECK(r.contact_joints->pan_rad <= at - half_width + step + 1e-9);
+    CHECK(r.contact_fraction == doctest::Approx((r.contact_joints->pan_rad - kLeft.pan_rad) / 0.6));
+    CHECK(r.blocked_at_extension_m == doctest::Approx(kPoleDistance).epsilon(0.03));  // its near face
+    CHECK(r.contact_joints->extension_m == r.blocked_at_extension_m);
+  }
+  CHECK(blocked == tried);
+  CHECK(tried == 101);
+}
+
+TEST_CASE("sweep: a pole beyond the tip's reach, or a bendable one, lets the rod through") {
+  for (const World& w : {pole(0, 0.9), pole(0, kPoleDistance, Material::Bendable)}) {
+    SimAntenna antenna(w, kIdentity);
+    CHECK(antenna.move_to(kLeft).status == MoveStatus::Reached);
+    CHECK(antenna.move_to(kRight).status == MoveStatus::Reached);
+    CHECK(antenna.joints().pan_rad == kRight.pan_rad);
+  }
+}
+
+TEST_CASE("sweep: extending into a slab reports the share of the move made; the next move starts there") {
+  const World w = slab(Material::Rigid);
+  SimAntenna antenna(w, kIdentity);
+  const MoveResult r = antenna.move_to({0, 0, 0.9});  // from the retracted 5 cm
+  REQUIRE(r.status == MoveStatus::Blocked);
+  CHECK(r.blocked_at_extension_m == doctest::Approx(0.5));
+  CHECK(r.contact_fraction == doctest::Approx((0.5 - 0.05) / 0.85).epsilon(0.02));  // within a 1 cm step
+  CHECK(antenna.joints().extension_m == doctest::Approx(0.5));
+  CHECK(antenna.move_to({0, 0, 0.3}).status == MoveStatus::Reached);  // drawing back is free
+  CHECK(antenna.joints().extension_m == 0.3);
+  CHECK_THROWS_AS(SimAntenna(w, kIdentity, {.sweep_spacing_m = 0}), InvalidArgument);
 }
