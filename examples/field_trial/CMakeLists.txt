@@ -2,6 +2,8 @@
 add_executable(feeler_demo feeler_demo.cpp)
 feeler_project_target(feeler_demo)
 set_target_properties(feeler_demo PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/examples)
+find_package(Threads REQUIRED)
+target_link_libraries(feeler_demo PRIVATE Threads::Threads)
 if(FEELER_BUILD_TESTS)
   # Same seed, same results.json: two quick runs compared byte for byte (one run under the sanitizers).
   if(FEELER_SANITIZE)
@@ -12,6 +14,20 @@ if(FEELER_BUILD_TESTS)
   add_test(NAME example.field_trial_deterministic
            COMMAND ${CMAKE_COMMAND} -DDEMO=$<TARGET_FILE:feeler_demo> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/determinism
                    -DRUNS=${_runs} -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_runs.cmake)
-  # The longest test (3.5 min under the sanitizers): started first, so the others run beside it.
-  set_tests_properties(example.field_trial_deterministic PROPERTIES COST 1000)
+  # The longest test (3.5 min under the sanitizers): started first, so the others run beside it. Its first run's
+  # figures are what demo_figures_text_inside checks.
+  set_tests_properties(example.field_trial_deterministic PROPERTIES COST 1000 FIXTURES_SETUP field_trial_quick_run)
+
+  # The figures' tick rule against hand-computed ticks.
+  feeler_add_doctest(test_field_trial_svg svg_ticks_test.cpp)
+  target_include_directories(test_field_trial_svg PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+
+  # Every text of every figure inside its canvas, rendered by rsvg-convert (skipped when it is not installed).
+  find_package(Python3 COMPONENTS Interpreter)
+  if(Python3_Interpreter_FOUND)
+    add_test(NAME demo_figures_text_inside
+             COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/check_text_inside.py
+                     ${CMAKE_CURRENT_BINARY_DIR}/determinism/a)
+    set_tests_properties(demo_figures_text_inside PROPERTIES FIXTURES_REQUIRED field_trial_quick_run SKIP_RETURN_CODE 77)
+  endif()
 endif()

@@ -1,14 +1,19 @@
 // feeler_demo: the paper's field trial (section III) in simulation. Runs Table I, Fig. 7, Fig. 9,
-// Table II, Fig. 10 and Table III, prints each beside the paper's numbers, and writes
-// results.json and SVG figures. Usage: feeler_demo [--out DIR] [--seed N] [--quick]
+// Table II, Fig. 10 and Table III over several seeds (each seed draws new object instances, approach
+// angles and sensor noise), prints each as mean +- standard deviation beside the paper's numbers, and
+// writes results.json and SVG figures. Usage: feeler_demo [--out DIR] [--seed N] [--seeds M] [--jobs J] [--quick]
+#include <algorithm>
 #include <array>
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <unistd.h>
@@ -27,112 +32,130 @@ namespace {
 
 struct Options {
   std::string out = "results";
-  std::uint64_t seed = 1;
+  std::uint64_t seed = 1;  ///< the first seed; the run uses seed, seed + 1, ...
+  int seeds = 0;           ///< 0: the mode's default (10, --quick 2)
+  int jobs = 0;            ///< 0: one per core, at most one per seed
   bool quick = false;
 };
+
+/// How much each experiment draws per seed; --quick shrinks every one (CI runs it under the sanitizers).
+struct Sizes {
+  int seeds = 10;
+  int views_per_object = 4;  ///< Fig. 7: approaches to each data set 1 object
+  int novel_encounters = 20; ///< Fig. 9: the paper's 20 encounters with each novel object
+  int fig10_queries = 3;     ///< Fig. 10: new approaches to novel object 1 per memory size
+  /// Descriptor study: instances per kind and half, one replicate per seed. Two, so that leaving an object out
+  /// still leaves another instance of its kind in memory.
+  int study_instances = 2;
+};
+
+Sizes sizes_for(const Options& o) {
+  Sizes s;
+  if (o.quick) s = {2, 2, 6, 2, 1};  // CI: the path, not the numbers
+  if (o.seeds > 0) s.seeds = o.seeds;
+  return s;
+}
 
 // Paper values (section III).
 constexpr int kPaperTable1[3][9] = {
     {3, 0, 0, 0, 0, 0, 0, 0, 0}, {5, 3, 2, 1, 3, 2, 2, 4, 2}, {11, 2, 14, 11, 4, 14, 10, 2, 2}};
-/// Fig. 7: accuracy and confusion (rows actual T, N; columns predicted T, N) for one k.
-struct PaperLoo {
-  int accuracy_percent;
-  int confusion[2][2];
-};
-constexpr PaperLoo kPaperFig7K1{67, {{2, 2}, {1, 4}}};
-constexpr PaperLoo kPaperFig7K3{78, {{3, 1}, {1, 4}}};
+constexpr double kPaperFig7[2] = {0.67, 0.78};  // k = 1, k = 3
+constexpr int kPaperFig7Confusion[2][2][2] = {{{2, 2}, {1, 4}}, {{3, 1}, {1, 4}}};  // [k][actual T, N][pred T, N]
 constexpr double kPaperTable2Confidence[9] = {0.42, 0.37, 0.33, 0.65, 0.48, 0.49, 0.60, 0.44, 0.23};
 constexpr bool kPaperTable2Correct[9] = {true, false, true, true, true, true, true, false, false};
 constexpr double kPaperTable3[4][4] = {
     {0.019, 0.013, 0.014, 0.055}, {0.011, 0.009, 0.021, 0.031}, {0.020, 0.018, 0.008, -1}, {0.014, 0.059, -1, -1}};
+constexpr bool kPaperTable3Detected[4] = {true, true, false, true};
 constexpr float kAlpha = 0.8f;      // the paper agent's cutoff (the planner's default, 1, suits the calibrated memory)
 constexpr float kSkip = 0.9f;       // the paper agent's skip level for 1 - d, reported in results.json
 constexpr float kNeverSkip = 2.0f;  // experiments that must probe every time
-/// Table III: the camera sits this far behind the bumper while traversing (paper Fig. 2: the Kinect
-/// is on top of the 45 cm robot; the exact mount is not in the paper).
-constexpr double kCameraSetback_m = 0.4;
+constexpr double kTable3Step_m = 0.1;      // the robot's progression between evaluations
+constexpr int kTable3MaxEvaluations = 12;  // per traversal
 const char* kLetters = "abcdefghi";
-
-class Progress {
- public:
-  explicit Progress(int total) : total_(total), t0_(std::chrono::steady_clock::now()) {}
-  void begin(const char* what) {
-    ++n_;
-    std::fprintf(stderr, "[%d/%d] %s ...\n", n_, total_, what);
-  }
-  void step(const char* what, int i, int n) const {
-    if (!tty_) return;
-    std::fprintf(stderr, "\r      %s %d/%d", what, i, n);
-    if (i == n) std::fprintf(stderr, "\n");
-  }
-  double elapsed_s() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count(); }
-
- private:
-  int total_, n_ = 0;
-  bool tty_ = isatty(fileno(stderr)) != 0;
-  std::chrono::steady_clock::time_point t0_;
-};
+const char* kColours[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b"};
 
 const char* yes_no(bool b) { return b ? "yes" : "no"; }
-const char* tn(Label l) { return l == Label::Traversable ? "T" : l == Label::NotTraversable ? "N" : "?"; }
+std::string object_name(std::size_t i) { return std::string("(") + kLetters[i] + ") " + to_string(sim::kDataSet1[i]); }
 
-// ---------------------------------------------------------------- what the experiments share
-/// Data sets more than one experiment uses; each is filled by the experiment that first meets it.
+Json stats_json(const Stats& s, int digits = 4) {
+  return Json::Object()
+      .add("mean", Json::number(s.mean, digits))
+      .add("sd", Json::number(s.sd, digits))
+      .add("min", Json::number(s.min, digits))
+      .add("max", Json::number(s.max, digits))
+      .json(0);
+}
+Json numbers(const std::vector<double>& v, int digits = 4) {
+  return Json::array_of(v, [digits](double x) { return Json::number(x, digits); });
+}
+/// "0.78 +- 0.09" (percent: "78 +- 9%").
+std::string pm(const Stats& s, bool percent = false) {
+  char b[48];
+  if (percent) std::snprintf(b, sizeof b, "%.0f +- %.0f%%", 100 * s.mean, 100 * s.sd);
+  else std::snprintf(b, sizeof b, "%.2f +- %.2f", s.mean, s.sd);
+  return b;
+}
+
+// ================================================================ one seed: every experiment's raw results
+/// The data one seed draws: data set 1 (first approach to each object), further approaches to the same
+/// instances (Fig. 7), and the two novel objects met from many approaches (data set 2, Fig. 9, Fig. 10).
 struct DataSets {
-  std::vector<Encounter> set1;    ///< data set 1, one approach per object
-  std::vector<Encounter> set1x5;  ///< data set 1, several approaches per object (Fig. 7)
-  std::vector<Encounter> set2;    ///< the two novel objects as Fig. 9 met them
-};
-
-/// What an experiment reads (options, camera, seeds, the agent that perceives) and writes (the data sets
-/// it fills, its entry of results.json, progress).
-struct Context {
-  const Options& opt;
-  const sim::DepthCamera& camera;
-  std::uint64_t seed_base;  ///< the run's seed, spread out: each experiment adds its own offset
-  int novel_encounters;     ///< Fig. 9: encounters with each novel object
-  PaperAgent& agent;        ///< never skips; perceives the shared encounters, plans Table I and Fig. 4
-  DataSets& data;
-  Json::Object& results;
-  Progress& progress;
-};
-
-void add_settings(Context& c) {
-  c.results.add("seed", Json::integer(long(c.opt.seed)));
-  c.results.add("settings", Json::Object()
-                                .add("quick", Json::boolean(c.opt.quick))
-                                .add("camera", Json::string("640x480, fx = fy = 525"))
-                                .add("skip_confidence", Json::number(kSkip))
-                                .add("alpha", Json::number(kAlpha))
-                                .add("voxel_leaf_m", Json::number(0.01))
-                                .add("descriptor", Json::string("line histogram 16 x 14, 56 floats"))
-                                .add("metric", Json::string("weighted L1, equal weights"))
-                                .add("rho", Json::number(GistGate::Settings{}.rho))
-                                .add("novel_encounters_each", Json::integer(c.novel_encounters))
-                                .json(2));
-}
-
-/// Data set 1: one approach to each of its nine objects.
-std::vector<Encounter> data_set_1(Context& c) {
   std::vector<Encounter> set1;
+  std::vector<Encounter> set1_views;   ///< views_per_object approaches to each set 1 object, the first is set1's
+  std::vector<std::uint64_t> view_group;  ///< the object (index into data set 1) of each view
+  std::vector<Encounter> set2;         ///< novel object 1's encounters, then novel object 2's
+  std::vector<Encounter> fig10_queries;  ///< further approaches to novel object 1
+};
+
+struct SeedContext {
+  const sim::DepthCamera& camera;
+  const Sizes& sizes;
+  std::uint64_t seed;
+  std::uint64_t seed_base;  ///< the seed spread out: each experiment adds its own offset
+  PaperAgent agent;         ///< never skips; perceives every encounter, plans Table I and Fig. 4
+  DataSets data;
+};
+
+void draw_data_sets(SeedContext& c) {
   for (ObjectKind k : sim::kDataSet1)
-    set1.push_back(encounter(c.agent, c.camera, k, c.seed_base + 1 + std::uint64_t(k)));
-  return set1;
+    c.data.set1.push_back(encounter(c.agent, c.camera, k, c.seed_base + 1 + std::uint64_t(k)));
+  for (std::size_t i = 0; i < 9; ++i)
+    for (int v = 0; v < c.sizes.views_per_object; ++v) {
+      const Encounter& first = c.data.set1[i];
+      c.data.set1_views.push_back(v == 0 ? first
+                                         : encounter_view(c.agent, c.camera, first.kind, first.seed, std::uint64_t(v)));
+      c.data.view_group.push_back(i);
+    }
+  // The novel objects: one instance each, met from novel_encounters approaches (paper III.B: "from various angles").
+  const int n = c.sizes.novel_encounters;
+  for (std::size_t o = 0; o < 2; ++o)
+    for (int v = 0; v < n; ++v)
+      c.data.set2.push_back(
+          encounter_view(c.agent, c.camera, sim::kDataSet2[o], c.seed_base + 20001 + o, std::uint64_t(v)));
+  for (int q = 0; q < c.sizes.fig10_queries; ++q)
+    c.data.fig10_queries.push_back(
+        encounter_view(c.agent, c.camera, ObjectKind::NovelTraversable, c.seed_base + 20001, std::uint64_t(n + q)));
 }
 
-// ---------------------------------------------------------------- Table I
+PaperMemory<> memory_of(const std::vector<Encounter>& es, std::size_t k) {
+  PaperMemory<> m({.layout = LineHistogram<>().layout(), .k = k});
+  for (std::size_t i = 0; i < es.size(); ++i) m.add(es[i].descriptor, es[i].truth(), double(i), Source::External);
+  return m;
+}
+
+// ---------------------------------------------------------------- Table I (one seed)
 struct Table1Row {
   int bands[3] = {0, 0, 0};  // [0.9,1], [0.7,0.9), [0.5,0.7)
-  int probed = 0;            // targets >= 0.7 sent to the antenna (until the first block)
+  int moves = 0;             // antenna moves when probing only the targets >= 0.7 (until the first block)
   Label label = Label::Unknown;
   bool correct = false;
 };
 
-std::vector<Table1Row> table1_rows(PaperAgent& agent, const std::vector<Encounter>& set1) {
+std::vector<Table1Row> table1_seed(SeedContext& c) {
   std::vector<Table1Row> rows;
-  for (const Encounter& e : set1) {
+  for (const Encounter& e : c.data.set1) {
     Table1Row r;
-    const Plan<float> plan = agent.planner.plan(e.object, agent.settings().T_antenna_camera, 0.0f);
+    const Plan<float> plan = c.agent.planner.plan(e.object, c.agent.settings().T_antenna_camera, 0.0f);
     std::vector<JointTarget> high;
     double reach = 0;
     for (const auto& t : plan.targets) {
@@ -143,8 +166,8 @@ std::vector<Table1Row> table1_rows(PaperAgent& agent, const std::vector<Encounte
       sim::SimAntenna antenna(e.scene.world, e.scene.T_world_camera);
       JointTarget approach = high.front();
       approach.extension_m = reach;
-      const ProbeResult p = agent.executor.execute(antenna, std::span<const JointTarget>(high), approach);
-      r.probed = int(p.trace.size());
+      const ProbeResult p = c.agent.executor.execute(antenna, std::span<const JointTarget>(high), approach);
+      r.moves = antenna.moves();
       r.label = p.label.value_or(Label::Unknown);
     }
     r.correct = r.label == e.truth();
@@ -153,494 +176,184 @@ std::vector<Table1Row> table1_rows(PaperAgent& agent, const std::vector<Encounte
   return rows;
 }
 
-void print_table1(const std::vector<Table1Row>& t1) {
-  std::printf("\nTable I. Probe points per score band (paper / ours); probing > 0.7 classifies correctly?\n");
-  std::printf("%-12s", "score");
-  for (int i = 0; i < 9; ++i) std::printf("   (%c)  ", kLetters[i]);
-  std::printf("\n");
-  const char* bands[3] = {"[0.9,1.0]", "[0.7,0.9]", "[0.5,0.7]"};
-  for (int b = 0; b < 3; ++b) {
-    std::printf("%-12s", bands[b]);
-    for (int i = 0; i < 9; ++i) std::printf(" %3d/%-3d ", kPaperTable1[b][i], t1[std::size_t(i)].bands[b]);
-    std::printf("\n");
+// ---------------------------------------------------------------- Fig. 7 (one seed)
+enum Protocol {
+  kOneView,    ///< data set 1 as the paper has it (one view per object)
+  kObjectOut,  ///< several views per object, every view of the held-out object left out
+  kViewOut,    ///< the same views, only the held-out view left out (its siblings stay): not the paper's protocol
+};
+struct Fig7Seed {
+  std::array<std::array<LeaveOneOut, 2>, 3> loo;  ///< [protocol][k = 1, 3]
+};
+
+Fig7Seed fig7_seed(const SeedContext& c) {
+  Fig7Seed f;
+  const PaperMemory<> m1 = memory_of(c.data.set1, 5), mv = memory_of(c.data.set1_views, 5);
+  std::map<RecordId, std::uint64_t> group_of;  // memory_of adds in order: ids follow the views
+  for (std::size_t s = 0; s < mv.store().slots(); ++s) group_of[mv.store().id(s)] = c.data.view_group[s];
+  const std::size_t ks[2] = {1, 3};
+  for (int i = 0; i < 2; ++i) {
+    f.loo[kOneView][i] = leave_one_out(m1, ks[i]);
+    f.loo[kObjectOut][i] = leave_one_out(mv, ks[i], [&](RecordId id) { return group_of.at(id); });
+    f.loo[kViewOut][i] = leave_one_out(mv, ks[i]);
   }
-  std::printf("%-12s", "correct");
-  for (int i = 0; i < 9; ++i) std::printf(" yes/%-3s ", yes_no(t1[std::size_t(i)].correct));
-  std::printf("\n");
+  return f;
 }
 
-Json table1_json(const std::vector<Table1Row>& t1, const std::vector<Encounter>& set1) {
-  std::vector<Json> rows;
-  for (std::size_t i = 0; i < 9; ++i) {
-    const auto& r = t1[i];
-    rows.push_back(
-        Json::Object()
-            .add("object", Json::string(std::string("(") + kLetters[i] + ") " + to_string(set1[i].kind)))
-            .add("traversable", Json::boolean(set1[i].traversable()))
-            .add("band_0.9_1.0", Json::integer(r.bands[0]))
-            .add("band_0.7_0.9", Json::integer(r.bands[1]))
-            .add("band_0.5_0.7", Json::integer(r.bands[2]))
-            .add("paper_bands", Json::array({Json::integer(kPaperTable1[0][i]), Json::integer(kPaperTable1[1][i]),
-                                             Json::integer(kPaperTable1[2][i])}))
-            .add("moves_above_0.7", Json::integer(r.probed))
-            .add("label_above_0.7", Json::string(to_string(r.label)))
-            .add("correct", Json::boolean(r.correct))
-            .json(4));
-  }
-  return Json::array(rows);
-}
-
-void run_table1(Context& c) {
-  c.progress.begin("Table I: probe points per score band, data set 1");
-  const std::vector<Table1Row> rows = table1_rows(c.agent, c.data.set1);
-  print_table1(rows);
-  c.results.add("table1", table1_json(rows, c.data.set1));
-}
-
-// ---------------------------------------------------------------- Fig. 7 (memory_of: Table II and Fig. 10 too)
-PaperMemory<> memory_of(const std::vector<Encounter>& es, std::size_t k) {
-  PaperMemory<> m({.layout = LineHistogram<>().layout(), .k = k});
-  for (std::size_t i = 0; i < es.size(); ++i) m.add(es[i].descriptor, es[i].truth(), double(i), Source::External);
-  return m;
-}
-
-Json confusion_json(const LeaveOneOut& l) {
-  // rows actual T, N; columns predicted T, N (the paper's layout)
-  const auto row = [&](Label t) {
-    return Json::array(
-        {Json::integer(long(l.at(t, Label::Traversable))), Json::integer(long(l.at(t, Label::NotTraversable)))});
-  };
-  return Json::Object()
-      .add("k", Json::integer(long(l.k)))
-      .add("accuracy", Json::number(l.accuracy))
-      .add("correct", Json::integer(long(l.correct)))
-      .add("evaluated", Json::integer(long(l.evaluated)))
-      .add("confusion_actual_T_N_predicted_T_N", Json::array({row(Label::Traversable), row(Label::NotTraversable)}))
-      .json(4);
-}
-
-/// One leave-one-out row: ours beside the paper's accuracy and confusion counts.
-void print_loo(const LeaveOneOut& l, const PaperLoo& paper) {
-  std::printf("  k = %zu: accuracy %d%% / %.0f%%   confusion actual T: %d %d / %zu %zu   actual N: %d %d / %zu %zu\n",
-              l.k, paper.accuracy_percent, 100 * l.accuracy, paper.confusion[0][0], paper.confusion[0][1],
-              l.at(Label::Traversable, Label::Traversable), l.at(Label::Traversable, Label::NotTraversable),
-              paper.confusion[1][0], paper.confusion[1][1], l.at(Label::NotTraversable, Label::Traversable),
-              l.at(Label::NotTraversable, Label::NotTraversable));
-}
-
-/// Data set 1 again, several approaches per object: the paper's 9 samples make 1 sample = 11%.
-std::vector<Encounter> data_set_1_approaches(Context& c) {
-  std::vector<Encounter> out;
-  for (int a = 0; a < (c.opt.quick ? 2 : 5); ++a)
-    for (ObjectKind k : sim::kDataSet1)
-      out.push_back(encounter(c.agent, c.camera, k, c.seed_base + 5000 + 100 * std::uint64_t(a) + std::uint64_t(k)));
-  return out;
-}
-
-void run_fig7(Context& c) {
-  c.progress.begin("Fig. 7: leave-one-out on data set 1, k = 1 and k = 3");
-  const PaperMemory<> m1 = memory_of(c.data.set1, 5);
-  const LeaveOneOut loo1 = leave_one_out(m1, 1), loo3 = leave_one_out(m1, 3);
-  c.data.set1x5 = data_set_1_approaches(c);
-  const PaperMemory<> m5 = memory_of(c.data.set1x5, 5);
-  const LeaveOneOut loo1x = leave_one_out(m5, 1), loo3x = leave_one_out(m5, 3);
-  std::printf("\nFig. 7. Leave-one-out on data set 1 (paper / ours)\n");
-  print_loo(loo1, kPaperFig7K1);
-  print_loo(loo3, kPaperFig7K3);
-  std::printf("  with %zu samples (several approaches per object): k = 1 %.0f%%, k = 3 %.0f%%\n", c.data.set1x5.size(),
-              100 * loo1x.accuracy, 100 * loo3x.accuracy);
-  c.results.add("fig7_loo", Json::Object()
-                                .add("paper_accuracy_k1", Json::number(0.67, 2))
-                                .add("paper_accuracy_k3", Json::number(0.78, 2))
-                                .add("k1", confusion_json(loo1))
-                                .add("k3", confusion_json(loo3))
-                                .add("samples_more_approaches", Json::integer(long(c.data.set1x5.size())))
-                                .add("k1_more_approaches", confusion_json(loo1x))
-                                .add("k3_more_approaches", confusion_json(loo3x))
-                                .json(2));
-}
-
-// ---------------------------------------------------------------- Fig. 9
+// ---------------------------------------------------------------- Fig. 9 (one seed)
 struct Fig9Point {
-  int encounter = 0;
-  ObjectKind kind{};
   double confidence = 0;
   Label recalled = Label::Unknown;
-  Label label = Label::Unknown;  // the probe's
-  std::size_t targets = 0;
+  Action action = Action::NoObject;
+  Label label = Label::Unknown;
+  bool right = false;
 };
 
-Fig9Point fig9_point(int encounter, ObjectKind kind, const Decision<float>& d) {
-  return {encounter, kind, d.recall.confidence, d.recall.label, d.label, d.plan ? d.plan->targets.size() : 0};
-}
-
-/// The paper's agent meets the two novel objects in turn, its memory starting with data set 1; the
-/// encounters become data set 2.
-std::vector<Fig9Point> learn_novel_objects(Context& c) {
-  PaperAgent learner = make_agent(kNeverSkip, kAlpha);
-  for (const Encounter& e : c.data.set1) learner.memory.add(e.descriptor, e.truth(), 0, Source::External);
-  std::vector<Fig9Point> points;
-  const int total = 2 * c.novel_encounters;
-  for (int i = 0; i < total; ++i) {
-    const ObjectKind kind = i < c.novel_encounters ? ObjectKind::NovelTraversable : ObjectKind::NovelNonTraversable;
-    Encounter e = encounter(learner, c.camera, kind, c.seed_base + 20000 + std::uint64_t(i));
-    sim::SimAntenna antenna(e.scene.world, e.scene.T_world_camera);
-    points.push_back(fig9_point(i + 1, kind, learner.assess(e.frame, antenna, double(i + 1))));
-    c.data.set2.push_back(std::move(e));
-    c.progress.step("encounter", i + 1, total);
-  }
-  return points;
-}
-
-/// The robot's own agent on the same encounters.
-struct RobotRun {
-  std::vector<Fig9Point> points;
-  int probed = 0, from_memory = 0, from_memory_right = 0;
-};
-
-/// The recommended descriptor, the calibrated memory and the thresholds derived for it (skip at 0.8, novel
-/// beyond 3 spreads), its memory starting with data set 1 too.
-RobotRun robot_on_novel_objects(const Context& c) {
-  RobotRun run;
-  Agent<> robot = make_robot_agent();
-  for (const Encounter& e : c.data.set1) robot.memory.add(robot.describe(e.object), e.truth(), 0, Source::External);
-  for (std::size_t i = 0; i < c.data.set2.size(); ++i) {
-    const Encounter& e = c.data.set2[i];
-    sim::SimAntenna antenna(e.scene.world, e.scene.T_world_camera);
-    const auto d = robot.assess(e.frame, antenna, double(i + 1));
-    run.points.push_back(fig9_point(int(i) + 1, e.kind, d));
-    run.probed += d.action == Action::Probed;
-    if (d.action == Action::FromMemory) ++run.from_memory, run.from_memory_right += d.label == e.truth();
-  }
-  return run;
-}
-
-/// The paper's agent's confidences and a line through each object's (the paper: both rise as it learns).
-struct Fig9Result {
-  std::vector<Fig9Point> points;
+struct Fig9Seed {
+  std::vector<Fig9Point> paper_agent, robot;
   LineFit object1, object2;
 };
 
-Fig9Result fit_per_object(std::vector<Fig9Point> points, int novel_encounters) {
+Fig9Point fig9_point(const Decision<float>& d, const Encounter& e) {
+  return {d.recall.confidence, d.recall.label, d.action, d.label, d.label == e.truth()};
+}
+
+/// The paper's agent (never skips) and the robot's own (recommended descriptor, calibrated memory, skip at
+/// 0.8, novelty gate) meet the two novel objects in turn, each memory starting with data set 1.
+Fig9Seed fig9_seed(const SeedContext& c) {
+  Fig9Seed f;
+  PaperAgent learner = make_agent(kNeverSkip, kAlpha);
+  Agent<> robot = make_robot_agent();
+  for (const Encounter& e : c.data.set1) {
+    learner.memory.add(e.descriptor, e.truth(), 0, Source::External);
+    robot.memory.add(robot.describe(e.object), e.truth(), 0, Source::External);
+  }
   std::vector<double> xa, ya, xb, yb;
-  for (const auto& p : points) {
-    const bool first = p.encounter <= novel_encounters;
-    (first ? xa : xb).push_back(p.encounter);
-    (first ? ya : yb).push_back(p.confidence);
+  for (std::size_t i = 0; i < c.data.set2.size(); ++i) {
+    const Encounter& e = c.data.set2[i];
+    sim::SimAntenna a1(e.scene.world, e.scene.T_world_camera), a2(e.scene.world, e.scene.T_world_camera);
+    f.paper_agent.push_back(fig9_point(learner.assess(e.frame, a1, double(i + 1)), e));
+    f.robot.push_back(fig9_point(robot.assess(e.frame, a2, double(i + 1)), e));
+    const bool first = i < std::size_t(c.sizes.novel_encounters);
+    (first ? xa : xb).push_back(double(i + 1));
+    (first ? ya : yb).push_back(f.paper_agent.back().confidence);
   }
-  return {std::move(points), fit_line(xa, ya), fit_line(xb, yb)};
+  f.object1 = fit_line(xa, ya), f.object2 = fit_line(xb, yb);
+  return f;
 }
 
-void print_confidences(const std::vector<Fig9Point>& points) {
-  for (const auto& p : points) std::printf("%.2f%s%s", p.confidence, tn(p.recalled), p.encounter % 10 ? " " : "\n  ");
-}
-
-Json fig9_json(const Fig9Result& f, const RobotRun& robot) {
-  const auto& p9 = f.points;
-  const auto& r9 = robot.points;
-  return Json::Object()
-      .add("confidence", Json::array_of(p9, [](const Fig9Point& p) { return Json::number(p.confidence); }))
-      .add("recalled", Json::array_of(p9, [](const Fig9Point& p) { return Json::string(tn(p.recalled)); }))
-      .add("probe_label", Json::array_of(p9, [](const Fig9Point& p) { return Json::string(tn(p.label)); }))
-      .add("targets", Json::array_of(p9, [](const Fig9Point& p) { return Json::integer(long(p.targets)); }))
-      .add("fit_object1", Json::array({Json::number(f.object1.intercept), Json::number(f.object1.slope)}))
-      .add("fit_object2", Json::array({Json::number(f.object2.intercept), Json::number(f.object2.slope)}))
-      .add("paper", Json::string("rising confidence for both objects; low at the second object's first meeting"))
-      .add("robot_confidence", Json::array_of(r9, [](const Fig9Point& p) { return Json::number(p.confidence); }))
-      .add("robot_recalled", Json::array_of(r9, [](const Fig9Point& p) { return Json::string(tn(p.recalled)); }))
-      .add("robot_probed", Json::integer(robot.probed))
-      .add("robot_from_memory", Json::integer(robot.from_memory))
-      .add("robot_from_memory_right", Json::integer(robot.from_memory_right))
-      .json(2);
-}
-
-Fig9Result run_fig9(Context& c) {
-  c.progress.begin("Fig. 9: learning the two novel objects (memory starts with data set 1)");
-  const Fig9Result fig9 = fit_per_object(learn_novel_objects(c), c.novel_encounters);
-  const std::size_t second_first = std::size_t(c.novel_encounters);  // the second object's first meeting
-  std::printf(
-      "\nFig. 9. Recall confidence per encounter (paper: rising trend for each object, low at the first "
-      "meeting of the second)\n  ");
-  print_confidences(fig9.points);
-  std::printf("\n  linear fit object 1: %.3f + %.4f x   object 2: %.3f + %.4f x   first meeting of object 2: %.2f\n",
-              fig9.object1.intercept, fig9.object1.slope, fig9.object2.intercept, fig9.object2.slope,
-              fig9.points[second_first].confidence);
-  const RobotRun robot = robot_on_novel_objects(c);
-  std::printf("  the robot's agent (recommended descriptor, calibrated memory, skip at 0.8):\n  ");
-  print_confidences(robot.points);
-  std::printf("\n  probed %d of %d encounters, acted on memory %d times (%d right), first meeting of object 2: %.2f\n",
-              robot.probed, 2 * c.novel_encounters, robot.from_memory, robot.from_memory_right,
-              robot.points[second_first].confidence);
-  c.results.add("fig9", fig9_json(fig9, robot));
-  return fig9;
-}
-
-// ---------------------------------------------------------------- Table II
-Json table2_row_json(std::size_t i, const Encounter& e, const Recall& r, bool ok) {
-  return Json::Object()
-      .add("object", Json::string(std::string("(") + kLetters[i] + ") " + to_string(e.kind)))
-      .add("traversable", Json::boolean(e.traversable()))
-      .add("confidence", Json::number(r.confidence))
-      .add("classification", Json::string(to_string(r.label)))
-      .add("correct", Json::boolean(ok))
-      .add("paper_confidence", Json::number(kPaperTable2Confidence[i], 2))
-      .add("paper_correct", Json::boolean(kPaperTable2Correct[i]))
-      .json(4);
-}
-
-void run_table2(Context& c) {
-  c.progress.begin("Table II: data set 1 from a memory of data set 2 only, k = 5");
+// ---------------------------------------------------------------- Table II (one seed)
+std::vector<Recall> table2_seed(const SeedContext& c) {
   const PaperMemory<> m2 = memory_of(c.data.set2, 5);
-  std::printf("\nTable II. Data set 1 classified from data set 2 only, k = 5 (paper / ours)\n");
-  std::printf("  object              traversable  confidence   classification\n");
-  std::vector<Json> rows;
-  int right = 0;
-  for (std::size_t i = 0; i < 9; ++i) {
-    const Encounter& e = c.data.set1[i];
-    const Recall r = m2.recall(e.descriptor, 5);
-    const bool ok = r.label == e.truth();
-    right += ok;
-    std::printf("  (%c) %-16s %-11s  %.2f / %.2f  %s / %s\n", kLetters[i], to_string(e.kind), yes_no(e.traversable()),
-                kPaperTable2Confidence[i], r.confidence, kPaperTable2Correct[i] ? "right" : "wrong",
-                ok ? "right" : "wrong");
-    rows.push_back(table2_row_json(i, e, r, ok));
-  }
-  std::printf("  right: 6/9 / %d/9\n", right);
-  c.results.add("table2", Json::Object()
-                              .add("correct", Json::integer(right))
-                              .add("paper_correct", Json::integer(6))
-                              .add("rows", Json::array(rows))
-                              .json(2));
+  std::vector<Recall> out;
+  for (const Encounter& e : c.data.set1) out.push_back(m2.recall(e.descriptor, 5));
+  return out;
 }
 
-// ---------------------------------------------------------------- Fig. 10
-/// Planned targets (haptic interactions) for new approaches to novel object 1, per alpha and per number of
-/// its samples in memory.
-struct Fig10Result {
-  std::vector<float> alphas;
-  std::vector<int> sizes;                         ///< samples of object 1 in memory
-  std::vector<double> confidence;                 ///< mean recall confidence, per size
-  std::vector<std::vector<double>> interactions;  ///< mean planned targets, [alpha][size]
-  std::size_t queries = 0;                        ///< new approaches averaged over
+// ---------------------------------------------------------------- Fig. 10 (one seed)
+constexpr std::array<float, 5> kFig10Alphas = {0.6f, 0.7f, 0.8f, 0.9f, 1.0f};
+
+/// Per memory size (samples of novel object 1 on top of data set 1): the recall confidence as the memory
+/// returns it (a wrong label included: the robot cannot know), and per alpha the planned targets and the
+/// antenna moves executed (approach included, up to the first block), each a mean over the new approaches.
+struct Fig10Seed {
+  std::vector<int> sizes;
+  std::vector<double> confidence, recalled_right;
+  std::vector<std::array<double, 5>> planned, moves;  ///< [size][alpha]
 };
 
-std::vector<Encounter> fig10_queries(Context& c) {
-  std::vector<Encounter> queries;
-  for (int q = 0; q < (c.opt.quick ? 2 : 5); ++q)
-    queries.push_back(
-        encounter(c.agent, c.camera, ObjectKind::NovelTraversable, c.seed_base + 30000 + std::uint64_t(q)));
-  return queries;
-}
-
-Fig10Result fig10_curves(Context& c) {
-  Fig10Result f;
-  f.alphas = {0.6f, 0.7f, 0.8f, 0.9f, 1.0f};
-  for (int n = 0; n <= c.novel_encounters; n += (c.opt.quick ? 2 : 2)) f.sizes.push_back(n);
-  const std::vector<Encounter> queries = fig10_queries(c);
-  f.queries = queries.size();
-  f.interactions.resize(f.alphas.size());
-  for (int n : f.sizes) {
+Fig10Seed fig10_seed(const SeedContext& c) {
+  Fig10Seed f;
+  std::vector<HapticPlanner<float>> planners;
+  for (float a : kFig10Alphas) planners.push_back(sim::haptic_planner(a));
+  const auto& T = c.agent.settings().T_antenna_camera;
+  for (int n = 0; n <= c.sizes.novel_encounters; n += 2) {
     PaperMemory<> m = memory_of(c.data.set1, 5);
-    for (int i = 0; i < n; ++i)
-      m.add(c.data.set2[std::size_t(i)].descriptor, c.data.set2[std::size_t(i)].truth(), 1, Source::Probe);
-    double conf = 0;
-    std::vector<double> sum(f.alphas.size(), 0.0);
-    for (const Encounter& q : queries) {
+    for (int i = 0; i < n; ++i) m.add(c.data.set2[std::size_t(i)].descriptor, Label::Traversable, 1, Source::Probe);
+    double conf = 0, right = 0;
+    std::array<double, 5> planned{}, moves{};
+    for (const Encounter& q : c.data.fig10_queries) {
       const Recall r = m.recall(q.descriptor);
-      const float conf_q = r.label == Label::Traversable ? r.confidence : 0.0f;  // a wrong recall earns no trust
-      conf += conf_q;
-      for (std::size_t a = 0; a < f.alphas.size(); ++a) {
-        const HapticPlanner<float> planner = sim::haptic_planner(f.alphas[a]);
-        sum[a] += double(planner.plan(q.object, sim::T_antenna_camera(), conf_q).targets.size());
+      conf += r.confidence, right += r.label == q.truth();
+      for (std::size_t a = 0; a < planners.size(); ++a) {
+        const Plan<float> plan = planners[a].plan(q.object, T, std::clamp(r.confidence, 0.0f, 1.0f));
+        planned[a] += double(plan.targets.size());
+        if (plan.targets.empty()) continue;
+        std::vector<JointTarget> targets;
+        for (const auto& t : plan.targets) targets.push_back(t.joints);
+        sim::SimAntenna antenna(q.scene.world, q.scene.T_world_camera);
+        c.agent.executor.execute(antenna, std::span<const JointTarget>(targets), plan.approach);
+        moves[a] += antenna.moves();
       }
     }
-    f.confidence.push_back(conf / double(queries.size()));
-    for (std::size_t a = 0; a < f.alphas.size(); ++a) f.interactions[a].push_back(sum[a] / double(queries.size()));
+    const double nq = double(c.data.fig10_queries.size());
+    f.sizes.push_back(n);
+    f.confidence.push_back(conf / nq), f.recalled_right.push_back(right / nq);
+    for (std::size_t a = 0; a < 5; ++a) planned[a] /= nq, moves[a] /= nq;
+    f.planned.push_back(planned), f.moves.push_back(moves);
   }
   return f;
 }
 
-void print_fig10(const Fig10Result& f) {
-  std::printf(
-      "\nFig. 10. Haptic interactions (planned targets, mean of %zu new approaches) vs samples of object 1 "
-      "in memory (paper: fewer with more samples and with higher alpha)\n  samples  conf ",
-      f.queries);
-  for (float a : f.alphas) std::printf(" a=%.1f ", a);
-  std::printf("\n");
-  for (std::size_t j = 0; j < f.sizes.size(); ++j) {
-    std::printf("  %5d   %.2f ", f.sizes[j], f.confidence[j]);
-    for (std::size_t a = 0; a < f.alphas.size(); ++a) std::printf(" %5.1f ", f.interactions[a][j]);
-    std::printf("\n");
-  }
-}
-
-Json fig10_json(const Fig10Result& f) {
-  Json::Object o;
-  o.add("samples", Json::array_of(f.sizes, [](int n) { return Json::integer(n); }));
-  o.add("confidence", Json::array_of(f.confidence, [](double c) { return Json::number(c); }));
-  std::vector<Json> series;
-  for (std::size_t a = 0; a < f.alphas.size(); ++a)
-    series.push_back(
-        Json::Object()
-            .add("alpha", Json::number(f.alphas[a], 2))
-            .add("interactions", Json::array_of(f.interactions[a], [](double v) { return Json::number(v, 2); }))
-            .json(4));
-  o.add("series", Json::array(series));
-  return o.json(2);
-}
-
-Fig10Result run_fig10(Context& c) {
-  c.progress.begin("Fig. 10: haptic interactions vs samples of novel object 1 in memory, several alpha");
-  const Fig10Result f = fig10_curves(c);
-  print_fig10(f);
-  c.results.add("fig10", fig10_json(f));
-  return f;
-}
-
-// ---------------------------------------------------------------- Table III
+// ---------------------------------------------------------------- Table III (one seed)
 struct Table3Row {
-  std::string name;
   std::vector<double> differences;        // |gist - reference| per evaluation
   std::vector<double> stuck_differences;  // the same while stuck (no progress: not evaluated)
-  bool detected = false;
-  bool stuck = false;
-  double travelled_m = 0;
+  bool detected = false, stuck = false, relabelled = false;
   Label first_label = Label::Unknown;
-  bool relabelled = false;
 };
-
-Table3Row traverse(const sim::DepthCamera& camera, const char* name, ObjectKind kind, sim::Backdrop backdrop,
-                   std::uint64_t seed, double step_m, int max_evaluations) {
-  PaperAgent agent = make_agent(kNeverSkip, kAlpha);
-  Table3Row row;
-  row.name = name;
-  const Encounter e = encounter(agent, camera, kind, seed, backdrop);
-  sim::SimAntenna antenna(e.scene.world, e.scene.T_world_camera);
-  row.first_label = agent.assess(e.frame, antenna, 0).label;
-  // Drive up to the object's near side in short steps (or until stuck): traversal, and the
-  // gist's reference, start there, as when the paper's robot "tries to traverse the object".
-  sim::SimRobot robot(e.scene.world);
-  const double near_z = e.scene.object.bounds().min.z();
-  while (!robot.stuck() && robot.pose().z_m < near_z - 1e-6) robot.step(std::min(0.02, near_z - robot.pose().z_m));
-  // While traversing, the camera looks from kCameraSetback_m behind the bumper: the Kinect sees
-  // nothing nearer than 0.4 m, so a camera at the bumper would be blind to the object it is in.
-  const auto view = [&robot] {
-    Eigen::Isometry3d T = robot.T_world_camera();
-    T.translate(Eigen::Vector3d(0, 0, -kCameraSetback_m));
-    return T;
-  };
-  agent.begin_traversal(camera.render(e.scene.world, view(), seed * 29), 0);
-  const double entered_m = robot.travelled_m();
-  int attempts_stuck = 0;
-  for (int i = 1; i <= max_evaluations && !row.detected; ++i) {
-    const sim::StepResult moved = robot.step(step_m);
-    const Cloud<float> frame = camera.render(e.scene.world, view(), seed * 31 + std::uint64_t(i));
-    if (moved.advanced_m > 1e-3) {
-      // An evaluation per progression step (paper II.G: "periodically" while traversing).
-      const TraverseStep s = agent.traverse_step(frame, i);
-      row.differences.push_back(s.difference);
-      row.detected = s.reassess;
-      continue;
-    }
-    // No progress: the robot is stuck. Nothing moved, so nothing is evaluated (the gate stays
-    // as it was); the difference is still recorded for the table. The paper's B: three tries.
-    row.stuck = true;
-    row.stuck_differences.push_back(std::abs(agent.gist(frame).value - agent.gate.reference()));
-    if (++attempts_stuck == 3) break;
-  }
-  if (row.stuck) row.relabelled = agent.stuck(double(max_evaluations)).changed();
-  row.travelled_m = robot.travelled_m() - entered_m;
-  return row;
-}
 
 /// One of Table III's objects; are the same shrub patch, with open space or a wall behind.
 struct Table3Case {
   const char* name;
   ObjectKind kind;
   sim::Backdrop backdrop;
-  std::uint64_t seed;
-  bool paper_detected;
+  std::uint64_t offset;
 };
+constexpr std::array<Table3Case, 4> kTable3Cases = {{{"A-1", ObjectKind::ShrubPatch, sim::Backdrop::Open, 40001},
+                                                     {"A-2", ObjectKind::ShrubPatch, sim::Backdrop::Wall, 40001},
+                                                     {"B", ObjectKind::FlimsyCanes, sim::Backdrop::Open, 40002},
+                                                     {"C", ObjectKind::Twigs, sim::Backdrop::Open, 40003}}};
 
-std::array<Table3Case, 4> table3_cases(std::uint64_t seed_base) {
-  return {{{"A-1", ObjectKind::ShrubPatch, sim::Backdrop::Open, seed_base + 40001, true},
-           {"A-2", ObjectKind::ShrubPatch, sim::Backdrop::Wall, seed_base + 40001, true},
-           {"B", ObjectKind::FlimsyCanes, sim::Backdrop::Open, seed_base + 40002, false},
-           {"C", ObjectKind::Twigs, sim::Backdrop::Open, seed_base + 40003, true}}};
-}
-
-constexpr double kTable3Step_m = 0.1;      // the robot's progression between evaluations
-constexpr int kTable3MaxEvaluations = 12;  // per traversal
-
-/// Several traversals of one case, each from another seed; the first is the table's row.
-struct Table3Trials {
-  std::vector<Table3Row> runs;
-  int detected = 0, stuck = 0;
-};
-
-Table3Trials traverse_trials(const Context& c, const Table3Case& tc, int trials) {
-  Table3Trials out;
-  for (int t = 0; t < trials; ++t)
-    out.runs.push_back(traverse(c.camera, tc.name, tc.kind, tc.backdrop, tc.seed + 100 * std::uint64_t(t),
-                                kTable3Step_m, kTable3MaxEvaluations));
-  for (const auto& x : out.runs) out.detected += x.detected, out.stuck += x.stuck;
-  return out;
-}
-
-void print_table3_row(std::size_t i, const Table3Case& tc, const Table3Trials& t, int trials) {
-  const Table3Row& r = t.runs.front();
-  std::printf("  %-4s paper:", r.name.c_str());
-  for (double v : kPaperTable3[i]) v >= 0 ? std::printf(" %.3f", v) : std::printf("   -  ");
-  std::printf(" %-3s | ours:", yes_no(tc.paper_detected));
-  for (double v : r.differences) std::printf(" %.3f", v);
-  for (double v : r.stuck_differences) std::printf(" (%.3f)", v);
-  std::printf(" -> %s; %d/%d trials detected, %d/%d stuck%s\n", r.detected ? "yes" : "no", t.detected, trials, t.stuck,
-              trials, t.stuck ? " (relabelled not traversable)" : "");
-}
-
-Json table3_row_json(std::size_t i, const Table3Case& tc, const Table3Trials& t, int trials) {
-  const Table3Row& r = t.runs.front();
-  return Json::Object()
-      .add("object", Json::string(r.name))
-      .add("differences", Json::array_of(r.differences, [](double v) { return Json::number(v); }))
-      .add("stuck_differences", Json::array_of(r.stuck_differences, [](double v) { return Json::number(v); }))
-      .add("detected", Json::boolean(r.detected))
-      .add("stuck", Json::boolean(r.stuck))
-      .add("relabelled", Json::boolean(r.relabelled))
-      .add("first_probe", Json::string(to_string(r.first_label)))
-      .add("travelled_m", Json::number(r.travelled_m, 3))
-      .add("trials", Json::integer(trials))
-      .add("trials_detected", Json::integer(t.detected))
-      .add("trials_stuck", Json::integer(t.stuck))
-      .add("paper_differences", Json::array_of(std::vector<double>(kPaperTable3[i], kPaperTable3[i] + 4),
-                                               [](double v) { return Json::number(v, 3); }))
-      .add("paper_detected", Json::boolean(tc.paper_detected))
-      .json(4);
-}
-
-void run_table3(Context& c) {
-  c.progress.begin("Table III: gist while traversing A-1, A-2, B, C (rho = 0.03)");
-  const int trials = c.opt.quick ? 2 : 5;  // the first is the table's row; all count for the rate
-  std::printf(
-      "\nTable III. |gist - reference| per evaluation, rho = 0.03 (paper | ours, first trial; "
-      "detected in how many of %d trials)\n",
-      trials);
-  const std::array<Table3Case, 4> cases = table3_cases(c.seed_base);
-  std::vector<Json> rows;
-  for (std::size_t i = 0; i < cases.size(); ++i) {
-    const Table3Trials t = traverse_trials(c, cases[i], trials);
-    print_table3_row(i, cases[i], t, trials);
-    rows.push_back(table3_row_json(i, cases[i], t, trials));
+/// Probe, drive up to the object's near side, take the gist's reference there, then evaluate after every
+/// kTable3Step_m of progress until the gate opens; a robot that makes no progress is stuck (three tries). The
+/// camera is where it is in every experiment: at the centre of the robot's front face.
+Table3Row traverse(const sim::DepthCamera& camera, const Table3Case& tc, std::uint64_t seed) {
+  PaperAgent agent = make_agent(kNeverSkip, kAlpha);
+  Table3Row row;
+  const Encounter e = encounter(agent, camera, tc.kind, seed, tc.backdrop);
+  sim::SimAntenna antenna(e.scene.world, e.scene.T_world_camera);
+  row.first_label = agent.assess(e.frame, antenna, 0).label;
+  sim::SimRobot robot(e.scene.world);
+  const double near_z = e.scene.object.bounds().min.z();
+  while (!robot.stuck() && robot.pose().z_m < near_z - 1e-6) robot.step(std::min(0.02, near_z - robot.pose().z_m));
+  agent.begin_traversal(camera.render(e.scene.world, robot.T_world_camera(), seed * 29), 0);
+  int attempts_stuck = 0;
+  for (int i = 1; i <= kTable3MaxEvaluations && !row.detected; ++i) {
+    const sim::StepResult moved = robot.step(kTable3Step_m);
+    const Cloud<float> frame = camera.render(e.scene.world, robot.T_world_camera(), seed * 31 + std::uint64_t(i));
+    if (moved.advanced_m > 1e-3) {  // an evaluation per progression step (paper II.G: "periodically")
+      const TraverseStep s = agent.traverse_step(frame, i);
+      row.differences.push_back(s.difference);
+      row.detected = s.reassess;
+      continue;
+    }
+    // No progress: nothing moved, so nothing is evaluated; the difference is recorded for the table.
+    row.stuck = true;
+    row.stuck_differences.push_back(std::abs(agent.gist(frame).value - agent.gate.reference()));
+    if (++attempts_stuck == 3) break;
   }
-  c.results.add("table3", Json::Object()
-                              .add("rho", Json::number(0.03, 3))
-                              .add("step_m", Json::number(kTable3Step_m, 2))
-                              .add("rows", Json::array(rows))
-                              .json(2));
+  if (row.stuck) row.relabelled = agent.stuck(double(kTable3MaxEvaluations)).changed();
+  return row;
 }
 
-// ---------------------------------------------------------------- descriptors for real views
-// A descriptor's view of an encounter: the agent's object voxels in the levelled ground frame.
+std::array<Table3Row, 4> table3_seed(const SeedContext& c) {
+  std::array<Table3Row, 4> rows;
+  for (std::size_t i = 0; i < 4; ++i) rows[i] = traverse(c.camera, kTable3Cases[i], c.seed_base + kTable3Cases[i].offset);
+  return rows;
+}
+
+// ---------------------------------------------------------------- descriptors for real views (one seed)
 template <class D>
 std::vector<float> describe_object(const D& descriptor, const Encounter& e) {
   Cloud<float> ground = e.object;
@@ -649,29 +362,30 @@ std::vector<float> describe_object(const D& descriptor, const Encounter& e) {
 }
 
 struct PaperSetRow {
-  double ds1_k1 = 0, ds1_k3 = 0, ds1x5 = 0, ds2 = 0;
-  int table2_right = 0;
+  double ds1_k1 = 0, ds1_k3 = 0, ds1_views = 0, ds2 = 0, table2_right = 0;
 };
 
-/// Data sets 1 and 2 for one descriptor and its memory: leave-one-out on data set 1 (one view per object, the
-/// paper's protocol), on five instances per kind (each met once, so leaving the object out is leaving the view
-/// out), on data set 2 (two objects: leaving one out leaves a memory of one label, so views are left out), and
-/// Table II (data set 2 -> 1).
+/// Data sets 1 and 2 for one descriptor and its memory: leave-one-out on data set 1 (one view per object), on
+/// several views per object with the object left out, on data set 2 (two objects: leaving one out would leave
+/// a memory of one label, so views are left out), and Table II (data set 2 -> 1).
 template <class MemoryT, class D>
-PaperSetRow paper_sets(const D& descriptor, const std::vector<Encounter>& set1, const std::vector<Encounter>& set1x5,
-                       const std::vector<Encounter>& set2) {
-  const auto memory_of = [&](const std::vector<Encounter>& es, std::size_t k) {
-    MemoryT m({.layout = descriptor.layout(), .k = k});
-    for (const Encounter& e : es) m.add(describe_object(descriptor, e), e.truth(), 0, Source::External);
+PaperSetRow paper_sets(const D& descriptor, const DataSets& d) {
+  std::map<RecordId, std::uint64_t> group_of;
+  const auto memory_of = [&](const std::vector<Encounter>& es, bool groups) {
+    MemoryT m({.layout = descriptor.layout(), .k = 5});
+    for (std::size_t i = 0; i < es.size(); ++i) {
+      const RecordId id = m.add(describe_object(descriptor, es[i]), es[i].truth(), 0, Source::External).id;
+      if (groups) group_of[id] = d.view_group[i];
+    }
     return m;
   };
   PaperSetRow r;
-  const MemoryT m1 = memory_of(set1, 5), m5 = memory_of(set1x5, 5), m2 = memory_of(set2, 5);
+  const MemoryT m1 = memory_of(d.set1, false), mv = memory_of(d.set1_views, true), m2 = memory_of(d.set2, false);
   r.ds1_k1 = leave_one_out(m1, 1).accuracy;
   r.ds1_k3 = leave_one_out(m1, 3).accuracy;
-  r.ds1x5 = leave_one_out(m5, 5).accuracy;  // every encounter is an instance of its own: one view per group
+  r.ds1_views = leave_one_out(mv, 5, [&](RecordId id) { return group_of.at(id); }).accuracy;
   r.ds2 = leave_one_out(m2, 5).accuracy;
-  for (const Encounter& e : set1) r.table2_right += m2.recall(describe_object(descriptor, e)).label == e.truth();
+  for (const Encounter& e : d.set1) r.table2_right += m2.recall(describe_object(descriptor, e)).label == e.truth();
   return r;
 }
 
@@ -679,220 +393,665 @@ PaperSetRow paper_sets(const D& descriptor, const std::vector<Encounter>& set1, 
 using BothDescriptors = Concatenation<LineHistogram<>, LocalGeometry>;
 BothDescriptors both_descriptors() { return BothDescriptors(LineHistogram<>(), LocalGeometry()); }
 
-/// The study's three descriptors, each with its memory, over `replicates` draws of the study data.
-std::array<DescriptorStudy, 3> study_descriptors(Context& c, int replicates, int instances) {
-  std::array<DescriptorStudy, 3> s = {DescriptorStudy{"line_histogram", "paper", {}, {}},
-                                      DescriptorStudy{"local_geometry", "default", {}, {}},
-                                      DescriptorStudy{"line_histogram+local_geometry", "default", {}, {}}};
-  const BothDescriptors both = both_descriptors();
-  for (int r = 0; r < replicates; ++r) {
-    // Far from the seeds the recommended defaults were chosen on (instances 1-12, 501-512, 1001-1012).
-    const StudyData data = make_study_data(1000000 + 10000 * c.opt.seed + 1000 * std::uint64_t(r), instances);
-    study_descriptor<PaperMemory<>>(s[0], LineHistogram<>(), data);
-    study_descriptor<Memory<>>(s[1], LocalGeometry(), data);
-    study_descriptor<Memory<>>(s[2], both, data);
-    c.progress.step("replicate", r + 1, replicates);
-  }
+struct DescriptorSeed {
+  std::array<PaperSetRow, 3> paper_sets;
+  std::array<DescriptorStudy, 3> study;  ///< this seed's replicate
+};
+
+DescriptorSeed descriptors_seed(const SeedContext& c) {
+  DescriptorSeed s;
+  s.paper_sets = {paper_sets<PaperMemory<>>(LineHistogram<>(), c.data), paper_sets<Memory<>>(LocalGeometry(), c.data),
+                  paper_sets<Memory<>>(both_descriptors(), c.data)};
+  s.study = {DescriptorStudy{"line_histogram", "paper", {}, {}}, DescriptorStudy{"local_geometry", "default", {}, {}},
+             DescriptorStudy{"line_histogram+local_geometry", "default", {}, {}}};
+  // Far from the seeds the recommended defaults were chosen on (instances 1-12, 501-512, 1001-1012).
+  const StudyData data = make_study_data(1000000 + 10000 * c.seed, c.sizes.study_instances);
+  study_descriptor<PaperMemory<>>(s.study[0], LineHistogram<>(), data);
+  study_descriptor<Memory<>>(s.study[1], LocalGeometry(), data);
+  study_descriptor<Memory<>>(s.study[2], both_descriptors(), data);
   return s;
 }
 
-/// The same three descriptors on the paper's data sets, in the study's order.
-std::array<PaperSetRow, 3> paper_set_rows(const DataSets& d) {
-  return {paper_sets<PaperMemory<>>(LineHistogram<>(), d.set1, d.set1x5, d.set2),
-          paper_sets<Memory<>>(LocalGeometry(), d.set1, d.set1x5, d.set2),
-          paper_sets<Memory<>>(both_descriptors(), d.set1, d.set1x5, d.set2)};
-}
-
-void print_paper_sets(const std::array<DescriptorStudy, 3>& studies, const std::array<PaperSetRow, 3>& rows) {
-  std::printf(
-      "\nDescriptors for real views. Data sets 1 and 2 (accuracy; paper: k = 1 67%%, k = 3 78%%, Table II 6/9)\n"
-      "  %-31s %-8s %6s %6s %10s %6s %8s\n",
-      "descriptor", "memory", "DS1 k1", "DS1 k3", "DS1 x5 k5", "DS2 k5", "Table II");
-  for (std::size_t d = 0; d < 3; ++d)
-    std::printf("  %-31s %-8s %5.0f%% %5.0f%% %9.0f%% %5.0f%% %6d/9\n", studies[d].name.c_str(),
-                studies[d].memory.c_str(), 100 * rows[d].ds1_k1, 100 * rows[d].ds1_k3, 100 * rows[d].ds1x5,
-                100 * rows[d].ds2, rows[d].table2_right);
-}
-
-void print_balanced(const std::array<DescriptorStudy, 3>& studies, int replicates, int instances) {
-  std::printf(
-      "  Balanced accuracy, k = 5, mean +- half-range over %d replicate%s of %d instances per kind (15 kinds, 2 "
-      "views each):\n",
-      replicates, replicates == 1 ? "" : "s", instances);
-  std::printf("  %-27s", "");
-  for (const DescriptorStudy& s : studies) std::printf(" %20s", s.name.substr(0, 20).c_str());
-  std::printf("\n");
-  for (const StudyExperiment& e : study_experiments()) {
-    std::printf("  %-27s", e.title);
-    for (const DescriptorStudy& s : studies)
-      std::printf("        %5.2f +- %.2f", mean(s.balanced.at(e.key)), spread(s.balanced.at(e.key)));
-    std::printf("\n");
-  }
-}
-
-void print_calibration(const std::array<DescriptorStudy, 3>& studies, const std::array<Reliability, 3>& rel) {
-  std::printf("  Calibration: confidence band, predictions, share right (pooled over the first four rows)\n");
-  for (std::size_t d = 0; d < 3; ++d) {
-    std::printf("  %-31s ECE %.3f |", studies[d].name.c_str(), rel[d].ece);
-    for (std::size_t b = 0; b < 10; ++b)
-      if (rel[d].n[b]) std::printf(" %.1f: %zu %.2f |", 0.1 * double(b), rel[d].n[b], rel[d].right[b]);
-    std::printf("\n");
-  }
-}
-
-Json descriptor_json(const DescriptorStudy& s, const PaperSetRow& row, const Reliability& rel) {
-  std::vector<Json> bands;
-  for (std::size_t b = 0; b < 10; ++b)
-    bands.push_back(Json::Object()
-                        .add("from", Json::number(0.1 * double(b), 1))
-                        .add("predictions", Json::integer(long(rel.n[b])))
-                        .add("share_right", Json::number(rel.right[b]))
-                        .add("mean_confidence", Json::number(rel.confidence[b]))
-                        .json(8));
-  Json::Object experiments;
-  for (const StudyExperiment& e : study_experiments())
-    experiments.add(
-        e.key, Json::Object()
-                   .add("balanced_accuracy_mean", Json::number(mean(s.balanced.at(e.key))))
-                   .add("per_replicate", Json::array_of(s.balanced.at(e.key), [](double v) { return Json::number(v); }))
-                   .json(8));
-  return Json::Object()
-      .add("memory", Json::string(s.memory))
-      .add("data_set_1_k1", Json::number(row.ds1_k1))
-      .add("data_set_1_k3", Json::number(row.ds1_k3))
-      .add("data_set_1_five_approaches_object_out", Json::number(row.ds1x5))
-      .add("data_set_2", Json::number(row.ds2))
-      .add("table2_right", Json::integer(row.table2_right))
-      .add("experiments", experiments.json(6))
-      .add("ece", Json::number(rel.ece))
-      .add("reliability", Json::array(bands))
-      .json(4);
-}
-
-void run_descriptors_for_real_views(Context& c) {
-  c.progress.begin("Descriptors for real views: other sensors, degraded views, calibration");
-  const int replicates = c.opt.quick ? 1 : 3, instances = c.opt.quick ? 2 : 4;
-  const std::array<DescriptorStudy, 3> studies = study_descriptors(c, replicates, instances);
-  const std::array<PaperSetRow, 3> rows = paper_set_rows(c.data);
-  const std::array<Reliability, 3> rel = {reliability(studies[0].calibration), reliability(studies[1].calibration),
-                                          reliability(studies[2].calibration)};
-  print_paper_sets(studies, rows);
-  print_balanced(studies, replicates, instances);
-  print_calibration(studies, rel);
-  std::printf("  recommended: %s; target (issue): >= 0.85 where line_histogram falls short\n",
-              kRecommendedDescriptorName);
-  Json::Object descriptors;
-  for (std::size_t d = 0; d < 3; ++d) descriptors.add(studies[d].name, descriptor_json(studies[d], rows[d], rel[d]));
-  c.results.add("descriptors", Json::Object()
-                                   .add("recommended", Json::string(kRecommendedDescriptorName))
-                                   .add("replicates", Json::integer(replicates))
-                                   .add("instances_per_kind", Json::integer(instances))
-                                   .add("results", descriptors.json(4))
-                                   .json(2));
-}
-
-// ---------------------------------------------------------------- files
-void write_results_json(const Context& c) {
-  std::ofstream f(c.opt.out + "/results.json");
-  f << c.results.json().text() << "\n";
-}
-
-/// The front view (antenna frame, height upward) that holds a plan's object points and targets.
-struct FrontViewRange {
-  float x0 = 1e9f, x1 = -1e9f, y0 = 1e9f, y1 = -1e9f;
+/// Every experiment's results for one seed.
+struct SeedRun {
+  std::uint64_t seed = 0;
+  std::vector<Label> set1_truth;  ///< data set 1's labels, (a)-(i)
+  std::vector<Table1Row> table1;
+  Fig7Seed fig7;
+  Fig9Seed fig9;
+  std::vector<Recall> table2;
+  Fig10Seed fig10;
+  std::array<Table3Row, 4> table3;
+  DescriptorSeed descriptors;
+  Plan<float> shrub_plan;  ///< Fig. 4 and Fig. 5: data set 1's shrub (d) at confidence 0
 };
 
-FrontViewRange front_view_range(const Plan<float>& plan) {
-  FrontViewRange r;
-  auto grow = [&](const Point3<float>& q) {
-    r.x0 = std::min(r.x0, q.x()), r.x1 = std::max(r.x1, q.x()), r.y0 = std::min(r.y0, -q.y()),
-    r.y1 = std::max(r.y1, -q.y());
-  };
-  for (const auto& c : plan.cut) grow(c.point_A);
-  for (const auto& t : plan.targets) grow(t.surface_point_A);
+SeedRun run_seed(const sim::DepthCamera& camera, const Sizes& sizes, std::uint64_t seed) {
+  SeedContext c{camera, sizes, seed, seed * 1000003, make_agent(kNeverSkip, kAlpha), {}};
+  draw_data_sets(c);
+  SeedRun r;
+  r.seed = seed;
+  for (const Encounter& e : c.data.set1) r.set1_truth.push_back(e.truth());
+  r.table1 = table1_seed(c);
+  r.fig7 = fig7_seed(c);
+  r.fig9 = fig9_seed(c);
+  r.table2 = table2_seed(c);
+  r.fig10 = fig10_seed(c);
+  r.table3 = table3_seed(c);
+  r.descriptors = descriptors_seed(c);
+  r.shrub_plan = c.agent.planner.plan(c.data.set1[3].object, c.agent.settings().T_antenna_camera, 0.0f);
   return r;
 }
 
-/// Fig. 4: the points of one vegetated object coloured by score, targets ringed.
-void write_fig4_scores(const std::string& path, const Plan<float>& plan, const FrontViewRange& r) {
-  SvgPlot p("Fig. 4: probe scores on a shrub (front view, antenna frame)", "x (m)", "height above joint (m)");
-  p.range(r.x0, r.x1, r.y0, r.y1);
-  for (const auto& c : plan.cut) p.point(c.point_A.x(), -c.point_A.y(), score_colour(c.score), 1.5);
-  for (const auto& t : plan.targets) p.point(t.surface_point_A.x(), -t.surface_point_A.y(), score_colour(t.score), 4);
-  p.legend("red: high score, blue: low", "black");
-  p.write(path);
+/// Runs the seeds on `jobs` threads; each seed is independent, so the results do not depend on `jobs`.
+std::vector<SeedRun> run_seeds(const Options& opt, const Sizes& sizes, int jobs) {
+  const sim::DepthCamera camera;
+  std::vector<SeedRun> runs(std::size_t(sizes.seeds));
+  std::atomic<int> next{0}, done{0};
+  const auto worker = [&] {
+    for (int i; (i = next++) < sizes.seeds;) {
+      runs[std::size_t(i)] = run_seed(camera, sizes, opt.seed + std::uint64_t(i));
+      std::fprintf(stderr, "  seed %llu done (%d/%d)\n", static_cast<unsigned long long>(opt.seed + std::uint64_t(i)),
+                   ++done, sizes.seeds);
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int j = 1; j < jobs; ++j) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+  return runs;
 }
 
-/// Fig. 5: the plan path (targets in execution order, shifted toward the centroid).
-void write_fig5_plan(const std::string& path, const Plan<float>& plan, const FrontViewRange& r) {
-  SvgPlot q("Fig. 5: haptic plan path on a shrub (front view)", "x (m)", "height above joint (m)");
-  q.range(r.x0, r.x1, r.y0, r.y1);
-  std::vector<std::pair<double, double>> path_xy;
-  for (const auto& t : plan.targets) path_xy.emplace_back(t.position_A.x(), -t.position_A.y());
-  for (const auto& c : plan.cut) q.point(c.point_A.x(), -c.point_A.y(), "#cccccc", 1.2);
-  q.line(path_xy, "#d62728");
-  for (std::size_t i = 0; i < path_xy.size(); ++i) {
-    q.point(path_xy[i].first, path_xy[i].second, "#d62728", 3);
-    q.text(path_xy[i].first, path_xy[i].second, std::to_string(i + 1));
+// ================================================================ reports: over the seeds, beside the paper
+struct Report {
+  const Options& opt;
+  const Sizes& sizes;
+  const std::vector<SeedRun>& runs;
+  Json::Object& results;
+  std::vector<std::string>& figures;
+
+  template <class F>
+  Stats over_seeds(F&& f) const {
+    std::vector<double> v;
+    for (const SeedRun& r : runs) v.push_back(double(f(r)));
+    return stats_of(v);
   }
-  q.legend("grey: object voxels; red: targets in order", "black");
-  q.write(path);
+  template <class F>
+  std::vector<double> per_seed(F&& f) const {
+    std::vector<double> v;
+    for (const SeedRun& r : runs) v.push_back(double(f(r)));
+    return v;
+  }
+  std::string path(const std::string& name) {
+    figures.push_back(name);
+    return opt.out + "/" + name;
+  }
+};
+
+void add_settings(Report& rep) {
+  std::vector<Json> seeds;
+  for (const SeedRun& r : rep.runs) seeds.push_back(Json::integer(long(r.seed)));
+  rep.results.add("seed", Json::integer(long(rep.opt.seed)));
+  rep.results.add("seeds", Json::array(seeds));
+  rep.results.add("settings", Json::Object()
+                                  .add("quick", Json::boolean(rep.opt.quick))
+                                  .add("camera", Json::string("640x480, fx = fy = 525, at the robot's front face"))
+                                  .add("skip_confidence", Json::number(kSkip))
+                                  .add("alpha", Json::number(kAlpha))
+                                  .add("voxel_leaf_m", Json::number(0.01))
+                                  .add("descriptor", Json::string("line histogram 16 x 14, 56 floats"))
+                                  .add("metric", Json::string("weighted L1, equal weights"))
+                                  .add("rho", Json::number(GistGate::Settings{}.rho))
+                                  .add("views_per_object", Json::integer(rep.sizes.views_per_object))
+                                  .add("novel_encounters_each", Json::integer(rep.sizes.novel_encounters))
+                                  .add("fig10_queries", Json::integer(rep.sizes.fig10_queries))
+                                  .add("spread", Json::string("sample standard deviation over the seeds"))
+                                  .json(2));
 }
 
-void write_fig9_svg(const Context& c, const Fig9Result& fig9) {
-  const int n = c.novel_encounters, total = 2 * c.novel_encounters;
-  const LineFit& fa = fig9.object1;
-  const LineFit& fb = fig9.object2;
-  SvgPlot p("Fig. 9: confidence while learning two novel objects", "encounter", "confidence");
+// ---------------------------------------------------------------- Table I
+void report_table1(Report& rep) {
+  std::printf("\nTable I. Probe points per score band at confidence 0 (paper / ours, mean +- sd over %zu seeds);\n"
+              "         probing only the points > 0.7 classifies right in how many seeds?\n",
+              rep.runs.size());
+  std::printf("  %-20s %-8s %-15s %-15s %-15s %s\n", "object", "", "[0.9, 1.0]", "[0.7, 0.9)", "[0.5, 0.7)",
+              "> 0.7 right");
+  std::vector<Json> rows;
+  for (std::size_t i = 0; i < 9; ++i) {
+    Stats bands[3];
+    for (int b = 0; b < 3; ++b) bands[b] = rep.over_seeds([&](const SeedRun& r) { return r.table1[i].bands[b]; });
+    const Stats right = rep.over_seeds([&](const SeedRun& r) { return r.table1[i].correct; });
+    const Stats moves = rep.over_seeds([&](const SeedRun& r) { return r.table1[i].moves; });
+    std::printf("  %-20s", object_name(i).c_str());
+    for (int b = 0; b < 3; ++b) std::printf(" %2d / %4.1f +- %-4.1f", kPaperTable1[b][i], bands[b].mean, bands[b].sd);
+    std::printf("  yes / %.0f of %zu\n", right.mean * double(right.n), right.n);
+    rows.push_back(Json::Object()
+                       .add("object", Json::string(object_name(i)))
+                       .add("traversable", Json::boolean(rep.runs.front().set1_truth[i] == Label::Traversable))
+                       .add("band_0.9_1.0", stats_json(bands[0], 2))
+                       .add("band_0.7_0.9", stats_json(bands[1], 2))
+                       .add("band_0.5_0.7", stats_json(bands[2], 2))
+                       .add("paper_bands", Json::array({Json::integer(kPaperTable1[0][i]),
+                                                        Json::integer(kPaperTable1[1][i]),
+                                                        Json::integer(kPaperTable1[2][i])}))
+                       .add("moves_above_0.7", stats_json(moves, 2))
+                       .add("seeds_right_above_0.7", Json::integer(std::lround(right.mean * double(right.n))))
+                       .json(4));
+  }
+  rep.results.add("table1", Json::array(rows));
+}
+
+// ---------------------------------------------------------------- Fig. 7
+Json loo_json(Report& rep, Protocol protocol, int ki) {
+  const auto acc = rep.per_seed([&](const SeedRun& r) { return r.fig7.loo[protocol][ki].accuracy; });
+  std::vector<Json> rows;  // the confusion summed over the seeds; rows actual T, N; columns predicted T, N
+  for (Label t : {Label::Traversable, Label::NotTraversable}) {
+    std::vector<Json> row;
+    for (Label p : {Label::Traversable, Label::NotTraversable}) {
+      std::size_t sum = 0;
+      for (const SeedRun& r : rep.runs) sum += r.fig7.loo[protocol][ki].at(t, p);
+      row.push_back(Json::integer(long(sum)));
+    }
+    rows.push_back(Json::array(row));
+  }
+  return Json::Object()
+      .add("accuracy", stats_json(stats_of(acc)))
+      .add("per_seed", numbers(acc))
+      .add("confusion_summed_actual_T_N_predicted_T_N", Json::array(rows))
+      .json(4);
+}
+
+/// Per data set 1 object: in how many seeds leave-one-out at k = 3 (one view per object) got it right.
+std::vector<int> fig7_right_per_object(const Report& rep) {
+  std::vector<int> right(9, 0);
+  for (const SeedRun& r : rep.runs)
+    for (std::size_t i = 0; i < 9; ++i)  // predictions in record id order: data set 1's order
+      right[i] += r.fig7.loo[kOneView][1].predictions[i].predicted == r.fig7.loo[kOneView][1].predictions[i].truth;
+  return right;
+}
+
+void write_fig7_svg(Report& rep, const Stats acc[3][2]) {
+  SvgPlot p("Fig. 7: leave-one-out accuracy on data set 1", "neighbours k", "accuracy");
+  p.x_categories({"k = 1", "k = 3"});
+  p.range(0, 1, 0, 1);
+  const char* names[3] = {"one view per object", "views per object, object left out",
+                          "views per object, view left out"};
+  for (int s = 0; s < 3; ++s) {
+    for (int k = 0; k < 2; ++k) {
+      const double x = k + 0.15 * (s - 1);
+      p.error_bar(x, acc[s][k].mean, acc[s][k].sd, kColours[s]);
+      p.point(x, acc[s][k].mean, kColours[s], 4);
+    }
+    p.legend(std::string("ours: ") + names[s] + " (mean +- sd)", kColours[s]);
+  }
+  for (int k = 0; k < 2; ++k) p.paper_point(k - 0.15, kPaperFig7[k]);
+  p.legend("paper (9 objects, one view each)", "black", SvgPlot::Swatch::Paper);
+  p.write(rep.path("fig7_loo.svg"));
+}
+
+void report_fig7(Report& rep) {
+  Stats acc[3][2];
+  for (int s = 0; s < 3; ++s)
+    for (int k = 0; k < 2; ++k)
+      acc[s][k] = rep.over_seeds([&](const SeedRun& r) { return r.fig7.loo[s][k].accuracy; });
+  const std::size_t n = rep.runs.size();
+  std::printf("\nFig. 7. Leave-one-out on data set 1, accuracy (paper / ours, mean +- sd over %zu seeds)\n", n);
+  for (int k = 0; k < 2; ++k) {
+    const auto sum = [&](Label t, Label p) {
+      std::size_t s = 0;
+      for (const SeedRun& r : rep.runs) s += r.fig7.loo[kOneView][k].at(t, p);
+      return double(s) / double(n);
+    };
+    std::printf("  k = %d, one view per object (the paper's protocol): %.0f%% / %s   mean confusion actual T: %d %d / "
+                "%.1f %.1f  actual N: %d %d / %.1f %.1f\n",
+                k ? 3 : 1, 100 * kPaperFig7[k], pm(acc[0][k], true).c_str(), kPaperFig7Confusion[k][0][0],
+                kPaperFig7Confusion[k][0][1], sum(Label::Traversable, Label::Traversable),
+                sum(Label::Traversable, Label::NotTraversable), kPaperFig7Confusion[k][1][0],
+                kPaperFig7Confusion[k][1][1], sum(Label::NotTraversable, Label::Traversable),
+                sum(Label::NotTraversable, Label::NotTraversable));
+  }
+  std::printf("  %d views per object, every view of the held-out object left out: k = 1 %s, k = 3 %s\n",
+              rep.sizes.views_per_object, pm(acc[1][0], true).c_str(), pm(acc[1][1], true).c_str());
+  std::printf("  (only the view left out, its sibling views kept: k = 1 %s, k = 3 %s; not the paper's protocol)\n",
+              pm(acc[2][0], true).c_str(), pm(acc[2][1], true).c_str());
+  const std::vector<int> right = fig7_right_per_object(rep);
+  std::printf("  k = 3, one view: seeds right per object:");
+  for (std::size_t i = 0; i < 9; ++i) std::printf(" (%c) %d", kLetters[i], right[i]);
+  std::printf(" of %zu\n", n);
+  std::vector<Json> per_object;
+  for (std::size_t i = 0; i < 9; ++i) per_object.push_back(Json::integer(right[i]));
+  rep.results.add("fig7_loo", Json::Object()
+                                  .add("paper_accuracy_k1", Json::number(kPaperFig7[0], 2))
+                                  .add("paper_accuracy_k3", Json::number(kPaperFig7[1], 2))
+                                  .add("one_view_k1", loo_json(rep, kOneView, 0))
+                                  .add("one_view_k3", loo_json(rep, kOneView, 1))
+                                  .add("views_per_object", Json::integer(rep.sizes.views_per_object))
+                                  .add("object_out_k1", loo_json(rep, kObjectOut, 0))
+                                  .add("object_out_k3", loo_json(rep, kObjectOut, 1))
+                                  .add("view_out_k1", loo_json(rep, kViewOut, 0))
+                                  .add("view_out_k3", loo_json(rep, kViewOut, 1))
+                                  .add("one_view_k3_seeds_right_per_object", Json::array(per_object))
+                                  .json(2));
+  write_fig7_svg(rep, acc);
+}
+
+// ---------------------------------------------------------------- Fig. 9
+/// Mean and sd of one agent's confidence at each encounter.
+std::vector<Stats> confidence_per_encounter(const Report& rep, std::vector<Fig9Point> Fig9Seed::*agent) {
+  std::vector<Stats> out;
+  for (std::size_t i = 0; i < (rep.runs.front().fig9.*agent).size(); ++i)
+    out.push_back(rep.over_seeds([&](const SeedRun& r) { return (r.fig9.*agent)[i].confidence; }));
+  return out;
+}
+
+void write_fig9_svg(Report& rep, const std::vector<Stats>& conf) {
+  const int n = rep.sizes.novel_encounters, total = 2 * n;
+  SvgPlot p("Fig. 9: confidence while learning two novel objects", "encounter", "recall confidence");
   p.range(0, total + 1, 0, 1);
-  for (const auto& pt : fig9.points)
-    p.point(pt.encounter, pt.confidence, pt.kind == ObjectKind::NovelTraversable ? "#1f77b4" : "#ff7f0e");
-  p.line({{1, fa.intercept + fa.slope}, {n, fa.intercept + fa.slope * n}}, "#1f77b4", true);
-  p.line({{n + 1, fb.intercept + fb.slope * (n + 1)}, {total, fb.intercept + fb.slope * total}}, "#ff7f0e", true);
-  p.legend("object 1 (traversable)", "#1f77b4");
-  p.legend("object 2 (not traversable)", "#ff7f0e");
-  p.write(c.opt.out + "/fig9_confidence.svg");
-}
-
-void write_fig10_svg(const Context& c, const Fig10Result& f) {
-  SvgPlot p("Fig. 10: haptic interactions vs samples in memory", "samples of object 1 in memory", "interactions");
-  double top = 1;
-  for (const auto& s : f.interactions)
-    for (double v : s) top = std::max(top, v);
-  p.range(0, f.sizes.back(), 0, top * 1.1);
-  const char* colours[] = {"#1f77b4", "#2ca02c", "#d62728", "#9467bd", "#8c564b"};
-  for (std::size_t a = 0; a < f.alphas.size(); ++a) {
-    std::vector<std::pair<double, double>> xy;
-    for (std::size_t j = 0; j < f.sizes.size(); ++j) xy.emplace_back(f.sizes[j], f.interactions[a][j]);
-    p.line(xy, colours[a]);
-    char label[32];
-    std::snprintf(label, sizeof label, "alpha = %.1f", f.alphas[a]);
-    p.legend(label, colours[a]);
+  for (int o = 0; o < 2; ++o) {
+    std::vector<double> x, lo, hi;
+    for (int i = o * n; i < (o + 1) * n; ++i)
+      x.push_back(i + 1), lo.push_back(conf[std::size_t(i)].mean - conf[std::size_t(i)].sd),
+          hi.push_back(conf[std::size_t(i)].mean + conf[std::size_t(i)].sd);
+    p.band(x, lo, hi, kColours[o]);
+    for (int i = o * n; i < (o + 1) * n; ++i) p.point(i + 1, conf[std::size_t(i)].mean, kColours[o]);
+    const Stats a = rep.over_seeds([&](const SeedRun& r) { return (o ? r.fig9.object2 : r.fig9.object1).intercept; });
+    const Stats b = rep.over_seeds([&](const SeedRun& r) { return (o ? r.fig9.object2 : r.fig9.object1).slope; });
+    p.line({{o * n + 1, a.mean + b.mean * (o * n + 1)}, {(o + 1) * n, a.mean + b.mean * (o + 1) * n}}, kColours[o],
+           true);
   }
-  p.write(c.opt.out + "/fig10_alpha.svg");
+  p.legend("object 1 (traversable), mean", kColours[0]);
+  p.legend("object 2 (not traversable), mean", kColours[1]);
+  p.legend("+- sd over the seeds", "#777777", SvgPlot::Swatch::Band);
+  p.legend("linear fit per object (mean)", "#777777", SvgPlot::Swatch::Dashed);
+  p.write(rep.path("fig9_confidence.svg"));
 }
 
-void write_files(const Context& c, const Fig9Result& fig9, const Fig10Result& fig10) {
-  write_results_json(c);
-  const Plan<float> plan = c.agent.planner.plan(c.data.set1[3].object, c.agent.settings().T_antenna_camera, 0.0f);
-  const FrontViewRange range = front_view_range(plan);  // set1[3] is the shrub
-  write_fig4_scores(c.opt.out + "/fig4_scores.svg", plan, range);
-  write_fig5_plan(c.opt.out + "/fig5_plan.svg", plan, range);
-  write_fig9_svg(c, fig9);
-  write_fig10_svg(c, fig10);
+void report_fig9(Report& rep) {
+  const int n = rep.sizes.novel_encounters;
+  const std::vector<Stats> conf = confidence_per_encounter(rep, &Fig9Seed::paper_agent);
+  const std::vector<Stats> robot = confidence_per_encounter(rep, &Fig9Seed::robot);
+  const Stats s1 = rep.over_seeds([](const SeedRun& r) { return r.fig9.object1.slope; });
+  const Stats s2 = rep.over_seeds([](const SeedRun& r) { return r.fig9.object2.slope; });
+  const auto count = [&](std::vector<Fig9Point> Fig9Seed::*agent, auto pred) {
+    return rep.over_seeds([&](const SeedRun& r) {
+      int c = 0;
+      for (const Fig9Point& p : r.fig9.*agent) c += pred(p);
+      return c;
+    });
+  };
+  const Stats robot_probed = count(&Fig9Seed::robot, [](const Fig9Point& p) { return p.action == Action::Probed; });
+  const Stats robot_memory = count(&Fig9Seed::robot, [](const Fig9Point& p) { return p.action == Action::FromMemory; });
+  const Stats robot_memory_wrong =
+      count(&Fig9Seed::robot, [](const Fig9Point& p) { return p.action == Action::FromMemory && !p.right; });
+  std::printf("\nFig. 9. Recall confidence per encounter, mean over %zu seeds (paper: a rising trend for each object, "
+              "low at the second's first meeting)\n  ",
+              rep.runs.size());
+  for (std::size_t i = 0; i < conf.size(); ++i) std::printf("%.2f%s", conf[i].mean, (i + 1) % 10 ? " " : "\n  ");
+  std::printf("\n  fit slope per encounter: object 1 %s, object 2 %s; first meeting of object 2: %s "
+              "(last of object 1: %s)\n",
+              pm(s1).c_str(), pm(s2).c_str(), pm(conf[std::size_t(n)]).c_str(), pm(conf[std::size_t(n - 1)]).c_str());
+  std::printf("  the robot's agent (recommended descriptor, calibrated memory, skip at 0.8): probed %s of %d "
+              "encounters, acted on memory %s times (%s of them wrong); first meeting of object 2: %s\n",
+              pm(robot_probed).c_str(), 2 * n, pm(robot_memory).c_str(), pm(robot_memory_wrong).c_str(),
+              pm(robot[std::size_t(n)]).c_str());
+  std::vector<Json> means, sds, rmeans;
+  for (const Stats& s : conf) means.push_back(Json::number(s.mean)), sds.push_back(Json::number(s.sd));
+  for (const Stats& s : robot) rmeans.push_back(Json::number(s.mean));
+  rep.results.add("fig9", Json::Object()
+                              .add("confidence_mean", Json::array(means))
+                              .add("confidence_sd", Json::array(sds))
+                              .add("slope_object1", stats_json(s1))
+                              .add("slope_object2", stats_json(s2))
+                              .add("first_meeting_object2", stats_json(conf[std::size_t(n)]))
+                              .add("paper", Json::string("rising confidence for both objects; low at the second "
+                                                         "object's first meeting"))
+                              .add("robot_confidence_mean", Json::array(rmeans))
+                              .add("robot_probed", stats_json(robot_probed, 2))
+                              .add("robot_from_memory", stats_json(robot_memory, 2))
+                              .add("robot_from_memory_wrong", stats_json(robot_memory_wrong, 2))
+                              .json(2));
+  write_fig9_svg(rep, conf);
+}
+
+// ---------------------------------------------------------------- Table II
+void write_table2_svg(Report& rep, const std::vector<Stats>& conf) {
+  SvgPlot p("Table II: data set 1 recalled from data set 2, k = 5", "object of data set 1", "recall confidence");
+  std::vector<std::string> cats;
+  for (std::size_t i = 0; i < 9; ++i) cats.push_back(std::string("(") + kLetters[i] + ")");
+  p.x_categories(cats);
+  p.range(0, 8, 0, 1);
+  for (std::size_t i = 0; i < 9; ++i) {
+    p.error_bar(double(i) + 0.1, conf[i].mean, conf[i].sd, kColours[0]);
+    p.point(double(i) + 0.1, conf[i].mean, kColours[0], 4);
+    p.paper_point(double(i) - 0.1, kPaperTable2Confidence[i]);
+  }
+  p.legend("ours (mean +- sd over the seeds)", kColours[0]);
+  p.legend("paper", "black", SvgPlot::Swatch::Paper);
+  p.write(rep.path("table2_confidence.svg"));
+}
+
+void report_table2(Report& rep) {
+  const std::size_t n = rep.runs.size();
+  std::printf("\nTable II. Data set 1 classified from data set 2 only, k = 5 (paper / ours, mean +- sd over %zu seeds)\n"
+              "  object               traversable  confidence          classified right\n",
+              n);
+  std::vector<Json> rows;
+  std::vector<Stats> conf;
+  for (std::size_t i = 0; i < 9; ++i) {
+    const Label truth = rep.runs.front().set1_truth[i];
+    const bool truth_t = truth == Label::Traversable;
+    conf.push_back(rep.over_seeds([&](const SeedRun& r) { return r.table2[i].confidence; }));
+    const Stats right = rep.over_seeds([&](const SeedRun& r) { return r.table2[i].label == truth; });
+    std::printf("  %-20s %-11s  %.2f / %s  %s / %.0f of %zu\n", object_name(i).c_str(), yes_no(truth_t),
+                kPaperTable2Confidence[i], pm(conf[i]).c_str(), kPaperTable2Correct[i] ? "right" : "wrong",
+                right.mean * double(n), n);
+    rows.push_back(Json::Object()
+                       .add("object", Json::string(object_name(i)))
+                       .add("traversable", Json::boolean(truth_t))
+                       .add("confidence", stats_json(conf[i]))
+                       .add("seeds_right", Json::integer(std::lround(right.mean * double(n))))
+                       .add("paper_confidence", Json::number(kPaperTable2Confidence[i], 2))
+                       .add("paper_correct", Json::boolean(kPaperTable2Correct[i]))
+                       .json(4));
+  }
+  const Stats right = rep.over_seeds([](const SeedRun& r) {
+    int c = 0;
+    for (std::size_t i = 0; i < 9; ++i) c += r.table2[i].label == r.set1_truth[i];
+    return c;
+  });
+  // Do errors come with low confidence (the paper's observation)? Mean confidence of right and of wrong recalls.
+  std::vector<double> c_right, c_wrong;
+  for (const SeedRun& r : rep.runs)
+    for (std::size_t i = 0; i < 9; ++i)
+      (r.table2[i].label == r.set1_truth[i] ? c_right : c_wrong).push_back(r.table2[i].confidence);
+  const Stats sr = stats_of(c_right), sw = stats_of(c_wrong);
+  std::printf("  right: 6/9 / %s of 9; mean confidence of right recalls %s, of wrong ones %s\n", pm(right).c_str(),
+              pm(sr).c_str(), pm(sw).c_str());
+  rep.results.add("table2", Json::Object()
+                                .add("right_of_9", stats_json(right, 2))
+                                .add("paper_right_of_9", Json::integer(6))
+                                .add("confidence_right", stats_json(sr))
+                                .add("confidence_wrong", stats_json(sw))
+                                .add("rows", Json::array(rows))
+                                .json(2));
+  write_table2_svg(rep, conf);
+}
+
+// ---------------------------------------------------------------- Fig. 10
+void write_fig10_svg(Report& rep, const std::vector<int>& sizes, const std::vector<std::vector<Stats>>& v,
+                     const char* file, const char* title, const char* y_label) {
+  SvgPlot p(title, "samples of novel object 1 in memory", y_label);
+  double top = 1;
+  for (const auto& s : v)
+    for (const Stats& x : s) top = std::max(top, x.mean + x.sd);
+  p.range(0, sizes.back(), 0, top);
+  for (std::size_t a = 0; a < kFig10Alphas.size(); ++a) {
+    std::vector<std::pair<double, double>> xy;
+    for (std::size_t j = 0; j < sizes.size(); ++j) {
+      xy.emplace_back(sizes[j], v[a][j].mean);
+      p.error_bar(sizes[j] + 0.1 * (double(a) - 2), v[a][j].mean, v[a][j].sd, kColours[a]);
+    }
+    p.line(xy, kColours[a]);
+    char label[40];
+    std::snprintf(label, sizeof label, "alpha = %.1f (mean +- sd)", kFig10Alphas[a]);
+    p.legend(label, kColours[a], SvgPlot::Swatch::Line);
+  }
+  p.write(rep.path(file));
+}
+
+void report_fig10(Report& rep) {
+  const std::vector<int>& sizes = rep.runs.front().fig10.sizes;
+  std::vector<std::vector<Stats>> planned(5), moves(5);
+  std::vector<Stats> conf, right;
+  for (std::size_t j = 0; j < sizes.size(); ++j) {
+    conf.push_back(rep.over_seeds([&](const SeedRun& r) { return r.fig10.confidence[j]; }));
+    right.push_back(rep.over_seeds([&](const SeedRun& r) { return r.fig10.recalled_right[j]; }));
+    for (std::size_t a = 0; a < 5; ++a) {
+      planned[a].push_back(rep.over_seeds([&](const SeedRun& r) { return r.fig10.planned[j][a]; }));
+      moves[a].push_back(rep.over_seeds([&](const SeedRun& r) { return r.fig10.moves[j][a]; }));
+    }
+  }
+  std::printf("\nFig. 10. Haptic interactions vs samples of novel object 1 in memory, mean over %zu seeds x %d new "
+              "approaches\n  (paper: fewer with more samples and with higher alpha). Confidence as recalled, right "
+              "or wrong; planned targets / executed antenna moves (approach move included)\n  samples  conf  right ",
+              rep.runs.size(), rep.sizes.fig10_queries);
+  for (float a : kFig10Alphas) std::printf("     a=%.1f    ", a);
+  std::printf("\n");
+  for (std::size_t j = 0; j < sizes.size(); ++j) {
+    std::printf("  %5d   %.2f  %3.0f%% ", sizes[j], conf[j].mean, 100 * right[j].mean);
+    for (std::size_t a = 0; a < 5; ++a) std::printf("  %5.1f / %-5.1f", planned[a][j].mean, moves[a][j].mean);
+    std::printf("\n");
+  }
+  Json::Object o;
+  o.add("samples", Json::array_of(sizes, [](int n) { return Json::integer(n); }));
+  o.add("confidence_mean", Json::array_of(conf, [](const Stats& s) { return Json::number(s.mean); }));
+  o.add("confidence_sd", Json::array_of(conf, [](const Stats& s) { return Json::number(s.sd); }));
+  o.add("recalled_right_mean", Json::array_of(right, [](const Stats& s) { return Json::number(s.mean); }));
+  std::vector<Json> series;
+  for (std::size_t a = 0; a < 5; ++a)
+    series.push_back(
+        Json::Object()
+            .add("alpha", Json::number(kFig10Alphas[a], 2))
+            .add("planned_mean", Json::array_of(planned[a], [](const Stats& s) { return Json::number(s.mean, 2); }))
+            .add("planned_sd", Json::array_of(planned[a], [](const Stats& s) { return Json::number(s.sd, 2); }))
+            .add("moves_mean", Json::array_of(moves[a], [](const Stats& s) { return Json::number(s.mean, 2); }))
+            .add("moves_sd", Json::array_of(moves[a], [](const Stats& s) { return Json::number(s.sd, 2); }))
+            .json(4));
+  o.add("series", Json::array(series));
+  rep.results.add("fig10", o.json(2));
+  write_fig10_svg(rep, sizes, planned, "fig10_alpha.svg", "Fig. 10: planned haptic targets vs samples in memory",
+                  "planned targets");
+  write_fig10_svg(rep, sizes, moves, "fig10_moves.svg", "Fig. 10: executed antenna moves vs samples in memory",
+                  "antenna moves (approach included)");
+}
+
+// ---------------------------------------------------------------- Table III
+void write_table3_svg(Report& rep, const std::vector<std::vector<Stats>>& diff) {
+  SvgPlot p("Table III: |gist - reference| while traversing", "evaluation", "|gist - reference|");
+  double top = 0.06;
+  for (const auto& c : diff)
+    for (const Stats& s : c) top = std::max(top, s.mean + s.sd);
+  p.range(0, kTable3MaxEvaluations, 0, top);
+  for (std::size_t i = 0; i < 4; ++i) {
+    std::vector<std::pair<double, double>> xy;
+    for (std::size_t e = 0; e < diff[i].size(); ++e) {
+      if (diff[i][e].n == 0) continue;
+      const double x = double(e + 1) + 0.08 * (double(i) - 1.5);
+      xy.emplace_back(x, diff[i][e].mean);
+      p.error_bar(x, diff[i][e].mean, diff[i][e].sd, kColours[i]);
+    }
+    p.line(xy, kColours[i]);
+    for (int e = 0; e < 4; ++e)
+      if (kPaperTable3[i][e] >= 0) p.paper_point(e + 1, kPaperTable3[i][e], kColours[i]);
+    p.legend(std::string("ours ") + kTable3Cases[i].name + " (mean +- sd)", kColours[i], SvgPlot::Swatch::Line);
+  }
+  p.line({{0, 0.03}, {kTable3MaxEvaluations, 0.03}}, "black", true);
+  p.legend("paper (colour: the same object)", "black", SvgPlot::Swatch::Paper);
+  p.legend("rho = 0.03", "black", SvgPlot::Swatch::Dashed);
+  p.write(rep.path("table3_gist.svg"));
+}
+
+void report_table3(Report& rep) {
+  const std::size_t n = rep.runs.size();
+  std::printf("\nTable III. |gist - reference| per evaluation, rho = 0.03 (paper | ours: mean +- sd over the seeds "
+              "that reached that evaluation; detected in how many of %zu seeds)\n",
+              n);
+  std::vector<Json> rows;
+  std::vector<std::vector<Stats>> diff(4);
+  for (std::size_t i = 0; i < 4; ++i) {
+    for (int e = 0; e < kTable3MaxEvaluations; ++e) {
+      std::vector<double> v;
+      for (const SeedRun& r : rep.runs)
+        if (std::size_t(e) < r.table3[i].differences.size()) v.push_back(r.table3[i].differences[std::size_t(e)]);
+      diff[i].push_back(stats_of(v));
+    }
+    const Stats detected = rep.over_seeds([&](const SeedRun& r) { return r.table3[i].detected; });
+    const Stats stuck = rep.over_seeds([&](const SeedRun& r) { return r.table3[i].stuck; });
+    const Stats relabelled = rep.over_seeds([&](const SeedRun& r) { return r.table3[i].relabelled; });
+    const Stats evaluations = rep.over_seeds([&](const SeedRun& r) { return r.table3[i].differences.size(); });
+    std::printf("  %-4s paper:", kTable3Cases[i].name);
+    for (double v : kPaperTable3[i]) v >= 0 ? std::printf(" %.3f", v) : std::printf("   -  ");
+    std::printf(" %-3s | ours:", yes_no(kPaperTable3Detected[i]));
+    for (int e = 0; e < 4 && diff[i][std::size_t(e)].n; ++e)
+      std::printf(" %.3f+-%.3f", diff[i][std::size_t(e)].mean, diff[i][std::size_t(e)].sd);
+    std::printf(" ...; %.1f evaluations; detected %.0f/%zu, stuck %.0f/%zu", evaluations.mean, detected.mean * double(n),
+                n, stuck.mean * double(n), n);
+    if (stuck.mean > 0) std::printf(" (relabelled not traversable %.0f/%zu)", relabelled.mean * double(n), n);
+    std::printf("\n");
+    std::vector<Json> dm, ds, dn;
+    for (const Stats& s : diff[i])
+      if (s.n) dm.push_back(Json::number(s.mean)), ds.push_back(Json::number(s.sd)), dn.push_back(Json::integer(long(s.n)));
+    rows.push_back(Json::Object()
+                       .add("object", Json::string(kTable3Cases[i].name))
+                       .add("differences_mean", Json::array(dm))
+                       .add("differences_sd", Json::array(ds))
+                       .add("differences_seeds", Json::array(dn))
+                       .add("evaluations", stats_json(evaluations, 2))
+                       .add("seeds_detected", Json::integer(std::lround(detected.mean * double(n))))
+                       .add("seeds_stuck", Json::integer(std::lround(stuck.mean * double(n))))
+                       .add("seeds_relabelled", Json::integer(std::lround(relabelled.mean * double(n))))
+                       .add("paper_differences", Json::array_of(std::vector<double>(kPaperTable3[i], kPaperTable3[i] + 4),
+                                                                [](double v) { return Json::number(v, 3); }))
+                       .add("paper_detected", Json::boolean(kPaperTable3Detected[i]))
+                       .json(4));
+  }
+  rep.results.add("table3", Json::Object()
+                                .add("rho", Json::number(0.03, 3))
+                                .add("step_m", Json::number(kTable3Step_m, 2))
+                                .add("camera", Json::string("at the robot's front face, as in every experiment"))
+                                .add("rows", Json::array(rows))
+                                .json(2));
+  write_table3_svg(rep, diff);
+}
+
+// ---------------------------------------------------------------- descriptors for real views
+void report_descriptors(Report& rep) {
+  const std::size_t n = rep.runs.size();
+  const auto& names = rep.runs.front().descriptors.study;
+  std::printf("\nDescriptors for real views. Data sets 1 and 2, accuracy, mean +- sd over %zu seeds (paper: k = 1 "
+              "67%%, k = 3 78%%, Table II 6/9)\n  %-31s %-8s %-11s %-11s %-15s %-11s %s\n",
+              n, "descriptor", "memory", "DS1 k1", "DS1 k3", "DS1 views k5", "DS2 k5", "Table II");
+  Json::Object descriptors;
+  std::array<std::vector<feeler::Prediction>, 3> pooled;
+  for (std::size_t d = 0; d < 3; ++d) {
+    const auto get = [&](double PaperSetRow::*f) {
+      return rep.over_seeds([&](const SeedRun& r) { return r.descriptors.paper_sets[d].*f; });
+    };
+    const Stats k1 = get(&PaperSetRow::ds1_k1), k3 = get(&PaperSetRow::ds1_k3), vw = get(&PaperSetRow::ds1_views),
+                ds2 = get(&PaperSetRow::ds2), t2 = get(&PaperSetRow::table2_right);
+    std::printf("  %-31s %-8s %-11s %-11s %-15s %-11s %.1f/9\n", names[d].name.c_str(), names[d].memory.c_str(),
+                pm(k1, true).c_str(), pm(k3, true).c_str(), pm(vw, true).c_str(), pm(ds2, true).c_str(), t2.mean);
+    Json::Object experiments;
+    for (const StudyExperiment& e : study_experiments()) {
+      const auto v = rep.per_seed([&](const SeedRun& r) { return r.descriptors.study[d].balanced.at(e.key).front(); });
+      experiments.add(e.key, Json::Object()
+                                 .add("balanced_accuracy", stats_json(stats_of(v)))
+                                 .add("per_seed", numbers(v))
+                                 .json(8));
+    }
+    for (const SeedRun& r : rep.runs)
+      pooled[d].insert(pooled[d].end(), r.descriptors.study[d].calibration.begin(),
+                       r.descriptors.study[d].calibration.end());
+    descriptors.add(names[d].name, Json::Object()
+                                       .add("memory", Json::string(names[d].memory))
+                                       .add("data_set_1_k1", stats_json(k1))
+                                       .add("data_set_1_k3", stats_json(k3))
+                                       .add("data_set_1_views_object_out_k5", stats_json(vw))
+                                       .add("data_set_2_k5", stats_json(ds2))
+                                       .add("table2_right_of_9", stats_json(t2, 2))
+                                       .add("experiments", experiments.json(6))
+                                       .add("ece", Json::number(reliability(pooled[d]).ece))
+                                       .json(4));
+  }
+  std::printf("  Balanced accuracy, k = 5, mean +- sd over %zu seeds, each %d instance%s per kind and half (15 kinds, 2 "
+              "views each):\n  %-27s",
+              n, rep.sizes.study_instances, rep.sizes.study_instances == 1 ? "" : "s", "");
+  for (const auto& s : names) std::printf(" %20s", s.name.substr(0, 20).c_str());
+  std::printf("\n");
+  for (const StudyExperiment& e : study_experiments()) {
+    std::printf("  %-27s", e.title);
+    for (std::size_t d = 0; d < 3; ++d)
+      std::printf("         %s",
+                  pm(rep.over_seeds([&](const SeedRun& r) { return r.descriptors.study[d].balanced.at(e.key).front(); }))
+                      .c_str());
+    std::printf("\n");
+  }
+  std::printf("  Calibration, pooled over the seeds and the first four rows: expected calibration error");
+  for (std::size_t d = 0; d < 3; ++d) std::printf(" %s %.3f", names[d].name.c_str(), reliability(pooled[d]).ece);
+  std::printf("\n  recommended: %s\n", kRecommendedDescriptorName);
+  rep.results.add("descriptors", Json::Object()
+                                     .add("recommended", Json::string(kRecommendedDescriptorName))
+                                     .add("instances_per_kind", Json::integer(rep.sizes.study_instances))
+                                     .add("results", descriptors.json(4))
+                                     .json(2));
+}
+
+// ---------------------------------------------------------------- Fig. 4 and Fig. 5: one plan, seen from the front
+/// The data range of a plan's points in the front view (antenna frame, height upward).
+std::array<double, 4> front_view_range(const Plan<float>& plan) {
+  std::array<double, 4> r = {1e9, -1e9, 1e9, -1e9};
+  const auto grow = [&](const Point3<float>& q) {
+    r[0] = std::min(r[0], double(q.x())), r[1] = std::max(r[1], double(q.x()));
+    r[2] = std::min(r[2], double(-q.y())), r[3] = std::max(r[3], double(-q.y()));
+  };
+  for (const auto& c : plan.cut) grow(c.point_A);
+  for (const auto& t : plan.targets) grow(t.surface_point_A), grow(t.position_A);
+  return r;
+}
+
+void write_plan_figures(Report& rep) {
+  const Plan<float>& plan = rep.runs.front().shrub_plan;
+  const auto r = front_view_range(plan);
+  const std::string seed = " (seed " + std::to_string(rep.runs.front().seed) + ")";
+  SvgPlot p("Fig. 4: probe scores on a shrub, front view" + seed, "x, antenna frame (m)", "height above joint (m)");
+  p.equal_aspect();
+  p.range(r[0], r[1], r[2], r[3]);
+  for (const auto& c : plan.cut)
+    p.point(c.point_A.x(), -c.point_A.y(), score_band_colour(c.score, plan.cutoff), 1.5);
+  for (const auto& t : plan.targets)
+    p.point(t.surface_point_A.x(), -t.surface_point_A.y(), score_band_colour(t.score, plan.cutoff), 4);
+  p.legend("score in [0.9, 1.0]", score_band_colour(0.95, 0));
+  p.legend("score in [0.7, 0.9)", score_band_colour(0.8, 0));
+  p.legend("score in [0.5, 0.7)", score_band_colour(0.6, 0));
+  p.legend("cut (below the cutoff or too close)", score_band_colour(0, 1));
+  p.legend("large: a target", "black");
+  p.write(rep.path("fig4_scores.svg"));
+
+  SvgPlot q("Fig. 5: haptic plan path on a shrub, front view" + seed, "x, antenna frame (m)", "height above joint (m)");
+  q.equal_aspect();
+  q.range(r[0], r[1], r[2], r[3]);
+  std::vector<std::pair<double, double>> path;
+  for (const auto& t : plan.targets) path.emplace_back(t.position_A.x(), -t.position_A.y());
+  for (const auto& c : plan.cut) q.point(c.point_A.x(), -c.point_A.y(), "#cccccc", 1.2);
+  q.line(path, "#d62728");
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    q.point(path[i].first, path[i].second, "#d62728", 3);
+    q.text(path[i].first, path[i].second, std::to_string(i + 1));
+  }
+  q.legend("object voxels", "#cccccc");
+  q.legend("targets in execution order", "#d62728", SvgPlot::Swatch::Line);
+  q.write(rep.path("fig5_plan.svg"));
 }
 
 bool parse(int argc, char** argv, Options& o) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--out" && i + 1 < argc) {
+    const bool has_value = i + 1 < argc;
+    if (a == "--out" && has_value) {
       o.out = argv[++i];
-    } else if (a == "--seed" && i + 1 < argc) {
+    } else if (a == "--seed" && has_value) {
       o.seed = std::strtoull(argv[++i], nullptr, 10);
+    } else if (a == "--seeds" && has_value) {
+      o.seeds = std::atoi(argv[++i]);
+      if (o.seeds < 2) return std::fprintf(stderr, "--seeds needs at least 2 (a spread)\n"), false;
+    } else if (a == "--jobs" && has_value) {
+      o.jobs = std::atoi(argv[++i]);
+      if (o.jobs < 1) return std::fprintf(stderr, "--jobs needs at least 1\n"), false;
     } else if (a == "--quick") {
       o.quick = true;
     } else {
-      std::fprintf(stderr, "usage: %s [--out DIR] [--seed N] [--quick]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--out DIR] [--seed N] [--seeds M >= 2] [--jobs J] [--quick]\n", argv[0]);
       return false;
     }
   }
@@ -904,27 +1063,30 @@ bool parse(int argc, char** argv, Options& o) {
 int main(int argc, char** argv) {
   Options opt;
   if (!parse(argc, argv, opt)) return 2;
+  const Sizes sizes = sizes_for(opt);
   std::filesystem::create_directories(opt.out);
-  const sim::DepthCamera camera;
-  Progress progress(7);
-  Json::Object results;
-  PaperAgent agent = make_agent(kNeverSkip, kAlpha);
-  DataSets data;
-  Context c{opt, camera, opt.seed * 1000003, opt.quick ? 6 : 20, agent, data, results, progress};
+  const int jobs = std::min(sizes.seeds, opt.jobs ? opt.jobs : std::max(1, int(std::thread::hardware_concurrency())));
+  const auto t0 = std::chrono::steady_clock::now();
+  std::fprintf(stderr, "feeler_demo: %d seeds from %llu on %d thread%s\n", sizes.seeds,
+               static_cast<unsigned long long>(opt.seed), jobs, jobs == 1 ? "" : "s");
+  const std::vector<SeedRun> runs = run_seeds(opt, sizes, jobs);
 
-  add_settings(c);
-  data.set1 = data_set_1(c);
-  run_table1(c);
-  run_fig7(c);                          // fills data.set1x5
-  const Fig9Result fig9 = run_fig9(c);  // fills data.set2
-  run_table2(c);
-  const Fig10Result fig10 = run_fig10(c);
-  run_table3(c);
-  run_descriptors_for_real_views(c);
-  write_files(c, fig9, fig10);
-  std::printf(
-      "\nwrote results.json, fig4_scores.svg, fig5_plan.svg, fig9_confidence.svg, fig10_alpha.svg to %s "
-      "(%.1f s)\n",
-      std::filesystem::absolute(opt.out).string().c_str(), progress.elapsed_s());
+  Json::Object results;
+  std::vector<std::string> figures;
+  Report rep{opt, sizes, runs, results, figures};
+  add_settings(rep);
+  report_table1(rep);
+  report_fig7(rep);
+  report_fig9(rep);
+  report_table2(rep);
+  report_fig10(rep);
+  report_table3(rep);
+  report_descriptors(rep);
+  write_plan_figures(rep);
+  std::ofstream(opt.out + "/results.json") << results.json().text() << "\n";
+  std::printf("\nwrote results.json");
+  for (const std::string& f : figures) std::printf(", %s", f.c_str());
+  std::printf(" to %s (%.1f s)\n", std::filesystem::absolute(opt.out).string().c_str(),
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   return 0;
 }

@@ -2,6 +2,8 @@
 // robot, and one encounter (scene, frame, object voxels, descriptor).
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -40,14 +42,44 @@ struct Encounter {
   Label truth() const { return traversable() ? Label::Traversable : Label::NotTraversable; }
 };
 
-inline Encounter encounter(PaperAgent& agent, const sim::DepthCamera& camera, sim::ObjectKind kind, std::uint64_t seed,
-                           sim::Backdrop backdrop = sim::Backdrop::Open) {
-  Encounter e{kind, seed, sim::make_scene(kind, seed, backdrop), {}, {}, {}};
-  e.frame = camera.render(e.scene.world, e.scene.T_world_camera, seed * 7919 + 1);
+namespace detail {
+inline Encounter seen(PaperAgent& agent, const sim::DepthCamera& camera, Encounter e, std::uint64_t noise_seed) {
+  e.frame = camera.render(e.scene.world, e.scene.T_world_camera, noise_seed);
   e.object = agent.perceive(e.frame).centroids;
   const auto d = agent.describe(e.object);
   e.descriptor.assign(d.begin(), d.end());
   return e;
+}
+}  // namespace detail
+
+/// The first approach to the object instance `seed` of `kind`.
+inline Encounter encounter(PaperAgent& agent, const sim::DepthCamera& camera, sim::ObjectKind kind, std::uint64_t seed,
+                           sim::Backdrop backdrop = sim::Backdrop::Open) {
+  return detail::seen(agent, camera, {kind, seed, sim::make_scene(kind, seed, backdrop), {}, {}, {}}, seed * 7919 + 1);
+}
+
+/// The same instance met again from another approach (`view` >= 1 turns it and draws distance and noise anew).
+inline Encounter encounter_view(PaperAgent& agent, const sim::DepthCamera& camera, sim::ObjectKind kind,
+                                std::uint64_t seed, std::uint64_t view) {
+  return detail::seen(agent, camera, {kind, seed, sim::make_scene_view(kind, seed, view), {}, {}, {}},
+                      seed * 7919 + 1 + 104729 * view);
+}
+
+/// Mean, sample standard deviation and range of one quantity over the seeds.
+struct Stats {
+  double mean = 0, sd = 0, min = 0, max = 0;
+  std::size_t n = 0;
+};
+inline Stats stats_of(const std::vector<double>& v) {
+  Stats s;
+  s.n = v.size();
+  if (v.empty()) return s;
+  s.min = s.max = v.front();
+  for (double x : v) s.mean += x, s.min = std::min(s.min, x), s.max = std::max(s.max, x);
+  s.mean /= double(v.size());
+  for (double x : v) s.sd += (x - s.mean) * (x - s.mean);
+  s.sd = v.size() > 1 ? std::sqrt(s.sd / double(v.size() - 1)) : 0.0;
+  return s;
 }
 
 /// Least-squares line y = a + b x.
