@@ -22,8 +22,10 @@ class CrashPlan {
     if (spec.empty()) return;
     const std::size_t colon = spec.find(':');
     const std::string name = spec.substr(0, colon);
-    point_ = name == "ack" ? Point::Ack : name == "publish" ? Point::Publish : name == "merge" ? Point::Merge
-                                                                                                : Point::None;
+    point_ = name == "ack"       ? Point::Ack
+             : name == "publish" ? Point::Publish
+             : name == "merge"   ? Point::Merge
+                                 : Point::None;
     std::size_t used = 0;
     try {
       if (colon != std::string::npos) n_ = std::stoull(spec.substr(colon + 1), &used);

@@ -17,6 +17,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <map>
 #include <set>
@@ -45,9 +46,7 @@ using namespace feeler::fleet;
 volatile std::sig_atomic_t g_stop = 0;
 void on_signal(int) { g_stop = 1; }
 
-double now_s() {
-  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
-}
+double now_s() { return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count(); }
 std::int64_t now_ns() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
       .count();
@@ -69,9 +68,9 @@ bool valid_name(const std::string& s) {
 }
 
 // The kinds the robots meet, with the antenna's verdict: flimsy canes let it through but stop the robot.
-constexpr sim::ObjectKind kKinds[] = {sim::ObjectKind::Shrub,      sim::ObjectKind::Rock,
-                                      sim::ObjectKind::TallPlants, sim::ObjectKind::Wall,
-                                      sim::ObjectKind::SmallShrub, sim::ObjectKind::HorizontalLogs,
+constexpr sim::ObjectKind kKinds[] = {sim::ObjectKind::Shrub,       sim::ObjectKind::Rock,
+                                      sim::ObjectKind::TallPlants,  sim::ObjectKind::Wall,
+                                      sim::ObjectKind::SmallShrub,  sim::ObjectKind::HorizontalLogs,
                                       sim::ObjectKind::FlimsyCanes, sim::ObjectKind::BigPlant};
 bool antenna_passes(sim::ObjectKind k) { return sim::is_traversable(k) || k == sim::ObjectKind::FlimsyCanes; }
 
@@ -260,6 +259,7 @@ class Robot {
     }
     received_bytes_ += m.payload.size();
     ++received_;
+    retained_ += m.retained;
   }
   void refuse(const std::string& topic, const std::string& why) {
     std::fprintf(stderr, "%s: refused a message on %s: %s\n", o_.name.c_str(), topic.c_str(), why.c_str());
@@ -271,10 +271,10 @@ class Robot {
       return latencies_ms_.empty() ? 0.0 : latencies_ms_[std::size_t(q * double(latencies_ms_.size() - 1))];
     };
     std::printf(
-        "%s: stats records %zu recalled %zu published %zu bytes_per_message %.1f received %zu merged %zu "
+        "%s: stats records %zu recalled %zu published %zu bytes_per_message %.1f received %zu retained %zu merged %zu "
         "duplicates %zu pending %zu latency_ms_median %.2f latency_ms_p95 %.2f latency_ms_max %.2f\n",
         o_.name.c_str(), replica_.memory().size(), recalled_, published_,
-        published_ ? double(published_bytes_) / double(published_) : 0.0, received_, merged_, duplicates_,
+        published_ ? double(published_bytes_) / double(published_) : 0.0, received_, retained_, merged_, duplicates_,
         replica_.pending(), pct(0.5), pct(0.95), pct(1.0));
     std::fflush(stdout);
   }
@@ -283,8 +283,7 @@ class Robot {
   CrashPlan crash_;
   sim::DepthCamera camera_;
   VoxelGrid<float> voxels_{{.leaf_size_m = 0.01f}};
-  const ReachAboveGround<float> reach_{
-      {Point3<float>(0.05f, 0.1f, 0), 1.0f}, GroundPlane<float>::level(0.3f), 0.02f};
+  const ReachAboveGround<float> reach_{{Point3<float>(0.05f, 0.1f, 0), 1.0f}, GroundPlane<float>::level(0.3f), 0.02f};
   const LocalGeometry geometry_;
   Replica replica_;
   MqttLink link_;
@@ -292,7 +291,7 @@ class Robot {
   std::map<int, std::vector<EventTime>> inflight_;
   int ack_fd_ = -1, confirmed_fd_ = -1;
   std::size_t recalled_ = 0, published_ = 0, published_bytes_ = 0, received_ = 0, received_bytes_ = 0;
-  std::size_t merged_ = 0, duplicates_ = 0;
+  std::size_t merged_ = 0, duplicates_ = 0, retained_ = 0;
   std::vector<double> latencies_ms_;
 };
 
@@ -319,17 +318,21 @@ int main(int argc, char** argv) {
         std::cout << Replica::canonical_dump(v);
         return 0;
       }
-      if (a == "--name") o.name = v;
-      else if (a == "--journal") o.journal = v;
-      else if (a == "--ack-log") o.ack_log = v;
-      else if (a == "--host") o.host = v;
-      else if (a == "--prefix") o.prefix = v;
-      else if (a == "--crash-at") o.crash_at = v;
-      else if (a == "--port") o.port = std::stoi(v);
-      else if (a == "--seed") o.seed = std::stoull(v);
-      else if (a == "--encounters") o.encounters = std::stoi(v);
-      else if (a == "--interval-ms") o.interval_ms = std::stoi(v);
-      else return usage("unknown option " + a);
+      const std::map<std::string, std::function<void()>> set = {
+          {"--name", [&] { o.name = v; }},
+          {"--journal", [&] { o.journal = v; }},
+          {"--ack-log", [&] { o.ack_log = v; }},
+          {"--host", [&] { o.host = v; }},
+          {"--prefix", [&] { o.prefix = v; }},
+          {"--crash-at", [&] { o.crash_at = v; }},
+          {"--port", [&] { o.port = std::stoi(v); }},
+          {"--seed", [&] { o.seed = std::stoull(v); }},
+          {"--encounters", [&] { o.encounters = std::stoi(v); }},
+          {"--interval-ms", [&] { o.interval_ms = std::stoi(v); }},
+      };
+      const auto it = set.find(a);
+      if (it == set.end()) return usage("unknown option " + a);
+      it->second();
     }
   } catch (const std::logic_error&) {
     return usage("a number is not a number");

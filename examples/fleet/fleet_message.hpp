@@ -26,7 +26,7 @@ struct FleetEvent {
   double timestamp_s = 0.0;
   std::string origin{};  ///< the robot that first learned the record
   RecordId origin_id = 0;
-  EventTime time{};  ///< when it happened; time.origin is the robot that made this event (its author)
+  EventTime time{};                 ///< when it happened; time.origin is the robot that made this event (its author)
   std::vector<float> descriptor{};  ///< Add only
 
   /// The journal frame's event under local id `local` (its descriptor views this event).
@@ -43,8 +43,15 @@ struct FleetEvent {
                         .descriptor = descriptor};
   }
   static FleetEvent of(const JournalEvent& e) {
-    return {e.kind,   e.label,     e.source, e.relabels, e.timestamp_s,
-            e.origin, e.origin_id, e.time,   {e.descriptor.begin(), e.descriptor.end()}};
+    return {.kind = e.kind,
+            .label = e.label,
+            .source = e.source,
+            .relabels = e.relabels,
+            .timestamp_s = e.timestamp_s,
+            .origin = e.origin,
+            .origin_id = e.origin_id,
+            .time = e.time,
+            .descriptor = {e.descriptor.begin(), e.descriptor.end()}};
   }
 };
 
@@ -78,8 +85,7 @@ struct DecodedMessage {
 /// Decodes a message for a fleet of `fingerprint` with descriptors of `dim` values. Checks what the journal's
 /// reader checks (both CRCs, lengths, kinds, labels, sources) plus finite descriptor values and named origins;
 /// only Adds and Relabels are shared.
-inline DecodedMessage decode_message(std::span<const unsigned char> bytes, std::uint32_t fingerprint,
-                                     std::size_t dim) {
+inline DecodedMessage decode_message(std::span<const unsigned char> bytes, std::uint32_t fingerprint, std::size_t dim) {
   using namespace detail;
   DecodedMessage m;
   const auto refuse = [&](const std::string& why, std::size_t at) {
@@ -113,8 +119,14 @@ inline DecodedMessage decode_message(std::span<const unsigned char> bytes, std::
     if (!is_record_label(static_cast<Label>(f.label)) || !is_valid(static_cast<Source>(f.source)))
       return refuse("an invalid label or source", off);
     if (f.origin.empty() || f.clock_origin.empty()) return refuse("an event without its origin", off);
-    FleetEvent e{kind,     static_cast<Label>(f.label), static_cast<Source>(f.source), f.relabels, f.timestamp_s,
-                 f.origin, f.origin_id, {f.wall_ns, f.counter, f.clock_origin}, {}};
+    FleetEvent e{.kind = kind,
+                 .label = static_cast<Label>(f.label),
+                 .source = static_cast<Source>(f.source),
+                 .relabels = f.relabels,
+                 .timestamp_s = f.timestamp_s,
+                 .origin = f.origin,
+                 .origin_id = f.origin_id,
+                 .time = {f.wall_ns, f.counter, f.clock_origin}};
     for (std::size_t i = 0; i < (kind == JournalEvent::Kind::Add ? dim : 0); ++i) {
       e.descriptor.push_back(get_f32(p + *values_at + 4 * i));
       if (!std::isfinite(e.descriptor.back())) return refuse("a descriptor value that is not finite", off);

@@ -76,13 +76,13 @@ def fail(msg):
     sys.exit(1)
 
 
-def wait_until(what, predicate, timeout_s):
+def wait_until(what, predicate, timeout_s, explain=None):
     end = time.monotonic() + timeout_s
     while time.monotonic() < end:
         if predicate():
             return
         time.sleep(0.1)
-    fail("timed out waiting for " + what)
+    fail("timed out waiting for " + what + (": " + explain() if explain else ""))
 
 
 def parse_dump(text):
@@ -152,7 +152,13 @@ def main():
             stable["last"] = same
             return stable["count"] >= 3
 
-        wait_until("the three memories to agree", converged, 30)
+        def differences():
+            dumps = {n: set(fleet.dump(n).splitlines()) for n in ROBOTS}
+            every = set.union(*dumps.values())
+            return "; ".join("%s lacks %d of the %d record states seen" % (n, len(every - d), len(every))
+                             for n, d in dumps.items())
+
+        wait_until("the three memories to agree", converged, 30, differences)
         for name, p in fleet.procs.items():
             p.send_signal(signal.SIGTERM)
         for name, p in fleet.procs.items():
@@ -183,7 +189,12 @@ def main():
                 acked += 1
     for name in ROBOTS:
         stats = [l for l in fleet.last_run(name).splitlines() if " stats " in l]
-        print(stats[-1] if stats else name + ": no stats line")
+        if not stats:
+            fail(name + " printed no statistics")
+        print(stats[-1])
+    # b's last start caught up from the broker's retained state, whatever its session had queued.
+    if int(fleet.last_run("b").split(" retained ")[1].split()[0]) == 0:
+        fail("b's last run received no retained message")
     print("PASS: %d records, identical in all three journals; all %d acknowledged events present; %.1f s"
           % (len(records), acked, time.monotonic() - t0))
     return 0

@@ -22,7 +22,7 @@ class MqttLink {
   struct Settings {
     std::string host = "127.0.0.1";
     int port = 1883;
-    std::string client_id;  ///< fixed per robot: the broker keeps its session (and queue) under it
+    std::string client_id;     ///< fixed per robot: the broker keeps its session (and queue) under it
     std::string subscription;  ///< a topic filter, subscribed with QoS 1 on every connect
     int keepalive_s = 10;
   };
@@ -34,15 +34,16 @@ class MqttLink {
   /// What happened on the network thread since the last take().
   struct Events {
     std::vector<Inbound> messages;
-    std::vector<int> acknowledged;  ///< mids the broker acknowledged (PUBACK)
-    int connects = 0;               ///< CONNACKs accepted (each is followed by a subscription)
+    std::vector<int> acknowledged;   ///< mids the broker acknowledged (PUBACK)
+    int connects = 0;                ///< CONNACKs accepted (each is followed by a subscription)
     std::vector<std::string> notes;  ///< connection failures and losses, for the log
     bool empty() const { return messages.empty() && acknowledged.empty() && connects == 0 && notes.empty(); }
   };
 
   /// `on_puback` runs on the network thread when a PUBACK arrives, before the robot hears of it (crash tests).
   explicit MqttLink(Settings s, std::function<void()> on_puback = {}) : s_(std::move(s)), on_puback_(on_puback) {
-    if (s_.client_id.empty() || s_.subscription.empty()) throw std::invalid_argument("MqttLink: client id and subscription are required");
+    if (s_.client_id.empty() || s_.subscription.empty())
+      throw std::invalid_argument("MqttLink: client id and subscription are required");
     static const int init = mosquitto_lib_init();
     if (init != MOSQ_ERR_SUCCESS) throw std::runtime_error("mosquitto_lib_init failed");
     m_ = mosquitto_new(s_.client_id.c_str(), /*clean_session=*/false, this);
@@ -78,8 +79,8 @@ class MqttLink {
   /// Publishes with QoS 1; the message id, or nullopt when it was not handed to the connection (not connected).
   std::optional<int> publish(const std::string& topic, const std::vector<unsigned char>& payload, bool retain) {
     int mid = 0;
-    const int rc = mosquitto_publish(m_, &mid, topic.c_str(), static_cast<int>(payload.size()), payload.data(), 1,
-                                     retain);
+    const int rc =
+        mosquitto_publish(m_, &mid, topic.c_str(), static_cast<int>(payload.size()), payload.data(), 1, retain);
     if (rc != MOSQ_ERR_SUCCESS) return std::nullopt;
     return mid;
   }

@@ -81,8 +81,13 @@ class Replica {
   FleetEvent learn(std::span<const float> descriptor, Label label, double timestamp_s) {
     detail::MemoryAccess::check_new(memory_, descriptor, label, timestamp_s, Source::Probe, "fleet::Replica::learn");
     const RecordId local = next_id_;
-    FleetEvent e{JournalEvent::Kind::Add, label, Source::Probe, 0, timestamp_s, origin_, local, tick(timestamp_s),
-                 {descriptor.begin(), descriptor.end()}};
+    const FleetEvent e{.kind = JournalEvent::Kind::Add,
+                       .label = label,
+                       .timestamp_s = timestamp_s,
+                       .origin = origin_,
+                       .origin_id = local,
+                       .time = tick(timestamp_s),
+                       .descriptor = {descriptor.begin(), descriptor.end()}};
     const JournalEvent j = e.journal_event(local);
     writer_->append(j);
     apply_add(e, local);
@@ -94,8 +99,13 @@ class Replica {
     const auto id = identity_of(local);
     FEELER_CHECK(id.has_value(), "fleet::Replica::correct", "no record with local id " + std::to_string(local));
     FEELER_CHECK(is_record_label(label) && is_valid(source), "fleet::Replica::correct", "invalid label or source");
-    FleetEvent e{JournalEvent::Kind::Relabel, label, source, 0, timestamp_s, id->first, id->second, tick(timestamp_s),
-                 {}};
+    const FleetEvent e{.kind = JournalEvent::Kind::Relabel,
+                       .label = label,
+                       .source = source,
+                       .timestamp_s = timestamp_s,
+                       .origin = id->first,
+                       .origin_id = id->second,
+                       .time = tick(timestamp_s)};
     writer_->append(e.journal_event(local));
     apply_label(records_.at(*id), e);
     return e;
@@ -110,8 +120,7 @@ class Replica {
     const auto same_clock = [&](const FleetEvent& p) { return p.time == e.time; };
     if (std::count(r.seen.begin(), r.seen.end(), e.time) ||
         std::any_of(r.pending.begin(), r.pending.end(), same_clock)) {
-      if (e.kind == JournalEvent::Kind::Add && r.has_add && !same_add(r.add, e))
-        return {Merged::Refused, conflict(id)};
+      if (e.kind == JournalEvent::Kind::Add && r.has_add && !same_add(r.add, e)) return {Merged::Refused, conflict(id)};
       return {Merged::Duplicate};
     }
     observe(e.time);
@@ -156,8 +165,8 @@ class Replica {
     RecordId local = 0;
     bool has_add = false;
     FleetEvent add{};
-    FleetEvent winner{};             // the label event that sets the label (without descriptor)
-    std::vector<EventTime> seen{};   // clocks of its events in the journal
+    FleetEvent winner{};            // the label event that sets the label (without descriptor)
+    std::vector<EventTime> seen{};  // clocks of its events in the journal
     std::vector<FleetEvent> pending{};
   };
 
@@ -173,7 +182,13 @@ class Replica {
     return "record (" + id.first + ", " + std::to_string(id.second) + ") arrived with another Add than the one held";
   }
   static FleetEvent reassert(const FleetEvent& w) {
-    return {JournalEvent::Kind::Relabel, w.label, w.source, 0, w.timestamp_s, w.origin, w.origin_id, w.time, {}};
+    return {.kind = JournalEvent::Kind::Relabel,
+            .label = w.label,
+            .source = w.source,
+            .timestamp_s = w.timestamp_s,
+            .origin = w.origin,
+            .origin_id = w.origin_id,
+            .time = w.time};
   }
 
   void append(const std::vector<FleetEvent>& frames, RecordId local) {
