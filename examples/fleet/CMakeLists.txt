@@ -50,6 +50,13 @@ if(FEELER_BUILD_TESTS)
   target_link_libraries(test_fleet PRIVATE doctest::doctest)
   feeler_project_target(test_fleet)
   add_test(NAME test_fleet COMMAND test_fleet)
+  # Bad input gets a clear refusal before anything is opened or connected.
+  add_test(NAME example.fleet_robot_bad_name COMMAND feeler_fleet_robot --name a/b --journal x.journal)
+  set_tests_properties(example.fleet_robot_bad_name PROPERTIES PASS_REGULAR_EXPRESSION "it is a topic level")
+  add_test(NAME example.fleet_robot_bad_crash
+           COMMAND feeler_fleet_robot --name a --journal ${CMAKE_CURRENT_BINARY_DIR}/bad_crash.journal
+                   --crash-at later:1)
+  set_tests_properties(example.fleet_robot_bad_crash PROPERTIES PASS_REGULAR_EXPRESSION "--crash-at wants ack:N")
 
   # Three robot processes and a private broker; skipped (77) when the mosquitto broker or python3 is absent.
   find_program(FEELER_MOSQUITTO_BROKER mosquitto PATHS /usr/sbin /usr/local/sbin)
