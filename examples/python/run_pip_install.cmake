@@ -11,6 +11,9 @@ execute_process(COMMAND ${PYTHON} -m venv --system-site-packages ${VENV} RESULT_
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "python3 -m venv --system-site-packages failed (${rc})")
 endif()
+set(ENV{FEELER_BUILD_BASE} ${VENV}-build)  # setup.py's scratch files, out of the source tree
+file(REMOVE_RECURSE $ENV{FEELER_BUILD_BASE})
+file(MAKE_DIRECTORY $ENV{FEELER_BUILD_BASE})
 execute_process(COMMAND ${VENV}/bin/pip install --no-build-isolation --no-deps --no-index -q ${PACKAGE}
                 RESULT_VARIABLE rc)
 if(NOT rc EQUAL 0)

@@ -47,6 +47,14 @@ extension = Pybind11Extension(
     extra_compile_args=["-O2"],
 )
 
+# Always recompile: setuptools compares only the .cpp files' times, not the library headers they include, so
+# an install after a header change would otherwise reuse stale objects. FEELER_BUILD_BASE moves the build's
+# scratch files out of the source tree (the ctest sets it).
+options = {"build_ext": {"force": True}}
+if os.environ.get("FEELER_BUILD_BASE"):
+    options["build"] = {"build_base": os.environ["FEELER_BUILD_BASE"]}
+    options["egg_info"] = {"egg_base": os.environ["FEELER_BUILD_BASE"]}
+
 setup(
     name="feeler",
     version=version(),
@@ -56,4 +64,5 @@ setup(
     python_requires=">=3.9",
     install_requires=["numpy"],
     zip_safe=False,
+    options=options,
 )
