@@ -125,7 +125,9 @@ class Robot {
     std::optional<RecordId> record = own_record_with(d);  // learned before a crash: the same view, not again
     Label label;
     if (record) {
-      label = replica_.memory().find(*record)->label;
+      const std::optional<Record> held = replica_.memory().find(*record);
+      if (!held) return;  // learned, then forgotten on purpose (feeler_memory forget): not learned again
+      label = held->label;
     } else {
       const Recall r = replica_.memory().recall(d);
       const bool sure = replica_.memory().size() >= 5 && r.confidence >= 0.8f && r.novelty <= 2.0f;

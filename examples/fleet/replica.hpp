@@ -6,7 +6,8 @@
 // clock, so the order of arrival does not matter. The file stays one PersistentMemory replays in file order:
 // a relabel that arrives before its record waits (in memory) for the record's Add, and a relabel older than the
 // record's label is followed by a copy of the winning event (same clock: MemoryMerge counts it once), so the
-// last label event in the file is the winner. Not thread-safe: one writer, the robot's main thread.
+// last label event in the file is the winner. Removals are not shared: a record forgotten in this journal (by
+// feeler_memory forget) stays forgotten here, and its later events are ignored. Not thread-safe: one writer.
 #pragma once
 
 #include <algorithm>
@@ -32,7 +33,8 @@ using Identity = std::pair<std::string, RecordId>;
 class Replica {
  public:
   using MemoryType = Memory<>;
-  enum class Merged { Applied, Duplicate, Pending, Refused };
+  /// Forgotten: the record was removed from this journal (feeler_memory forget): its later events are ignored.
+  enum class Merged { Applied, Duplicate, Pending, Refused, Forgotten };
   struct MergeResult {
     Merged what = Merged::Applied;
     std::string why{};  ///< Refused: the reason
@@ -124,6 +126,7 @@ class Replica {
       return {Merged::Duplicate};
     }
     observe(e.time);
+    if (r.removed) return {Merged::Forgotten};
     if (e.kind == JournalEvent::Kind::Relabel) {
       if (!r.has_add) {
         r.pending.push_back(e);
@@ -164,6 +167,7 @@ class Replica {
   struct Record {
     RecordId local = 0;
     bool has_add = false;
+    bool removed = false;  // forgotten here; removals are not shared
     FleetEvent add{};
     FleetEvent winner{};            // the label event that sets the label (without descriptor)
     std::vector<EventTime> seen{};  // clocks of its events in the journal
@@ -232,9 +236,13 @@ class Replica {
       next_id_ = std::max(next_id_, j.id);
       return;
     }
-    FEELER_CHECK(j.kind != JournalEvent::Kind::Remove, "fleet::Replica",
-                 "journal '" + path_ + "' holds a removal; the fleet shares adds and relabels only");
     const FleetEvent e = FleetEvent::of(j);
+    if (j.kind == JournalEvent::Kind::Remove) {  // PersistentMemory checked that it names a live record
+      records_.at({e.origin, e.origin_id}).removed = true;
+      locals_.erase(j.id);
+      memory_.remove(j.id);
+      return;
+    }
     if (j.kind == JournalEvent::Kind::Add) return apply_add(e, j.id);
     apply_label(records_.at({e.origin, e.origin_id}), e);
   }

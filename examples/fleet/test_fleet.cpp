@@ -209,3 +209,27 @@ TEST_CASE("seeded fleets converge to MemoryMerge's state whatever the order and 
     }
   }
 }
+
+TEST_CASE("a record forgotten in one journal stays forgotten there; its later events are ignored") {
+  TempDir dir("forget");
+  const std::string path = dir.file("c.journal");
+  const FleetEvent add = add_event("a", 1, 100);
+  {
+    Replica r(path, "c", kLayout);
+    REQUIRE(r.merge(add).what == Replica::Merged::Applied);
+    r.learn(std::vector<float>{1, 2, 3, 4}, Label::Traversable, 5.0);
+  }
+  {
+    auto pm = PersistentMemory<>::open(path, {.memory = {.layout = kLayout}, .origin = "c"});
+    pm.remove(1, 6.0);  // what feeler_memory forget journals
+  }
+  Replica r(path, "c", kLayout);
+  CHECK(r.memory().size() == 1);
+  CHECK(!r.memory().find(1).has_value());
+  CHECK(!r.identity_of(1).has_value());
+  CHECK(r.merge(relabel_event("a", 1, {900, 0, "b"}, Label::NotTraversable)).what == Replica::Merged::Forgotten);
+  CHECK(r.merge(add).what == Replica::Merged::Duplicate);
+  CHECK_THROWS_AS(r.correct(1, Label::NotTraversable, 7.0), InvalidArgument);
+  const auto pm = PersistentMemory<>::open_read_only(path, {.memory = {.layout = kLayout}, .origin = "c"});
+  CHECK(pm.size() == 1);
+}
