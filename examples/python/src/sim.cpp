@@ -4,6 +4,7 @@
 #include <feeler/sim/agent_setup.hpp>
 #include <feeler/sim/antenna.hpp>
 #include <feeler/sim/depth_camera.hpp>
+#include <feeler/sim/lidar.hpp>
 #include <feeler/sim/scene.hpp>
 
 #include "common.hpp"
@@ -64,6 +65,41 @@ ProbeResult probe(const sim::Scene& scene, const Plan<float>& plan, const py::ob
   for (const auto& t : plan.targets) targets.push_back(t.joints);
   const PlanExecutor<> executor({}, antenna.kinematics());
   return executor.execute(antenna, std::span<const JointTarget>(targets), plan.approach);
+}
+
+sim::LidarSettings lidar_settings(const std::string& model, const py::kwargs& kw) {
+  sim::LidarSettings s = model == "VLP-16"    ? sim::LidarSettings::vlp16()
+                         : model == "HDL-64E" ? sim::LidarSettings::hdl64e()
+                         : model == "OS1-64"  ? sim::LidarSettings::os1_64()
+                         : model == "custom"  ? sim::LidarSettings{}
+                                              : (value_error("sim.SpinningLidar: model must be 'VLP-16', 'HDL-64E', "
+                                                             "'OS1-64' or 'custom', got '" + model + "'"),
+                                                 sim::LidarSettings{});
+  for (const auto& [key, value] : kw) {
+    const std::string k = py::str(key);
+    if (k == "elevations_deg") s.elevations_deg = value.cast<std::vector<double>>();
+    else if (k == "azimuth_step_deg") s.azimuth_step_deg = value.cast<double>();
+    else if (k == "azimuth_min_deg") s.azimuth_min_deg = value.cast<double>();
+    else if (k == "azimuth_max_deg") s.azimuth_max_deg = value.cast<double>();
+    else if (k == "min_range_m") s.min_range_m = value.cast<double>();
+    else if (k == "max_range_m") s.max_range_m = value.cast<double>();
+    else if (k == "range_noise_m") s.range_noise_m = value.cast<double>();
+    else if (k == "dropout") s.dropout = value.cast<double>();
+    else if (k == "mounting_height_m") s.mounting_height_m = value.cast<double>();
+    else value_error("sim.SpinningLidar: unknown setting '" + k + "'");
+  }
+  return s;
+}
+
+/// A sweep as one (N, 4) float32 array: x, y, z and the ring, the layout a LiDAR driver delivers.
+py::array_t<float> lidar_rows(const sim::LidarScan& scan) {
+  std::vector<float> rows;
+  rows.reserve(4 * scan.points.size());
+  for (std::size_t i = 0; i < scan.points.size(); ++i) {
+    const Point3<float>& p = scan.points[i];
+    rows.insert(rows.end(), {p.x(), p.y(), p.z(), static_cast<float>(scan.ring[i])});
+  }
+  return to_numpy(std::move(rows), 4);
 }
 
 }  // namespace
@@ -137,6 +173,37 @@ void bind_sim(py::module_& parent) {
           },
           py::arg("scene"), py::arg("seed"), py::arg("T_world_camera") = py::none(),
           "One frame: float32 (height * width, 3) in the camera frame, row-major pixels, NaN where invalid");
+
+  py::class_<sim::SpinningLidar>(m, "SpinningLidar",
+                                 "A spinning LiDAR (model 'VLP-16', 'HDL-64E', 'OS1-64' or 'custom'); keyword "
+                                 "arguments override its LidarSettings fields")
+      .def(py::init([](const std::string& model, const py::kwargs& kw) {
+             return sim::SpinningLidar(lidar_settings(model, kw));
+           }),
+           py::arg("model") = "VLP-16")
+      .def_property_readonly("model", [](const sim::SpinningLidar& l) { return l.settings().model; })
+      .def_property_readonly("elevations_deg", [](const sim::SpinningLidar& l) { return l.settings().elevations_deg; })
+      .def(
+          "scan",
+          [](const sim::SpinningLidar& lidar, const sim::Scene& scene, const py::handle& T_world_sensor,
+             std::uint64_t seed) {
+            const Eigen::Isometry3d T = isometry(T_world_sensor, "T_world_sensor");
+            sim::LidarScan scan;
+            {
+              py::gil_scoped_release release;
+              scan = lidar.scan(scene.world, T, seed);
+            }
+            return lidar_rows(scan);
+          },
+          py::arg("scene"), py::arg("T_world_sensor"), py::arg("seed"),
+          "One sweep: float32 (N, 4) rows of x, y, z (sensor frame, camera convention) and ring index");
+  m.def(
+      "lidar_pose",
+      [](double height_m, double x_m, double z_m, double yaw_rad) {
+        return matrix_array(sim::lidar_pose(height_m, x_m, z_m, yaw_rad).matrix());
+      },
+      py::arg("height_m"), py::arg("x_m") = 0.0, py::arg("z_m") = 0.0, py::arg("yaw_rad") = 0.0,
+      "T_world_sensor of a level sensor height_m above the ground at (x, z), turned yaw_rad to the right");
 
   py::enum_<ProbeOutcome>(m, "ProbeOutcome")
       .value("Traversable", ProbeOutcome::Traversable)

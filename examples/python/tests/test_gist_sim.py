@@ -83,3 +83,20 @@ def test_camera_settings_are_validated():
         sim.DepthCamera(width_px=0)
     with pytest.raises(ValueError, match="unknown"):
         sim.DepthCamera(resolution=3)
+
+
+def test_lidar_sweeps_feed_the_cloud_functions_in_place():
+    scene = sim.make_scene(sim.ObjectKind.Rock, 2)
+    lidar = sim.SpinningLidar("VLP-16", azimuth_min_deg=-30, azimuth_max_deg=30)
+    rows = lidar.scan(scene, sim.lidar_pose(1.0), 5)
+    assert rows.dtype == np.float32 and rows.shape[1] == 4 and len(rows) > 100
+    np.testing.assert_array_equal(rows, lidar.scan(scene, sim.lidar_pose(1.0), 5))  # seeded
+    assert set(np.unique(rows[:, 3]).astype(int)) <= set(range(16))
+    elevation = np.degrees(np.arctan2(-rows[:, 1], np.hypot(rows[:, 0], rows[:, 2])))
+    rings = np.asarray(lidar.elevations_deg)[rows[:, 3].astype(int)]
+    assert np.abs(elevation - rings).max() < 0.5  # each return lies along its ring's ray (range noise only)
+    assert feeler._debug_view(rows)["data"] == rows.ctypes.data
+    np.testing.assert_array_equal(feeler.VoxelGrid(0.1).downsample(rows).centroids,
+                                  feeler.VoxelGrid(0.1).downsample(np.ascontiguousarray(rows[:, :3])).centroids)
+    with pytest.raises(ValueError, match="model must be"):
+        sim.SpinningLidar("HDL-32")
