@@ -11,6 +11,7 @@
 #pragma once
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <map>
 #include <optional>
@@ -117,6 +118,7 @@ class Replica {
   /// its own events) and an Add that disagrees with the one held (two robots with one name).
   MergeResult merge(const FleetEvent& e) {
     if (e.time.origin == origin_) return {Merged::Refused, "an event made under this robot's own name"};
+    if (const std::string bad = invalid(e); !bad.empty()) return {Merged::Refused, bad};
     const Identity id{e.origin, e.origin_id};
     Record& r = records_[id];
     const auto same_clock = [&](const FleetEvent& p) { return p.time == e.time; };
@@ -181,6 +183,24 @@ class Replica {
   }
   static bool same_add(const FleetEvent& a, const FleetEvent& b) {
     return a.source == b.source && a.timestamp_s == b.timestamp_s && a.descriptor == b.descriptor;
+  }
+  // What the journal would refuse to hold, checked before anything is written.
+  std::string invalid(const FleetEvent& e) const {
+    if (e.kind != JournalEvent::Kind::Add && e.kind != JournalEvent::Kind::Relabel)
+      return "only adds and relabels merge";
+    if (e.origin.empty() || e.origin.size() > detail::kMaxOriginBytes || e.time.origin.empty() ||
+        e.time.origin.size() > detail::kMaxOriginBytes)
+      return "an origin must be 1 to 255 bytes";
+    if (e.kind == JournalEvent::Kind::Relabel)
+      return is_record_label(e.label) && is_valid(e.source) && !std::isnan(e.timestamp_s) && e.descriptor.empty()
+                 ? ""
+                 : "an invalid relabel";
+    try {
+      detail::MemoryAccess::check_new(memory_, e.descriptor, e.label, e.timestamp_s, e.source, "fleet::Replica::merge");
+    } catch (const InvalidArgument& x) {
+      return x.what();
+    }
+    return {};
   }
   static std::string conflict(const Identity& id) {
     return "record (" + id.first + ", " + std::to_string(id.second) + ") arrived with another Add than the one held";

@@ -233,3 +233,21 @@ TEST_CASE("a record forgotten in one journal stays forgotten there; its later ev
   const auto pm = PersistentMemory<>::open_read_only(path, {.memory = {.layout = kLayout}, .origin = "c"});
   CHECK(pm.size() == 1);
 }
+
+TEST_CASE("merge refuses an event the journal could not hold, before writing anything") {
+  TempDir dir("invalid");
+  Replica r(dir.file("c.journal"), "c", kLayout);
+  const auto size = fs::file_size(r.path());
+  FleetEvent short_add = add_event("a", 1, 100);
+  short_add.descriptor.pop_back();
+  CHECK(r.merge(short_add).what == Replica::Merged::Refused);
+  FleetEvent nan_add = add_event("a", 2, 100);
+  nan_add.descriptor[0] = std::numeric_limits<float>::infinity();
+  CHECK(r.merge(nan_add).what == Replica::Merged::Refused);
+  FleetEvent unknown = relabel_event("a", 3, {5, 0, "a"}, Label::Unknown);
+  CHECK(r.merge(unknown).why == "an invalid relabel");
+  FleetEvent nameless = add_event("", 4, 100);
+  CHECK(r.merge(nameless).why.find("origin") != std::string::npos);
+  CHECK(fs::file_size(r.path()) == size);
+  CHECK(r.memory().size() == 0);
+}
