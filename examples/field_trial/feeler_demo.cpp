@@ -41,25 +41,27 @@ struct Options {
 /// How much each experiment draws per seed; --quick shrinks every one (CI runs it under the sanitizers).
 struct Sizes {
   int seeds = 10;
-  int views_per_object = 4;  ///< Fig. 7: approaches to each data set 1 object
-  int novel_encounters = 20; ///< Fig. 9: the paper's 20 encounters with each novel object
-  int fig10_queries = 3;     ///< Fig. 10: new approaches to novel object 1 per memory size
-  /// Descriptor study: instances per kind and half, one replicate per seed. Two, so that leaving an object out
-  /// still leaves another instance of its kind in memory.
-  int study_instances = 2;
+  int views_per_object = 4;   ///< Fig. 7: approaches to each data set 1 object
+  int novel_encounters = 20;  ///< Fig. 9: the paper's 20 encounters with each novel object
+  int fig10_queries = 3;      ///< Fig. 10: new approaches to novel object 1 per memory size
+  /// The descriptor study (not a section III experiment, and the run's costliest part): replicates of
+  /// instances per kind and half. Four instances, so that leaving an object out leaves three of its kind.
+  int study_replicates = 3;
+  int study_instances = 4;
 };
 
 Sizes sizes_for(const Options& o) {
   Sizes s;
-  if (o.quick) s = {2, 2, 6, 2, 1};  // CI: the path, not the numbers
+  if (o.quick) s = {2, 2, 6, 2, 1, 2};  // CI: the path, not the numbers
   if (o.seeds > 0) s.seeds = o.seeds;
+  s.study_replicates = std::min(s.study_replicates, s.seeds);  // the first seeds' tasks run them
   return s;
 }
 
 // Paper values (section III).
 constexpr int kPaperTable1[3][9] = {
     {3, 0, 0, 0, 0, 0, 0, 0, 0}, {5, 3, 2, 1, 3, 2, 2, 4, 2}, {11, 2, 14, 11, 4, 14, 10, 2, 2}};
-constexpr double kPaperFig7[2] = {0.67, 0.78};  // k = 1, k = 3
+constexpr double kPaperFig7[2] = {0.67, 0.78};                                      // k = 1, k = 3
 constexpr int kPaperFig7Confusion[2][2][2] = {{{2, 2}, {1, 4}}, {{3, 1}, {1, 4}}};  // [k][actual T, N][pred T, N]
 constexpr double kPaperTable2Confidence[9] = {0.42, 0.37, 0.33, 0.65, 0.48, 0.49, 0.60, 0.44, 0.23};
 constexpr bool kPaperTable2Correct[9] = {true, false, true, true, true, true, true, false, false};
@@ -91,8 +93,10 @@ Json numbers(const std::vector<double>& v, int digits = 4) {
 /// "0.78 +- 0.09" (percent: "78 +- 9%").
 std::string pm(const Stats& s, bool percent = false) {
   char b[48];
-  if (percent) std::snprintf(b, sizeof b, "%.0f +- %.0f%%", 100 * s.mean, 100 * s.sd);
-  else std::snprintf(b, sizeof b, "%.2f +- %.2f", s.mean, s.sd);
+  if (percent)
+    std::snprintf(b, sizeof b, "%.0f +- %.0f%%", 100 * s.mean, 100 * s.sd);
+  else
+    std::snprintf(b, sizeof b, "%.2f +- %.2f", s.mean, s.sd);
   return b;
 }
 
@@ -101,10 +105,10 @@ std::string pm(const Stats& s, bool percent = false) {
 /// instances (Fig. 7), and the two novel objects met from many approaches (data set 2, Fig. 9, Fig. 10).
 struct DataSets {
   std::vector<Encounter> set1;
-  std::vector<Encounter> set1_views;   ///< views_per_object approaches to each set 1 object, the first is set1's
+  std::vector<Encounter> set1_views;      ///< views_per_object approaches to each set 1 object, the first is set1's
   std::vector<std::uint64_t> view_group;  ///< the object (index into data set 1) of each view
-  std::vector<Encounter> set2;         ///< novel object 1's encounters, then novel object 2's
-  std::vector<Encounter> fig10_queries;  ///< further approaches to novel object 1
+  std::vector<Encounter> set2;            ///< novel object 1's encounters, then novel object 2's
+  std::vector<Encounter> fig10_queries;   ///< further approaches to novel object 1
 };
 
 struct SeedContext {
@@ -349,7 +353,8 @@ Table3Row traverse(const sim::DepthCamera& camera, const Table3Case& tc, std::ui
 
 std::array<Table3Row, 4> table3_seed(const SeedContext& c) {
   std::array<Table3Row, 4> rows;
-  for (std::size_t i = 0; i < 4; ++i) rows[i] = traverse(c.camera, kTable3Cases[i], c.seed_base + kTable3Cases[i].offset);
+  for (std::size_t i = 0; i < 4; ++i)
+    rows[i] = traverse(c.camera, kTable3Cases[i], c.seed_base + kTable3Cases[i].offset);
   return rows;
 }
 
@@ -395,17 +400,20 @@ BothDescriptors both_descriptors() { return BothDescriptors(LineHistogram<>(), L
 
 struct DescriptorSeed {
   std::array<PaperSetRow, 3> paper_sets;
-  std::array<DescriptorStudy, 3> study;  ///< this seed's replicate
+  std::array<DescriptorStudy, 3> study;  ///< the study's replicate this seed's task ran, if any
 };
 
-DescriptorSeed descriptors_seed(const SeedContext& c) {
+/// `replicate` < 0: only the paper's data sets; otherwise that replicate of the descriptor study too.
+DescriptorSeed descriptors_seed(const SeedContext& c, std::uint64_t first_seed, int replicate) {
   DescriptorSeed s;
   s.paper_sets = {paper_sets<PaperMemory<>>(LineHistogram<>(), c.data), paper_sets<Memory<>>(LocalGeometry(), c.data),
                   paper_sets<Memory<>>(both_descriptors(), c.data)};
   s.study = {DescriptorStudy{"line_histogram", "paper", {}, {}}, DescriptorStudy{"local_geometry", "default", {}, {}},
              DescriptorStudy{"line_histogram+local_geometry", "default", {}, {}}};
+  if (replicate < 0) return s;
   // Far from the seeds the recommended defaults were chosen on (instances 1-12, 501-512, 1001-1012).
-  const StudyData data = make_study_data(1000000 + 10000 * c.seed, c.sizes.study_instances);
+  const StudyData data =
+      make_study_data(1000000 + 10000 * first_seed + 1000 * std::uint64_t(replicate), c.sizes.study_instances);
   study_descriptor<PaperMemory<>>(s.study[0], LineHistogram<>(), data);
   study_descriptor<Memory<>>(s.study[1], LocalGeometry(), data);
   study_descriptor<Memory<>>(s.study[2], both_descriptors(), data);
@@ -426,7 +434,8 @@ struct SeedRun {
   Plan<float> shrub_plan;  ///< Fig. 4 and Fig. 5: data set 1's shrub (d) at confidence 0
 };
 
-SeedRun run_seed(const sim::DepthCamera& camera, const Sizes& sizes, std::uint64_t seed) {
+SeedRun run_seed(const sim::DepthCamera& camera, const Sizes& sizes, std::uint64_t first_seed, int index) {
+  const std::uint64_t seed = first_seed + std::uint64_t(index);
   SeedContext c{camera, sizes, seed, seed * 1000003, make_agent(kNeverSkip, kAlpha), {}};
   draw_data_sets(c);
   SeedRun r;
@@ -438,7 +447,7 @@ SeedRun run_seed(const sim::DepthCamera& camera, const Sizes& sizes, std::uint64
   r.table2 = table2_seed(c);
   r.fig10 = fig10_seed(c);
   r.table3 = table3_seed(c);
-  r.descriptors = descriptors_seed(c);
+  r.descriptors = descriptors_seed(c, first_seed, index < sizes.study_replicates ? index : -1);
   r.shrub_plan = c.agent.planner.plan(c.data.set1[3].object, c.agent.settings().T_antenna_camera, 0.0f);
   return r;
 }
@@ -450,7 +459,7 @@ std::vector<SeedRun> run_seeds(const Options& opt, const Sizes& sizes, int jobs)
   std::atomic<int> next{0}, done{0};
   const auto worker = [&] {
     for (int i; (i = next++) < sizes.seeds;) {
-      runs[std::size_t(i)] = run_seed(camera, sizes, opt.seed + std::uint64_t(i));
+      runs[std::size_t(i)] = run_seed(camera, sizes, opt.seed, i);
       std::fprintf(stderr, "  seed %llu done (%d/%d)\n", static_cast<unsigned long long>(opt.seed + std::uint64_t(i)),
                    ++done, sizes.seeds);
     }
@@ -511,9 +520,10 @@ void add_settings(Report& rep) {
 
 // ---------------------------------------------------------------- Table I
 void report_table1(Report& rep) {
-  std::printf("\nTable I. Probe points per score band at confidence 0 (paper / ours, mean +- sd over %zu seeds);\n"
-              "         probing only the points > 0.7 classifies right in how many seeds?\n",
-              rep.runs.size());
+  std::printf(
+      "\nTable I. Probe points per score band at confidence 0 (paper / ours, mean +- sd over %zu seeds);\n"
+      "         probing only the points > 0.7 classifies right in how many seeds?\n",
+      rep.runs.size());
   std::printf("  %-20s %-8s %-15s %-15s %-15s %s\n", "object", "", "[0.9, 1.0]", "[0.7, 0.9)", "[0.5, 0.7)",
               "> 0.7 right");
   std::vector<Json> rows;
@@ -525,18 +535,18 @@ void report_table1(Report& rep) {
     std::printf("  %-20s", object_name(i).c_str());
     for (int b = 0; b < 3; ++b) std::printf(" %2d / %4.1f +- %-4.1f", kPaperTable1[b][i], bands[b].mean, bands[b].sd);
     std::printf("  yes / %.0f of %zu\n", right.mean * double(right.n), right.n);
-    rows.push_back(Json::Object()
-                       .add("object", Json::string(object_name(i)))
-                       .add("traversable", Json::boolean(rep.runs.front().set1_truth[i] == Label::Traversable))
-                       .add("band_0.9_1.0", stats_json(bands[0], 2))
-                       .add("band_0.7_0.9", stats_json(bands[1], 2))
-                       .add("band_0.5_0.7", stats_json(bands[2], 2))
-                       .add("paper_bands", Json::array({Json::integer(kPaperTable1[0][i]),
-                                                        Json::integer(kPaperTable1[1][i]),
-                                                        Json::integer(kPaperTable1[2][i])}))
-                       .add("moves_above_0.7", stats_json(moves, 2))
-                       .add("seeds_right_above_0.7", Json::integer(std::lround(right.mean * double(right.n))))
-                       .json(4));
+    rows.push_back(
+        Json::Object()
+            .add("object", Json::string(object_name(i)))
+            .add("traversable", Json::boolean(rep.runs.front().set1_truth[i] == Label::Traversable))
+            .add("band_0.9_1.0", stats_json(bands[0], 2))
+            .add("band_0.7_0.9", stats_json(bands[1], 2))
+            .add("band_0.5_0.7", stats_json(bands[2], 2))
+            .add("paper_bands", Json::array({Json::integer(kPaperTable1[0][i]), Json::integer(kPaperTable1[1][i]),
+                                             Json::integer(kPaperTable1[2][i])}))
+            .add("moves_above_0.7", stats_json(moves, 2))
+            .add("seeds_right_above_0.7", Json::integer(std::lround(right.mean * double(right.n))))
+            .json(4));
   }
   rep.results.add("table1", Json::array(rows));
 }
@@ -592,8 +602,7 @@ void write_fig7_svg(Report& rep, const Stats acc[3][2]) {
 void report_fig7(Report& rep) {
   Stats acc[3][2];
   for (int s = 0; s < 3; ++s)
-    for (int k = 0; k < 2; ++k)
-      acc[s][k] = rep.over_seeds([&](const SeedRun& r) { return r.fig7.loo[s][k].accuracy; });
+    for (int k = 0; k < 2; ++k) acc[s][k] = rep.over_seeds([&](const SeedRun& r) { return r.fig7.loo[s][k].accuracy; });
   const std::size_t n = rep.runs.size();
   std::printf("\nFig. 7. Leave-one-out on data set 1, accuracy (paper / ours, mean +- sd over %zu seeds)\n", n);
   for (int k = 0; k < 2; ++k) {
@@ -602,13 +611,13 @@ void report_fig7(Report& rep) {
       for (const SeedRun& r : rep.runs) s += r.fig7.loo[kOneView][k].at(t, p);
       return double(s) / double(n);
     };
-    std::printf("  k = %d, one view per object (the paper's protocol): %.0f%% / %s   mean confusion actual T: %d %d / "
-                "%.1f %.1f  actual N: %d %d / %.1f %.1f\n",
-                k ? 3 : 1, 100 * kPaperFig7[k], pm(acc[0][k], true).c_str(), kPaperFig7Confusion[k][0][0],
-                kPaperFig7Confusion[k][0][1], sum(Label::Traversable, Label::Traversable),
-                sum(Label::Traversable, Label::NotTraversable), kPaperFig7Confusion[k][1][0],
-                kPaperFig7Confusion[k][1][1], sum(Label::NotTraversable, Label::Traversable),
-                sum(Label::NotTraversable, Label::NotTraversable));
+    std::printf(
+        "  k = %d, one view per object (the paper's protocol): %.0f%% / %s   mean confusion actual T: %d %d / "
+        "%.1f %.1f  actual N: %d %d / %.1f %.1f\n",
+        k ? 3 : 1, 100 * kPaperFig7[k], pm(acc[0][k], true).c_str(), kPaperFig7Confusion[k][0][0],
+        kPaperFig7Confusion[k][0][1], sum(Label::Traversable, Label::Traversable),
+        sum(Label::Traversable, Label::NotTraversable), kPaperFig7Confusion[k][1][0], kPaperFig7Confusion[k][1][1],
+        sum(Label::NotTraversable, Label::Traversable), sum(Label::NotTraversable, Label::NotTraversable));
   }
   std::printf("  %d views per object, every view of the held-out object left out: k = 1 %s, k = 3 %s\n",
               rep.sizes.views_per_object, pm(acc[1][0], true).c_str(), pm(acc[1][1], true).c_str());
@@ -684,17 +693,20 @@ void report_fig9(Report& rep) {
   const Stats robot_memory = count(&Fig9Seed::robot, [](const Fig9Point& p) { return p.action == Action::FromMemory; });
   const Stats robot_memory_wrong =
       count(&Fig9Seed::robot, [](const Fig9Point& p) { return p.action == Action::FromMemory && !p.right; });
-  std::printf("\nFig. 9. Recall confidence per encounter, mean over %zu seeds (paper: a rising trend for each object, "
-              "low at the second's first meeting)\n  ",
-              rep.runs.size());
+  std::printf(
+      "\nFig. 9. Recall confidence per encounter, mean over %zu seeds (paper: a rising trend for each object, "
+      "low at the second's first meeting)\n  ",
+      rep.runs.size());
   for (std::size_t i = 0; i < conf.size(); ++i) std::printf("%.2f%s", conf[i].mean, (i + 1) % 10 ? " " : "\n  ");
-  std::printf("\n  fit slope per encounter: object 1 %s, object 2 %s; first meeting of object 2: %s "
-              "(last of object 1: %s)\n",
-              pm(s1).c_str(), pm(s2).c_str(), pm(conf[std::size_t(n)]).c_str(), pm(conf[std::size_t(n - 1)]).c_str());
-  std::printf("  the robot's agent (recommended descriptor, calibrated memory, skip at 0.8): probed %s of %d "
-              "encounters, acted on memory %s times (%s of them wrong); first meeting of object 2: %s\n",
-              pm(robot_probed).c_str(), 2 * n, pm(robot_memory).c_str(), pm(robot_memory_wrong).c_str(),
-              pm(robot[std::size_t(n)]).c_str());
+  std::printf(
+      "\n  fit slope per encounter: object 1 %s, object 2 %s; first meeting of object 2: %s "
+      "(last of object 1: %s)\n",
+      pm(s1).c_str(), pm(s2).c_str(), pm(conf[std::size_t(n)]).c_str(), pm(conf[std::size_t(n - 1)]).c_str());
+  std::printf(
+      "  the robot's agent (recommended descriptor, calibrated memory, skip at 0.8): probed %s of %d "
+      "encounters, acted on memory %s times (%s of them wrong); first meeting of object 2: %s\n",
+      pm(robot_probed).c_str(), 2 * n, pm(robot_memory).c_str(), pm(robot_memory_wrong).c_str(),
+      pm(robot[std::size_t(n)]).c_str());
   std::vector<Json> means, sds, rmeans;
   for (const Stats& s : conf) means.push_back(Json::number(s.mean)), sds.push_back(Json::number(s.sd));
   for (const Stats& s : robot) rmeans.push_back(Json::number(s.mean));
@@ -733,9 +745,10 @@ void write_table2_svg(Report& rep, const std::vector<Stats>& conf) {
 
 void report_table2(Report& rep) {
   const std::size_t n = rep.runs.size();
-  std::printf("\nTable II. Data set 1 classified from data set 2 only, k = 5 (paper / ours, mean +- sd over %zu seeds)\n"
-              "  object               traversable  confidence          classified right\n",
-              n);
+  std::printf(
+      "\nTable II. Data set 1 classified from data set 2 only, k = 5 (paper / ours, mean +- sd over %zu seeds)\n"
+      "  object               traversable  confidence          classified right\n",
+      n);
   std::vector<Json> rows;
   std::vector<Stats> conf;
   for (std::size_t i = 0; i < 9; ++i) {
@@ -812,10 +825,11 @@ void report_fig10(Report& rep) {
       moves[a].push_back(rep.over_seeds([&](const SeedRun& r) { return r.fig10.moves[j][a]; }));
     }
   }
-  std::printf("\nFig. 10. Haptic interactions vs samples of novel object 1 in memory, mean over %zu seeds x %d new "
-              "approaches\n  (paper: fewer with more samples and with higher alpha). Confidence as recalled, right "
-              "or wrong; planned targets / executed antenna moves (approach move included)\n  samples  conf  right ",
-              rep.runs.size(), rep.sizes.fig10_queries);
+  std::printf(
+      "\nFig. 10. Haptic interactions vs samples of novel object 1 in memory, mean over %zu seeds x %d new "
+      "approaches\n  (paper: fewer with more samples and with higher alpha). Confidence as recalled, right "
+      "or wrong; planned targets / executed antenna moves (approach move included)\n  samples  conf  right ",
+      rep.runs.size(), rep.sizes.fig10_queries);
   for (float a : kFig10Alphas) std::printf("     a=%.1f    ", a);
   std::printf("\n");
   for (std::size_t j = 0; j < sizes.size(); ++j) {
@@ -874,9 +888,10 @@ void write_table3_svg(Report& rep, const std::vector<std::vector<Stats>>& diff) 
 
 void report_table3(Report& rep) {
   const std::size_t n = rep.runs.size();
-  std::printf("\nTable III. |gist - reference| per evaluation, rho = 0.03 (paper | ours: mean +- sd over the seeds "
-              "that reached that evaluation; detected in how many of %zu seeds)\n",
-              n);
+  std::printf(
+      "\nTable III. |gist - reference| per evaluation, rho = 0.03 (paper | ours: mean +- sd over the seeds "
+      "that reached that evaluation; detected in how many of %zu seeds)\n",
+      n);
   std::vector<Json> rows;
   std::vector<std::vector<Stats>> diff(4);
   for (std::size_t i = 0; i < 4; ++i) {
@@ -895,26 +910,28 @@ void report_table3(Report& rep) {
     std::printf(" %-3s | ours:", yes_no(kPaperTable3Detected[i]));
     for (int e = 0; e < 4 && diff[i][std::size_t(e)].n; ++e)
       std::printf(" %.3f+-%.3f", diff[i][std::size_t(e)].mean, diff[i][std::size_t(e)].sd);
-    std::printf(" ...; %.1f evaluations; detected %.0f/%zu, stuck %.0f/%zu", evaluations.mean, detected.mean * double(n),
-                n, stuck.mean * double(n), n);
+    std::printf(" ...; %.1f evaluations; detected %.0f/%zu, stuck %.0f/%zu", evaluations.mean,
+                detected.mean * double(n), n, stuck.mean * double(n), n);
     if (stuck.mean > 0) std::printf(" (relabelled not traversable %.0f/%zu)", relabelled.mean * double(n), n);
     std::printf("\n");
     std::vector<Json> dm, ds, dn;
     for (const Stats& s : diff[i])
-      if (s.n) dm.push_back(Json::number(s.mean)), ds.push_back(Json::number(s.sd)), dn.push_back(Json::integer(long(s.n)));
-    rows.push_back(Json::Object()
-                       .add("object", Json::string(kTable3Cases[i].name))
-                       .add("differences_mean", Json::array(dm))
-                       .add("differences_sd", Json::array(ds))
-                       .add("differences_seeds", Json::array(dn))
-                       .add("evaluations", stats_json(evaluations, 2))
-                       .add("seeds_detected", Json::integer(std::lround(detected.mean * double(n))))
-                       .add("seeds_stuck", Json::integer(std::lround(stuck.mean * double(n))))
-                       .add("seeds_relabelled", Json::integer(std::lround(relabelled.mean * double(n))))
-                       .add("paper_differences", Json::array_of(std::vector<double>(kPaperTable3[i], kPaperTable3[i] + 4),
-                                                                [](double v) { return Json::number(v, 3); }))
-                       .add("paper_detected", Json::boolean(kPaperTable3Detected[i]))
-                       .json(4));
+      if (s.n)
+        dm.push_back(Json::number(s.mean)), ds.push_back(Json::number(s.sd)), dn.push_back(Json::integer(long(s.n)));
+    rows.push_back(
+        Json::Object()
+            .add("object", Json::string(kTable3Cases[i].name))
+            .add("differences_mean", Json::array(dm))
+            .add("differences_sd", Json::array(ds))
+            .add("differences_seeds", Json::array(dn))
+            .add("evaluations", stats_json(evaluations, 2))
+            .add("seeds_detected", Json::integer(std::lround(detected.mean * double(n))))
+            .add("seeds_stuck", Json::integer(std::lround(stuck.mean * double(n))))
+            .add("seeds_relabelled", Json::integer(std::lround(relabelled.mean * double(n))))
+            .add("paper_differences", Json::array_of(std::vector<double>(kPaperTable3[i], kPaperTable3[i] + 4),
+                                                     [](double v) { return Json::number(v, 3); }))
+            .add("paper_detected", Json::boolean(kPaperTable3Detected[i]))
+            .json(4));
   }
   rep.results.add("table3", Json::Object()
                                 .add("rho", Json::number(0.03, 3))
@@ -926,12 +943,21 @@ void report_table3(Report& rep) {
 }
 
 // ---------------------------------------------------------------- descriptors for real views
+/// One study experiment's balanced accuracy per replicate (the first seeds' tasks ran them).
+std::vector<double> replicates(const Report& rep, std::size_t d, const std::string& key) {
+  std::vector<double> v;
+  for (int i = 0; i < rep.sizes.study_replicates; ++i)
+    v.push_back(rep.runs[std::size_t(i)].descriptors.study[d].balanced.at(key).front());
+  return v;
+}
+
 void report_descriptors(Report& rep) {
   const std::size_t n = rep.runs.size();
   const auto& names = rep.runs.front().descriptors.study;
-  std::printf("\nDescriptors for real views. Data sets 1 and 2, accuracy, mean +- sd over %zu seeds (paper: k = 1 "
-              "67%%, k = 3 78%%, Table II 6/9)\n  %-31s %-8s %-11s %-11s %-15s %-11s %s\n",
-              n, "descriptor", "memory", "DS1 k1", "DS1 k3", "DS1 views k5", "DS2 k5", "Table II");
+  std::printf(
+      "\nDescriptors for real views. Data sets 1 and 2, accuracy, mean +- sd over %zu seeds (paper: k = 1 "
+      "67%%, k = 3 78%%, Table II 6/9)\n  %-31s %-8s %-11s %-11s %-15s %-11s %s\n",
+      n, "descriptor", "memory", "DS1 k1", "DS1 k3", "DS1 views k5", "DS2 k5", "Table II");
   Json::Object descriptors;
   std::array<std::vector<feeler::Prediction>, 3> pooled;
   for (std::size_t d = 0; d < 3; ++d) {
@@ -944,15 +970,15 @@ void report_descriptors(Report& rep) {
                 pm(k1, true).c_str(), pm(k3, true).c_str(), pm(vw, true).c_str(), pm(ds2, true).c_str(), t2.mean);
     Json::Object experiments;
     for (const StudyExperiment& e : study_experiments()) {
-      const auto v = rep.per_seed([&](const SeedRun& r) { return r.descriptors.study[d].balanced.at(e.key).front(); });
-      experiments.add(e.key, Json::Object()
-                                 .add("balanced_accuracy", stats_json(stats_of(v)))
-                                 .add("per_seed", numbers(v))
-                                 .json(8));
+      const auto v = replicates(rep, d, e.key);
+      experiments.add(
+          e.key,
+          Json::Object().add("balanced_accuracy", stats_json(stats_of(v))).add("per_replicate", numbers(v)).json(8));
     }
-    for (const SeedRun& r : rep.runs)
-      pooled[d].insert(pooled[d].end(), r.descriptors.study[d].calibration.begin(),
-                       r.descriptors.study[d].calibration.end());
+    for (int i = 0; i < rep.sizes.study_replicates; ++i) {
+      const auto& c = rep.runs[std::size_t(i)].descriptors.study[d].calibration;
+      pooled[d].insert(pooled[d].end(), c.begin(), c.end());
+    }
     descriptors.add(names[d].name, Json::Object()
                                        .add("memory", Json::string(names[d].memory))
                                        .add("data_set_1_k1", stats_json(k1))
@@ -964,24 +990,23 @@ void report_descriptors(Report& rep) {
                                        .add("ece", Json::number(reliability(pooled[d]).ece))
                                        .json(4));
   }
-  std::printf("  Balanced accuracy, k = 5, mean +- sd over %zu seeds, each %d instance%s per kind and half (15 kinds, 2 "
-              "views each):\n  %-27s",
-              n, rep.sizes.study_instances, rep.sizes.study_instances == 1 ? "" : "s", "");
+  std::printf(
+      "  Balanced accuracy, k = 5, mean +- sd over %d replicates of %d instances per kind and half (15 kinds, 2 "
+      "views each):\n  %-27s",
+      rep.sizes.study_replicates, rep.sizes.study_instances, "");
   for (const auto& s : names) std::printf(" %20s", s.name.substr(0, 20).c_str());
   std::printf("\n");
   for (const StudyExperiment& e : study_experiments()) {
     std::printf("  %-27s", e.title);
-    for (std::size_t d = 0; d < 3; ++d)
-      std::printf("         %s",
-                  pm(rep.over_seeds([&](const SeedRun& r) { return r.descriptors.study[d].balanced.at(e.key).front(); }))
-                      .c_str());
+    for (std::size_t d = 0; d < 3; ++d) std::printf("         %s", pm(stats_of(replicates(rep, d, e.key))).c_str());
     std::printf("\n");
   }
-  std::printf("  Calibration, pooled over the seeds and the first four rows: expected calibration error");
+  std::printf("  Calibration, pooled over the replicates and the first four rows: expected calibration error");
   for (std::size_t d = 0; d < 3; ++d) std::printf(" %s %.3f", names[d].name.c_str(), reliability(pooled[d]).ece);
   std::printf("\n  recommended: %s\n", kRecommendedDescriptorName);
   rep.results.add("descriptors", Json::Object()
                                      .add("recommended", Json::string(kRecommendedDescriptorName))
+                                     .add("replicates", Json::integer(rep.sizes.study_replicates))
                                      .add("instances_per_kind", Json::integer(rep.sizes.study_instances))
                                      .add("results", descriptors.json(4))
                                      .json(2));
@@ -1007,8 +1032,7 @@ void write_plan_figures(Report& rep) {
   SvgPlot p("Fig. 4: probe scores on a shrub, front view" + seed, "x, antenna frame (m)", "height above joint (m)");
   p.equal_aspect();
   p.range(r[0], r[1], r[2], r[3]);
-  for (const auto& c : plan.cut)
-    p.point(c.point_A.x(), -c.point_A.y(), score_band_colour(c.score, plan.cutoff), 1.5);
+  for (const auto& c : plan.cut) p.point(c.point_A.x(), -c.point_A.y(), score_band_colour(c.score, plan.cutoff), 1.5);
   for (const auto& t : plan.targets)
     p.point(t.surface_point_A.x(), -t.surface_point_A.y(), score_band_colour(t.score, plan.cutoff), 4);
   p.legend("score in [0.9, 1.0]", score_band_colour(0.95, 0));

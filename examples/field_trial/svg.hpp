@@ -82,8 +82,10 @@ class SvgPlot {
     }
     if (!categories_.empty()) x_ = Ticks{1, -0.5, double(categories_.size()) - 0.5, 0};
     const double sx = double(kMaxPlotW) / (x_.last - x_.first), sy = double(kMaxPlotH) / (y_.last - y_.first);
-    if (equal_) sx_ = sy_ = std::min(sx, sy);
-    else sx_ = sx, sy_ = sy;
+    if (equal_)
+      sx_ = sy_ = std::min(sx, sy);
+    else
+      sx_ = sx, sy_ = sy;
     plot_w_ = int(std::lround(sx_ * (x_.last - x_.first))), plot_h_ = int(std::lround(sy_ * (y_.last - y_.first)));
   }
   /// Spatial views: one metre is as long on both axes. Call before range().
@@ -97,8 +99,8 @@ class SvgPlot {
   /// The paper's value: a hollow diamond, unlike any of our markers.
   void paper_point(double x, double y, const std::string& colour = "black") {
     const double cx = px(x), cy = py(y), r = 5;
-    body_ << "<polygon fill='white' stroke='" << colour << "' stroke-width='1.5' points='" << cx << "," << cy - r
-          << " " << cx + r << "," << cy << " " << cx << "," << cy + r << " " << cx - r << "," << cy << "'/>\n";
+    body_ << "<polygon fill='white' stroke='" << colour << "' stroke-width='1.5' points='" << cx << "," << cy - r << " "
+          << cx + r << "," << cy << " " << cx << "," << cy + r << " " << cx - r << "," << cy << "'/>\n";
   }
   void line(const std::vector<std::pair<double, double>>& xy, const std::string& colour, bool dashed = false) {
     body_ << "<polyline fill='none' stroke='" << colour << "' stroke-width='1.5'"
@@ -145,9 +147,9 @@ class SvgPlot {
     f << "<clipPath id='plot-area'><rect x='" << kL << "' y='" << kT << "' width='" << plot_w_ << "' height='"
       << plot_h_ << "'/></clipPath>\n<g clip-path='url(#plot-area)'>\n"
       << body_.str() << "</g>\n";
-    f << "<text x='" << kL + plot_w_ / 2 << "' y='" << kT + plot_h_ + kB - 10 << "' text-anchor='middle' font-size='12'>"
-      << x_label_ << "</text>\n<text transform='translate(16," << kT + plot_h_ / 2
-      << ") rotate(-90)' text-anchor='middle' font-size='12'>" << y_label_ << "</text>\n";
+    f << "<text x='" << kL + plot_w_ / 2 << "' y='" << kT + plot_h_ + kB - 10
+      << "' text-anchor='middle' font-size='12'>" << x_label_ << "</text>\n<text transform='translate(16,"
+      << kT + plot_h_ / 2 << ") rotate(-90)' text-anchor='middle' font-size='12'>" << y_label_ << "</text>\n";
     for (std::size_t i = 0; i < legend_.size(); ++i) write_legend_entry(f, plot_right + kGap, kT + 16 * int(i), i);
     f << "</svg>\n";
     return bool(f);
@@ -192,8 +194,8 @@ class SvgPlot {
           << categories_[i] << "</text>\n";
     }
     for (double y : y_.values())
-      f << "<path stroke='#e0e0e0' d='M" << kL << "," << py(y) << "h" << plot_w_ << "'/><text x='" << kL - 6
-        << "' y='" << py(y) + 3.5 << "' text-anchor='end' font-size='10'>" << y_.label(y) << "</text>\n";
+      f << "<path stroke='#e0e0e0' d='M" << kL << "," << py(y) << "h" << plot_w_ << "'/><text x='" << kL - 6 << "' y='"
+        << py(y) + 3.5 << "' text-anchor='end' font-size='10'>" << y_.label(y) << "</text>\n";
   }
   void write_legend_entry(std::ofstream& f, int x, int y, std::size_t i) const {
     const Entry& e = legend_[i];
@@ -213,9 +215,8 @@ class SvgPlot {
           << "' fill-opacity='0.2'/>";
         break;
       case Swatch::Paper:
-        f << "<polygon fill='white' stroke='" << e.colour << "' stroke-width='1.5' points='" << x + 11 << ","
-          << cy - 5 << " " << x + 16 << "," << cy << " " << x + 11 << "," << cy + 5 << " " << x + 6 << "," << cy
-          << "'/>";
+        f << "<polygon fill='white' stroke='" << e.colour << "' stroke-width='1.5' points='" << x + 11 << "," << cy - 5
+          << " " << x + 16 << "," << cy << " " << x + 11 << "," << cy + 5 << " " << x + 6 << "," << cy << "'/>";
         break;
     }
     f << "<text x='" << x + kSwatchW + 6 << "' y='" << cy + 4 << "' font-size='11'>" << e.text << "</text>\n";
