@@ -4,6 +4,7 @@
 
 #include "feeler/agent/agent.hpp"
 #include "feeler/agent/decision.hpp"
+#include "feeler/agent/ground_estimator.hpp"
 #include "feeler/agent/mission.hpp"
 #include "feeler/agent/object_region.hpp"
 #include "feeler/agent/robot_base.hpp"

@@ -5,6 +5,7 @@
 #include "feeler/calibration/babbling.hpp"
 #include "feeler/calibration/calibrator.hpp"
 #include "feeler/calibration/depth_source.hpp"
+#include "feeler/calibration/plane_model.hpp"
 #include "feeler/calibration/ransac.hpp"
 #include "feeler/calibration/rigid_fit.hpp"
 #include "feeler/calibration/sphere_model.hpp"

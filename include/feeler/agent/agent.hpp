@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "feeler/agent/decision.hpp"
+#include "feeler/agent/ground_estimator.hpp"
 #include "feeler/agent/object_region.hpp"
 #include "feeler/agent/slots.hpp"
 #include "feeler/antenna/driver.hpp"
@@ -46,8 +47,14 @@ struct AgentSettings {
   /// p_A = T_antenna_camera * p_C (calibration, paper II.B).
   Isometry3<float> T_antenna_camera = Isometry3<float>::Identity();
   float reach_m = 1.0f;                ///< crop radius around the joint; paper II: the antenna stretches to 1 m
-  float ground_y_m = 0.3f;             ///< camera-frame y of the ground (y down); not in the paper (no height given)
+  /// Camera-frame y of the ground (y down) for a level camera over flat ground; not in the paper (no height
+  /// given). The ground estimate starts from it; without estimate_ground it is the ground of every frame.
+  float ground_y_m = 0.3f;
   float ground_clearance_m = 0.02f;    ///< points nearer the ground are ground (sensor noise); not in the paper
+  /// Fit the ground in every frame (agent/ground_estimator.hpp): needed on slopes or with a pitched camera.
+  /// Off by default: the paper's experiments stand on flat ground, and the fixed plane costs nothing.
+  bool estimate_ground = false;
+  GroundEstimatorSettings ground_estimator = {};
   float leaf_size_m = 0.01f;           ///< paper II.C: 1 cm voxels
   std::size_t min_object_voxels = 20;  ///< fewer: no object; not in the paper
 };
@@ -87,7 +94,8 @@ class Agent {
         gate(std::move(g)),
         settings_(validated(s)),
         voxels_({.leaf_size_m = s.leaf_size_m}),
-        frame_voxels_({.leaf_size_m = s.leaf_size_m}) {
+        frame_voxels_({.leaf_size_m = s.leaf_size_m}),
+        ground_(GroundPlane<float>::level(s.ground_y_m), s.ground_estimator) {
     const DescriptorLayout& dl = descriptor.layout();
     const DescriptorLayout& ml = memory.layout();
     FEELER_CHECK(dl.dimension == ml.dimension && dl.id() == ml.id(), "Agent",
@@ -99,7 +107,16 @@ class Agent {
   }
 
   const Settings& settings() const { return settings_; }
+  /// The crop of the last frame looked at (its ground the estimate's, with estimate_ground).
   const ReachAboveGround<float>& region() const { return region_; }
+  /// The ground of the last frame looked at, in the camera frame.
+  const GroundPlane<float>& ground() const { return region_.ground; }
+  /// With estimate_ground: forget the last plane (the robot was moved elsewhere); the next frame starts from
+  /// the fixed camera geometry.
+  void reset_ground() {
+    ground_.reset();
+    region_.ground = ground_.prior();
+  }
 
   /// The object in `frame_C` (camera frame): its 1 cm voxel centroids within reach above the ground.
   template <FloatCloud C>
@@ -110,6 +127,10 @@ class Agent {
   /// the result stays for reassess().
   template <FloatCloud C>
   const FrameVoxelsResult<float>& look(const C& frame_C) {
+    if (settings_.estimate_ground) {
+      ground_estimate_ = ground_.estimate(frame_C);
+      region_.ground = ground_estimate_->plane;
+    }
     frame_voxels_.measure_into(frame_C, region_, seen_);
     return seen_;
   }
@@ -133,13 +154,21 @@ class Agent {
   }
 
   /// The descriptor of an object's points `object_C` (camera frame), computed in the levelled ground frame the
-  /// Descriptor concept specifies: the level camera's ground_y_m below the camera is y = 0.
+  /// Descriptor concept specifies: the ground is y = 0 with y along its down. Over the fixed ground that is a
+  /// shift by ground_y_m; over an estimated one, the turn that levels the plane and then the shift.
   template <PointCloud C>
   std::span<const float> describe(const C& object_C) {
     ground_points_.resize(feeler::size(object_C));
-    const Point3<float> shift(0, settings_.ground_y_m, 0);
-    for (std::size_t i = 0; i < ground_points_.size(); ++i)
-      ground_points_[i] = Point3<float>(feeler::point(object_C, i).template cast<float>()) - shift;
+    const GroundPlane<float>& g = region_.ground;
+    const Point3<float> shift(0, g.offset_m, 0);
+    if (!settings_.estimate_ground) {  // level: no rotation, so the fixed ground's values stay bit for bit
+      for (std::size_t i = 0; i < ground_points_.size(); ++i)
+        ground_points_[i] = Point3<float>(feeler::point(object_C, i).template cast<float>()) - shift;
+    } else {
+      const Eigen::Matrix3f R = Eigen::Quaternionf::FromTwoVectors(g.up, Point3<float>(0, -1, 0)).toRotationMatrix();
+      for (std::size_t i = 0; i < ground_points_.size(); ++i)
+        ground_points_[i] = R * Point3<float>(feeler::point(object_C, i).template cast<float>()) - shift;
+    }
     descriptor.describe(ground_points_, std::span<float>(values_));
     return values_;
   }
@@ -211,6 +240,7 @@ class Agent {
     d.frame = object.counts;
     d.voxels = object.centroids.size();
     d.gist = gist_of(seen_.frame);
+    d.ground = ground_estimate_;
     d.times.perceive_s = lap();
     if (d.voxels < settings_.min_object_voxels) {
       d.reason = std::to_string(d.voxels) + " voxels in reach, fewer than min_object_voxels";
@@ -233,7 +263,11 @@ class Agent {
       return finish(d, t0);
     }
 
-    d.plan = planner.plan(object.centroids, settings_.T_antenna_camera, clamp01(d.recall.confidence));
+    // One geometry: a planner that takes the ground gets the agent's (fixed or estimated) rather than its own.
+    if constexpr (requires { planner.plan(object.centroids, settings_.T_antenna_camera, region_.ground, 0.5f); })
+      d.plan = planner.plan(object.centroids, settings_.T_antenna_camera, region_.ground, clamp01(d.recall.confidence));
+    else
+      d.plan = planner.plan(object.centroids, settings_.T_antenna_camera, clamp01(d.recall.confidence));
     d.times.plan_s = lap();
     if (d.plan->empty()) {
       d.action = known ? Action::FromMemory : Action::Undecided;
@@ -294,6 +328,8 @@ class Agent {
   FrameVoxels<float> frame_voxels_;      // look(): the object and the gist in one read
   FrameVoxelsResult<float> seen_;        // the last look (empty before the first), reused between frames
   ReachAboveGround<float> region_;
+  GroundEstimator<float> ground_;                        // with estimate_ground
+  std::optional<GroundEstimate<float>> ground_estimate_;  // of the last look, with estimate_ground
   Encounter current_;
   Cloud<float> ground_points_;  // the object in the ground frame, reused between frames
   std::vector<float> values_;   // its descriptor

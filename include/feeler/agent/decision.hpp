@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "feeler/agent/ground_estimator.hpp"
 #include "feeler/antenna/probe_result.hpp"
 #include "feeler/cloud/filter.hpp"
 #include "feeler/core/label.hpp"
@@ -57,6 +58,7 @@ struct Decision {
   FilterCounts frame;            ///< the frame: kept = in reach above the ground, outside, non_finite
   std::size_t voxels = 0;        ///< object voxels (the descriptor's and the planner's input)
   Gist gist;                     ///< of the whole frame, read in the same pass: begin_traversal(gist) takes it
+  std::optional<GroundEstimate<float>> ground;  ///< the frame's ground, when the agent estimates it
   std::vector<float> descriptor;
   Recall recall;                     ///< neighbours, their votes and the confidence
   std::optional<Plan<S>> plan;       ///< when the agent planned

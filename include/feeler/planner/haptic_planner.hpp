@@ -4,11 +4,13 @@
 #pragma once
 
 #include <algorithm>
+#include <cmath>
 #include <concepts>
 #include <cstdint>
 #include <vector>
 
 #include "feeler/antenna/kinematics.hpp"
+#include "feeler/cloud/region.hpp"
 #include "feeler/cloud/transform.hpp"
 #include "feeler/planner/detail/spacing_grid.hpp"
 #include "feeler/planner/ordering.hpp"
@@ -43,7 +45,14 @@ class HapticPlanner {
   /// Ties in score, x or distance go to the smaller input index.
   template <PointCloud C>
   requires std::same_as<scalar_t<C>, S> Plan<S> plan(const C& object_A, S confidence)
+  const { return plan(object_A, level_ground_A(settings_), confidence); }
+
+  /// The same with the heights taken above `ground_A`, the ground plane in A (the agent's, per frame).
+  template <PointCloud C>
+  requires std::same_as<scalar_t<C>, S> Plan<S> plan(const C& object_A, const GroundPlane<S>& ground_A, S confidence)
   const {
+    FEELER_CHECK(ground_A.up.allFinite() && std::isfinite(ground_A.offset_m), "HapticPlanner::plan",
+                 "the ground plane must be finite");
     FEELER_CHECK(std::isfinite(confidence) && confidence >= 0 && confidence <= 1, "HapticPlanner::plan",
                  "confidence must lie in [0, 1]");
     FEELER_CHECK(feeler::size(object_A) < kNoIndex, "HapticPlanner::plan", "object has 2^32-1 points or more");
@@ -63,7 +72,7 @@ class HapticPlanner {
     });
     if (points.empty()) return out;
 
-    const PointScores<S> scores = score_points(points, settings_);
+    const PointScores<S> scores = score_points(points, settings_, ground_A);
     out.centroid_A = scores.centroid_A;
 
     std::vector<std::uint32_t> candidates;  // into `points`, best first
@@ -139,6 +148,25 @@ class HapticPlanner {
     Cloud<S> object_A(feeler::size(object_C));
     for (std::size_t i = 0; i < object_A.size(); ++i) object_A[i] = T_antenna_camera * feeler::point(object_C, i);
     return plan(object_A, confidence);  // non-finite points stay non-finite, dropped there
+  }
+
+  /// The same with the heights taken above `ground_C`, the ground plane in C: the agent's camera geometry, so
+  /// that planner and agent share one ground (joint_height_m is then not used).
+  template <PointCloud C>
+  requires std::same_as<scalar_t<C>, S> Plan<S> plan(const C& object_C, const Isometry3<S>& T_antenna_camera,
+                                                     const GroundPlane<S>& ground_C, S confidence)
+  const {
+    FEELER_CHECK(T_antenna_camera.matrix().allFinite(), "HapticPlanner::plan",
+                 "T_antenna_camera has non-finite entries");
+    Cloud<S> object_A(feeler::size(object_C));
+    for (std::size_t i = 0; i < object_A.size(); ++i) object_A[i] = T_antenna_camera * feeler::point(object_C, i);
+    return plan(object_A, ground_in(T_antenna_camera, ground_C), confidence);
+  }
+
+  /// `ground_C` in A: heights are frame-free, so up_A = R up_C and offset_A = offset_C - up_A . t.
+  static GroundPlane<S> ground_in(const Isometry3<S>& T_antenna_camera, const GroundPlane<S>& ground_C) {
+    const Point3<S> up_A = T_antenna_camera.linear() * ground_C.up;
+    return {up_A, ground_C.offset_m - up_A.dot(T_antenna_camera.translation())};
   }
 
  private:

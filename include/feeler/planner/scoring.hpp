@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "feeler/cloud/neighbor_count.hpp"
+#include "feeler/cloud/region.hpp"
 #include "feeler/planner/settings.hpp"
 
 namespace feeler {
@@ -25,10 +26,10 @@ struct PointScores {
   std::uint32_t max_neighbors = 0;           ///< n_max
 };
 
-/// Scores `points` (in A, all finite with |coordinates| <= kMaxPlannerCoordinateM; see crop).
-/// Empty input gives empty scores.
+/// Scores `points` (in A, all finite with |coordinates| <= kMaxPlannerCoordinateM; see crop), their heights
+/// above `ground_A` (the ground plane in A). Empty input gives empty scores.
 template <class S>
-PointScores<S> score_points(const Cloud<S>& points, const PlannerSettings<S>& s) {
+PointScores<S> score_points(const Cloud<S>& points, const PlannerSettings<S>& s, const GroundPlane<S>& ground_A) {
   validate(s);
   PointScores<S> out;
   const std::size_t n = points.size();
@@ -45,7 +46,7 @@ PointScores<S> score_points(const Cloud<S>& points, const PlannerSettings<S>& s)
   out.height.resize(n);
   out.centroid.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
-    out.height[i] = std::max(S(0), s.joint_height_m - points[i].y());  // below-ground noise counts as ground
+    out.height[i] = std::max(S(0), ground_A.height(points[i]));  // below-ground noise counts as ground
     out.centroid[i] = (points[i] - out.centroid_A).norm();
     out.max_height_m = std::max(out.max_height_m, out.height[i]);
     out.max_centroid_distance_m = std::max(out.max_centroid_distance_m, out.centroid[i]);
@@ -68,6 +69,12 @@ PointScores<S> score_points(const Cloud<S>& points, const PlannerSettings<S>& s)
         S(1));
   }
   return out;
+}
+
+/// The same over level ground joint_height_m below the joint (A level: height = joint_height_m - y).
+template <class S>
+PointScores<S> score_points(const Cloud<S>& points, const PlannerSettings<S>& s) {
+  return score_points(points, s, level_ground_A(s));
 }
 
 }  // namespace feeler

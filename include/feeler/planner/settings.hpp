@@ -5,6 +5,7 @@
 #include <cmath>
 #include <concepts>
 
+#include "feeler/cloud/region.hpp"
 #include "feeler/core/check.hpp"
 
 namespace feeler {
@@ -21,7 +22,9 @@ inline constexpr double kMaxPlannerCoordinateM = 1e6;
 ///           d_max = 0): the linear inverse of distance, scaled the same way.
 ///   C_rho = n / n_max, n = points closer than neighbor_radius_m (p itself included) and n_max
 ///           its maximum over the object (the thesis' M_nn).
-/// The frame A has y down, so it must be level for joint_height_m - y to be a height.
+/// Heights come from a ground plane: the agent passes its own (estimated per frame, or its fixed camera
+/// geometry), so agent and planner share one; joint_height_m defines the level ground of the calls without one
+/// (A must then be level for joint_height_m - y to be a height).
 template <std::floating_point S = float>
 struct PlannerSettings {
   S weight_height = S(0.3);       ///< a; paper: weights "defined empirically", values not given
@@ -53,6 +56,12 @@ void validate(const PlannerSettings<S>& s) {
   FEELER_CHECK(s.score_floor >= 0 && s.score_floor <= 1, where, "score_floor must lie in [0, 1]");
   FEELER_CHECK(std::isfinite(s.alpha) && s.alpha >= 0, where, "alpha must be finite and >= 0");
   FEELER_CHECK(std::isfinite(s.shift_m) && s.shift_m >= 0, where, "shift_m must be finite and >= 0");
+}
+
+/// The level ground joint_height_m below the joint, in A: height = joint_height_m - y.
+template <class S>
+GroundPlane<S> level_ground_A(const PlannerSettings<S>& s) {
+  return GroundPlane<S>::level(s.joint_height_m);
 }
 
 }  // namespace feeler

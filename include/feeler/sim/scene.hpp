@@ -3,6 +3,7 @@
 #pragma once
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 
 #include <Eigen/Geometry>
@@ -34,6 +35,11 @@ struct SceneSettings {
   double wall_gap_m = 0.5;
   double wall_width_m = 3.0;
   double wall_height_m = 1.0;
+  /// The ground rises ahead at this angle from the point under the camera, the object standing on the slope
+  /// (a robot at the foot of a slope); 0: flat, as in the paper. Not in the paper; the ground tests use 5-15 deg.
+  double ground_slope_rad = 0;
+  /// The camera looks down by this angle (a pitched mount); 0: level, as the paper's Kinect. Not in the paper.
+  double camera_pitch_rad = 0;
 };
 
 namespace detail {
@@ -44,6 +50,8 @@ inline Scene make_scene_at(ObjectKind kind, std::uint64_t seed, Rng& rng, double
   FEELER_CHECK(s.camera_height_m > 0 && 0 < s.front_min_m && s.front_min_m <= s.front_max_m && s.lateral_max_m >= 0 &&
                    s.wall_gap_m >= 0 && s.wall_width_m > 0 && s.wall_height_m > 0,
                "sim::SceneSettings", "need positive heights and sizes, 0 < front_min_m <= front_max_m");
+  FEELER_CHECK(std::abs(s.ground_slope_rad) < 0.5 && std::abs(s.camera_pitch_rad) < 0.5, "sim::SceneSettings",
+               "ground_slope_rad and camera_pitch_rad must lie within +-0.5 rad");
   const double front = rng.uniform(s.front_min_m, s.front_max_m);
   const double lateral = rng.uniform(-s.lateral_max_m, s.lateral_max_m);
 
@@ -73,6 +81,13 @@ inline Scene make_scene_at(ObjectKind kind, std::uint64_t seed, Rng& rng, double
     scene.world.add(
         {Box{Eigen::Vector3d(0, -half.y(), far_z + half.z()), Eigen::Matrix3d::Identity(), half}, Material::Rigid});
   }
+  if (s.ground_slope_rad != 0) {  // about the x axis through the point under the camera: z ahead rises (-y)
+    const Eigen::Isometry3d T(Eigen::AngleAxisd(s.ground_slope_rad, Eigen::Vector3d::UnitX()));
+    for (Body& b : scene.world.bodies) b.shape = transformed(b.shape, T);
+    for (Body& b : scene.object.bodies) b.shape = transformed(b.shape, T);
+  }
+  if (s.camera_pitch_rad != 0)
+    scene.T_world_camera.rotate(Eigen::AngleAxisd(-s.camera_pitch_rad, Eigen::Vector3d::UnitX()));  // z dips (+y)
   return scene;
 }
 }  // namespace detail

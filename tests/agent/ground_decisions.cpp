@@ -1,0 +1,97 @@
+// Decisions on a slope and under a pitched camera: a memory learned on flat ground judges the objects of
+// data set 1 from depth alone on 10-15 degree slopes and with a camera pitched 10 degrees. With the ground
+// estimated per frame the recalled labels stay as right as on flat ground; with the fixed level ground the
+// rising ground enters the crop as object.
+#include <doctest/doctest.h>
+
+#include <cstdint>
+#include <numbers>
+#include <span>
+#include <vector>
+
+#include "feeler/agent.hpp"
+#include "feeler/sim.hpp"
+
+using namespace feeler;
+
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180;
+
+sim::DepthCamera small_camera() {
+  return sim::DepthCamera(
+      {.width_px = 320, .height_px = 240, .fx_px = 262.5, .fy_px = 262.5, .cx_px = 159.5, .cy_px = 119.5});
+}
+
+AgentSettings settings(bool estimate_ground, float skip) {
+  AgentSettings s = sim::agent_settings(skip);
+  s.estimate_ground = estimate_ground;
+  s.max_novelty = INFINITY;  // judge every object from memory: the test is about the descriptor's input
+  return s;
+}
+
+struct Learned {
+  std::vector<float> descriptor;
+  Label label;
+};
+
+// Probes every kind of data set 1 on flat ground for three seeds: 27 records with the antenna's labels.
+std::vector<Learned> learned_on_flat_ground(const sim::DepthCamera& camera) {
+  std::vector<Learned> out;
+  Agent<> agent(settings(false, 2.0f), RecommendedDescriptor{}, Memory<>(RecommendedDescriptor{}.layout()),
+                sim::haptic_planner());
+  for (std::uint64_t seed = 1; seed <= 3; ++seed)
+    for (sim::ObjectKind kind : sim::kDataSet1) {
+      const sim::Scene scene = sim::make_scene(kind, seed);
+      sim::SimAntenna antenna(scene.world, scene.T_world_camera);
+      const Decision<float> d = agent.assess(camera.render(scene.world, scene.T_world_camera, seed), antenna);
+      if (d.learned) out.push_back({d.descriptor, d.label});
+    }
+  return out;
+}
+
+Memory<> memory_of(const std::vector<Learned>& learned) {
+  Memory<> m(RecommendedDescriptor{}.layout());
+  for (const Learned& r : learned) m.add(std::span<const float>(r.descriptor), r.label, 0, Source::Probe);
+  return m;
+}
+
+// Share of data set 1's objects (seeds 11, 12) whose label from memory is right, on the given ground.
+double right_from_memory(const std::vector<Learned>& memory, const sim::DepthCamera& camera, bool estimate_ground, double slope,
+                         double pitch) {
+  int right = 0, total = 0;
+  for (std::uint64_t seed = 11; seed <= 12; ++seed)
+    for (sim::ObjectKind kind : sim::kDataSet1) {
+      Agent<> judge(settings(estimate_ground, 0.0f), RecommendedDescriptor{}, memory_of(memory),
+                    sim::haptic_planner());
+      sim::SceneSettings ss;
+      ss.ground_slope_rad = slope * kDeg;
+      ss.camera_pitch_rad = pitch * kDeg;
+      const sim::Scene scene = sim::make_scene(kind, seed, sim::Backdrop::Open, ss);
+      sim::SimAntenna antenna(scene.world, scene.T_world_camera);
+      const Decision<float> d = judge.assess(camera.render(scene.world, scene.T_world_camera, seed), antenna);
+      CHECK(d.action != Action::Probed);  // from memory only
+      right += d.label == (sim::is_traversable(kind) ? Label::Traversable : Label::NotTraversable);
+      ++total;
+    }
+  return double(right) / total;
+}
+
+}  // namespace
+
+TEST_CASE("ground decisions: slopes and a pitched camera, fixed against estimated ground") {
+  const sim::DepthCamera camera = small_camera();
+  const std::vector<Learned> memory = learned_on_flat_ground(camera);
+  REQUIRE(memory.size() >= 20);  // a few encounters plan no target above the cutoff: nothing learned
+  const double flat = right_from_memory(memory, camera, false, 0, 0);
+  CHECK(right_from_memory(memory, camera, true, 0, 0) == flat);  // on flat ground the estimate changes nothing
+  for (auto [slope, pitch] : {std::pair{5.0, 0.0}, std::pair{10.0, 0.0}, std::pair{15.0, 0.0}, std::pair{0.0, 10.0}}) {
+    const double fixed = right_from_memory(memory, camera, false, slope, pitch);
+    const double estimated = right_from_memory(memory, camera, true, slope, pitch);
+    CAPTURE(slope);
+    CAPTURE(pitch);
+    MESSAGE("flat " << flat << ", fixed ground " << fixed << ", estimated ground " << estimated);
+    CHECK(estimated >= flat - 2.0 / 18);  // at most two more of the 18 wrong than on flat ground
+    if (slope >= 10 || pitch > 0) CHECK(fixed <= estimated - 0.2);  // the fixed ground fails where it is wrong
+  }
+}
