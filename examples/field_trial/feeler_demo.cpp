@@ -52,7 +52,7 @@ struct Sizes {
 
 Sizes sizes_for(const Options& o) {
   Sizes s;
-  if (o.quick) s = {2, 2, 6, 2, 1, 2};  // CI: the path, not the numbers
+  if (o.quick) s = {2, 2, 6, 2, 1, 1};  // CI: the path, not the numbers
   if (o.seeds > 0) s.seeds = o.seeds;
   s.study_replicates = std::min(s.study_replicates, s.seeds);  // the first seeds' tasks run them
   return s;
