@@ -46,7 +46,11 @@ int main(int argc, char** argv) {
       const feeler::MoveResult r = antenna.move_to(target);
       std::printf("move pan %+.2f rad tilt %+.2f rad extension %.2f m: %s", target.pan_rad, target.tilt_rad,
                   target.extension_m, feeler::to_string(r.status));
-      if (r.status == feeler::MoveStatus::Blocked) std::printf(" at %.3f m", r.blocked_at_extension_m);
+      if (r.status == feeler::MoveStatus::Blocked) {
+        std::printf(" at %.3f m, %.0f%% along the move", r.blocked_at_extension_m, 100 * r.contact_fraction);
+        if (const auto& j = r.contact_joints)
+          std::printf(" (contact at pan %+.3f rad tilt %+.3f rad)", j->pan_rad, j->tilt_rad);
+      }
       if (r.status == feeler::MoveStatus::Fault) std::printf(" (%s)", r.message.c_str());
       std::printf("\n");
     }

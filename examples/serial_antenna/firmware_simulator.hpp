@@ -6,6 +6,7 @@
 #include <termios.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -76,9 +77,13 @@ struct Step {
   static Step model(double delay_s = 0) { return {Kind::Model, {}, delay_s}; }
   static Step send(std::string text, double delay_s = 0) { return {Kind::Send, std::move(text), delay_s}; }
   static Step reached() { return send("REACHED {seq}\n"); }
-  static Step blocked(double extension_m) {
-    std::string line = "BLOCKED {seq} ";
-    detail::append_number(line, extension_m);
+  /// BLOCKED with a contact pose, valid or not (the driver's checks are what tests exercise).
+  static Step blocked(double fraction, const JointTarget& contact) {
+    std::string line = "BLOCKED {seq}";
+    for (const double v : {fraction, contact.pan_rad, contact.tilt_rad, contact.extension_m}) {
+      line += ' ';
+      detail::append_number(line, v);
+    }
     return send(line + "\n");
   }
   static Step error(const std::string& reason) { return send("ERROR {seq} " + reason + "\n"); }
@@ -92,13 +97,20 @@ class FirmwareSimulator {
   struct Settings {
     std::string firmware = "feeler-antenna-sim/1.0";  ///< identification in the VERSION reply
     int protocol = kProtocolVersion;
-    /// The model's world: the extension at which a move towards `target` hits something, or
-    /// nullopt when the way is free. Default: free space.
+    /// The model's world: the extension at which the rod in pose `joints` meets something, or
+    /// nullopt when it is free. Default: free space.
     std::function<std::optional<double>(const JointTarget&)> obstacle_at_m = nullptr;
+    /// The model checks the rod at poses along the move whose tips lie at most this far apart, as
+    /// feeler::sim::SimAntenna does; not in the paper.
+    double sweep_spacing_m = 0.01;
+    JointTarget start = {0, 0, 0.05};  ///< the joints before the first move: retracted, straight ahead
   };
 
   explicit FirmwareSimulator(int master_fd) : FirmwareSimulator(master_fd, Settings{}) {}
-  FirmwareSimulator(int master_fd, Settings s) : s_(std::move(s)), fd_(master_fd) {
+  FirmwareSimulator(int master_fd, Settings s) : s_(std::move(s)), fd_(master_fd), pose_(s_.start) {
+    if (!(s_.sweep_spacing_m >= 1e-4 && std::isfinite(s_.sweep_spacing_m))) {
+      throw std::invalid_argument("FirmwareSimulator: sweep_spacing_m must be finite and >= 1e-4");
+    }
     if (::pipe(stop_pipe_) != 0) throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
     thread_ = std::thread([this] { serve(); });
   }
@@ -125,14 +137,30 @@ class FirmwareSimulator {
     return received_;
   }
 
-  /// The reference firmware's answer to a command line: what a real microcontroller sends.
-  std::string model_reply(const std::optional<Command>& c) const {
-    if (!c) return format_reply({ReplyKind::Error, 0, 0, 0, "malformed command"});
-    if (c->kind == Command::Kind::Version)
-      return format_reply({ReplyKind::Version, c->seq, 0, s_.protocol, s_.firmware});
-    const auto hit = s_.obstacle_at_m ? s_.obstacle_at_m(c->target) : std::nullopt;
-    if (hit && *hit < c->target.extension_m) return format_reply({ReplyKind::Blocked, c->seq, *hit, 0, {}});
-    return format_reply({ReplyKind::Reached, c->seq, 0, 0, {}});
+  /// The reference firmware's answer to a command line: what a real microcontroller sends. A move
+  /// interpolates the joints linearly from the last pose to the target and stops at the first pose
+  /// whose rod meets the obstacle, reporting that pose and how much of the move was made. Called by
+  /// the serving thread (it moves the model's rod).
+  std::string model_reply(const std::optional<Command>& c) {
+    if (!c) return format_reply(Reply::error(0, "malformed command"));
+    if (c->kind == Command::Kind::Version) {
+      return format_reply(Reply::version(c->seq, s_.protocol, s_.firmware));
+    }
+    const JointTarget from = pose_, to = c->target;
+    const int n = sweep_steps(from, to);
+    for (int i = 1; i <= n; ++i) {  // the start pose is where the last move left the rod: free
+      const double f = double(i) / n;
+      const JointTarget at{from.pan_rad + f * (to.pan_rad - from.pan_rad),
+                           from.tilt_rad + f * (to.tilt_rad - from.tilt_rad),
+                           from.extension_m + f * (to.extension_m - from.extension_m)};
+      const auto hit = s_.obstacle_at_m ? s_.obstacle_at_m(at) : std::nullopt;
+      if (hit && *hit < at.extension_m) {
+        pose_ = {at.pan_rad, at.tilt_rad, *hit};  // the tip stays against the obstacle
+        return format_reply(Reply::blocked(c->seq, f, pose_));
+      }
+    }
+    pose_ = to;
+    return format_reply(Reply::reached(c->seq));
   }
 
  private:
@@ -161,7 +189,7 @@ class FirmwareSimulator {
       }
       if (pending.size() >= kMaxLineBytes) {  // the firmware's own guard against an endless line
         pending.clear();
-        send(format_reply({ReplyKind::Error, 0, 0, 0, "command line too long"}));
+        send(format_reply(Reply::error(0, "command line too long")));
       }
     }
   }
@@ -226,8 +254,18 @@ class FirmwareSimulator {
     }
   }
 
+  /// Poses along a move so that consecutive tips lie within sweep_spacing_m (as SimAntenna::sweep_steps).
+  int sweep_steps(const JointTarget& a, const JointTarget& b) const {
+    const double reach = std::max(a.extension_m, b.extension_m);
+    const double bound = std::abs(b.extension_m - a.extension_m) +
+                         reach * (std::abs(b.pan_rad - a.pan_rad) + std::abs(b.tilt_rad - a.tilt_rad));
+    // At most a million poses: a command far outside any antenna's limits must not take forever (or overflow).
+    return std::max(1, int(std::ceil(std::min(bound / s_.sweep_spacing_m, 1e6))));
+  }
+
   Settings s_;
   int fd_;
+  JointTarget pose_;  // the model's joints; the serving thread's alone
   int stop_pipe_[2] = {-1, -1};
   mutable std::mutex mutex_;
   std::deque<Step> script_;

@@ -8,6 +8,7 @@
 #include <string>
 #include <string_view>
 #include <system_error>
+#include <utility>
 #include <vector>
 
 #include <feeler/antenna/kinematics.hpp>
@@ -16,7 +17,8 @@
 namespace feeler::serial {
 
 /// Bumped whenever a line changes meaning; the VERSION reply carries the device's.
-inline constexpr int kProtocolVersion = 1;
+/// 2: BLOCKED carries the contact pose along the move (fraction, pan, tilt, extension).
+inline constexpr int kProtocolVersion = 2;
 
 /// Longest line either side may send, '\n' included (both sides reject longer ones).
 inline constexpr std::size_t kMaxLineBytes = 128;
@@ -31,9 +33,38 @@ enum class ReplyKind { Reached, Blocked, Error, Version };
 struct Reply {
   ReplyKind kind = ReplyKind::Error;
   std::uint32_t seq = 0;
-  double blocked_at_extension_m = 0;  ///< Blocked
-  int protocol = 0;                   ///< Version
-  std::string text;                   ///< Error: the device's reason; Version: firmware identification
+  /// Blocked: the share of the move, from the previous pose to the target, made at contact (0..1 when valid).
+  double contact_fraction = 0;
+  JointTarget contact;  ///< Blocked: the joints at contact; extension_m is where the tip stopped
+  int protocol = 0;     ///< Version
+  std::string text;     ///< Error: the device's reason; Version: firmware identification
+
+  static Reply reached(std::uint32_t seq) { return with(ReplyKind::Reached, seq); }
+  static Reply blocked(std::uint32_t seq, double fraction, const JointTarget& contact) {
+    Reply r = with(ReplyKind::Blocked, seq);
+    r.contact_fraction = fraction;
+    r.contact = contact;
+    return r;
+  }
+  static Reply error(std::uint32_t seq, std::string why) {
+    Reply r = with(ReplyKind::Error, seq);
+    r.text = std::move(why);
+    return r;
+  }
+  static Reply version(std::uint32_t seq, int protocol, std::string firmware) {
+    Reply r = with(ReplyKind::Version, seq);
+    r.protocol = protocol;
+    r.text = std::move(firmware);
+    return r;
+  }
+
+ private:
+  static Reply with(ReplyKind kind, std::uint32_t seq) {
+    Reply r;
+    r.kind = kind;
+    r.seq = seq;
+    return r;
+  }
 };
 
 /// One parsed host line.
@@ -120,8 +151,11 @@ inline std::string format_reply(const Reply& r) {
       line = "REACHED " + std::to_string(r.seq);
       break;
     case ReplyKind::Blocked:
-      line = "BLOCKED " + std::to_string(r.seq) + ' ';
-      detail::append_number(line, r.blocked_at_extension_m);
+      line = "BLOCKED " + std::to_string(r.seq);
+      for (const double v : {r.contact_fraction, r.contact.pan_rad, r.contact.tilt_rad, r.contact.extension_m}) {
+        line += ' ';
+        detail::append_number(line, v);
+      }
       break;
     case ReplyKind::Error:
       line = "ERROR " + std::to_string(r.seq) + ' ' + r.text;
@@ -134,10 +168,13 @@ inline std::string format_reply(const Reply& r) {
 }
 
 /// A device line without its '\n'; nullopt for anything that is not exactly one of the replies.
+/// Numbers are checked for form and the 1e6 bound only: whether a contact pose makes sense for the
+/// move (fraction in [0, 1], joints within the limits) is the driver's call, with its own message.
 inline std::optional<Reply> parse_reply(std::string_view line) {
   line = detail::strip_cr(line);
   if (!detail::printable(line)) return std::nullopt;
-  const auto f = detail::split_spaces(line, 4);
+  // BLOCKED has 6 fields; the others end in free text after at most 3 (a 7th field makes the count wrong).
+  const auto f = detail::split_spaces(line, line.starts_with("BLOCKED ") ? 7 : 4);
   if (f.size() < 2) return std::nullopt;
   const auto seq = detail::parse_seq(f[1]);
   if (!seq) return std::nullopt;
@@ -147,11 +184,13 @@ inline std::optional<Reply> parse_reply(std::string_view line) {
     r.kind = ReplyKind::Reached;
     return r;
   }
-  if (f[0] == "BLOCKED" && f.size() == 3) {
-    const auto e = detail::parse_number(f[2]);
-    if (!e) return std::nullopt;
+  if (f[0] == "BLOCKED" && f.size() == 6) {
+    const auto fraction = detail::parse_number(f[2]), pan = detail::parse_number(f[3]),
+               tilt = detail::parse_number(f[4]), ext = detail::parse_number(f[5]);
+    if (!fraction || !pan || !tilt || !ext) return std::nullopt;
     r.kind = ReplyKind::Blocked;
-    r.blocked_at_extension_m = *e;
+    r.contact_fraction = *fraction;
+    r.contact = {*pan, *tilt, *ext};
     return r;
   }
   if (f[0] == "ERROR" && f.size() >= 3) {
@@ -168,6 +207,20 @@ inline std::optional<Reply> parse_reply(std::string_view line) {
     return r;
   }
   return std::nullopt;
+}
+
+/// For a device line parse_reply refuses: why, when it is a well-formed reply of an older protocol
+/// version (so the operator hears "update the firmware", not "line noise"); empty otherwise.
+inline std::string older_protocol_reply(std::string_view line) {
+  line = detail::strip_cr(line);
+  if (!detail::printable(line)) return {};
+  const auto f = detail::split_spaces(line, 4);
+  // Version 1: BLOCKED <seq> <extension_m>. Never read as a v2 reply: it lacks where along the move it hit.
+  if (f.size() == 3 && f[0] == "BLOCKED" && detail::parse_seq(f[1]) && detail::parse_number(f[2])) {
+    return "device sent a protocol 1 BLOCKED reply (no contact pose); this driver speaks protocol " +
+           std::to_string(kProtocolVersion);
+  }
+  return {};
 }
 
 /// A host line without its '\n' (the firmware side's parser); nullopt when malformed.

@@ -1,9 +1,12 @@
 // feeler::AntennaDriver over a serial port (paper II.B antenna): one MOVE per call, replies timed.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <string>
+#include <utility>
 #include <variant>
 
 #include <feeler/antenna/driver.hpp>
@@ -35,7 +38,8 @@ class SerialAntenna {
     double reply_timeout_s = 0.5;                ///< VERSION reply; not in the paper
     double move_timeout_s = 10.0;                ///< MOVE reply: the slowest full move, 1 m; not in the paper
     std::size_t max_line_bytes = kMaxLineBytes;  ///< longer replies are line noise; '\n' included
-    double blocked_tolerance_m = 0.005;    ///< a BLOCKED extension may exceed the target by this; not in the paper
+    double blocked_tolerance_m = 0.005;    ///< a BLOCKED extension may exceed the move's by this; not in the paper
+    double contact_tolerance_rad = 0.01;   ///< contact pan/tilt may exceed the joint limits by this; not in the paper
     AntennaKinematics::Settings limits{};  ///< targets outside them are refused, never sent
     int expected_protocol = kProtocolVersion;
   };
@@ -52,18 +56,16 @@ class SerialAntenna {
     }
     if (!limits_.within_limits(target)) return fault("target outside the joint limits; not sent");
     const std::uint32_t seq = next_seq();
+    const auto start_m = std::exchange(start_extension_m_, std::nullopt);  // unknown until a verdict says
     const auto answer = exchange(format_move(seq, target), seq, s_.move_timeout_s, "MOVE");
     if (const auto* why = std::get_if<std::string>(&answer)) return fault(*why);
     const Reply& r = std::get<Reply>(answer);
     switch (r.kind) {
       case ReplyKind::Reached:
+        start_extension_m_ = target.extension_m;
         return MoveResult::reached();
       case ReplyKind::Blocked:
-        if (r.blocked_at_extension_m < 0 || r.blocked_at_extension_m > target.extension_m + s_.blocked_tolerance_m) {
-          return fault("device reported BLOCKED at " + std::to_string(r.blocked_at_extension_m) +
-                       " m, outside [0, target extension " + std::to_string(target.extension_m) + " m]");
-        }
-        return MoveResult::blocked(r.blocked_at_extension_m);
+        return contact(target, start_m, r);
       case ReplyKind::Error:
         return fault("device error: " + r.text);
       case ReplyKind::Version:
@@ -100,6 +102,7 @@ class SerialAntenna {
   void reopen() {
     port_ = SerialPort(s_.device_path, s_.baud);
     disconnected_.clear();
+    start_extension_m_.reset();
   }
 
   /// Well-formed replies to earlier, timed-out commands that were skipped.
@@ -117,10 +120,35 @@ class SerialAntenna {
     FEELER_CHECK(s.max_line_bytes >= 16, where, "max_line_bytes must be >= 16");
     FEELER_CHECK(std::isfinite(s.blocked_tolerance_m) && s.blocked_tolerance_m >= 0, where,
                  "blocked_tolerance_m must be finite and >= 0");
+    FEELER_CHECK(std::isfinite(s.contact_tolerance_rad) && s.contact_tolerance_rad >= 0, where,
+                 "contact_tolerance_rad must be finite and >= 0");
     return s;
   }
 
   static MoveResult fault(std::string message) { return MoveResult::fault(std::move(message)); }
+
+  /// A BLOCKED reply's contact pose, checked against the move; Fault when it cannot be where the rod was.
+  MoveResult contact(const JointTarget& target, std::optional<double> start_m, const Reply& r) {
+    const auto& lim = limits_.settings();
+    const double f = r.contact_fraction, tol = s_.contact_tolerance_rad;
+    const JointTarget& j = r.contact;
+    // The rod's extension runs between the previous pose's and the target's; before a verdict says
+    // where the rod is (first move, after a fault) it may be anywhere up to the longest.
+    const double longest_m = std::max(target.extension_m, start_m.value_or(lim.extension_max_m));
+    const auto pose = " (fraction " + std::to_string(f) + ", pan " + std::to_string(j.pan_rad) + " rad, tilt " +
+                      std::to_string(j.tilt_rad) + " rad, extension " + std::to_string(j.extension_m) + " m)";
+    if (!(f >= 0 && f <= 1)) return fault("device reported contact outside the move [0, 1]" + pose);
+    if (j.extension_m < 0 || j.extension_m > longest_m + s_.blocked_tolerance_m) {
+      return fault("device reported BLOCKED at " + std::to_string(j.extension_m) + " m, outside [0, " +
+                   std::to_string(longest_m) + " m] (the longer of this move's extensions)" + pose);
+    }
+    if (j.pan_rad < lim.pan_min_rad - tol || j.pan_rad > lim.pan_max_rad + tol || j.tilt_rad < lim.tilt_min_rad - tol ||
+        j.tilt_rad > lim.tilt_max_rad + tol) {
+      return fault("device reported contact joints outside the joint limits" + pose);
+    }
+    start_extension_m_ = j.extension_m;  // the tip stays where it stopped
+    return MoveResult::blocked(j.extension_m, f, j);
+  }
 
   std::uint32_t next_seq() {
     seq_ = seq_ == UINT32_MAX ? 1 : seq_ + 1;
@@ -172,7 +200,12 @@ class SerialAntenna {
           break;
       }
       const auto reply = parse_reply(got.line);
-      if (!reply) return "garbage reply " + quoted(got.line) + " to " + name;
+      if (!reply) {
+        if (const auto why = older_protocol_reply(got.line); !why.empty()) {
+          return "protocol mismatch: " + why + ": " + quoted(got.line) + " to " + name + "; update the firmware";
+        }
+        return "garbage reply " + quoted(got.line) + " to " + name;
+      }
       // ERROR 0: the device could not parse our line (noise on the way out): that is the answer.
       if (reply->kind == ReplyKind::Error && reply->seq == 0) return *reply;
       if (reply->seq != seq) {  // a late answer to a command that already timed out
@@ -187,6 +220,7 @@ class SerialAntenna {
   AntennaKinematics limits_;
   SerialPort port_;
   std::uint32_t seq_ = 0;
+  std::optional<double> start_extension_m_;  // where the last verdict left the tip, when known
   std::size_t stale_skipped_ = 0;
   std::string disconnected_;  // non-empty once the link is gone: why
 };

@@ -51,22 +51,37 @@ TEST_CASE("protocol lines round-trip and reject anything else") {
   CHECK(move->target.extension_m == doctest::Approx(0.6).epsilon(1e-9));
   CHECK(format_move(7, kTarget) == "MOVE 7 0.250000 -0.125000 0.600000\n");
 
-  const auto blocked = parse_reply("BLOCKED 12 0.4125\r");  // CRLF firmware is fine
+  const auto blocked = parse_reply("BLOCKED 12 0.5 0.1 -0.25 0.4125\r");  // CRLF firmware is fine
   REQUIRE(blocked);
   CHECK(blocked->kind == ReplyKind::Blocked);
-  CHECK(blocked->blocked_at_extension_m == doctest::Approx(0.4125));
-  const auto version = parse_reply("VERSION 3 1 antenna-fw 2.1");
+  CHECK(blocked->seq == 12);
+  CHECK(blocked->contact_fraction == 0.5);
+  CHECK(blocked->contact.pan_rad == doctest::Approx(0.1));
+  CHECK(blocked->contact.tilt_rad == -0.25);
+  CHECK(blocked->contact.extension_m == doctest::Approx(0.4125));
+  CHECK(format_reply(Reply::blocked(12, 0.5, {0.1, -0.25, 0.4125})) ==
+        "BLOCKED 12 0.500000 0.100000 -0.250000 0.412500\n");
+  const auto version = parse_reply("VERSION 3 2 antenna-fw 2.1");
   REQUIRE(version);
-  CHECK(version->protocol == 1);
+  CHECK(version->protocol == 2);
   CHECK(version->text == "antenna-fw 2.1");
   const auto error = parse_reply("ERROR 4 tilt motor stalled");
   REQUIRE(error);
   CHECK(error->text == "tilt motor stalled");
 
   for (const char* bad :
-       {"", "REACHED", "REACHED x", "REACHED 1 extra", "reached 1", "REACHED  1", "BLOCKED 1", "BLOCKED 1 nan",
-        "BLOCKED 1 0.4m", "ERROR 1", "VERSION 1 x fw", "REACH\x01 1", "REACHED -1", "REACHED 99999999999"}) {
+       {"", "REACHED", "REACHED x", "REACHED 1 extra", "reached 1", "REACHED  1", "BLOCKED 1", "BLOCKED 1 0.5 0 0",
+        "BLOCKED 1 0.5 0 0 nan", "BLOCKED 1 0.5 0 0 0.4m", "BLOCKED 1 0.5 0 0 0.4 0.1", "BLOCKED 1 0.5  0 0.4",
+        "BLOCKED 1 0.5 0 0 0.4 ", "BLOCKED 1 1e-1 0 0 0.4", "ERROR 1", "VERSION 1 x fw", "REACH\x01 1", "REACHED -1",
+        "REACHED 99999999999"}) {
     CHECK_MESSAGE(!parse_reply(bad), bad);
+    CHECK_MESSAGE(older_protocol_reply(bad).empty(), bad);  // malformed, not merely old
+  }
+  // A version 1 BLOCKED (the extension only) is never read as a reply, and is named for what it is.
+  for (const char* v1 : {"BLOCKED 3 0.412000", "BLOCKED 3 0.4\r"}) {
+    CHECK_MESSAGE(!parse_reply(v1), v1);
+    CHECK(older_protocol_reply(v1) ==
+          "device sent a protocol 1 BLOCKED reply (no contact pose); this driver speaks protocol 2");
   }
   CHECK(!parse_command("MOVE 1 0.1 0.2"));
   CHECK(!parse_command("MOVE 1 0.1 0.2 inf"));
@@ -85,15 +100,102 @@ TEST_CASE("reached: the device confirms the move and receives exactly the target
   CHECK(got[0].target.extension_m == doctest::Approx(kTarget.extension_m).epsilon(1e-9));
 }
 
-TEST_CASE("blocked: the model's obstacle stops the tip, and the extension comes back") {
+TEST_CASE("blocked: the model's obstacle stops the tip, and the contact pose comes back") {
   Rig rig({.obstacle_at_m = [](const JointTarget& t) -> std::optional<double> {
     return t.pan_rad > 0 ? std::optional(0.375) : std::nullopt;  // something on the right only
   }});
+  // From the retracted start {0, 0, 0.05}, the tip passes 0.375 m after (0.375 - 0.05) / 0.55 of the move.
   const auto right = rig.driver->move_to(kTarget);
-  CHECK(right.status == MoveStatus::Blocked);
+  REQUIRE(right.status == MoveStatus::Blocked);
   CHECK(right.blocked_at_extension_m == doctest::Approx(0.375).epsilon(1e-9));
-  CHECK(rig.driver->move_to({-0.25, 0, 0.6}).status == MoveStatus::Reached);
-  CHECK(rig.driver->move_to({0.25, 0, 0.3}).status == MoveStatus::Reached);  // stops short of the obstacle
+  CHECK(right.contact_fraction == doctest::Approx(0.325 / 0.55).epsilon(0.02));
+  REQUIRE(right.contact_joints);
+  CHECK(right.contact_joints->pan_rad == doctest::Approx(kTarget.pan_rad * right.contact_fraction).epsilon(1e-5));
+  CHECK(right.contact_joints->tilt_rad == doctest::Approx(kTarget.tilt_rad * right.contact_fraction).epsilon(1e-5));
+  CHECK(right.contact_joints->extension_m == right.blocked_at_extension_m);
+  CHECK(rig.driver->move_to({0.25, 0, 0.3}).status == MoveStatus::Reached);  // retracting: short of the obstacle
+  CHECK(rig.driver->move_to({-0.25, 0, 0.3}).status == MoveStatus::Reached);
+  CHECK(rig.driver->move_to({-0.25, 0, 0.6}).status == MoveStatus::Reached);  // the left is free
+}
+
+TEST_CASE("sweep: a 2 cm pole between two free targets blocks on the way, and the link carries where") {
+  // The pole subtends pan (-0.02, 0.02) rad at 0.4 m; at 0.6 m the tips of two poses 1 cm apart differ by
+  // under 0.017 rad of pan, so a sweep from one side to the other cannot pass it.
+  const FirmwareSimulator::Settings pole{.obstacle_at_m = [](const JointTarget& t) -> std::optional<double> {
+    return std::abs(t.pan_rad) < 0.02 ? std::optional(0.4) : std::nullopt;
+  }};
+  const JointTarget left{-0.25, 0, 0.6}, right{0.25, 0, 0.6};
+  for (const JointTarget& alone : {left, right}) {
+    Rig rig(pole);  // straight from the retracted start: the rod passes the pole while short
+    CHECK(rig.driver->move_to(alone).status == MoveStatus::Reached);
+  }
+  Rig rig(pole);
+  REQUIRE(rig.driver->move_to(left).status == MoveStatus::Reached);
+  const auto r = rig.driver->move_to(right);
+  REQUIRE(r.status == MoveStatus::Blocked);
+  REQUIRE(r.contact_joints);
+  CHECK(r.contact_joints->pan_rad > -0.02);
+  CHECK(r.contact_joints->pan_rad < -0.02 + 0.6 / std::ceil(0.6 * 0.5 / 0.01));  // within one step of its edge
+  CHECK(r.contact_joints->tilt_rad == 0);
+  CHECK(r.contact_fraction == doctest::Approx((r.contact_joints->pan_rad - left.pan_rad) / 0.5).epsilon(1e-5));
+  CHECK(r.blocked_at_extension_m == doctest::Approx(0.4).epsilon(1e-9));
+  CHECK(rig.driver->move_to(left).status == MoveStatus::Reached);  // back the way it came: free again
+}
+
+TEST_CASE("a protocol 1 BLOCKED reply is a protocol mismatch, never read as a contact") {
+  Rig rig;
+  rig.device->script({Step::send("BLOCKED {seq} 0.400000\n")});
+  const auto r = rig.driver->move_to(kTarget);
+  CHECK(r.status == MoveStatus::Fault);
+  CHECK(r.message.find("protocol mismatch: device sent a protocol 1 BLOCKED reply (no contact pose); this "
+                       "driver speaks protocol 2") == 0);
+  CHECK(r.message.find("'BLOCKED 1 0.400000'") != std::string::npos);
+  CHECK(r.message.find("update the firmware") != std::string::npos);
+  CHECK(rig.driver->move_to(kTarget).status == MoveStatus::Reached);
+
+  Rig v1({.protocol = 1});  // the heartbeat says so before any move
+  const auto v = v1.driver->query_version();
+  CHECK_FALSE(v.ok);
+  CHECK(v.protocol == 1);
+  CHECK(v.message == "device speaks protocol 1, driver expects 2");
+}
+
+TEST_CASE("contact poses the move cannot have are faults; ones it can have are taken") {
+  Rig rig;
+  const JointTarget near{0, 0, 0.3}, far{0, 0, 0.8};
+  rig.device->script({
+      Step::reached(), Step::blocked(1.5, {0, 0, 0.6}),        // past the target
+      Step::blocked(-0.01, {0, 0, 0.3}),                       // before the start
+      Step::reached(), Step::blocked(1, {0.25, -0.125, 0.9}),  // beyond the target and the start
+      Step::reached(), Step::blocked(0.5, {2.0, 0, 0.3}),      // pan past pi/2 + 0.01
+      Step::reached(), Step::blocked(0.5, {0, -1.6, 0.3}),     // tilt past -pi/2 - 0.01
+      Step::reached(), Step::blocked(0.5, {0, 0, -0.001}),     // behind the joint
+      Step::reached(), Step::blocked(0.25, {1.575, 0, 0.7}),   // retracting: 0.7 m is on the way
+  });
+  auto expect_fault = [&](const JointTarget& from, const JointTarget& to, const char* why) {
+    CAPTURE(why);
+    REQUIRE(rig.driver->move_to(from).status == MoveStatus::Reached);
+    const auto r = rig.driver->move_to(to);
+    CHECK(r.status == MoveStatus::Fault);
+    CHECK(r.message.find(why) != std::string::npos);
+    CHECK_FALSE(r.contact_joints);
+  };
+  expect_fault(near, {0, 0, 0.6}, "outside the move [0, 1]");
+  const auto negative = rig.driver->move_to(near);  // fraction -0.01
+  CHECK(negative.status == MoveStatus::Fault);
+  CHECK(negative.message.find("outside the move [0, 1] (fraction -0.010000") != std::string::npos);
+  expect_fault(near, kTarget, "BLOCKED at 0.900000 m, outside [0, 0.600000 m]");
+  expect_fault(near, kTarget, "outside the joint limits");
+  expect_fault(near, kTarget, "outside the joint limits");
+  expect_fault(near, kTarget, "BLOCKED at -0.001000 m");
+  REQUIRE(rig.driver->move_to(far).status == MoveStatus::Reached);
+  const auto back = rig.driver->move_to(near);  // within the tolerances: a real contact
+  REQUIRE(back.status == MoveStatus::Blocked);
+  CHECK(back.contact_fraction == 0.25);
+  CHECK(back.blocked_at_extension_m == 0.7);
+  REQUIRE(back.contact_joints);
+  CHECK(back.contact_joints->pan_rad == 1.575);
+  CHECK(rig.driver->move_to(kTarget).status == MoveStatus::Reached);  // the model answers again
 }
 
 TEST_CASE("heartbeat: VERSION names the firmware and checks the protocol") {
@@ -111,12 +213,13 @@ TEST_CASE("heartbeat: VERSION names the firmware and checks the protocol") {
 
 TEST_CASE("device ERROR and an impossible BLOCKED are faults that carry the reason") {
   Rig rig;
-  rig.device->script({Step::error("pan motor overcurrent"), Step::blocked(0.9), Step::blocked(-0.1),
-                      Step::send("ERROR 0 malformed command\n")});
+  rig.device->script({Step::error("pan motor overcurrent"), Step::reached(), Step::blocked(1, {0.25, -0.125, 0.9}),
+                      Step::blocked(1, {0.25, -0.125, -0.1}), Step::send("ERROR 0 malformed command\n")});
   const auto e = rig.driver->move_to(kTarget);
   CHECK(e.status == MoveStatus::Fault);
   CHECK(e.message.find("pan motor overcurrent") != std::string::npos);
-  CHECK(rig.driver->move_to(kTarget).status == MoveStatus::Fault);  // 0.9 m > target 0.6 m
+  CHECK(rig.driver->move_to(kTarget).status == MoveStatus::Reached);
+  CHECK(rig.driver->move_to(kTarget).status == MoveStatus::Fault);  // 0.9 m > 0.6 m, the start and the target
   CHECK(rig.driver->move_to(kTarget).status == MoveStatus::Fault);  // negative
   const auto unparsed = rig.driver->move_to(kTarget);               // our line reached the device garbled
   CHECK(unparsed.status == MoveStatus::Fault);
@@ -175,7 +278,7 @@ TEST_CASE("silence and a partial line time out as faults") {
 TEST_CASE("a late reply to a timed-out command is skipped, not taken as the answer") {
   Rig rig;
   // Move 1 times out; the device then answers move 2 with its late reply to move 1 first.
-  rig.device->script({Step::silent(), Step::send("BLOCKED 1 0.2\nREACHED {seq}\n")});
+  rig.device->script({Step::silent(), Step::send("BLOCKED 1 1.000000 0.25 -0.125 0.2\nREACHED {seq}\n")});
   CHECK(rig.driver->move_to(kTarget).status == MoveStatus::Fault);
   const auto second = rig.driver->move_to(kTarget);
   CHECK(second.status == MoveStatus::Reached);
@@ -184,7 +287,7 @@ TEST_CASE("a late reply to a timed-out command is skipped, not taken as the answ
 
 TEST_CASE("the device vanishing mid-plan: Fault at once, and for every later move") {
   Rig rig;
-  rig.device->script({Step::reached(), Step::blocked(0.3), Step::vanish()});
+  rig.device->script({Step::reached(), Step::blocked(1, {0.25, -0.125, 0.3}), Step::vanish()});
   CHECK(rig.driver->move_to(kTarget).status == MoveStatus::Reached);
   CHECK(rig.driver->move_to(kTarget).status == MoveStatus::Blocked);
   const auto gone = rig.driver->move_to(kTarget);
@@ -216,6 +319,11 @@ TEST_CASE("the plan executor over the serial link: a label only from real answer
     CHECK(probe.label == feeler::Label::NotTraversable);
     CHECK(probe.final_step == 2);
     CHECK(probe.trace.back().result.blocked_at_extension_m == doctest::Approx(0.3));
+    REQUIRE(probe.trace.back().result.contact_joints);  // on the way from target 1 (pan 0) to target 2
+    CHECK(probe.trace.back().result.contact_joints->pan_rad > 0.1);
+    CHECK(probe.trace.back().result.contact_fraction > 0.5);  // pan 0.1 is half way; contact just after
+    CHECK(probe.trace.back().result.contact_fraction ==
+          doctest::Approx(probe.trace.back().result.contact_joints->pan_rad / 0.2).epsilon(1e-5));
   }
   {
     Rig rig;  // the antenna loses power after two targets
@@ -258,9 +366,10 @@ TEST_CASE("number fields beyond 1e6 or not finite are refused, never sent as gar
     CHECK_THROWS_WITH_AS(format_move(1, {bad, 0, 0.5}), doctest::Contains("1e6"), feeler::InvalidArgument);
     CHECK_THROWS_AS(format_move(1, {0, bad, 0.5}), feeler::InvalidArgument);
     CHECK_THROWS_AS(format_move(1, {0, 0, bad}), feeler::InvalidArgument);
-    CHECK_THROWS_AS(
-        format_reply({.kind = ReplyKind::Blocked, .seq = 2, .blocked_at_extension_m = bad, .protocol = 0, .text = {}}),
-        feeler::InvalidArgument);
+    CHECK_THROWS_AS(format_reply(Reply::blocked(2, bad, {0, 0, 0.5})), feeler::InvalidArgument);
+    CHECK_THROWS_AS(format_reply(Reply::blocked(2, 0.5, {bad, 0, 0.5})), feeler::InvalidArgument);
+    CHECK_THROWS_AS(format_reply(Reply::blocked(2, 0.5, {0, bad, 0.5})), feeler::InvalidArgument);
+    CHECK_THROWS_AS(format_reply(Reply::blocked(2, 0.5, {0, 0, bad})), feeler::InvalidArgument);
   }
   // At the bound: exact text, within the line limit, and it parses back.
   const std::string line = format_move(3, {1e6, -1e6, 0.5});
@@ -271,8 +380,13 @@ TEST_CASE("number fields beyond 1e6 or not finite are refused, never sent as gar
   CHECK(back->target.pan_rad == 1e6);
   CHECK(back->target.tilt_rad == -1e6);
   // The parsers hold to the same bound, so whatever parses formats back.
-  CHECK(parse_reply("BLOCKED 1 1000000.000000"));
-  CHECK(!parse_reply("BLOCKED 1 1000000.5"));
+  CHECK(parse_reply("BLOCKED 1 1000000.000000 -1000000.000000 1000000.000000 1000000.000000"));
+  CHECK(!parse_reply("BLOCKED 1 0 0 0 1000000.5"));
+  CHECK(!parse_reply("BLOCKED 1 1000000.5 0 0 0.5"));
+  // The longest BLOCKED line still fits.
+  const std::string longest = format_reply(Reply::blocked(UINT32_MAX, -1e6, {-1e6, -1e6, -1e6}));
+  CHECK(longest.size() <= kMaxLineBytes);
+  CHECK(parse_reply(longest.substr(0, longest.size() - 1)));
   CHECK(!parse_command("MOVE 1 0 0 -1000000000000000000000000.0"));
 }
 

@@ -1,7 +1,9 @@
-// Fuzz target: the serial antenna protocol. Any line either parses or is refused; what parses formats back
-// to a line that parses to the same message (numbers to the protocol's 1e-6); formatting arbitrary doubles
-// either gives a printable line within kMaxLineBytes or a clear refusal, never uninitialised bytes.
+// Fuzz target: the serial antenna protocol (version 2). Any line either parses or is refused; what parses
+// formats back to a line that parses to the same message (numbers to the protocol's 1e-6); a line named as an
+// older protocol's reply never parses; formatting arbitrary doubles (a MOVE, a BLOCKED contact pose) either
+// gives a printable line within kMaxLineBytes or a clear refusal, never uninitialised bytes.
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <cstring>
 #include <string_view>
@@ -23,12 +25,17 @@ std::string_view body(const std::string& line, bool must_fit = false) {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string_view line(reinterpret_cast<const char*>(data), size);
+  if (!older_protocol_reply(line).empty() && parse_reply(line)) std::abort();  // an old reply is never misread
   try {
     if (const auto r = parse_reply(line)) {
       const std::string again = format_reply(*r);
       const auto back = parse_reply(body(again));
       if (!back || back->kind != r->kind || back->seq != r->seq) std::abort();
-      if (r->kind == ReplyKind::Blocked && !near(back->blocked_at_extension_m, r->blocked_at_extension_m)) std::abort();
+      if (r->kind == ReplyKind::Blocked &&
+          (!near(back->contact_fraction, r->contact_fraction) || !near(back->contact.pan_rad, r->contact.pan_rad) ||
+           !near(back->contact.tilt_rad, r->contact.tilt_rad) ||
+           !near(back->contact.extension_m, r->contact.extension_m)))
+        std::abort();
     }
   } catch (const feeler::InvalidArgument&) {  // a parsed value the formatter refuses: a clear error
   }
@@ -41,14 +48,21 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     }
   } catch (const feeler::InvalidArgument&) {
   }
-  if (size >= 3 * sizeof(double)) {  // raw doubles, NaN and 1e300 included
-    double v[3];
+  if (size >= 4 * sizeof(double)) {  // raw doubles, NaN and 1e300 included
+    double v[4];
     std::memcpy(v, data, sizeof v);
     try {
       const std::string out = format_move(7, {v[0], v[1], v[2]});
       for (char ch : body(out, true))
         if (ch < 0x20 || ch > 0x7e) std::abort();
       if (!parse_command(body(out))) std::abort();
+    } catch (const feeler::InvalidArgument&) {
+    }
+    try {
+      const std::string out = format_reply(Reply::blocked(UINT32_MAX, v[0], {v[1], v[2], v[3]}));
+      for (char ch : body(out, true))
+        if (ch < 0x20 || ch > 0x7e) std::abort();
+      if (!parse_reply(body(out)) || !older_protocol_reply(body(out)).empty()) std::abort();
     } catch (const feeler::InvalidArgument&) {
     }
   }
