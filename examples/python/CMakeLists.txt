@@ -45,7 +45,8 @@ message(STATUS "feeler: Python bindings: ON (${Python3_EXECUTABLE}, pybind11 ${p
 set(FEELER_PYTHON_SOURCES src/module.cpp src/cloud.cpp src/descriptor.cpp src/memory.cpp src/planner.cpp src/sim.cpp)
 pybind11_add_module(feeler_python MODULE NO_EXTRAS ${FEELER_PYTHON_SOURCES})
 feeler_project_target(feeler_python)
-set_target_properties(feeler_python PROPERTIES OUTPUT_NAME feeler LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/module)
+set_target_properties(feeler_python PROPERTIES OUTPUT_NAME feeler
+                                               LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/module)
 # -O2 and no LTO (NO_EXTRAS): the bindings are thin, their compile time is not.
 target_compile_options(feeler_python PRIVATE $<$<CONFIG:Release>:-O2>)
 
@@ -55,21 +56,25 @@ feeler_project_target(feeler_python_golden)
 
 if(FEELER_BUILD_TESTS)
   set(_golden ${CMAKE_CURRENT_BINARY_DIR}/golden.json)
-  execute_process(COMMAND ${Python3_EXECUTABLE} -c "import pytest" RESULT_VARIABLE _feeler_pytest_rc OUTPUT_QUIET ERROR_QUIET)
+  execute_process(COMMAND ${Python3_EXECUTABLE} -c "import pytest" RESULT_VARIABLE _feeler_pytest_rc
+                  OUTPUT_QUIET ERROR_QUIET)
   if(NOT _feeler_pytest_rc EQUAL 0)
     message(STATUS "feeler: Python tests skipped: pytest missing for ${Python3_EXECUTABLE} (python3-pytest)")
   else()
     add_test(NAME python_bindings
-             COMMAND ${CMAKE_COMMAND} -DPYTHON=${Python3_EXECUTABLE} -DGOLDEN_PROGRAM=$<TARGET_FILE:feeler_python_golden>
-                     -DGOLDEN=${_golden} -DMODULE_DIR=$<TARGET_FILE_DIR:feeler_python>
+             COMMAND ${CMAKE_COMMAND} -DPYTHON=${Python3_EXECUTABLE}
+                     -DGOLDEN_PROGRAM=$<TARGET_FILE:feeler_python_golden> -DGOLDEN=${_golden}
+                     -DMODULE_DIR=$<TARGET_FILE_DIR:feeler_python>
                      -DTESTS=${CMAKE_CURRENT_SOURCE_DIR}/tests -P ${CMAKE_CURRENT_SOURCE_DIR}/run_tests.cmake)
     set_tests_properties(python_bindings PROPERTIES TIMEOUT 120)
     if(FEELER_PYTHON_PIP_TEST)
       add_test(NAME python_pip_install
-               COMMAND ${CMAKE_COMMAND} -DPYTHON=${Python3_EXECUTABLE} -DGOLDEN_PROGRAM=$<TARGET_FILE:feeler_python_golden>
-                       -DGOLDEN=${_golden} -DPACKAGE=${CMAKE_CURRENT_SOURCE_DIR} -DVENV=${CMAKE_CURRENT_BINARY_DIR}/venv
+               COMMAND ${CMAKE_COMMAND} -DPYTHON=${Python3_EXECUTABLE}
+                       -DGOLDEN_PROGRAM=$<TARGET_FILE:feeler_python_golden> -DGOLDEN=${_golden}
+                       -DPACKAGE=${CMAKE_CURRENT_SOURCE_DIR} -DVENV=${CMAKE_CURRENT_BINARY_DIR}/venv
                        -DTESTS=${CMAKE_CURRENT_SOURCE_DIR}/tests -P ${CMAKE_CURRENT_SOURCE_DIR}/run_pip_install.cmake)
-      set_tests_properties(python_pip_install PROPERTIES TIMEOUT 900)
+      # It compiles the module again: 5 CPU minutes, 13.5 minutes on one shared core.
+      set_tests_properties(python_pip_install PROPERTIES TIMEOUT 1800)
     endif()
   endif()
   # The teaching walk-through runs with or without matplotlib (it then says it draws nothing).

@@ -66,9 +66,12 @@ Cloud<float> seeded_object(int kind, std::uint64_t seed) {
   Cloud<float> c;
   for (int i = 0; i < 400; ++i) {
     const float u = rng.uniformf(), v = rng.uniformf(), w = rng.uniformf();
-    if (kind == 0) c.push_back({0.4f * (u - 0.5f), -0.5f * v, 0.7f + 0.3f * w});
-    else if (kind == 1) c.push_back({0.8f * (u - 0.5f), -0.6f * v, 0.8f + 0.005f * w});
-    else c.push_back({0.03f * (u - 0.5f), -0.9f * v, 0.9f + 0.03f * w});
+    if (kind == 0)
+      c.push_back({0.4f * (u - 0.5f), -0.5f * v, 0.7f + 0.3f * w});
+    else if (kind == 1)
+      c.push_back({0.8f * (u - 0.5f), -0.6f * v, 0.8f + 0.005f * w});
+    else
+      c.push_back({0.03f * (u - 0.5f), -0.9f * v, 0.9f + 0.03f * w});
   }
   return c;
 }
@@ -102,7 +105,8 @@ int main(int argc, char** argv) {
   j.key("labels");
   j.numbers(labels, "%.0f");
   std::vector<std::vector<float>> lh, lg;
-  for (const auto& o : objects) lh.push_back(feeler::describe(line_histogram, o)), lg.push_back(feeler::describe(geometry, o));
+  for (const auto& o : objects)
+    lh.push_back(feeler::describe(line_histogram, o)), lg.push_back(feeler::describe(geometry, o));
   j.key("line_histogram");
   j.open('[');
   for (const auto& d : lh) j.numbers(d);
@@ -166,8 +170,8 @@ int main(int argc, char** argv) {
   const feeler::sim::DepthCamera camera;
   feeler::GistMeter<float> meter;
   feeler::VoxelGrid<float> voxels;
-  const feeler::ReachAboveGround<float> reach{{Point3<float>(0.05f, 0.1f, 0), 1.0f}, feeler::GroundPlane<float>::level(0.3f),
-                                              0.02f};
+  const feeler::ReachAboveGround<float> reach{
+      {Point3<float>(0.05f, 0.1f, 0), 1.0f}, feeler::GroundPlane<float>::level(0.3f), 0.02f};
   for (const auto& [kind, seed] : {std::pair{feeler::sim::ObjectKind::Shrub, 3}, {feeler::sim::ObjectKind::Rock, 4}}) {
     const auto scene = feeler::sim::make_scene(kind, seed);
     const Cloud<float> frame = camera.render(scene.world, scene.T_world_camera, seed);

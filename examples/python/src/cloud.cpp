@@ -53,8 +53,10 @@ class PyVoxelGrid {
  private:
   template <class S>
   VoxelGrid<S>& grid() {
-    if constexpr (std::same_as<S, float>) return f_;
-    else return d_;
+    if constexpr (std::same_as<S, float>)
+      return f_;
+    else
+      return d_;
   }
   double leaf_;
   VoxelGrid<float> f_;
@@ -99,7 +101,8 @@ void bind_regions(py::module_& m) {
           "up", [](const GroundPlane<float>& g) { return point_array(g.up); },
           [](GroundPlane<float>& g, const py::handle& p) { g.up = to_point<float>(p, "GroundPlane.up"); })
       .def_readwrite("offset_m", &GroundPlane<float>::offset_m)
-      .def("height", [](const GroundPlane<float>& g, const py::handle& p) { return g.height(to_point<float>(p, "p")); });
+      .def("height",
+           [](const GroundPlane<float>& g, const py::handle& p) { return g.height(to_point<float>(p, "p")); });
   py::class_<ReachAboveGround<float>>(m, "ReachAboveGround",
                                       "The agent's crop: inside the antenna's reach, above the ground plus clearance")
       .def(py::init([](const Sphere<float>& reach, const GroundPlane<float>& ground, float clearance) {
@@ -110,9 +113,8 @@ void bind_regions(py::module_& m) {
       .def_readwrite("reach", &ReachAboveGround<float>::reach)
       .def_readwrite("ground", &ReachAboveGround<float>::ground)
       .def_readwrite("ground_clearance_m", &ReachAboveGround<float>::ground_clearance_m)
-      .def("contains", [](const ReachAboveGround<float>& r, const py::handle& p) {
-        return r.contains(to_point<float>(p, "p"));
-      });
+      .def("contains",
+           [](const ReachAboveGround<float>& r, const py::handle& p) { return r.contains(to_point<float>(p, "p")); });
 }
 
 void bind_cloud(py::module_& m) {

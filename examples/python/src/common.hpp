@@ -62,7 +62,8 @@ decltype(auto) with_cloud(const py::handle& obj, const char* what, F&& f) {
   const auto n = static_cast<std::size_t>(a.shape(0));
   // A single row's stride is whatever numpy chose (it is never used to step): take the packed one if smaller.
   const auto packed = 3 * static_cast<std::size_t>(a.itemsize());
-  const auto stride = a.strides(0) >= static_cast<py::ssize_t>(packed) ? static_cast<std::size_t>(a.strides(0)) : packed;
+  const auto stride =
+      a.strides(0) >= static_cast<py::ssize_t>(packed) ? static_cast<std::size_t>(a.strides(0)) : packed;
   if (is_f32) return f(StridedView<float>(static_cast<const float*>(a.data()), n, stride));
   return f(StridedView<double>(static_cast<const double*>(a.data()), n, stride));
 }
@@ -71,18 +72,20 @@ decltype(auto) with_cloud(const py::handle& obj, const char* what, F&& f) {
 template <class F>
 decltype(auto) with_float_cloud(const py::handle& obj, const char* what, F&& f) {
   if (py::isinstance<py::array_t<double>>(obj))
-    value_error(std::string(what) + ": takes float32 points (the library computes it in float); pass "
+    value_error(std::string(what) +
+                ": takes float32 points (the library computes it in float); pass "
                 "points.astype(np.float32)");
   return with_cloud(obj, what, [&](const auto& view) {
-    if constexpr (std::same_as<typename std::remove_cvref_t<decltype(view)>::Scalar, float>) return f(view);
-    else return f(StridedView<float>());  // unreachable: float64 refused above
+    if constexpr (std::same_as<typename std::remove_cvref_t<decltype(view)>::Scalar, float>)
+      return f(view);
+    else
+      return f(StridedView<float>());  // unreachable: float64 refused above
   });
 }
 
 /// A 1-D float32 descriptor read in place (its length is checked by the library).
 inline std::span<const float> float_vector(const py::handle& obj, const char* what) {
-  if (!py::isinstance<py::array_t<float>>(obj))
-    value_error(std::string(what) + ": expected a 1-D float32 numpy array");
+  if (!py::isinstance<py::array_t<float>>(obj)) value_error(std::string(what) + ": expected a 1-D float32 numpy array");
   const auto a = py::reinterpret_borrow<py::array>(obj);
   if (a.ndim() != 1) value_error(std::string(what) + ": expected a 1-D array, got " + std::to_string(a.ndim()) + "-D");
   if (a.shape(0) > 1 && a.strides(0) != a.itemsize())
@@ -108,8 +111,8 @@ template <class T>
 py::array_t<T> to_numpy(std::vector<T>&& v) {
   auto* owned = new std::vector<T>(std::move(v));
   py::capsule owner(owned, [](void* p) { delete static_cast<std::vector<T>*>(p); });
-  return py::array_t<T>({static_cast<py::ssize_t>(owned->size())}, {static_cast<py::ssize_t>(sizeof(T))},
-                        owned->data(), owner);
+  return py::array_t<T>({static_cast<py::ssize_t>(owned->size())}, {static_cast<py::ssize_t>(sizeof(T))}, owned->data(),
+                        owner);
 }
 
 /// A vector of n x cols values, row-major, as an (n, cols) array without a copy.

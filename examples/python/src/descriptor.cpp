@@ -53,9 +53,8 @@ void descriptor_methods(py::class_<D, Extra...>& c) {
           "describe_many",
           [](const D& d, const py::sequence& clouds) {
             std::vector<AnyView> views;  // `clouds` keeps every buffer alive while the GIL is released
-            for (const py::handle& c : clouds) views.push_back(with_cloud(c, "describe_many", [](const auto& v) {
-              return AnyView(v);
-            }));
+            for (const py::handle& c : clouds)
+              views.push_back(with_cloud(c, "describe_many", [](const auto& v) { return AnyView(v); }));
             const std::size_t dim = d.layout().dimension;
             std::vector<float> out(views.size() * dim);
             {
@@ -73,18 +72,30 @@ LocalGeometry::Settings geometry_settings(const py::kwargs& kw) {
   LocalGeometry::Settings s;
   for (const auto& [key, value] : kw) {
     const std::string k = py::str(key);
-    if (k == "radii_m") s.radii_m = value.cast<std::vector<float>>();
-    else if (k == "leaf_fraction") s.leaf_fraction = value.cast<float>();
-    else if (k == "min_neighbors") s.min_neighbors = value.cast<std::size_t>();
-    else if (k == "histogram_bins") s.histogram_bins = value.cast<std::size_t>();
-    else if (k == "height_bands_m") s.height_bands_m = value.cast<std::vector<float>>();
-    else if (k == "roughness_window_m") s.roughness_window_m = value.cast<float>();
-    else if (k == "roughness_band_m") s.roughness_band_m = value.cast<float>();
-    else if (k == "roughness_leaf_m") s.roughness_leaf_m = value.cast<float>();
-    else if (k == "rough_m") s.rough_m = value.cast<float>();
-    else if (k == "window_height_m") s.window_height_m = value.cast<float>();
-    else if (k == "window_half_width_m") s.window_half_width_m = value.cast<float>();
-    else value_error("LocalGeometry: unknown setting '" + k + "'");
+    if (k == "radii_m")
+      s.radii_m = value.cast<std::vector<float>>();
+    else if (k == "leaf_fraction")
+      s.leaf_fraction = value.cast<float>();
+    else if (k == "min_neighbors")
+      s.min_neighbors = value.cast<std::size_t>();
+    else if (k == "histogram_bins")
+      s.histogram_bins = value.cast<std::size_t>();
+    else if (k == "height_bands_m")
+      s.height_bands_m = value.cast<std::vector<float>>();
+    else if (k == "roughness_window_m")
+      s.roughness_window_m = value.cast<float>();
+    else if (k == "roughness_band_m")
+      s.roughness_band_m = value.cast<float>();
+    else if (k == "roughness_leaf_m")
+      s.roughness_leaf_m = value.cast<float>();
+    else if (k == "rough_m")
+      s.rough_m = value.cast<float>();
+    else if (k == "window_height_m")
+      s.window_height_m = value.cast<float>();
+    else if (k == "window_half_width_m")
+      s.window_half_width_m = value.cast<float>();
+    else
+      value_error("LocalGeometry: unknown setting '" + k + "'");
   }
   return s;
 }
@@ -145,8 +156,9 @@ void bind_descriptor(py::module_& m) {
 
   using Dynamic = DynamicLineHistogram<>;
   py::class_<Dynamic> dlh(m, "DynamicLineHistogram", "The line histogram with its grid chosen at run time");
-  dlh.def(py::init([](std::size_t columns, std::size_t lines) { return Dynamic({.columns = columns, .lines = lines}); }),
-          py::arg("columns") = 16, py::arg("lines") = 14)
+  dlh.def(
+         py::init([](std::size_t columns, std::size_t lines) { return Dynamic({.columns = columns, .lines = lines}); }),
+         py::arg("columns") = 16, py::arg("lines") = 14)
       .def_property_readonly("columns", [](const Dynamic& d) { return d.settings().columns; })
       .def_property_readonly("lines", [](const Dynamic& d) { return d.settings().lines; })
       .def(

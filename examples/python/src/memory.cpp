@@ -49,7 +49,8 @@ std::vector<Recall> recall_many(const Mem& m, const py::handle& queries, std::op
   const std::span<const float> q = float_rows(queries, m.dim(), "recall_many", rows);
   std::vector<Recall> out(rows);
   py::gil_scoped_release release;
-  for (std::size_t i = 0; i < rows; ++i) m.recall_into(q.subspan(i * m.dim(), m.dim()), out[i], k.value_or(m.settings().k));
+  for (std::size_t i = 0; i < rows; ++i)
+    m.recall_into(q.subspan(i * m.dim(), m.dim()), out[i], k.value_or(m.settings().k));
   return out;
 }
 
@@ -74,22 +75,27 @@ LeaveOneOut leave_one_out_of(const Mem& m, std::optional<std::size_t> k, const s
 /// Read access shared by Memory, PaperMemory and PersistentMemory (`get` returns the library Memory).
 template <class Py, class Get>
 void read_methods(Py& c, Get get) {
-  c.def("recall",
-        [get](const typename Py::type& self, const py::handle& query, std::optional<std::size_t> k) {
-          const auto& m = get(self);
-          const std::span<const float> q = float_vector(query, "recall");
-          py::gil_scoped_release release;
-          return m.recall(q, k.value_or(m.settings().k));
-        },
-        py::arg("query"), py::arg("k") = py::none(), "The k nearest records voted by the paper's rule")
-      .def("recall_many",
-           [get](const typename Py::type& self, const py::handle& queries, std::optional<std::size_t> k) {
-             return recall_many(get(self), queries, k);
-           },
-           py::arg("queries"), py::arg("k") = py::none(), "One Recall per row of a float32 (M, dim) array")
-      .def("find", [get](const typename Py::type& self, RecordId id) { return get(self).find(id); }, py::arg("id"))
-      .def("ids", [get](const typename Py::type& self) { return live_ids(get(self)); }, "uint64 ids of live records")
-      .def("count", [get](const typename Py::type& self, Label l) { return get(self).count(l); }, py::arg("label"))
+  c.def(
+       "recall",
+       [get](const typename Py::type& self, const py::handle& query, std::optional<std::size_t> k) {
+         const auto& m = get(self);
+         const std::span<const float> q = float_vector(query, "recall");
+         py::gil_scoped_release release;
+         return m.recall(q, k.value_or(m.settings().k));
+       },
+       py::arg("query"), py::arg("k") = py::none(), "The k nearest records voted by the paper's rule")
+      .def(
+          "recall_many",
+          [get](const typename Py::type& self, const py::handle& queries, std::optional<std::size_t> k) {
+            return recall_many(get(self), queries, k);
+          },
+          py::arg("queries"), py::arg("k") = py::none(), "One Recall per row of a float32 (M, dim) array")
+      .def(
+          "find", [get](const typename Py::type& self, RecordId id) { return get(self).find(id); }, py::arg("id"))
+      .def(
+          "ids", [get](const typename Py::type& self) { return live_ids(get(self)); }, "uint64 ids of live records")
+      .def(
+          "count", [get](const typename Py::type& self, Label l) { return get(self).count(l); }, py::arg("label"))
       .def("__len__", [get](const typename Py::type& self) { return get(self).size(); })
       .def_property_readonly("size", [get](const typename Py::type& self) { return get(self).size(); })
       .def_property_readonly("next_id", [get](const typename Py::type& self) { return get(self).next_id(); })
@@ -103,12 +109,13 @@ void read_methods(Py& c, Get get) {
             return to_numpy(std::vector<float>(w.begin(), w.end()));
           },
           "The weight of each value's |a_i - b_i| in the current distance (block weights, scales folded in)")
-      .def("leave_one_out",
-           [get](const typename Py::type& self, std::optional<std::size_t> k, const std::optional<py::dict>& groups) {
-             return leave_one_out_of(get(self), k, groups);
-           },
-           py::arg("k") = py::none(), py::arg("groups") = py::none(),
-           "Recall every record from the memory without its group (a dict id -> group; default: itself)");
+      .def(
+          "leave_one_out",
+          [get](const typename Py::type& self, std::optional<std::size_t> k, const std::optional<py::dict>& groups) {
+            return leave_one_out_of(get(self), k, groups);
+          },
+          py::arg("k") = py::none(), py::arg("groups") = py::none(),
+          "Recall every record from the memory without its group (a dict id -> group; default: itself)");
 }
 
 template <class Mem>
@@ -165,19 +172,26 @@ Persistent::Settings persistent_settings(const DescriptorLayout& layout, const s
   Persistent::Settings s;
   s.memory = memory_settings<RobotMemory>(layout, k, capacity, 1024, 64, 8, 1, 1e-6f);
   s.origin = origin;
-  if (fsync == "every_record") s.journal.fsync = FsyncPolicy::EveryRecord;
-  else if (fsync == "every_n") s.journal.fsync = FsyncPolicy::EveryN;
-  else if (fsync == "never") s.journal.fsync = FsyncPolicy::Never;
-  else value_error("PersistentMemory: fsync must be 'every_record', 'every_n' or 'never', got '" + fsync + "'");
+  if (fsync == "every_record")
+    s.journal.fsync = FsyncPolicy::EveryRecord;
+  else if (fsync == "every_n")
+    s.journal.fsync = FsyncPolicy::EveryN;
+  else if (fsync == "never")
+    s.journal.fsync = FsyncPolicy::Never;
+  else
+    value_error("PersistentMemory: fsync must be 'every_record', 'every_n' or 'never', got '" + fsync + "'");
   s.journal.fsync_every_n = every_n;
   return s;
 }
 
 const char* tail_kind(JournalTail::Kind k) {
   switch (k) {
-    case JournalTail::Kind::None: return "none";
-    case JournalTail::Kind::Torn: return "torn";
-    case JournalTail::Kind::Damaged: return "damaged";
+    case JournalTail::Kind::None:
+      return "none";
+    case JournalTail::Kind::Torn:
+      return "torn";
+    case JournalTail::Kind::Damaged:
+      return "damaged";
   }
   return "unknown";
 }
@@ -220,9 +234,7 @@ void bind_memory(py::module_& m) {
       .def_property_readonly("descriptor", [](const Record& r) { return to_numpy(std::vector<float>(r.descriptor)); })
       .def_readonly("label", &Record::label)
       .def_readonly("provenance", &Record::provenance);
-  py::class_<AddResult>(m, "AddResult")
-      .def_readonly("id", &AddResult::id)
-      .def_readonly("evicted", &AddResult::evicted);
+  py::class_<AddResult>(m, "AddResult").def_readonly("id", &AddResult::id).def_readonly("evicted", &AddResult::evicted);
 
   py::class_<Prediction>(m, "Prediction", "One held-out record and what the memory without its group made of it")
       .def_readonly("id", &Prediction::id)
@@ -303,10 +315,12 @@ void bind_memory(py::module_& m) {
           "remove", [](PyPersistent& self, RecordId id, double t) { self.get().remove(id, t); }, py::arg("id"),
           py::arg("timestamp_s") = 0.0)
       .def("sync", [](PyPersistent& self) { self.get().sync(); })
-      .def("compact", [](PyPersistent& self) { self.get().compact(); }, "Rewrites the journal with the live records")
+      .def(
+          "compact", [](PyPersistent& self) { self.get().compact(); }, "Rewrites the journal with the live records")
       .def("close", &PyPersistent::close, "Syncs and closes the journal (later calls raise ValueError)")
       .def_property_readonly("closed", &PyPersistent::closed)
-      .def("__enter__", [](PyPersistent& self) -> PyPersistent& { return self; }, py::return_value_policy::reference)
+      .def(
+          "__enter__", [](PyPersistent& self) -> PyPersistent& { return self; }, py::return_value_policy::reference)
       .def("__exit__", [](PyPersistent& self, const py::args&) { self.close(); })
       .def_property_readonly("path", [](const PyPersistent& self) { return self.get().path(); })
       .def_property_readonly("origin", [](const PyPersistent& self) { return self.get().origin(); })

@@ -33,7 +33,9 @@ py::array_t<float> target_points(const PlanF& p, F&& point) {
 
 void bind_kinematics(py::module_& m) {
   py::class_<JointTarget>(m, "JointTarget", "A joint-space command for the antenna")
-      .def(py::init([](double pan, double tilt, double ext) { return JointTarget{pan, tilt, ext}; }),
+      .def(py::init([](double pan, double tilt, double ext) {
+             return JointTarget{pan, tilt, ext};
+           }),
            py::arg("pan_rad") = 0.0, py::arg("tilt_rad") = 0.0, py::arg("extension_m") = 0.0)
       .def_readwrite("pan_rad", &JointTarget::pan_rad)
       .def_readwrite("tilt_rad", &JointTarget::tilt_rad)
@@ -125,23 +127,27 @@ void bind_haptic_planner(py::module_& m) {
                                for (const auto& t : p.targets) v.push_back(t.index);
                                return to_numpy(std::move(v));
                              })
-      .def_property_readonly("surface_points_A",
-                             [](const PlanF& p) { return target_points(p, [](const PT& t) { return t.surface_point_A; }); })
+      .def_property_readonly(
+          "surface_points_A",
+          [](const PlanF& p) { return target_points(p, [](const PT& t) { return t.surface_point_A; }); })
       .def_property_readonly("positions_A",
                              [](const PlanF& p) { return target_points(p, [](const PT& t) { return t.position_A; }); })
-      .def_property_readonly("joints",
-                             [](const PlanF& p) {
-                               std::vector<double> v;
-                               for (const auto& t : p.targets)
-                                 v.insert(v.end(), {t.joints.pan_rad, t.joints.tilt_rad, t.joints.extension_m});
-                               return to_numpy(std::move(v), 3);
-                             },
-                             "float64 (T, 3): pan_rad, tilt_rad, extension_m per target")
-      .def_property_readonly("scores", [](const PlanF& p) { return target_column(p, [](const PT& t) { return t.score; }); })
-      .def_property_readonly("height_scores",
-                             [](const PlanF& p) { return target_column(p, [](const PT& t) { return t.height_score; }); })
-      .def_property_readonly("centroid_scores",
-                             [](const PlanF& p) { return target_column(p, [](const PT& t) { return t.centroid_score; }); })
+      .def_property_readonly(
+          "joints",
+          [](const PlanF& p) {
+            std::vector<double> v;
+            for (const auto& t : p.targets)
+              v.insert(v.end(), {t.joints.pan_rad, t.joints.tilt_rad, t.joints.extension_m});
+            return to_numpy(std::move(v), 3);
+          },
+          "float64 (T, 3): pan_rad, tilt_rad, extension_m per target")
+      .def_property_readonly("scores",
+                             [](const PlanF& p) { return target_column(p, [](const PT& t) { return t.score; }); })
+      .def_property_readonly(
+          "height_scores", [](const PlanF& p) { return target_column(p, [](const PT& t) { return t.height_score; }); })
+      .def_property_readonly(
+          "centroid_scores",
+          [](const PlanF& p) { return target_column(p, [](const PT& t) { return t.centroid_score; }); })
       .def_property_readonly("density_scores", [](const PlanF& p) {
         return target_column(p, [](const PT& t) { return t.density_score; });
       });
@@ -196,7 +202,8 @@ void bind_gist(py::module_& m) {
       .def("start", py::overload_cast<const Gist&, double>(&GistGate::start), py::arg("reference"),
            py::arg("time_s") = 0.0)
       .def("start", py::overload_cast<double, double>(&GistGate::start), py::arg("reference"), py::arg("time_s") = 0.0)
-      .def("update", py::overload_cast<const Gist&, double>(&GistGate::update), py::arg("gist"), py::arg("time_s") = 0.0)
+      .def("update", py::overload_cast<const Gist&, double>(&GistGate::update), py::arg("gist"),
+           py::arg("time_s") = 0.0)
       .def("update", py::overload_cast<double, double>(&GistGate::update), py::arg("gist"), py::arg("time_s") = 0.0)
       .def_property_readonly("started", &GistGate::started)
       .def_property_readonly("open", &GistGate::open)

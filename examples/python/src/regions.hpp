@@ -27,7 +27,8 @@ Box<S> as_scalar(const Box<float>& r) {
 }
 template <class S>
 ReachAboveGround<S> as_scalar(const ReachAboveGround<float>& r) {
-  return {as_scalar<S>(r.reach), {r.ground.up.cast<S>(), static_cast<S>(r.ground.offset_m)},
+  return {as_scalar<S>(r.reach),
+          {r.ground.up.cast<S>(), static_cast<S>(r.ground.offset_m)},
           static_cast<S>(r.ground_clearance_m)};
 }
 

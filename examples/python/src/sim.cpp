@@ -38,20 +38,34 @@ sim::DepthCamera::Settings camera_settings(const py::kwargs& kw) {
   sim::DepthCamera::Settings s;
   for (const auto& [key, value] : kw) {
     const std::string k = py::str(key);
-    if (k == "width_px") s.width_px = value.cast<int>();
-    else if (k == "height_px") s.height_px = value.cast<int>();
-    else if (k == "fx_px") s.fx_px = value.cast<double>();
-    else if (k == "fy_px") s.fy_px = value.cast<double>();
-    else if (k == "cx_px") s.cx_px = value.cast<double>();
-    else if (k == "cy_px") s.cy_px = value.cast<double>();
-    else if (k == "min_range_m") s.min_range_m = value.cast<double>();
-    else if (k == "max_range_m") s.max_range_m = value.cast<double>();
-    else if (k == "noise_base_m") s.noise_base_m = value.cast<double>();
-    else if (k == "noise_quadratic_per_m") s.noise_quadratic_per_m = value.cast<double>();
-    else if (k == "disparity_step_px") s.disparity_step_px = value.cast<double>();
-    else if (k == "edge_drop_probability") s.edge_drop_probability = value.cast<double>();
-    else if (k == "blob_fraction") s.blob_fraction = value.cast<double>();
-    else value_error("sim.DepthCamera: unknown or unbound setting '" + k + "'");
+    if (k == "width_px")
+      s.width_px = value.cast<int>();
+    else if (k == "height_px")
+      s.height_px = value.cast<int>();
+    else if (k == "fx_px")
+      s.fx_px = value.cast<double>();
+    else if (k == "fy_px")
+      s.fy_px = value.cast<double>();
+    else if (k == "cx_px")
+      s.cx_px = value.cast<double>();
+    else if (k == "cy_px")
+      s.cy_px = value.cast<double>();
+    else if (k == "min_range_m")
+      s.min_range_m = value.cast<double>();
+    else if (k == "max_range_m")
+      s.max_range_m = value.cast<double>();
+    else if (k == "noise_base_m")
+      s.noise_base_m = value.cast<double>();
+    else if (k == "noise_quadratic_per_m")
+      s.noise_quadratic_per_m = value.cast<double>();
+    else if (k == "disparity_step_px")
+      s.disparity_step_px = value.cast<double>();
+    else if (k == "edge_drop_probability")
+      s.edge_drop_probability = value.cast<double>();
+    else if (k == "blob_fraction")
+      s.blob_fraction = value.cast<double>();
+    else
+      value_error("sim.DepthCamera: unknown or unbound setting '" + k + "'");
   }
   return s;
 }
@@ -73,20 +87,31 @@ sim::LidarSettings lidar_settings(const std::string& model, const py::kwargs& kw
                          : model == "OS1-64"  ? sim::LidarSettings::os1_64()
                          : model == "custom"  ? sim::LidarSettings{}
                                               : (value_error("sim.SpinningLidar: model must be 'VLP-16', 'HDL-64E', "
-                                                             "'OS1-64' or 'custom', got '" + model + "'"),
-                                                 sim::LidarSettings{});
+                                                              "'OS1-64' or 'custom', got '" +
+                                                             model + "'"),
+                                                sim::LidarSettings{});
   for (const auto& [key, value] : kw) {
     const std::string k = py::str(key);
-    if (k == "elevations_deg") s.elevations_deg = value.cast<std::vector<double>>();
-    else if (k == "azimuth_step_deg") s.azimuth_step_deg = value.cast<double>();
-    else if (k == "azimuth_min_deg") s.azimuth_min_deg = value.cast<double>();
-    else if (k == "azimuth_max_deg") s.azimuth_max_deg = value.cast<double>();
-    else if (k == "min_range_m") s.min_range_m = value.cast<double>();
-    else if (k == "max_range_m") s.max_range_m = value.cast<double>();
-    else if (k == "range_noise_m") s.range_noise_m = value.cast<double>();
-    else if (k == "dropout") s.dropout = value.cast<double>();
-    else if (k == "mounting_height_m") s.mounting_height_m = value.cast<double>();
-    else value_error("sim.SpinningLidar: unknown setting '" + k + "'");
+    if (k == "elevations_deg")
+      s.elevations_deg = value.cast<std::vector<double>>();
+    else if (k == "azimuth_step_deg")
+      s.azimuth_step_deg = value.cast<double>();
+    else if (k == "azimuth_min_deg")
+      s.azimuth_min_deg = value.cast<double>();
+    else if (k == "azimuth_max_deg")
+      s.azimuth_max_deg = value.cast<double>();
+    else if (k == "min_range_m")
+      s.min_range_m = value.cast<double>();
+    else if (k == "max_range_m")
+      s.max_range_m = value.cast<double>();
+    else if (k == "range_noise_m")
+      s.range_noise_m = value.cast<double>();
+    else if (k == "dropout")
+      s.dropout = value.cast<double>();
+    else if (k == "mounting_height_m")
+      s.mounting_height_m = value.cast<double>();
+    else
+      value_error("sim.SpinningLidar: unknown setting '" + k + "'");
   }
   return s;
 }
@@ -110,10 +135,25 @@ void bind_sim(py::module_& parent) {
   py::enum_<sim::ObjectKind> kinds(m, "ObjectKind", "The paper's objects (Figs. 6, 8, 11) and six kinds beyond");
   for (sim::ObjectKind k : sim::kAllObjectKinds) {
     // Enum names as in C++: the to_string text would not be an identifier.
-    static const char* names[] = {"Wall",          "Rock",         "BigPlant",      "Shrub",         "SmallShrub",
-                                  "TallPlants",    "TallPlant",    "VerticalLogs",  "HorizontalLogs",
-                                  "NovelTraversable", "NovelNonTraversable", "ShrubPatch", "FlimsyCanes", "Twigs",
-                                  "Fence",         "CarBody",      "Pole",          "Trunk",         "Hedge",
+    static const char* names[] = {"Wall",
+                                  "Rock",
+                                  "BigPlant",
+                                  "Shrub",
+                                  "SmallShrub",
+                                  "TallPlants",
+                                  "TallPlant",
+                                  "VerticalLogs",
+                                  "HorizontalLogs",
+                                  "NovelTraversable",
+                                  "NovelNonTraversable",
+                                  "ShrubPatch",
+                                  "FlimsyCanes",
+                                  "Twigs",
+                                  "Fence",
+                                  "CarBody",
+                                  "Pole",
+                                  "Trunk",
+                                  "Hedge",
                                   "GrassPatch"};
     static_assert(std::size(names) == sim::kAllObjectKinds.size());
     kinds.value(names[static_cast<std::size_t>(k)], k);
@@ -125,7 +165,8 @@ void bind_sim(py::module_& parent) {
   m.attr("EXTRA_KINDS") = kind_list(sim::kExtraKinds);
   m.attr("ALL_OBJECT_KINDS") = kind_list(sim::kAllObjectKinds);
   m.def("is_traversable", &sim::is_traversable, py::arg("kind"), "Ground truth of a kind");
-  m.def("kind_name", [](sim::ObjectKind k) { return std::string(sim::to_string(k)); }, py::arg("kind"));
+  m.def(
+      "kind_name", [](sim::ObjectKind k) { return std::string(sim::to_string(k)); }, py::arg("kind"));
   py::enum_<sim::Backdrop>(m, "Backdrop").value("Open", sim::Backdrop::Open).value("Wall", sim::Backdrop::Wall);
 
   py::class_<sim::World>(m, "World", "The bodies a camera sees and an antenna touches (opaque)")
@@ -141,10 +182,13 @@ void bind_sim(py::module_& parent) {
   py::class_<sim::Scene>(m, "Scene", "One encounter: the world, the object, the robot's starting camera pose")
       .def_readonly("world", &sim::Scene::world)
       .def_readonly("object", &sim::Scene::object)
-      .def_property_readonly("T_world_camera", [](const sim::Scene& s) { return matrix_array(s.T_world_camera.matrix()); });
+      .def_property_readonly("T_world_camera",
+                             [](const sim::Scene& s) { return matrix_array(s.T_world_camera.matrix()); });
   m.def(
       "make_scene",
-      [](sim::ObjectKind kind, std::uint64_t seed, sim::Backdrop backdrop) { return sim::make_scene(kind, seed, backdrop); },
+      [](sim::ObjectKind kind, std::uint64_t seed, sim::Backdrop backdrop) {
+        return sim::make_scene(kind, seed, backdrop);
+      },
       py::arg("kind"), py::arg("seed"), py::arg("backdrop") = sim::Backdrop::Open,
       "The encounter `seed` with an object of `kind` (the same arguments give the same scene)");
   m.def(
@@ -217,19 +261,22 @@ void bind_sim(py::module_& parent) {
       .value("Fault", MoveStatus::Fault);
   py::class_<ProbeStep>(m, "ProbeStep", "One move of a probe and the driver's answer")
       .def_property_readonly("is_approach", [](const ProbeStep& s) { return s.kind == ProbeStep::Kind::Approach; })
-      .def_property_readonly("target", [](const ProbeStep& s) -> py::object {
-        return s.target == kNoStep ? py::object(py::none()) : py::cast(s.target);
-      })
+      .def_property_readonly("target",
+                             [](const ProbeStep& s) -> py::object {
+                               return s.target == kNoStep ? py::object(py::none()) : py::cast(s.target);
+                             })
       .def_readonly("command", &ProbeStep::command)
       .def_property_readonly("status", [](const ProbeStep& s) { return s.result.status; })
-      .def_property_readonly("blocked_at_extension_m", [](const ProbeStep& s) { return s.result.blocked_at_extension_m; });
+      .def_property_readonly("blocked_at_extension_m",
+                             [](const ProbeStep& s) { return s.result.blocked_at_extension_m; });
   py::class_<ProbeResult>(m, "ProbeResult", "What running a plan gave (paper II.F)")
       .def_readonly("outcome", &ProbeResult::outcome)
       .def_readonly("label", &ProbeResult::label, "Traversable / NotTraversable, or None: no evidence")
       .def_readonly("trace", &ProbeResult::trace)
-      .def_property_readonly("final_step", [](const ProbeResult& r) -> py::object {
-        return r.final_step == kNoStep ? py::object(py::none()) : py::cast(r.final_step);
-      })
+      .def_property_readonly("final_step",
+                             [](const ProbeResult& r) -> py::object {
+                               return r.final_step == kNoStep ? py::object(py::none()) : py::cast(r.final_step);
+                             })
       .def_readonly("message", &ProbeResult::message)
       .def("labelled", &ProbeResult::labelled);
   m.def("probe", &probe, py::arg("scene"), py::arg("plan"), py::arg("T_world_camera") = py::none(),

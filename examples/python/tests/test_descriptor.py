@@ -29,7 +29,8 @@ def test_line_histogram_bins_match_numpy(golden):
         assert r.bins.shape == (14, 16)
         np.testing.assert_array_equal(r.bins, numpy_grid(points, 16, 14))
         assert r.counts.used == len(points)
-        assert r.window.x_min_m == pytest.approx(points[:, 0].min()) and r.window.y_max_m == pytest.approx(points[:, 1].max())
+        assert r.window.x_min_m == pytest.approx(points[:, 0].min())
+        assert r.window.y_max_m == pytest.approx(points[:, 1].max())
 
 
 def test_dynamic_line_histogram_is_the_same_descriptor(golden):
@@ -39,7 +40,8 @@ def test_dynamic_line_histogram_is_the_same_descriptor(golden):
     np.testing.assert_array_equal(feeler.DynamicLineHistogram(8, 5).compute(points).bins, numpy_grid(points, 8, 5))
 
 
-@pytest.mark.parametrize("name, make", [("line_histogram", feeler.LineHistogram), ("local_geometry", feeler.LocalGeometry)])
+@pytest.mark.parametrize(
+    "name, make", [("line_histogram", feeler.LineHistogram), ("local_geometry", feeler.LocalGeometry)])
 def test_descriptors_equal_the_cpp_golden_values(golden, name, make):
     d = make()
     for points, expected in zip(golden["objects"], golden[name]):

@@ -58,7 +58,10 @@ def build(kind, layout, descriptors, labels):
 
 @pytest.mark.parametrize(
     "kind, descriptor, key",
-    [(feeler.Memory, feeler.LocalGeometry, "recall_memory"), (feeler.PaperMemory, feeler.LineHistogram, "recall_paper_memory")],
+    [
+        (feeler.Memory, feeler.LocalGeometry, "recall_memory"),
+        (feeler.PaperMemory, feeler.LineHistogram, "recall_paper_memory"),
+    ],
 )
 def test_recall_equals_the_cpp_golden_recall(golden, kind, descriptor, key):
     d = descriptor()
@@ -82,7 +85,8 @@ def test_robot_memory_matches_a_numpy_knn_with_numpy_fitted_scales(rng):
     np.testing.assert_allclose(memory.metric_weights, weights, rtol=1e-6)
     spread = memory.spread
     for query in rng.normal(size=(10, 12)).astype(np.float32):
-        rows, d, label, confidence = numpy_recall(records, labels, weights, query, 5, lambda d: np.exp(-d / (8 * spread)))
+        similarity = lambda d: np.exp(-d / (8 * spread))  # noqa: E731 (ExponentialSimilarity, width 8)
+        rows, d, label, confidence = numpy_recall(records, labels, weights, query, 5, similarity)
         r = memory.recall(query)
         np.testing.assert_array_equal(r.neighbor_ids, record_ids[rows])
         np.testing.assert_allclose(r.neighbor_distances, d, rtol=1e-5)
