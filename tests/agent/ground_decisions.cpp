@@ -57,13 +57,12 @@ Memory<> memory_of(const std::vector<Learned>& learned) {
 }
 
 // Share of data set 1's objects (seeds 11, 12) whose label from memory is right, on the given ground.
-double right_from_memory(const std::vector<Learned>& memory, const sim::DepthCamera& camera, bool estimate_ground, double slope,
-                         double pitch) {
+double right_from_memory(const std::vector<Learned>& memory, const sim::DepthCamera& camera, bool estimate_ground,
+                         double slope, double pitch) {
   int right = 0, total = 0;
   for (std::uint64_t seed = 11; seed <= 12; ++seed)
     for (sim::ObjectKind kind : sim::kDataSet1) {
-      Agent<> judge(settings(estimate_ground, 0.0f), RecommendedDescriptor{}, memory_of(memory),
-                    sim::haptic_planner());
+      Agent<> judge(settings(estimate_ground, 0.0f), RecommendedDescriptor{}, memory_of(memory), sim::haptic_planner());
       sim::SceneSettings ss;
       ss.ground_slope_rad = slope * kDeg;
       ss.camera_pitch_rad = pitch * kDeg;

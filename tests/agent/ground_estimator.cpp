@@ -26,7 +26,7 @@ Cloud<float> frame_of(const GroundPlane<double>& g, std::uint64_t seed, int grou
   Cloud<float> out;
   const Eigen::Vector3d up = g.up.normalized();
   const Eigen::Vector3d along = up.cross(Eigen::Vector3d::UnitX()).normalized();  // forward along the plane
-  const Eigen::Vector3d origin = -g.offset_m * up;                                 // foot of the camera
+  const Eigen::Vector3d origin = -g.offset_m * up;                                // foot of the camera
   for (int i = 0; i < ground_points + clutter; ++i) {
     const double f = rng.uniform(0.5, 3.0), x = rng.uniform(-1.0, 1.0);
     const double h = i < ground_points ? 0.005 * rng.normal() : rng.uniform(0.05, 0.5);
@@ -98,8 +98,8 @@ GroundPlane<double> true_ground(const sim::Scene& scene, double slope) {
 
 TEST_CASE("ground in simulation: slopes of 5-15 degrees and a camera pitched 10, each within 1 degree and 1 cm") {
   const sim::DepthCamera camera = small_camera();
-  for (auto [slope, pitch] : {std::pair{5.0, 0.0}, std::pair{10.0, 0.0}, std::pair{15.0, 0.0}, std::pair{0.0, 10.0},
-                              std::pair{10.0, 10.0}}) {
+  for (auto [slope, pitch] :
+       {std::pair{5.0, 0.0}, std::pair{10.0, 0.0}, std::pair{15.0, 0.0}, std::pair{0.0, 10.0}, std::pair{10.0, 10.0}}) {
     for (std::uint64_t seed : {1, 2}) {
       sim::SceneSettings ss;
       ss.ground_slope_rad = slope * kDeg;

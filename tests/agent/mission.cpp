@@ -57,9 +57,13 @@ struct ScriptedAgent {
     return d;
   }
   template <class F, class D>
-  Decision<float> assess(const F&, D&, double) { return answer("assess"); }
+  Decision<float> assess(const F&, D&, double) {
+    return answer("assess");
+  }
   template <class D>
-  Decision<float> reassess(D&, double) { return answer("reassess"); }
+  Decision<float> reassess(D&, double) {
+    return answer("reassess");
+  }
   void begin_traversal(const Gist& g, double) { calls.push_back("begin " + std::to_string(int(g.value))); }
   template <class F>
   TraverseStep traverse_step(const F&, double) {
@@ -123,8 +127,8 @@ TEST_CASE("mission: an open gate stops the robot for a new verification; its lab
     const MissionReport r = Runner({.step_m = 0.05, .goal_m = 0.24}).run(agent, base, camera, antenna);
     CHECK(r.outcome == MissionOutcome::Completed);
     CHECK(r.assessments == 2);
-    const std::vector<std::string> expected = {"assess", "begin 1", "step", "step", "reassess", "begin 5",
-                                               "step", "step", "step"};
+    const std::vector<std::string> expected = {"assess",  "begin 1", "step", "step", "reassess",
+                                               "begin 5", "step",    "step", "step"};
     CHECK(agent.calls == expected);
     CHECK(r.trace[3].kind == MissionEvent::Kind::Reassess);
     CHECK(base.stops == 2);  // for the verification, and at the end

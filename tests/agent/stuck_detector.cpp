@@ -50,7 +50,9 @@ TEST_CASE("stuck: wheel odometry (which counts commands while slipping) would ne
 
 namespace {
 // P(N(mean, sigma^2) < x)
-double normal_cdf(double x, double mean, double sigma) { return 0.5 * std::erfc(-(x - mean) / (sigma * std::sqrt(2.0))); }
+double normal_cdf(double x, double mean, double sigma) {
+  return 0.5 * std::erfc(-(x - mean) / (sigma * std::sqrt(2.0)));
+}
 }  // namespace
 
 TEST_CASE("stuck: with 1 cm of noise per 5 cm step, detection at the first judged step matches the normal model") {

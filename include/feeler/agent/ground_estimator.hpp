@@ -60,9 +60,14 @@ class GroundEstimator {
   /// `fixed` is the camera geometry's ground (a level camera at its height): the first prior, and what
   /// reset() returns to.
   explicit GroundEstimator(const GroundPlane<S>& fixed, const Settings& s = {})
-      : s_(validated(s)), fixed_(fixed), prior_(fixed),
-        ransac_({.inlier_threshold = s.inlier_distance_m, .confidence = 0.99, .max_iterations = s.max_iterations,
-                 .min_inliers = s.min_inliers, .min_inlier_ratio = s.min_inlier_ratio}) {
+      : s_(validated(s)),
+        fixed_(fixed),
+        prior_(fixed),
+        ransac_({.inlier_threshold = s.inlier_distance_m,
+                 .confidence = 0.99,
+                 .max_iterations = s.max_iterations,
+                 .min_inliers = s.min_inliers,
+                 .min_inlier_ratio = s.min_inlier_ratio}) {
     FEELER_CHECK(fixed.up.allFinite() && std::abs(double(fixed.up.norm()) - 1) < 1e-4 && std::isfinite(fixed.offset_m),
                  "GroundEstimator", "the fixed ground needs a finite unit up and a finite offset");
   }

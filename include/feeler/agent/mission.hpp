@@ -22,6 +22,10 @@
 
 namespace feeler {
 
+/// The frame type a FrameSource captures.
+template <class F>
+using frame_of = decltype(std::declval<F&>().capture());
+
 /// What the runner asks of the agent: Agent<...> is one, for frames of type F and antenna drivers D.
 template <class A, class F, class D>
 concept MissionAgent = AntennaDriver<D> && requires(A& a, const F& frame, D& driver, const Gist& g, double t) {
@@ -42,11 +46,16 @@ enum class MissionOutcome {
 
 inline const char* to_string(MissionOutcome o) {
   switch (o) {
-    case MissionOutcome::Completed: return "completed";
-    case MissionOutcome::TurnedBack: return "turned back";
-    case MissionOutcome::Stuck: return "stuck";
-    case MissionOutcome::Undecided: return "undecided";
-    case MissionOutcome::GaveUp: return "gave up";
+    case MissionOutcome::Completed:
+      return "completed";
+    case MissionOutcome::TurnedBack:
+      return "turned back";
+    case MissionOutcome::Stuck:
+      return "stuck";
+    case MissionOutcome::Undecided:
+      return "undecided";
+    case MissionOutcome::GaveUp:
+      return "gave up";
   }
   return "unknown";
 }
@@ -56,10 +65,10 @@ struct MissionEvent {
   enum class Kind { Assess, Step, Reassess, Stuck };
   Kind kind = Kind::Assess;
   double time_s = 0;
-  std::size_t step = 0;      ///< progression steps driven so far
-  double measured_m = 0;     ///< measured progress so far (sum of BaseMotion::measured_m)
-  BaseMotion motion;         ///< Step, Stuck: this step's command and measurement
-  TraverseStep traverse;     ///< Step: the frame's gist, |gist - reference| and whether the gate opened
+  std::size_t step = 0;         ///< progression steps driven so far
+  double measured_m = 0;        ///< measured progress so far (sum of BaseMotion::measured_m)
+  BaseMotion motion;            ///< Step, Stuck: this step's command and measurement
+  TraverseStep traverse;        ///< Step: the frame's gist, |gist - reference| and whether the gate opened
   StuckDetector::State window;  ///< Step, Stuck: the detector's window after this step
   /// Assess, Reassess: what the agent did and why (the descriptor is left out; the Decision has it).
   Action action = Action::NoObject;
@@ -71,10 +80,14 @@ struct MissionEvent {
 
 inline const char* to_string(MissionEvent::Kind k) {
   switch (k) {
-    case MissionEvent::Kind::Assess: return "assess";
-    case MissionEvent::Kind::Step: return "step";
-    case MissionEvent::Kind::Reassess: return "reassess";
-    case MissionEvent::Kind::Stuck: return "stuck";
+    case MissionEvent::Kind::Assess:
+      return "assess";
+    case MissionEvent::Kind::Step:
+      return "step";
+    case MissionEvent::Kind::Reassess:
+      return "reassess";
+    case MissionEvent::Kind::Stuck:
+      return "stuck";
   }
   return "unknown";
 }
@@ -83,10 +96,10 @@ struct MissionReport {
   MissionOutcome outcome = MissionOutcome::GaveUp;
   std::string reason;  ///< one sentence for the operator
   std::vector<MissionEvent> trace;
-  std::size_t steps = 0;           ///< progression steps driven
-  std::size_t assessments = 0;     ///< the first one and every reassessment
-  std::size_t probe_moves = 0;     ///< antenna moves over the mission
-  double measured_m = 0;           ///< measured progress
+  std::size_t steps = 0;        ///< progression steps driven
+  std::size_t assessments = 0;  ///< the first one and every reassessment
+  std::size_t probe_moves = 0;  ///< antenna moves over the mission
+  double measured_m = 0;        ///< measured progress
   double commanded_m = 0;
 };
 
@@ -102,12 +115,12 @@ inline std::string trace_csv(const MissionReport& r) {
                   to_string(e.kind), e.time_s, e.step, e.measured_m, e.motion.commanded_m, e.motion.measured_m,
                   e.traverse.gist.value, e.traverse.difference, int(e.traverse.reassess), e.window.commanded_m,
                   e.window.measured_m, assessed ? to_string(e.action) : "", assessed ? to_string(e.label) : "",
-                  e.probe_moves,
-                  e.relabel.relabelled ? std::to_string(*e.relabel.relabelled).c_str() : "",
+                  e.probe_moves, e.relabel.relabelled ? std::to_string(*e.relabel.relabelled).c_str() : "",
                   e.relabel.added ? std::to_string(*e.relabel.added).c_str() : "");
     out += buf;
     std::string reason = e.reason;  // a CSV field: quoted, inner quotes doubled
-    for (std::size_t i = reason.find('"'); i != std::string::npos; i = reason.find('"', i + 2)) reason.insert(i, 1, '"');
+    for (std::size_t i = reason.find('"'); i != std::string::npos; i = reason.find('"', i + 2))
+      reason.insert(i, 1, '"');
     out += '"' + reason + "\"\n";
   }
   return out;
@@ -133,8 +146,7 @@ class MissionRunner {
   const Settings& settings() const { return s_; }
 
   /// Runs one mission from where the robot stands, facing the object (or open ground) ahead.
-  template <RobotBase B, FrameSource F, AntennaDriver D, class A>
-  requires MissionAgent<A, decltype(std::declval<F&>().capture()), D>
+  template <RobotBase B, FrameSource F, AntennaDriver D, MissionAgent<frame_of<F>, D> A>
   MissionReport run(A& agent, B& base, F& camera, D& antenna) {
     MissionReport r;
     const double t0 = now();

@@ -25,7 +25,8 @@ class TiltLimitedPlaneModel {
   /// `points` must outlive the model; hypotheses tilted more than max_tilt_rad from `prior_up` are refused.
   TiltLimitedPlaneModel(std::span<const Point3<S>> points, const Eigen::Vector3d& prior_up, double max_tilt_rad)
       : points_(points), prior_up_(prior_up.normalized()), min_cos_(std::cos(max_tilt_rad)) {
-    FEELER_CHECK(prior_up.allFinite() && prior_up.norm() > 0, "TiltLimitedPlaneModel", "prior_up must be finite, not 0");
+    FEELER_CHECK(prior_up.allFinite() && prior_up.norm() > 0, "TiltLimitedPlaneModel",
+                 "prior_up must be finite, not 0");
     FEELER_CHECK(std::isfinite(max_tilt_rad) && max_tilt_rad >= 0 && max_tilt_rad < 1.5707963267948966,
                  "TiltLimitedPlaneModel", "max_tilt_rad must lie in [0, pi/2)");
   }

@@ -21,11 +21,12 @@ enum class Backdrop { Open, Wall };
 struct Scene {
   World world;                       ///< ground, the object, and the backdrop wall if any
   SimObject object;                  ///< the object alone (ground truth), bodies in the world frame
-  Eigen::Isometry3d T_world_camera;  ///< the robot's starting camera pose (level, 0.3 m high)
+  Eigen::Isometry3d T_world_camera;  ///< the robot's starting camera pose (level unless pitched, camera_height_m high)
 };
 
 struct SceneSettings {
-  double camera_height_m = 0.3;  ///< paper III: Kinect about 0.3 m above the ground
+  /// Not in the paper, which gives no height; the thesis (ch. 4) puts the sensor "around the bumper level".
+  double camera_height_m = 0.3;
   /// Distance from the camera to the object's nearest point, drawn per seed in this range: within
   /// the antenna's 1 m reach (paper II), as when the robot stops at a found object. Not in the paper.
   double front_min_m = 0.6;
