@@ -26,7 +26,7 @@ class SimAntenna {
   struct Settings {
     AntennaKinematics::Settings kinematics = {};  ///< the paper's joint and reach limits
     /// Joint 5 cm right of and 10 cm below the camera, axes parallel to C; not in the paper
-    /// (Fig. 2 shows the antenna on the body under the Kinect).
+    /// (which gives no mount; the thesis has arm and sensor "fitted to the robot's body frame").
     Eigen::Vector3d joint_in_camera_m = Eigen::Vector3d(0.05, 0.10, 0.0);
     double tip_radius_m = 0.02;  ///< the spheroid end effector the camera tracks; not in the paper
     /// Contact is checked at poses along the move whose tips lie at most this far apart, so a 2 cm pole
