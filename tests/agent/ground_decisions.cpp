@@ -84,7 +84,8 @@ TEST_CASE("ground decisions: slopes and a pitched camera, fixed against estimate
   REQUIRE(memory.size() >= 20);  // a few encounters plan no target above the cutoff: nothing learned
   const double flat = right_from_memory(memory, camera, false, 0, 0);
   CHECK(right_from_memory(memory, camera, true, 0, 0) == flat);  // on flat ground the estimate changes nothing
-  for (auto [slope, pitch] : {std::pair{5.0, 0.0}, std::pair{10.0, 0.0}, std::pair{15.0, 0.0}, std::pair{0.0, 10.0}}) {
+  for (const auto& angles : {std::pair{5.0, 0.0}, std::pair{10.0, 0.0}, std::pair{15.0, 0.0}, std::pair{0.0, 10.0}}) {
+    const double slope = angles.first, pitch = angles.second;  // locals: CAPTURE cannot take structured bindings
     const double fixed = right_from_memory(memory, camera, false, slope, pitch);
     const double estimated = right_from_memory(memory, camera, true, slope, pitch);
     CAPTURE(slope);

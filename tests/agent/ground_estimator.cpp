@@ -98,8 +98,9 @@ GroundPlane<double> true_ground(const sim::Scene& scene, double slope) {
 
 TEST_CASE("ground in simulation: slopes of 5-15 degrees and a camera pitched 10, each within 1 degree and 1 cm") {
   const sim::DepthCamera camera = small_camera();
-  for (auto [slope, pitch] :
+  for (const auto& angles :
        {std::pair{5.0, 0.0}, std::pair{10.0, 0.0}, std::pair{15.0, 0.0}, std::pair{0.0, 10.0}, std::pair{10.0, 10.0}}) {
+    const double slope = angles.first, pitch = angles.second;  // CAPTURE cannot take structured bindings
     for (std::uint64_t seed : {1, 2}) {
       sim::SceneSettings ss;
       ss.ground_slope_rad = slope * kDeg;
