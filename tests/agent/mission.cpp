@@ -8,7 +8,6 @@
 #include <vector>
 
 #include "feeler/agent.hpp"
-#include "feeler/sim.hpp"
 
 using namespace feeler;
 
