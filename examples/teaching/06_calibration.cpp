@@ -14,27 +14,6 @@
 
 namespace sim = feeler::sim;
 
-// The simulator keeps the antenna and the camera apart, as real hardware does; this rig joins them so
-// each frame shows the tip where the last move left it (the DepthSource contract).
-struct Rig {
-  const sim::World& world;
-  sim::SimAntenna& antenna;
-  sim::DepthCamera camera;
-  Eigen::Isometry3d T_world_camera;
-  feeler::JointTarget pose{std::numbers::pi / 2, 0, 0.05};  // parked: pointing right, out of view
-  std::uint64_t frames = 0;
-
-  feeler::MoveResult move_to(const feeler::JointTarget& t) {
-    const feeler::MoveResult r = antenna.move_to(t);
-    if (r.status == feeler::MoveStatus::Reached) pose = t;
-    return r;
-  }
-  feeler::Cloud<float> capture() {
-    const sim::Body tip = antenna.tip_body(pose);
-    return camera.render(world, T_world_camera, ++frames, std::span(&tip, 1));
-  }
-};
-
 int main() {
   std::printf("Lesson 06: calibration from babbling\n\n");
   constexpr double kDeg = std::numbers::pi / 180;
@@ -45,11 +24,12 @@ int main() {
        sim::Material::Rigid});  // clutter: the background model must learn to ignore it
   Eigen::Isometry3d T_world_camera = Eigen::Isometry3d::Identity();
   T_world_camera.translation() = Eigen::Vector3d(0, -0.3, 0);  // camera 30 cm above the ground
-  sim::SimAntenna antenna(world, T_world_camera);              // joint 5 cm right of, 10 cm below the camera
-  Rig rig{world, antenna,
-          sim::DepthCamera(
-              {.width_px = 320, .height_px = 240, .fx_px = 262.5, .fy_px = 262.5, .cx_px = 159.5, .cy_px = 119.5}),
-          T_world_camera};
+  const sim::DepthCamera camera(
+      {.width_px = 320, .height_px = 240, .fx_px = 262.5, .fy_px = 262.5, .cx_px = 159.5, .cy_px = 119.5});
+  // The rig is antenna and camera in one (the simulator keeps them apart, as real hardware does): each
+  // frame shows the tip and the rod where the last move left them. Joint 5 cm right of, 10 cm below the camera.
+  sim::CalibrationRig rig(world, camera, T_world_camera);
+  const sim::SimAntenna& antenna = rig.antenna();
 
   // Poses spread in pan, tilt and depth: pairs on one plane leave the rotation about it unknown.
   std::vector<feeler::JointTarget> poses =
@@ -61,7 +41,8 @@ int main() {
   poses.push_back({-70 * kDeg, 0, 0.6});  // the tip leaves the view: no foreground, skipped
   poses.push_back({2.0, 0, 0.6});         // beyond the pan limit: never commanded
 
-  feeler::Calibrator<float> calibrator({.park_pose = rig.pose});
+  feeler::Calibrator<float> calibrator(
+      {.park_pose = feeler::JointTarget{std::numbers::pi / 2, 0, 0.05}});  // out of view
   const feeler::CalibrationResult result = calibrator.calibrate(rig, rig, antenna.kinematics(), poses);
 
   std::printf("pose  pan deg tilt deg ext m   outcome                   tip seen in C (m)        residual mm\n");
@@ -76,7 +57,7 @@ int main() {
   }
 
   // The truth is known only in simulation: that is what makes this a lesson and not a hope.
-  const Eigen::Isometry3d truth = antenna.T_camera_antenna().inverse();
+  const Eigen::Isometry3d truth = rig.T_antenna_camera();
   const Eigen::Vector3d t = result.T_antenna_camera.translation();
   const double translation_error_m = (t - truth.translation()).norm();
   const double rotation_error_deg =
@@ -91,7 +72,6 @@ int main() {
   lesson::expect(result.count(feeler::PoseOutcome::OutsideLimits) == 1, "the pose beyond the limit is refused");
   lesson::expect(result.poses[18].outcome != feeler::PoseOutcome::Used, "the hidden pose is skipped");
   lesson::expect(translation_error_m < 0.005 && rotation_error_deg < 1.0, "the transform is recovered");
-  std::printf(
-      "\nWhat to look at: sub-millimetre residuals from a noisy sensor; the ball fit uses every tip pixel.\n");
+  std::printf("\nWhat to look at: sub-millimetre residuals from a noisy sensor; the ball fit uses every tip pixel.\n");
   std::printf("lesson 06 done\n");
 }

@@ -4,6 +4,7 @@
 
 #include "feeler/sim/agent_setup.hpp"
 #include "feeler/sim/antenna.hpp"
+#include "feeler/sim/calibration_rig.hpp"
 #include "feeler/sim/depth_camera.hpp"
 #include "feeler/sim/lidar.hpp"
 #include "feeler/sim/mission_rig.hpp"

@@ -10,10 +10,12 @@
 
 namespace feeler::sim {
 
-/// p_A = T_antenna_camera * p_C for SimAntenna's default mount: what calibration (paper II.B) would recover.
-inline Isometry3<float> T_antenna_camera() {
+/// p_A = T_antenna_camera * p_C for a SimAntenna mount (the default one unless given): the truth that
+/// calibration (paper II.B) should recover.
+inline Isometry3<float> T_antenna_camera(const SimAntenna::Settings& antenna = {}) {
   Isometry3<float> T_camera_antenna = Isometry3<float>::Identity();
-  T_camera_antenna.translation() = SimAntenna::Settings{}.joint_in_camera_m.cast<float>();
+  T_camera_antenna.linear() = antenna.rotation_in_camera.cast<float>();
+  T_camera_antenna.translation() = antenna.joint_in_camera_m.cast<float>();
   return T_camera_antenna.inverse();
 }
 

@@ -28,6 +28,9 @@ class SimAntenna {
     /// Joint 5 cm right of and 10 cm below the camera, axes parallel to C; not in the paper
     /// (which gives no mount; the thesis has arm and sensor "fitted to the robot's body frame").
     Eigen::Vector3d joint_in_camera_m = Eigen::Vector3d(0.05, 0.10, 0.0);
+    /// The joint's axes in C (p_C = rotation * p_A + joint): identity, parallel to the camera's. A mount off by
+    /// a few degrees is what the babbling calibration (paper II.B) must find.
+    Eigen::Matrix3d rotation_in_camera = Eigen::Matrix3d::Identity();
     double tip_radius_m = 0.02;  ///< the spheroid end effector the camera tracks; not in the paper
     /// Contact is checked at poses along the move whose tips lie at most this far apart, so a 2 cm pole
     /// between two targets cannot slip between them; not in the paper.
@@ -42,6 +45,10 @@ class SimAntenna {
   SimAntenna(const World& world, const Eigen::Isometry3d& T_world_camera, const Settings& s)
       : world_(&world), kinematics_(s.kinematics), s_(s), T_world_camera_(T_world_camera) {
     FEELER_CHECK(s.joint_in_camera_m.allFinite(), "sim::SimAntenna::Settings", "joint_in_camera_m must be finite");
+    FEELER_CHECK(s.rotation_in_camera.allFinite() &&
+                     (s.rotation_in_camera.transpose() * s.rotation_in_camera).isIdentity(1e-9) &&
+                     s.rotation_in_camera.determinant() > 0,
+                 "sim::SimAntenna::Settings", "rotation_in_camera must be a rotation matrix");
     FEELER_CHECK(s.tip_radius_m > 0, "sim::SimAntenna::Settings", "tip_radius_m must be positive");
     // Finer than 0.1 mm only costs time (and would overflow the pose count).
     FEELER_CHECK(std::isfinite(s.sweep_spacing_m) && s.sweep_spacing_m >= 1e-4, "sim::SimAntenna::Settings",
@@ -57,6 +64,7 @@ class SimAntenna {
   /// The true mount: what calibration (paper II.B) should recover as the inverse of T_antenna_camera.
   Eigen::Isometry3d T_camera_antenna() const {
     Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.linear() = s_.rotation_in_camera;
     T.translation() = s_.joint_in_camera_m;
     return T;
   }
