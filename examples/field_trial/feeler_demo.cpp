@@ -9,9 +9,13 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <exception>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
+#include <mutex>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
@@ -19,6 +23,7 @@
 #include <unistd.h>
 
 #include "../common/json.hpp"
+#include "calibration_trial.hpp"
 #include "descriptor_study.hpp"
 #include "svg.hpp"
 #include "trial.hpp"
@@ -48,11 +53,13 @@ struct Sizes {
   /// instances per kind and half. Four instances, so that leaving an object out leaves three of its kind.
   int study_replicates = 3;
   int study_instances = 4;
+  /// The calibration experiment's noise columns (2x and 4x the Kinect model); without them only 1x.
+  bool calibration_noise_study = true;
 };
 
 Sizes sizes_for(const Options& o) {
   Sizes s;
-  if (o.quick) s = {2, 2, 6, 2, 1, 1};  // CI: the path, not the numbers
+  if (o.quick) s = {2, 2, 6, 2, 1, 1, false};  // CI: the path, not the numbers
   if (o.seeds > 0) s.seeds = o.seeds;
   s.study_replicates = std::min(s.study_replicates, s.seeds);  // the first seeds' tasks run them
   return s;
@@ -115,9 +122,11 @@ struct SeedContext {
   const sim::DepthCamera& camera;
   const Sizes& sizes;
   std::uint64_t seed;
-  std::uint64_t seed_base;  ///< the seed spread out: each experiment adds its own offset
-  PaperAgent agent;         ///< never skips; perceives every encounter, plans Table I and Fig. 4
+  std::uint64_t seed_base;       ///< the seed spread out: each experiment adds its own offset
+  TrialCalibration calibration;  ///< run first; every agent of this seed uses its T_antenna_camera
+  PaperAgent agent;              ///< never skips; perceives every encounter, plans Table I and Fig. 4
   DataSets data;
+  const Isometry3<float>& T() const { return calibration.T_antenna_camera; }
 };
 
 void draw_data_sets(SeedContext& c) {
@@ -226,8 +235,8 @@ Fig9Point fig9_point(const Decision<float>& d, const Encounter& e) {
 /// 0.8, novelty gate) meet the two novel objects in turn, each memory starting with data set 1.
 Fig9Seed fig9_seed(const SeedContext& c) {
   Fig9Seed f;
-  PaperAgent learner = make_agent(kNeverSkip, kAlpha);
-  Agent<> robot = make_robot_agent();
+  PaperAgent learner = make_agent(c.T(), kNeverSkip, kAlpha);
+  Agent<> robot = make_robot_agent(c.T());
   for (const Encounter& e : c.data.set1) {
     learner.memory.add(e.descriptor, e.truth(), 0, Source::External);
     robot.memory.add(robot.describe(e.object), e.truth(), 0, Source::External);
@@ -322,8 +331,9 @@ constexpr std::array<Table3Case, 4> kTable3Cases = {{{"A-1", ObjectKind::ShrubPa
 /// Probe, drive up to the object's near side, take the gist's reference there, then evaluate after every
 /// kTable3Step_m of progress until the gate opens; a robot that makes no progress is stuck (three tries). The
 /// camera is where it is in every experiment: at the centre of the robot's front face.
-Table3Row traverse(const sim::DepthCamera& camera, const Table3Case& tc, std::uint64_t seed) {
-  PaperAgent agent = make_agent(kNeverSkip, kAlpha);
+Table3Row traverse(const SeedContext& c, const Table3Case& tc, std::uint64_t seed) {
+  const sim::DepthCamera& camera = c.camera;
+  PaperAgent agent = make_agent(c.T(), kNeverSkip, kAlpha);
   Table3Row row;
   const Encounter e = encounter(agent, camera, tc.kind, seed, tc.backdrop);
   sim::SimAntenna antenna(e.scene.world, e.scene.T_world_camera);
@@ -353,9 +363,32 @@ Table3Row traverse(const sim::DepthCamera& camera, const Table3Case& tc, std::ui
 
 std::array<Table3Row, 4> table3_seed(const SeedContext& c) {
   std::array<Table3Row, 4> rows;
-  for (std::size_t i = 0; i < 4; ++i)
-    rows[i] = traverse(c.camera, kTable3Cases[i], c.seed_base + kTable3Cases[i].offset);
+  for (std::size_t i = 0; i < 4; ++i) rows[i] = traverse(c, kTable3Cases[i], c.seed_base + kTable3Cases[i].offset);
   return rows;
+}
+
+// ---------------------------------------------------------------- the Fig. 3 loop on Table III's objects (one seed)
+/// The mission runner's clock in the demo: the step count, so results.json does not depend on the machine.
+struct StepClock {
+  double t = 0;
+  double now_s() { return t += 1; }
+};
+constexpr double kLoopGoal_m = 2.0;  // far enough past A-2's patch to meet its wall (0.5 m behind)
+
+/// The robot's own agent, fresh, runs the whole loop (assess, probe if unsure, traverse with the gist gate,
+/// verify again by touch when the gate opens, stop when stuck) on each of Table III's objects.
+std::array<MissionReport, 4> loop_seed(const SeedContext& c) {
+  std::array<MissionReport, 4> out;
+  for (std::size_t i = 0; i < 4; ++i) {
+    const Table3Case& tc = kTable3Cases[i];
+    const std::uint64_t seed = c.seed_base + tc.offset;
+    const sim::Scene scene = sim::make_scene(tc.kind, seed, tc.backdrop);
+    sim::MissionRig rig(scene.world, c.camera, {}, seed * 37 + 5);
+    Agent<> agent = make_robot_agent(c.T());
+    MissionRunner<StepClock> runner({.goal_m = kLoopGoal_m});
+    out[i] = runner.run(agent, rig.base(), rig.camera(), rig.antenna());
+  }
+  return out;
 }
 
 // ---------------------------------------------------------------- descriptors for real views (one seed)
@@ -430,16 +463,28 @@ struct SeedRun {
   std::vector<Recall> table2;
   Fig10Seed fig10;
   std::array<Table3Row, 4> table3;
+  std::array<MissionReport, 4> loop;  ///< the Fig. 3 loop on Table III's objects
   DescriptorSeed descriptors;
-  Plan<float> shrub_plan;  ///< Fig. 4 and Fig. 5: data set 1's shrub (d) at confidence 0
+  Plan<float> shrub_plan;                                ///< Fig. 4 and Fig. 5: data set 1's shrub (d) at confidence 0
+  CalibrationError calibration;                          ///< the trial's own calibration against the truth
+  std::vector<std::vector<CalibrationError>> cal_study;  ///< [grid][noise] (calibration_trial.hpp)
 };
 
 SeedRun run_seed(const sim::DepthCamera& camera, const Sizes& sizes, std::uint64_t first_seed, int index) {
   const std::uint64_t seed = first_seed + std::uint64_t(index);
-  SeedContext c{camera, sizes, seed, seed * 1000003, make_agent(kNeverSkip, kAlpha), {}};
+  const std::uint64_t seed_base = seed * 1000003;
+  // The robot calibrates its antenna before anything else (paper II.B); only the estimate reaches the agents.
+  TrialCalibration calibration = calibrate_in_trial(camera, study_seed(seed_base + 50001, kTrialGrid, 0));
+  if (!calibration.result.ok())
+    throw std::runtime_error("seed " + std::to_string(seed) +
+                             ": the babbling calibration failed: " + to_string(calibration.result.status));
+  const Isometry3<float> T = calibration.T_antenna_camera;
+  SeedContext c{camera, sizes, seed, seed_base, std::move(calibration), make_agent(T, kNeverSkip, kAlpha), {}};
   draw_data_sets(c);
   SeedRun r;
   r.seed = seed;
+  r.calibration = c.calibration.error;
+  r.cal_study = calibration_study(camera, seed_base + 50001, r.calibration, sizes.calibration_noise_study);
   for (const Encounter& e : c.data.set1) r.set1_truth.push_back(e.truth());
   r.table1 = table1_seed(c);
   r.fig7 = fig7_seed(c);
@@ -447,6 +492,7 @@ SeedRun run_seed(const sim::DepthCamera& camera, const Sizes& sizes, std::uint64
   r.table2 = table2_seed(c);
   r.fig10 = fig10_seed(c);
   r.table3 = table3_seed(c);
+  r.loop = loop_seed(c);
   r.descriptors = descriptors_seed(c, first_seed, index < sizes.study_replicates ? index : -1);
   r.shrub_plan = c.agent.planner.plan(c.data.set1[3].object, c.agent.settings().T_antenna_camera, 0.0f);
   return r;
@@ -457,9 +503,18 @@ std::vector<SeedRun> run_seeds(const Options& opt, const Sizes& sizes, int jobs)
   const sim::DepthCamera camera;
   std::vector<SeedRun> runs(std::size_t(sizes.seeds));
   std::atomic<int> next{0}, done{0};
+  std::mutex failure_mutex;
+  std::exception_ptr failure;  // the first seed that threw: rethrown once every thread has stopped
   const auto worker = [&] {
     for (int i; (i = next++) < sizes.seeds;) {
-      runs[std::size_t(i)] = run_seed(camera, sizes, opt.seed, i);
+      try {
+        runs[std::size_t(i)] = run_seed(camera, sizes, opt.seed, i);
+      } catch (...) {
+        const std::lock_guard lock(failure_mutex);
+        if (!failure) failure = std::current_exception();
+        next = sizes.seeds;
+        return;
+      }
       std::fprintf(stderr, "  seed %llu done (%d/%d)\n", static_cast<unsigned long long>(opt.seed + std::uint64_t(i)),
                    ++done, sizes.seeds);
     }
@@ -468,6 +523,7 @@ std::vector<SeedRun> run_seeds(const Options& opt, const Sizes& sizes, int jobs)
   for (int j = 1; j < jobs; ++j) pool.emplace_back(worker);
   worker();
   for (auto& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
   return runs;
 }
 
@@ -519,6 +575,118 @@ void add_settings(Report& rep) {
 }
 
 // ---------------------------------------------------------------- Table I
+// ---------------------------------------------------------------- calibration (paper II.B, thesis ch. 4.3)
+/// Translation and rotation error of the calibrations that succeeded, and how many failed.
+struct CalibrationCell {
+  Stats translation_mm, rotation_deg, rms_mm;
+  std::size_t failed = 0;
+};
+CalibrationCell cell_over(const Report& rep, const std::function<const CalibrationError&(const SeedRun&)>& of) {
+  std::vector<double> t, r, rms;
+  CalibrationCell c;
+  for (const SeedRun& run : rep.runs) {
+    const CalibrationError& e = of(run);
+    if (!e.ok) {
+      ++c.failed;
+      continue;
+    }
+    t.push_back(e.translation_mm), r.push_back(e.rotation_deg), rms.push_back(e.rms_mm);
+  }
+  c.translation_mm = stats_of(t), c.rotation_deg = stats_of(r), c.rms_mm = stats_of(rms);
+  return c;
+}
+
+void write_calibration_svg(Report& rep, const std::vector<std::vector<CalibrationCell>>& cells, bool rotation) {
+  SvgPlot p(
+      rotation ? "Calibration: rotation error vs babbling poses" : "Calibration: translation error vs babbling poses",
+      "babbling poses", rotation ? "rotation error (deg)" : "translation error (mm)");
+  double top = 0;
+  for (const auto& row : cells)
+    for (const CalibrationCell& c : row) {
+      const Stats& s = rotation ? c.rotation_deg : c.translation_mm;
+      top = std::max(top, s.mean + s.sd);
+    }
+  p.range(0, double(study_grids().back().poses()), 0, top > 0 ? top : 1);
+  for (std::size_t n = 0; n < cells.front().size(); ++n) {
+    std::vector<std::pair<double, double>> xy;
+    for (std::size_t g = 0; g < cells.size(); ++g) {
+      const Stats& s = rotation ? cells[g][n].rotation_deg : cells[g][n].translation_mm;
+      if (s.n == 0) continue;  // every seed failed: nothing to draw
+      const double x = double(study_grids()[g].poses()) + 0.4 * (double(n) - 1);
+      xy.emplace_back(x, s.mean);
+      p.error_bar(x, s.mean, s.sd, kColours[n]);
+    }
+    p.line(xy, kColours[n]);
+    char label[48];
+    std::snprintf(label, sizeof label, "noise %gx Kinect (mean +- sd)", kStudyNoise[n]);
+    p.legend(label, kColours[n], SvgPlot::Swatch::Line);
+  }
+  p.write(rep.path(rotation ? "calibration_rotation.svg" : "calibration_error.svg"));
+}
+
+void report_calibration(Report& rep) {
+  const std::size_t n = rep.runs.size();
+  const CalibrationCell trial =
+      cell_over(rep, [](const SeedRun& r) -> const CalibrationError& { return r.calibration; });
+  std::printf(
+      "\nCalibration (paper II.B), run first in every seed: %zu babbling poses in front of an empty scene, the\n"
+      "  background learned, the tip found by RANSAC, T_antenna_camera fitted to the pairs; every experiment below\n"
+      "  uses that estimate. Against the simulator's mount, over %zu seeds: translation %.2f +- %.2f mm, rotation\n"
+      "  %.3f +- %.3f deg (fit rms %.2f mm, which is what a robot without the truth sees)\n",
+      study_grids()[kTrialGrid].poses(), n, trial.translation_mm.mean, trial.translation_mm.sd, trial.rotation_deg.mean,
+      trial.rotation_deg.sd, trial.rms_mm.mean);
+
+  const std::size_t columns = rep.runs.front().cal_study.front().size();
+  std::vector<std::vector<CalibrationCell>> cells(study_grids().size());
+  for (std::size_t g = 0; g < cells.size(); ++g)
+    for (std::size_t k = 0; k < columns; ++k)
+      cells[g].push_back(
+          cell_over(rep, [g, k](const SeedRun& r) -> const CalibrationError& { return r.cal_study[g][k]; }));
+  std::printf(
+      "Calibration error vs babbling poses and sensor noise (thesis ch. 4.3; the text we have gives no figures to\n"
+      "  compare), translation mm / rotation deg, mean +- sd over %zu seeds\n  poses",
+      n);
+  for (std::size_t k = 0; k < columns; ++k) std::printf("   noise %gx Kinect        ", kStudyNoise[k]);
+  std::printf("\n");
+  for (std::size_t g = 0; g < cells.size(); ++g) {
+    std::printf("  %5zu", study_grids()[g].poses());
+    for (const CalibrationCell& c : cells[g]) {
+      if (c.failed == n) {
+        std::printf("   failed in every seed     ");
+        continue;
+      }
+      std::printf("   %5.2f+-%4.2f / %5.3f+-%5.3f", c.translation_mm.mean, c.translation_mm.sd, c.rotation_deg.mean,
+                  c.rotation_deg.sd);
+      if (c.failed) std::printf(" (%zu failed)", c.failed);
+    }
+    std::printf("\n");
+  }
+
+  auto cell_json = [](const CalibrationCell& c) {
+    return Json::Object()
+        .add("translation_mm", stats_json(c.translation_mm, 3))
+        .add("rotation_deg", stats_json(c.rotation_deg, 4))
+        .add("rms_mm", stats_json(c.rms_mm, 3))
+        .add("seeds_failed", Json::integer(long(c.failed)))
+        .json(6);
+  };
+  std::vector<Json> rows;
+  for (std::size_t g = 0; g < cells.size(); ++g)
+    rows.push_back(Json::Object()
+                       .add("poses", Json::integer(long(study_grids()[g].poses())))
+                       .add("by_noise", Json::array_of(cells[g], cell_json))
+                       .json(4));
+  std::vector<double> noise(kStudyNoise, kStudyNoise + columns);
+  rep.results.add("calibration", Json::Object()
+                                     .add("trial_poses", Json::integer(long(study_grids()[kTrialGrid].poses())))
+                                     .add("trial", cell_json(trial))
+                                     .add("noise_scales", numbers(noise, 2))
+                                     .add("study", Json::array(rows))
+                                     .json(2));
+  write_calibration_svg(rep, cells, false);
+  write_calibration_svg(rep, cells, true);
+}
+
 void report_table1(Report& rep) {
   std::printf(
       "\nTable I. Probe points per score band at confidence 0 (paper / ours, mean +- sd over %zu seeds);\n"
@@ -951,6 +1119,84 @@ std::vector<double> replicates(const Report& rep, std::size_t d, const std::stri
   return v;
 }
 
+// ---------------------------------------------------------------- the Fig. 3 loop
+void write_loop_svg(Report& rep) {
+  const SeedRun& first = rep.runs.front();
+  SvgPlot p("The Fig. 3 loop on Table III's objects (seed " + std::to_string(first.seed) + ")", "measured progress (m)",
+            "|gist - reference|");
+  double top = 2 * GistGate::Settings{}.rho, right = 0.5;
+  for (const MissionReport& m : first.loop)
+    for (const MissionEvent& e : m.trace) {
+      right = std::max(right, e.measured_m);
+      if (e.kind == MissionEvent::Kind::Step) top = std::max(top, e.traverse.difference);
+    }
+  p.range(0, right, 0, top);
+  for (std::size_t i = 0; i < 4; ++i) {
+    std::vector<std::pair<double, double>> xy;
+    for (const MissionEvent& e : first.loop[i].trace) {
+      if (e.kind == MissionEvent::Kind::Step) {
+        xy.emplace_back(e.measured_m, e.traverse.difference);
+        if (e.traverse.reassess) p.point(e.measured_m, e.traverse.difference, kColours[i], 4);
+      } else if (e.kind == MissionEvent::Kind::Stuck) {
+        p.point(e.measured_m, 0, kColours[i], 6);
+      }
+    }
+    p.line(xy, kColours[i]);
+    p.legend(std::string(kTable3Cases[i].name) + ": " + to_string(first.loop[i].outcome) + ", " +
+                 std::to_string(first.loop[i].assessments) + " assessments",
+             kColours[i], SvgPlot::Swatch::Line);
+  }
+  p.line({{0, GistGate::Settings{}.rho}, {right, GistGate::Settings{}.rho}}, "black", true);
+  p.legend("large dot: the gate opened, a new probe", "black");
+  p.legend("dot on the axis: stuck", "black");
+  p.legend("rho = 0.03", "black", SvgPlot::Swatch::Dashed);
+  p.write(rep.path("loop_trace.svg"));
+}
+
+void report_loop(Report& rep) {
+  const std::size_t n = rep.runs.size();
+  std::printf(
+      "\nThe Fig. 3 loop (agent/mission.hpp) on Table III's objects: the robot's own agent, fresh, assesses, probes,\n"
+      "  drives %.2f m steps with the gist gate, probes again whenever the gate opens, and stops when stuck; goal %.1f "
+      "m.\n"
+      "  Outcomes over %zu seeds (paper III.D: A-1 crossed, A-2's wall found, B stuck and relabelled, C crossed)\n",
+      MissionSettings{}.step_m, kLoopGoal_m, n);
+  constexpr MissionOutcome kOutcomes[] = {MissionOutcome::Completed, MissionOutcome::TurnedBack, MissionOutcome::Stuck,
+                                          MissionOutcome::Undecided, MissionOutcome::GaveUp};
+  std::vector<Json> rows;
+  for (std::size_t i = 0; i < 4; ++i) {
+    std::printf("  %-4s", kTable3Cases[i].name);
+    Json::Object counts;
+    for (MissionOutcome o : kOutcomes) {
+      const long k =
+          std::lround(rep.over_seeds([&](const SeedRun& r) { return r.loop[i].outcome == o; }).mean * double(n));
+      std::printf(" %s %ld,", to_string(o), k);
+      counts.add(to_string(o), Json::integer(k));
+    }
+    const Stats assessments = rep.over_seeds([&](const SeedRun& r) { return r.loop[i].assessments; });
+    const Stats moves = rep.over_seeds([&](const SeedRun& r) { return r.loop[i].probe_moves; });
+    const Stats measured = rep.over_seeds([&](const SeedRun& r) { return r.loop[i].measured_m; });
+    std::printf(" assessments %s, antenna moves %s, progress %s m\n", pm(assessments).c_str(), pm(moves).c_str(),
+                pm(measured).c_str());
+    rows.push_back(Json::Object()
+                       .add("object", Json::string(kTable3Cases[i].name))
+                       .add("outcomes", counts.json(6))
+                       .add("assessments", stats_json(assessments, 2))
+                       .add("antenna_moves", stats_json(moves, 2))
+                       .add("measured_m", stats_json(measured, 3))
+                       .json(4));
+    // The first seed's trace, as a user of MissionRunner would save it.
+    std::ofstream(rep.opt.out + "/loop_trace_" + kTable3Cases[i].name + ".csv") << trace_csv(rep.runs.front().loop[i]);
+  }
+  rep.results.add("loop", Json::Object()
+                              .add("goal_m", Json::number(kLoopGoal_m, 2))
+                              .add("step_m", Json::number(MissionSettings{}.step_m, 3))
+                              .add("objects", Json::array(rows))
+                              .json(2));
+  std::printf("  the first seed's traces: loop_trace_<object>.csv (one line per assessment, step and relabel)\n");
+  write_loop_svg(rep);
+}
+
 void report_descriptors(Report& rep) {
   const std::size_t n = rep.runs.size();
   const auto& names = rep.runs.front().descriptors.study;
@@ -1093,18 +1339,26 @@ int main(int argc, char** argv) {
   const auto t0 = std::chrono::steady_clock::now();
   std::fprintf(stderr, "feeler_demo: %d seeds from %llu on %d thread%s\n", sizes.seeds,
                static_cast<unsigned long long>(opt.seed), jobs, jobs == 1 ? "" : "s");
-  const std::vector<SeedRun> runs = run_seeds(opt, sizes, jobs);
+  std::vector<SeedRun> runs;
+  try {
+    runs = run_seeds(opt, sizes, jobs);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "feeler_demo: %s\n", e.what());
+    return 1;
+  }
 
   Json::Object results;
   std::vector<std::string> figures;
   Report rep{opt, sizes, runs, results, figures};
   add_settings(rep);
+  report_calibration(rep);
   report_table1(rep);
   report_fig7(rep);
   report_fig9(rep);
   report_table2(rep);
   report_fig10(rep);
   report_table3(rep);
+  report_loop(rep);
   report_descriptors(rep);
   write_plan_figures(rep);
   std::ofstream(opt.out + "/results.json") << results.json().text() << "\n";

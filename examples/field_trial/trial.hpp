@@ -19,15 +19,25 @@ using namespace feeler;
 /// The paper's agent: line histogram, weighted L1 with similarity 1 - d, so its rows compare with the paper's.
 using PaperAgent = Agent<LineHistogram<>, PaperMemory<>>;
 
-inline PaperAgent make_agent(float skip_confidence, float alpha, std::size_t k = 5) {
+/// The simulated robot's settings with the antenna mount its own calibration estimated (calibration_trial.hpp).
+inline AgentSettings calibrated_settings(const Isometry3<float>& T_antenna_camera,
+                                         float skip_confidence = AgentSettings{}.skip_confidence) {
+  AgentSettings s = sim::agent_settings(skip_confidence);
+  s.T_antenna_camera = T_antenna_camera;
+  return s;
+}
+
+inline PaperAgent make_agent(const Isometry3<float>& T_antenna_camera, float skip_confidence, float alpha,
+                             std::size_t k = 5) {
   const LineHistogram<> histogram;
-  return PaperAgent(sim::agent_settings(skip_confidence), histogram,
+  return PaperAgent(calibrated_settings(T_antenna_camera, skip_confidence), histogram,
                     PaperMemory<>({.layout = histogram.layout(), .k = k}), sim::haptic_planner(alpha));
 }
 
 /// The robot's own agent: the recommended descriptor, the calibrated memory, the thresholds derived for them.
-inline Agent<> make_robot_agent() {
-  return Agent<>(sim::agent_settings(), LocalGeometry(), Memory<>(LocalGeometry().layout()), sim::haptic_planner());
+inline Agent<> make_robot_agent(const Isometry3<float>& T_antenna_camera) {
+  return Agent<>(calibrated_settings(T_antenna_camera), LocalGeometry(), Memory<>(LocalGeometry().layout()),
+                 sim::haptic_planner());
 }
 
 /// One approach to one object: the scene, what the camera saw and what the agent made of it.
