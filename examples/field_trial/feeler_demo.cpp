@@ -168,7 +168,7 @@ std::vector<Table1Row> table1_seed(SeedContext& c) {
   std::vector<Table1Row> rows;
   for (const Encounter& e : c.data.set1) {
     Table1Row r;
-    const Plan<float> plan = c.agent.planner.plan(e.object, c.agent.settings().T_antenna_camera, 0.0f);
+    const Plan<float> plan = c.agent.planner.plan(e.object, c.T(), c.agent.ground(), 0.0f);
     std::vector<JointTarget> high;
     double reach = 0;
     for (const auto& t : plan.targets) {
@@ -289,7 +289,7 @@ Fig10Seed fig10_seed(const SeedContext& c) {
       const Recall r = m.recall(q.descriptor);
       conf += r.confidence, right += r.label == q.truth();
       for (std::size_t a = 0; a < planners.size(); ++a) {
-        const Plan<float> plan = planners[a].plan(q.object, T, std::clamp(r.confidence, 0.0f, 1.0f));
+        const Plan<float> plan = planners[a].plan(q.object, T, c.agent.ground(), std::clamp(r.confidence, 0.0f, 1.0f));
         planned[a] += double(plan.targets.size());
         if (plan.targets.empty()) continue;
         std::vector<JointTarget> targets;
@@ -494,7 +494,7 @@ SeedRun run_seed(const sim::DepthCamera& camera, const Sizes& sizes, std::uint64
   r.table3 = table3_seed(c);
   r.loop = loop_seed(c);
   r.descriptors = descriptors_seed(c, first_seed, index < sizes.study_replicates ? index : -1);
-  r.shrub_plan = c.agent.planner.plan(c.data.set1[3].object, c.agent.settings().T_antenna_camera, 0.0f);
+  r.shrub_plan = c.agent.planner.plan(c.data.set1[3].object, c.T(), c.agent.ground(), 0.0f);
   return r;
 }
 
