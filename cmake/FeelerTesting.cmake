@@ -10,6 +10,9 @@ function(feeler_add_doctest name)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   get_filename_component(_shared ${PROJECT_SOURCE_DIR}/../shared ABSOLUTE)
   target_compile_definitions(${name} PRIVATE FEELER_SHARED_DIR="${_shared}")
+  if(FEELER_SANITIZE)
+    target_compile_definitions(${name} PRIVATE FEELER_TEST_EACH_MODEL_ONCE)  # tests/support/cloud_fixtures.hpp
+  endif()
   add_test(NAME ${name} COMMAND ${name})
 endfunction()
 

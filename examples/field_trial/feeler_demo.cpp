@@ -55,11 +55,13 @@ struct Sizes {
   int study_instances = 4;
   /// The calibration experiment's noise columns (2x and 4x the Kinect model); without them only 1x.
   bool calibration_noise_study = true;
+  /// A 320 x 240 camera with the same field of view: a quarter of the pixels to render and read.
+  bool half_vga = false;
 };
 
 Sizes sizes_for(const Options& o) {
   Sizes s;
-  if (o.quick) s = {2, 2, 6, 2, 1, 1, false};  // CI: the path, not the numbers
+  if (o.quick) s = {2, 2, 6, 2, 1, 1, false, true};  // CI (twice, once under the sanitizers): the path, not the numbers
   if (o.seeds > 0) s.seeds = o.seeds;
   s.study_replicates = std::min(s.study_replicates, s.seeds);  // the first seeds' tasks run them
   return s;
@@ -500,7 +502,11 @@ SeedRun run_seed(const sim::DepthCamera& camera, const Sizes& sizes, std::uint64
 
 /// Runs the seeds on `jobs` threads; each seed is independent, so the results do not depend on `jobs`.
 std::vector<SeedRun> run_seeds(const Options& opt, const Sizes& sizes, int jobs) {
-  const sim::DepthCamera camera;
+  const sim::DepthCamera camera =
+      sizes.half_vga
+          ? sim::DepthCamera(
+                {.width_px = 320, .height_px = 240, .fx_px = 262.5, .fy_px = 262.5, .cx_px = 159.5, .cy_px = 119.5})
+          : sim::DepthCamera();
   std::vector<SeedRun> runs(std::size_t(sizes.seeds));
   std::atomic<int> next{0}, done{0};
   std::mutex failure_mutex;
@@ -558,20 +564,23 @@ void add_settings(Report& rep) {
   for (const SeedRun& r : rep.runs) seeds.push_back(Json::integer(long(r.seed)));
   rep.results.add("seed", Json::integer(long(rep.opt.seed)));
   rep.results.add("seeds", Json::array(seeds));
-  rep.results.add("settings", Json::Object()
-                                  .add("quick", Json::boolean(rep.opt.quick))
-                                  .add("camera", Json::string("640x480, fx = fy = 525, at the robot's front face"))
-                                  .add("skip_confidence", Json::number(kSkip))
-                                  .add("alpha", Json::number(kAlpha))
-                                  .add("voxel_leaf_m", Json::number(0.01))
-                                  .add("descriptor", Json::string("line histogram 16 x 14, 56 floats"))
-                                  .add("metric", Json::string("weighted L1, equal weights"))
-                                  .add("rho", Json::number(GistGate::Settings{}.rho))
-                                  .add("views_per_object", Json::integer(rep.sizes.views_per_object))
-                                  .add("novel_encounters_each", Json::integer(rep.sizes.novel_encounters))
-                                  .add("fig10_queries", Json::integer(rep.sizes.fig10_queries))
-                                  .add("spread", Json::string("sample standard deviation over the seeds"))
-                                  .json(2));
+  rep.results.add(
+      "settings",
+      Json::Object()
+          .add("quick", Json::boolean(rep.opt.quick))
+          .add("camera", Json::string(rep.sizes.half_vga ? "320x240, fx = fy = 262.5, at the robot's front face"
+                                                         : "640x480, fx = fy = 525, at the robot's front face"))
+          .add("skip_confidence", Json::number(kSkip))
+          .add("alpha", Json::number(kAlpha))
+          .add("voxel_leaf_m", Json::number(0.01))
+          .add("descriptor", Json::string("line histogram 16 x 14, 56 floats"))
+          .add("metric", Json::string("weighted L1, equal weights"))
+          .add("rho", Json::number(GistGate::Settings{}.rho))
+          .add("views_per_object", Json::integer(rep.sizes.views_per_object))
+          .add("novel_encounters_each", Json::integer(rep.sizes.novel_encounters))
+          .add("fig10_queries", Json::integer(rep.sizes.fig10_queries))
+          .add("spread", Json::string("sample standard deviation over the seeds"))
+          .json(2));
 }
 
 // ---------------------------------------------------------------- Table I

@@ -108,12 +108,21 @@ struct BytesModel {
 
 }  // namespace feeler::test
 
-// Every built-in model, float and double, for TEST_CASE_TEMPLATE.
+// Every built-in model, float and double, for TEST_CASE_TEMPLATE. The sanitizer pass (FEELER_SANITIZE defines
+// FEELER_TEST_EACH_MODEL_ONCE) takes each model once, float and double alternating: the memory errors it looks
+// for follow a model's access path, which the model decides, and the twelve cost it minutes of compile time;
+// the plain pass runs all twelve.
+#ifdef FEELER_TEST_EACH_MODEL_ONCE
+#define FEELER_ALL_CLOUD_MODELS                                                                         \
+  feeler::test::VectorModel<float>, feeler::test::MatrixModel<double>, feeler::test::RowMajorModel<float>, \
+      feeler::test::ArrayModel<double>, feeler::test::PclLikeModel<float>, feeler::test::BytesModel<double>
+#else
 #define FEELER_ALL_CLOUD_MODELS                                                                                   \
   feeler::test::VectorModel<float>, feeler::test::VectorModel<double>, feeler::test::MatrixModel<float>,          \
       feeler::test::MatrixModel<double>, feeler::test::RowMajorModel<float>, feeler::test::RowMajorModel<double>, \
       feeler::test::ArrayModel<float>, feeler::test::ArrayModel<double>, feeler::test::PclLikeModel<float>,       \
       feeler::test::PclLikeModel<double>, feeler::test::BytesModel<float>, feeler::test::BytesModel<double>
+#endif
 
 TYPE_TO_STRING(feeler::test::VectorModel<float>);
 TYPE_TO_STRING(feeler::test::VectorModel<double>);
