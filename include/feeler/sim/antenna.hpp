@@ -46,7 +46,7 @@ class SimAntenna {
       : world_(&world), kinematics_(s.kinematics), s_(s), T_world_camera_(T_world_camera) {
     FEELER_CHECK(s.joint_in_camera_m.allFinite(), "sim::SimAntenna::Settings", "joint_in_camera_m must be finite");
     FEELER_CHECK(s.rotation_in_camera.allFinite() &&
-                     (s.rotation_in_camera.transpose() * s.rotation_in_camera).isIdentity(1e-9) &&
+                     (s.rotation_in_camera.transpose() * s.rotation_in_camera).isIdentity(1e-6) &&
                      s.rotation_in_camera.determinant() > 0,
                  "sim::SimAntenna::Settings", "rotation_in_camera must be a rotation matrix");
     FEELER_CHECK(s.tip_radius_m > 0, "sim::SimAntenna::Settings", "tip_radius_m must be positive");

@@ -3,9 +3,12 @@
 // every frame shows the tip sphere and the rod where the last move really left them.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
+#include <span>
 
 #include <Eigen/Geometry>
 
