@@ -39,8 +39,7 @@ BENCHMARK(BM_agent_perceive)->Unit(benchmark::kMicrosecond);
 // estimate may give. It costs what the level plane costs (the same arithmetic per block).
 void BM_reach_above_tilted_ground(benchmark::State& state) {
   const float t = 5.0f * 3.14159265f / 180.0f;
-  const feeler::ReachAboveGround<float> region{
-      {{0, 0, 0}, 1.0f}, {{0, -std::cos(t), -std::sin(t)}, 0.3f}, 0.02f};
+  const feeler::ReachAboveGround<float> region{{{0, 0, 0}, 1.0f}, {{0, -std::cos(t), -std::sin(t)}, 0.3f}, 0.02f};
   feeler::VoxelGrid<float> grid({.leaf_size_m = 0.01f});
   feeler::VoxelResult<float> out;
   for (auto _ : state) {

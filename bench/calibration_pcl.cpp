@@ -24,8 +24,8 @@
 
 #include <feeler/calibration/ransac.hpp>
 #include <feeler/calibration/sphere_model.hpp>
-#include <feeler/cloud/background_model.hpp>
 #include <feeler/cloud.hpp>
+#include <feeler/cloud/background_model.hpp>
 
 #include "../examples/pcl/feeler_pcl.hpp"
 #include "kinect_frame.hpp"

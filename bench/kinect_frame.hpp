@@ -23,9 +23,8 @@ struct FrameSpec {
   double wall_distance_m = 3.004;
   double object_distance_m = 0.783;  ///< front face of a 0.2 m x 0.2 m box standing on the ground
   double object_size_m = 0.2;
-  double invalid_share = 0.15;    ///< target share of NaN pixels, placed in round blobs
+  double invalid_share = 0.15;  ///< target share of NaN pixels, placed in round blobs
 };
-
 
 /// Row-major organised frame (index = row * width + col) in the camera frame, NaN = invalid.
 inline Cloud<float> kinect_frame(std::uint64_t seed = 1, const FrameSpec& spec = {}) {
@@ -53,7 +52,7 @@ inline Cloud<float> kinect_frame(std::uint64_t seed = 1, const FrameSpec& spec =
       const std::size_t i = static_cast<std::size_t>(v) * w + u;
       const double dx = (u - spec.cx) / spec.fx, dy = (v - spec.cy) / spec.fy;  // ray (dx, dy, 1)
       double z = spec.wall_distance_m;
-      if (dy > 0) z = std::min(z, spec.camera_height_m / dy);                       // ground
+      if (dy > 0) z = std::min(z, spec.camera_height_m / dy);  // ground
       const double xo = dx * oz0, yo = dy * oz0;
       if (xo >= ox0 && xo <= ox1 && yo >= oy0 && yo <= oy1) z = std::min(z, oz0);  // object front face
       if (invalid[i]) {

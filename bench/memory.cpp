@@ -1,7 +1,7 @@
 // Recall cost of the memory (paper II.D) against its size, for each index and metric, k = 1, 3, 5, next to a
 // plain streaming read of the same descriptors (the bound a brute-force recall should approach).
-#include <feeler/core/random.hpp>
 #include <benchmark/benchmark.h>
+#include <feeler/core/random.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -28,7 +28,8 @@ std::vector<float> draw(Rng& g, bool clustered) {
     return d;
   }
   Rng centre{1000 + g.next() % 20};
-  for (float& v : d) v = std::min(1.0f, std::max(0.0f, 0.1f + 0.8f * centre.uniformf() + 0.04f * (g.uniformf() - 0.5f)));
+  for (float& v : d)
+    v = std::min(1.0f, std::max(0.0f, 0.1f + 0.8f * centre.uniformf() + 0.04f * (g.uniformf() - 0.5f)));
   return d;
 }
 
@@ -62,7 +63,8 @@ double cpu_seconds() {
 // The line histogram's shape: four blocks of 14 values.
 DescriptorLayout layout() {
   DescriptorLayout l{"bench", "v1", kDim, {}};
-  for (std::size_t b = 0; b < 4; ++b) l.blocks.push_back({std::string(1, 'b').append(std::to_string(b)), b * 14, 14, 0.25f, 0.1f});
+  for (std::size_t b = 0; b < 4; ++b)
+    l.blocks.push_back({std::string(1, 'b').append(std::to_string(b)), b * 14, 14, 0.25f, 0.1f});
   return l;
 }
 

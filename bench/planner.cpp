@@ -1,7 +1,7 @@
 // The haptic planner (paper II.E-F) on a 5,000-point object: the whole plan (scoring with radius
 // counts, spacing, cutoff, ordering, shift, IK), and the density parcel alone, grid against nanoflann.
-#include <feeler/core/random.hpp>
 #include <benchmark/benchmark.h>
+#include <feeler/core/random.hpp>
 
 #include <cmath>
 #include <cstdint>
@@ -11,7 +11,6 @@
 #include <feeler/planner.hpp>
 
 namespace {
-
 
 /// What the depth camera sees of a shrub, in A: the bumpy front half of an ellipsoid 0.9 m wide,
 /// 0.6 m tall and 0.5 m deep standing on the ground 0.7 m ahead, ~1.2 cm between points (the

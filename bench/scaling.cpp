@@ -8,10 +8,10 @@
 #include <malloc.h>
 
 #include <atomic>
-#include <map>
-#include <memory>
 #include <cmath>
 #include <cstdlib>
+#include <map>
+#include <memory>
 #include <new>
 #include <numbers>
 
@@ -87,7 +87,9 @@ void frame_stage(benchmark::State& state, Stage stage) {
 void BM_front_end(benchmark::State& state) {
   feeler::VoxelGrid<float> grid;
   feeler::VoxelResult<float> out;
-  frame_stage(state, [&](const Cloud<float>& f) { grid.downsample_into(f, feeler::Sphere<float>{{0, 0, 0}, 1.0f}, out); });
+  frame_stage(state, [&](const Cloud<float>& f) {
+    grid.downsample_into(f, feeler::Sphere<float>{{0, 0, 0}, 1.0f}, out);
+  });
 }
 BENCHMARK(BM_front_end)->Apply(frame_sizes)->Unit(benchmark::kMicrosecond);
 

@@ -8,7 +8,6 @@
 // --quick: the checks in full, then short timings on the smaller memories (what CI runs).
 #include <benchmark/benchmark.h>
 
-#include <flann/flann.hpp>
 #include <pcl/common/common.h>
 #include <pcl/filters/crop_box.h>
 #include <pcl/filters/filter.h>
@@ -19,6 +18,7 @@
 #include <pcl/sample_consensus/method_types.h>
 #include <pcl/sample_consensus/model_types.h>
 #include <pcl/segmentation/sac_segmentation.h>
+#include <flann/flann.hpp>
 #ifdef FEELER_HAVE_FAISS
 #include <faiss/IndexFlat.h>
 #include <omp.h>
@@ -52,8 +52,8 @@ namespace {
 
 using CloudXyz = pcl::PointCloud<pcl::PointXYZ>;
 using feeler::Cloud;
-constexpr float kLeaf = 0.01f;   // paper II.C
-constexpr float kReach = 1.0f;   // paper II: the antenna reaches 1 m
+constexpr float kLeaf = 0.01f;  // paper II.C
+constexpr float kReach = 1.0f;  // paper II: the antenna reaches 1 m
 bool g_quick = false;
 
 // ---- inputs ----------------------------------------------------------------------------------------
@@ -193,16 +193,18 @@ bool differ_only_at_faces(const std::vector<std::uint32_t>& ours, const PclForeg
 }
 
 // The sphere RANSAC both sides run: one configuration, given to each in its own terms.
-constexpr double kInlierBand = 0.005;                 // 5 mm: Kinect noise at 1 m
+constexpr double kInlierBand = 0.005;  // 5 mm: Kinect noise at 1 m
 constexpr float kRadiusMin = 0.005f, kRadiusMax = 0.25f;
-constexpr double kConfidence = 0.99;                 // PCL's default probability
-constexpr int kMaxHypotheses = 1000;                 // PCL's default cap
+constexpr double kConfidence = 0.99;  // PCL's default probability
+constexpr int kMaxHypotheses = 1000;  // PCL's default cap
 
 feeler::Ransac feeler_ransac() {
-  return feeler::Ransac({.inlier_threshold = kInlierBand, .confidence = kConfidence,
-                         .max_iterations = std::size_t(kMaxHypotheses)});
+  return feeler::Ransac(
+      {.inlier_threshold = kInlierBand, .confidence = kConfidence, .max_iterations = std::size_t(kMaxHypotheses)});
 }
-feeler::SphereModel<float>::Settings feeler_sphere() { return {.radius_min_m = kRadiusMin, .radius_max_m = kRadiusMax}; }
+feeler::SphereModel<float>::Settings feeler_sphere() {
+  return {.radius_min_m = kRadiusMin, .radius_max_m = kRadiusMax};
+}
 
 void configure_pcl_sphere(pcl::SACSegmentation<pcl::PointXYZ>& seg, const CloudXyz::Ptr& cloud) {
   seg.setModelType(pcl::SACMODEL_SPHERE), seg.setMethodType(pcl::SAC_RANSAC);
@@ -333,7 +335,8 @@ struct FaissKnn {
   std::vector<float> d = std::vector<float>(kK);
   std::vector<std::int64_t> i = std::vector<std::int64_t>(kK);
   FaissKnn(const Records& r, bool l2)
-      : index(l2 ? std::make_unique<faiss::IndexFlatL2>(kDim) : std::make_unique<faiss::IndexFlat>(kDim, faiss::METRIC_L1)) {
+      : index(l2 ? std::make_unique<faiss::IndexFlatL2>(kDim)
+                 : std::make_unique<faiss::IndexFlat>(kDim, faiss::METRIC_L1)) {
     index->add(static_cast<std::int64_t>(r.n), r.values.data());
   }
   std::vector<std::size_t> ids(const float* q) {
@@ -416,7 +419,8 @@ template <class A, class B>
 bool same_set(A a, B b) {
   std::sort(a.begin(), a.end());
   std::sort(b.begin(), b.end());
-  return std::equal(a.begin(), a.end(), b.begin(), b.end(), [](auto x, auto y) { return std::size_t(x) == std::size_t(y); });
+  return std::equal(a.begin(), a.end(), b.begin(), b.end(),
+                    [](auto x, auto y) { return std::size_t(x) == std::size_t(y); });
 }
 
 std::vector<std::size_t> knn_sizes() {
@@ -478,7 +482,8 @@ void check_outputs() {
       const bool same = same_set(ours.indices, theirs.indices);
       check(same || differ_only_at_faces(ours.indices, theirs, *pbg, *pfr),
             std::string("background:") + (cropped ? "cropped" : "full_frame") + ": " +
-                std::to_string(ours.indices.size()) + " foreground points, PCL " + std::to_string(theirs.indices.size()) +
+                std::to_string(ours.indices.size()) + " foreground points, PCL " +
+                std::to_string(theirs.indices.size()) +
                 (same ? ", the same indices" : ", differing only in voxels where the two key formulas round apart"));
     }
   }
@@ -520,7 +525,8 @@ void check_outputs() {
       const auto d = agent.assess(*f.cloud, driver);
       const auto theirs = composite.run(f.cloud);
       std::vector<std::size_t> ids;
-      for (const auto& nb : d.recall.neighbors) ids.push_back(static_cast<std::size_t>(nb.id - agent.memory.store().id(0)));
+      for (const auto& nb : d.recall.neighbors)
+        ids.push_back(static_cast<std::size_t>(nb.id - agent.memory.store().id(0)));
       check(d.action == feeler::Action::FromMemory && d.voxels == theirs.object_voxels &&
                 d.gist.voxel_count == theirs.frame_voxels && same_set(ids, theirs.ids),
             "whole_frame:" + f.name + ": " + std::to_string(d.voxels) + " object voxels, " +
@@ -545,9 +551,9 @@ void check_outputs() {
                       ? std::max(worst_pcl, (Eigen::Vector3d(c.values[0], c.values[1], c.values[2]) - truth).norm())
                       : 1.0;
     }
-    check(worst_ours <= 0.001 && worst_pcl <= 0.005,
-          "sphere_ransac:tip: worst centre error over 50 seeds " + std::to_string(worst_ours * 1e3) + " mm, PCL " +
-              std::to_string(worst_pcl * 1e3) + " mm");
+    check(worst_ours <= 0.001 && worst_pcl <= 0.005, "sphere_ransac:tip: worst centre error over 50 seeds " +
+                                                         std::to_string(worst_ours * 1e3) + " mm, PCL " +
+                                                         std::to_string(worst_pcl * 1e3) + " mm");
   }
 }
 
@@ -715,7 +721,8 @@ class TableReporter : public benchmark::ConsoleReporter {
       bool any = false;
       for (const auto& [peer, t] : impl) {
         if (peer == "feeler") continue;
-        std::printf("| %s | %.1f | %s %.1f | %.2fx |\n", stage.c_str(), ours->second, peer.c_str(), t, t / ours->second);
+        std::printf("| %s | %.1f | %s %.1f | %.2fx |\n", stage.c_str(), ours->second, peer.c_str(), t,
+                    t / ours->second);
         any = true;
       }
       if (!any) std::printf("| %s | %.1f | | |\n", stage.c_str(), ours->second);

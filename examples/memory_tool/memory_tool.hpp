@@ -9,8 +9,8 @@
 #include <exception>
 #include <filesystem>
 #include <map>
-#include <ostream>
 #include <optional>
+#include <ostream>
 #include <set>
 #include <span>
 #include <stdexcept>
@@ -146,7 +146,7 @@ inline std::string tail_text(const JournalTail& t) {
 /// What verify found; the file is only read.
 struct VerifyReport {
   bool ok = true;
-  std::size_t frames = 0;     ///< frames whose CRCs hold
+  std::size_t frames = 0;      ///< frames whose CRCs hold
   std::size_t bad_frames = 0;  ///< complete frames failing their payload CRC (the walk goes on past them)
   std::uint64_t size = 0;
   std::optional<std::uint64_t> first_bad{};  ///< byte offset of the first bad frame (or of the header)
@@ -189,7 +189,8 @@ inline VerifyReport verify_journal(const std::string& path) {
       if (all_zero(f, left))
         bad(off, "zero-filled tail of " + std::to_string(left) + " bytes (a write that never finished)");
       else
-        bad(off, "frame length damaged (CRC mismatch); the " + std::to_string(left) + " bytes from here cannot be checked");
+        bad(off,
+            "frame length damaged (CRC mismatch); the " + std::to_string(left) + " bytes from here cannot be checked");
       break;
     }
     if (len < kPayloadFixedBytes || len > max_len) {
@@ -211,8 +212,13 @@ inline VerifyReport verify_journal(const std::string& path) {
   }
   if (!v.ok) return v;
   // the CRCs hold: the decoder's checks, and a replay of the ids
-  const JournalFormat f{dim, h.fields->layout, h.fields->metric, h.fields->metric_settings, h.fields->similarity,
-                        h.fields->similarity_settings, h.fields->origin};
+  const JournalFormat f{dim,
+                        h.fields->layout,
+                        h.fields->metric,
+                        h.fields->metric_settings,
+                        h.fields->similarity,
+                        h.fields->similarity_settings,
+                        h.fields->origin};
   std::set<RecordId> live;
   std::optional<RecordId> last_add;
   try {
@@ -275,8 +281,8 @@ inline int info(const std::string& path, std::ostream& out) {
     t0 = t0 ? std::min(*t0, r.timestamp_s) : r.timestamp_s;
     t1 = t1 ? std::max(*t1, r.timestamp_s) : r.timestamp_s;
   }
-  out << "records: " << live << " live (traversable " << trav << ", not_traversable " << live - trav << "), "
-      << removed << " removed (tombstones in the file)\n";
+  out << "records: " << live << " live (traversable " << trav << ", not_traversable " << live - trav << "), " << removed
+      << " removed (tombstones in the file)\n";
   out << "by origin:";
   for (const auto& [o, n] : origins) out << " " << o << " " << n << ";";
   out << (origins.empty() ? " -\n" : "\n");
@@ -310,8 +316,9 @@ inline int verify(const std::string& path, std::ostream& out, std::ostream& err)
 inline int dump(const std::string& path, const std::string& format, std::ostream& out) {
   const detail::Loaded l = detail::load(path);
   const bool json = format == "json";
-  if (json) out << "{\"file\":" << detail::json_string(path) << ",\"origin\":" << detail::json_string(l.format.origin)
-                << ",\"layout\":" << detail::json_string(l.format.layout) << ",\"records\":[";
+  if (json)
+    out << "{\"file\":" << detail::json_string(path) << ",\"origin\":" << detail::json_string(l.format.origin)
+        << ",\"layout\":" << detail::json_string(l.format.layout) << ",\"records\":[";
   else {
     out << "local_id,origin,origin_id,label,removed,source,timestamp_s,relabels,clock_wall_ns,clock_counter,"
            "clock_origin";
@@ -415,8 +422,8 @@ inline int forget(const std::string& path, RecordId id, double timestamp_s, std:
                        .origin_id = r.origin_id,
                        .time = ed.tick(timestamp_s)};
   ed.append(path, e);
-  out << "record " << id << " (" << r.origin << " " << r.origin_id << ") removed at clock " << detail::clock_text(e.time)
-      << "\n";
+  out << "record " << id << " (" << r.origin << " " << r.origin_id << ") removed at clock "
+      << detail::clock_text(e.time) << "\n";
   return kOk;
 }
 
@@ -457,8 +464,7 @@ inline int merge(const std::vector<std::string>& inputs, const std::string& outp
         (fs::exists(output) && fs::equivalent(in, output, ec)))
       throw detail::Usage("the output '" + output + "' is the input '" + in + "': merge writes a new file");
   }
-  if (fs::exists(output) && !force)
-    throw detail::Usage("'" + output + "' exists; pass --force to replace it");
+  if (fs::exists(output) && !force) throw detail::Usage("'" + output + "' exists; pass --force to replace it");
   MemoryMerge::Settings s;
   if (keep_smallest) s.on_conflict = MemoryMerge::Settings::OnConflict::KeepSmallest;
   MemoryMerge m(s);

@@ -1,7 +1,7 @@
 // Parity with PCL for the calibration estimators (paper II.B): sphere RANSAC vs SACMODEL_SPHERE with
 // RandomSampleConsensus, rigid fit vs TransformationEstimationSVD, on the same seeded clouds.
-#include <feeler/core/random.hpp>
 #include <doctest/doctest.h>
+#include <feeler/core/random.hpp>
 
 #include <pcl/registration/transformation_estimation_svd.h>
 #include <pcl/sample_consensus/ransac.h>
@@ -22,7 +22,6 @@
 namespace {
 
 using CloudXyz = pcl::PointCloud<pcl::PointXYZ>;
-
 
 /// A tip-sized sphere's surface with 1 mm radial noise, among uniform clutter.
 CloudXyz sphere_in_clutter(std::uint64_t seed, const Eigen::Vector3d& center, double radius_m, int on_sphere,

@@ -1,7 +1,7 @@
 // Parity with PCL on the same clouds: feeler's voxel grid vs pcl::VoxelGrid, crop vs pcl::CropBox,
 // radius counts vs KdTreeFLANN::radiusSearch; real Kinect frames (FEELER_SHARED_DIR) and seeded synthetic clouds.
-#include <feeler/core/random.hpp>
 #include <doctest/doctest.h>
+#include <feeler/core/random.hpp>
 
 #include <pcl/filters/crop_box.h>
 #include <pcl/filters/voxel_grid.h>
@@ -23,7 +23,6 @@
 namespace {
 
 using CloudXyz = pcl::PointCloud<pcl::PointXYZ>;
-
 
 /// Uniform points in [lo, hi]^3 with a share of NaN points and, optionally, points snapped onto
 /// exact multiples of `snap_m` (voxel and box boundaries: where off-by-one differences show).

@@ -49,7 +49,8 @@ TEST_CASE("files PCL writes in ascii, binary and binary_compressed read as PCL r
     p.rgba = static_cast<std::uint32_t>(g.next());
     if (g.chance(0.2)) p.x = p.y = p.z = std::numeric_limits<float>::quiet_NaN();
   }
-  const std::string base = (std::filesystem::temp_directory_path() / ("feeler_pcd_" + std::to_string(::getpid()))).string();
+  const std::string base =
+      (std::filesystem::temp_directory_path() / ("feeler_pcd_" + std::to_string(::getpid()))).string();
   for (int mode = 0; mode < 3; ++mode) {
     const std::string path = base + std::to_string(mode) + ".pcd";
     pcl::PCDWriter writer;

@@ -2,13 +2,13 @@
 // The simulator is a test bed, not part of a robot's build: include "feeler/sim.hpp" for it.
 #pragma once
 
-#include "feeler/version.hpp"
+#include "feeler/agent.hpp"
+#include "feeler/antenna.hpp"
+#include "feeler/calibration.hpp"
 #include "feeler/cloud.hpp"
 #include "feeler/descriptor.hpp"
-#include "feeler/memory.hpp"
-#include "feeler/planner.hpp"
-#include "feeler/antenna.hpp"
 #include "feeler/gist.hpp"
 #include "feeler/io.hpp"
-#include "feeler/calibration.hpp"
-#include "feeler/agent.hpp"
+#include "feeler/memory.hpp"
+#include "feeler/planner.hpp"
+#include "feeler/version.hpp"

@@ -3,11 +3,11 @@
 
 #include "feeler/memory/brute_force_index.hpp"
 #include "feeler/memory/evaluation.hpp"
+#include "feeler/memory/index.hpp"
 #include "feeler/memory/journal.hpp"
 #include "feeler/memory/journal_error.hpp"
-#include "feeler/memory/kdtree_index.hpp"
-#include "feeler/memory/index.hpp"
 #include "feeler/memory/journal_v1.hpp"
+#include "feeler/memory/kdtree_index.hpp"
 #include "feeler/memory/memory.hpp"
 #include "feeler/memory/metric.hpp"
 #include "feeler/memory/metrics.hpp"

@@ -273,7 +273,8 @@ TEST_CASE_TEMPLATE("the sphere's inlier scans decide every point as distance() <
     const S r = S(rng.uniform(0.005, 0.25));
     // The threshold: feeler's 5 mm, a hair-thin band, and one wider than the radius (no lower edge).
     const double t = trial % 3 == 0 ? 0.005 : trial % 3 == 1 ? 1e-4 : 1.5 * double(r);
-    const Point3<S> view = trial % 2 ? Point3<S>(Point3<S>::Zero()) : Point3<S>(c + Point3<S>(S(0.1), S(-0.2), S(-0.5)));
+    const Point3<S> view =
+        trial % 2 ? Point3<S>(Point3<S>::Zero()) : Point3<S>(c + Point3<S>(S(0.1), S(-0.2), S(-0.5)));
     const Cloud<S> cloud = edge_cloud<S>(c, r, t, view, rng);
     for (const bool with_view : {false, true}) {
       CAPTURE(with_view);
@@ -316,9 +317,9 @@ TEST_CASE("sphere RANSAC reads a StridedView and a non-contiguous cloud as the p
   for (std::size_t i = 0; i < packed.size(); ++i) rows.col(Eigen::Index(i)) = packed[i];
   static_assert(!feeler::ContiguousCloud<decltype(rows)>);
 
-  for (const auto& settings : {SphereModel<float>::Settings{},
-                               SphereModel<float>::Settings{.viewpoint = Point3<float>::Zero(),
-                                                            .sample_radius_m = 0.06f}}) {
+  for (const auto& settings :
+       {SphereModel<float>::Settings{},
+        SphereModel<float>::Settings{.viewpoint = Point3<float>::Zero(), .sample_radius_m = 0.06f}}) {
     for (const double confidence : {0.99, 1.0}) {
       const Ransac ransac({.confidence = confidence});
       const auto a = feeler::find_sphere(packed, settings, ransac, 9);

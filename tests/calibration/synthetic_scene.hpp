@@ -3,9 +3,9 @@
 // and rod are rendered where the script says the antenna really is.
 #pragma once
 
-#include <feeler/core/random.hpp>
 #include <cmath>
 #include <cstdint>
+#include <feeler/core/random.hpp>
 #include <limits>
 #include <map>
 #include <numbers>
@@ -22,9 +22,7 @@
 namespace feeler::test {
 
 using Rng = feeler::SplitMix64;  // seeded, portable (core/random.hpp)
-inline Eigen::Vector3d unit_vector(Rng& rng) {
-  return normal3(rng).normalized();
-}
+inline Eigen::Vector3d unit_vector(Rng& rng) { return normal3(rng).normalized(); }
 
 /// Kinect axial noise (Khoshelham and Elberink 2012 style): sigma_z = 0.0012 + 0.0019 (z - 0.4)^2.
 inline double kinect_sigma_m(double z_m) { return 0.0012 + 0.0019 * (z_m - 0.4) * (z_m - 0.4); }

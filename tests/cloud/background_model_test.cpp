@@ -71,8 +71,7 @@ Cloud<float> clustered(Rng& rng, std::size_t clusters, std::size_t per_cluster) 
   for (std::size_t c = 0; c < clusters; ++c) {
     const Eigen::Vector3d centre = feeler::test::uniform3(rng, {-0.3, -0.3, 0.2}, {0.3, 0.3, 1.7});
     const std::size_t n = 1 + rng.next() % per_cluster;
-    for (std::size_t i = 0; i < n; ++i)
-      out.push_back((centre + 0.015 * feeler::test::normal3(rng)).cast<float>());
+    for (std::size_t i = 0; i < n; ++i) out.push_back((centre + 0.015 * feeler::test::normal3(rng)).cast<float>());
   }
   out.push_back(Point3<float>::Constant(std::nanf("")));
   out.push_back(Point3<float>(0, 0, -1));
@@ -118,8 +117,8 @@ TEST_CASE("foreground indices point into the input; without a depth limit every 
       BackgroundModel<float> model({.max_depth_m = limit});
       model.learn(bg);
       const auto fg = model.foreground(frame);
-      const auto want = reference_indices(bg, frame, 0.01,
-                                          limit ? std::optional<double>(*limit) : std::nullopt, 3, true);
+      const auto want =
+          reference_indices(bg, frame, 0.01, limit ? std::optional<double>(*limit) : std::nullopt, 3, true);
       CHECK(fg.indices == want);
       REQUIRE(fg.indices.size() == fg.points.size());
       for (std::size_t i = 0; i < fg.indices.size(); ++i) CHECK(fg.points[i] == frame[fg.indices[i]]);
@@ -205,7 +204,8 @@ TEST_CASE("background settings are validated") {
                   feeler::InvalidArgument);  // "no limit" is nullopt, not a magic number
   CHECK_NOTHROW(BackgroundModel<float>({.max_depth_m = std::nullopt}));
   CHECK_THROWS_AS(BackgroundModel<float>({.min_points_per_voxel = 0}), feeler::InvalidArgument);
-  CHECK_THROWS_AS(BackgroundModel<float>({.min_points_per_voxel = 253}), feeler::InvalidArgument);  // counters are 8-bit
+  CHECK_THROWS_AS(BackgroundModel<float>({.min_points_per_voxel = 253}),
+                  feeler::InvalidArgument);  // counters are 8-bit
   CHECK_NOTHROW(BackgroundModel<float>({.min_points_per_voxel = 252}));
 }
 

@@ -31,9 +31,12 @@ template <class S, class Inside>
 feeler::FilterCounts ref_counts(const Ref<S>& cloud, Inside inside, std::vector<std::uint32_t>& idx) {
   feeler::FilterCounts c{.input = cloud.size()};
   for (std::size_t i = 0; i < cloud.size(); ++i) {
-    if (!finite3(cloud[i])) ++c.non_finite;
-    else if (inside(cloud[i])) ++c.kept, idx.push_back(static_cast<std::uint32_t>(i));
-    else ++c.outside;
+    if (!finite3(cloud[i]))
+      ++c.non_finite;
+    else if (inside(cloud[i]))
+      ++c.kept, idx.push_back(static_cast<std::uint32_t>(i));
+    else
+      ++c.outside;
   }
   return c;
 }
@@ -52,13 +55,27 @@ Ref<S> mixed_cloud(std::size_t n) {
   for (std::size_t i = 0; i < n; ++i) {
     const S t = S(i % 7) / 10;
     switch ((i * 5 + i / 7) % 7) {
-      case 0: out.push_back(P3<S>(t, -t, S(0.5))); break;
-      case 1: out.push_back(P3<S>(S(3) + t, t, 0)); break;
-      case 2: out.push_back(P3<S>(t, nan, 0)); break;
-      case 3: out.push_back(P3<S>(0, 0, inf)); break;
-      case 4: out.push_back(P3<S>(-inf, t, 0)); break;
-      case 5: out.push_back(P3<S>(huge, 0, 0)); break;
-      default: out.push_back(P3<S>(S(-0.25), t, S(0.125) + t)); break;
+      case 0:
+        out.push_back(P3<S>(t, -t, S(0.5)));
+        break;
+      case 1:
+        out.push_back(P3<S>(S(3) + t, t, 0));
+        break;
+      case 2:
+        out.push_back(P3<S>(t, nan, 0));
+        break;
+      case 3:
+        out.push_back(P3<S>(0, 0, inf));
+        break;
+      case 4:
+        out.push_back(P3<S>(-inf, t, 0));
+        break;
+      case 5:
+        out.push_back(P3<S>(huge, 0, 0));
+        break;
+      default:
+        out.push_back(P3<S>(S(-0.25), t, S(0.125) + t));
+        break;
     }
   }
   return out;
@@ -95,9 +112,8 @@ TEST_CASE_TEMPLATE("crops agree with brute force at every size around a block, a
     check(Slab{}, [](const P3<S>& p) { return std::abs(p.y()) <= S(0.3); });
     // The agent's crop: before the ground plane it was "reach and y < ground_y - clearance".
     const feeler::ReachAboveGround<S> level{sphere, feeler::GroundPlane<S>::level(S(0.3)), S(0.02)};
-    check(level, [&](const P3<S>& p) {
-      return feeler::test::dist2(p, sphere.center) <= S(0.81) && p.y() < S(0.3) - S(0.02);
-    });
+    check(level,
+          [&](const P3<S>& p) { return feeler::test::dist2(p, sphere.center) <= S(0.81) && p.y() < S(0.3) - S(0.02); });
     const P3<S> up = P3<S>(S(0.1), S(-1), S(0.2)).normalized();
     const feeler::ReachAboveGround<S> tilted{sphere, {up, S(0.25)}, S(0.05)};
     check(tilted, [&](const P3<S>& p) {
@@ -144,28 +160,28 @@ TEST_CASE_TEMPLATE("VoxelGrid agrees with the map reference at every size around
   const feeler::ReachAboveGround<S> reach{sphere, feeler::GroundPlane<S>::level(S(0.3)), S(0.02)};
   feeler::VoxelGrid<S> grid({.leaf_size_m = leaf});
   for (std::size_t n = 0; n <= 37; ++n) {
-   for (const bool above_ground : {false, true}) {
-    CAPTURE(n);
-    CAPTURE(above_ground);
-    const Ref<S> ref = mixed_cloud<S>(n);
-    const M model(ref);
-    const auto got = above_ground ? grid.downsample(model.cloud(), reach) : grid.downsample(model.cloud(), sphere);
-    const auto want = feeler::test::ref_voxels<S>(ref, leaf, [&](const P3<S>& p) {
-      return feeler::test::dist2(p, sphere.center) <= S(0.81) && (!above_ground || p.y() < S(0.3) - S(0.02));
-    });
-    REQUIRE(got.centroids.size() == want.voxels.size());
-    for (std::size_t v = 0; v < want.voxels.size(); ++v) {
-      CHECK(grid.keys()[v].x == want.voxels[v].x);
-      CHECK(grid.keys()[v].y == want.voxels[v].y);
-      CHECK(grid.keys()[v].z == want.voxels[v].z);
-      CHECK(got.points_per_voxel[v] == want.voxels[v].n);
-      CHECK(feeler::test::close(got.centroids[v], want.voxels[v].centroid));
+    for (const bool above_ground : {false, true}) {
+      CAPTURE(n);
+      CAPTURE(above_ground);
+      const Ref<S> ref = mixed_cloud<S>(n);
+      const M model(ref);
+      const auto got = above_ground ? grid.downsample(model.cloud(), reach) : grid.downsample(model.cloud(), sphere);
+      const auto want = feeler::test::ref_voxels<S>(ref, leaf, [&](const P3<S>& p) {
+        return feeler::test::dist2(p, sphere.center) <= S(0.81) && (!above_ground || p.y() < S(0.3) - S(0.02));
+      });
+      REQUIRE(got.centroids.size() == want.voxels.size());
+      for (std::size_t v = 0; v < want.voxels.size(); ++v) {
+        CHECK(grid.keys()[v].x == want.voxels[v].x);
+        CHECK(grid.keys()[v].y == want.voxels[v].y);
+        CHECK(grid.keys()[v].z == want.voxels[v].z);
+        CHECK(got.points_per_voxel[v] == want.voxels[v].n);
+        CHECK(feeler::test::close(got.centroids[v], want.voxels[v].centroid));
+      }
+      CHECK(got.counts.kept == want.kept);
+      CHECK(got.counts.non_finite == want.non_finite);
+      CHECK(got.counts.input == n);
+      CHECK(got.counts.input == got.counts.kept + got.counts.non_finite + got.counts.outside + got.out_of_range);
     }
-    CHECK(got.counts.kept == want.kept);
-    CHECK(got.counts.non_finite == want.non_finite);
-    CHECK(got.counts.input == n);
-    CHECK(got.counts.input == got.counts.kept + got.counts.non_finite + got.counts.outside + got.out_of_range);
-   }
   }
 }
 
@@ -267,8 +283,8 @@ TEST_CASE_TEMPLATE("VoxelGrid with a sphere too large for 32-bit keys still coun
                    FEELER_ALL_CLOUD_MODELS) {
   using S = typename M::Scalar;
   // At 1 mm, 1e7 m is 1e10 leaves: beyond int32. A small sphere skips the key check; this one must not.
-  const Ref<S> ref = {P3<S>(S(1e7), 0, 0), P3<S>(S(0.5), S(0.5), S(0.5)), P3<S>(0, S(-1e7), 0), P3<S>(S(0.5), S(0.5), S(0.5)),
-                      P3<S>(S(2e7), 0, 0)};
+  const Ref<S> ref = {P3<S>(S(1e7), 0, 0), P3<S>(S(0.5), S(0.5), S(0.5)), P3<S>(0, S(-1e7), 0),
+                      P3<S>(S(0.5), S(0.5), S(0.5)), P3<S>(S(2e7), 0, 0)};
   const M model(ref);
   feeler::VoxelGrid<S> grid({.leaf_size_m = S(1e-3)});
   const auto big = grid.downsample(model.cloud(), feeler::Sphere<S>{.center = P3<S>::Zero(), .radius_m = S(1.5e7)});

@@ -198,8 +198,8 @@ TEST_CASE_TEMPLATE("a sphere whose squared radius overflows is refused: infinite
   using S = typename M::Scalar;
   const S nan = std::numeric_limits<S>::quiet_NaN(), inf = std::numeric_limits<S>::infinity();
   const S root_max = std::sqrt(std::numeric_limits<S>::max());  // about 1.8e19 for float
-  const Ref<S> ref = {P3<S>(inf, 0, 0), P3<S>(0, -inf, 0), P3<S>(0, 0, nan), P3<S>(1, 2, 3), P3<S>(inf, inf, inf),
-                      P3<S>(root_max / 4, 0, 0)};
+  const Ref<S> ref = {P3<S>(inf, 0, 0), P3<S>(0, -inf, 0),    P3<S>(0, 0, nan),
+                      P3<S>(1, 2, 3),   P3<S>(inf, inf, inf), P3<S>(root_max / 4, 0, 0)};
   const M model(ref);
   // radius^2 = Inf would make d^2 = Inf <= r^2 true for the infinite points: refused.
   for (S radius : {S(2) * root_max, std::is_same_v<S, float> ? S(1e20) : S(1e155), std::numeric_limits<S>::max()}) {

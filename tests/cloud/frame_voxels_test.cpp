@@ -59,8 +59,8 @@ TEST_CASE_TEMPLATE("FrameVoxels gives VoxelCounter's count and VoxelGrid's centr
                              leaf);
       const S t = S(0.1);
       const feeler::GroundPlane<S> tilted{P3<S>(0, -std::cos(t), std::sin(t)), S(0.3)};
-      check_against_separate(fused, model.cloud(), feeler::ReachAboveGround<S>{{P3<S>::Zero(), S(0.9)}, tilted, S(0.02)},
-                             leaf);
+      check_against_separate(fused, model.cloud(),
+                             feeler::ReachAboveGround<S>{{P3<S>::Zero(), S(0.9)}, tilted, S(0.02)}, leaf);
     }
   }
 }
@@ -71,7 +71,7 @@ TEST_CASE_TEMPLATE("FrameVoxels: far, infinite and NaN points, an empty frame, a
   const feeler::Sphere<S> reach{P3<S>::Zero(), S(1)};
   // The gist counts every finite point, the object only those within reach; a voxel index beyond
   // 32 bits is dropped from both, an infinite point from neither count of kept.
-  const Ref<S> frame = {P3<S>(S(0.1), 0, 0), P3<S>(S(0.1), 0, 0), P3<S>(S(2), 0, 0), P3<S>(S(1e9), 0, 0),
+  const Ref<S> frame = {P3<S>(S(0.1), 0, 0), P3<S>(S(0.1), 0, 0), P3<S>(S(2), 0, 0),        P3<S>(S(1e9), 0, 0),
                         P3<S>(inf, 0, 0),    P3<S>(0, nan, 0),    P3<S>(S(-0.6), S(0.3), 0)};
   const auto r = fused.measure(frame, reach);
   CHECK(r.frame.voxels == 3);  // 0.1 (twice), 2 and -0.6

@@ -293,13 +293,14 @@ TEST_CASE_TEMPLATE("VoxelGrid::Settings validation: leaf_size_m must be finite a
 TEST_CASE("a fused crop with wild points beside the kept ones: the kept ones' voxels, nothing undefined") {
   using namespace feeler;
   const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
-  const Cloud<float> cloud{{0.105f, 0.0f, 0.5f}, {1e20f, 0.0f, 0.5f}, {nan, 0.0f, 0.5f}, {0.0f, -3e38f, inf},
+  const Cloud<float> cloud{{0.105f, 0.0f, 0.5f}, {1e20f, 0.0f, 0.5f},    {nan, 0.0f, 0.5f},   {0.0f, -3e38f, inf},
                            {0.0f, 0.0f, 0.505f}, {-1e20f, 1e20f, 1e20f}, {0.0f, 0.0f, -2e9f}, {0.1f, 0.0f, 0.5f}};
   VoxelGrid<float> grid({.leaf_size_m = 0.01f});
   for (const bool region : {true, false}) {
     const VoxelResult<float> r =
-        region ? grid.downsample(cloud, ReachAboveGround<float>{{Point3<float>(0, 0, 0.5f), 0.5f},
-                                                                GroundPlane<float>::level(0.3f), 0.0f})
+        region ? grid.downsample(
+                     cloud,
+                     ReachAboveGround<float>{{Point3<float>(0, 0, 0.5f), 0.5f}, GroundPlane<float>::level(0.3f), 0.0f})
                : grid.downsample(cloud);
     // Inside the reach: points 0, 4 and 7, in voxels (10, 0, 50), (0, 0, 50), (10, 0, 50). Everywhere also
     // keeps the finite points whose keys exist: point 6 at z = -2e9 m is beyond 2^31 centimetre leaves.

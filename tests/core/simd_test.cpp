@@ -21,9 +21,11 @@ using Fixed4u = stdx::fixed_size_simd<std::uint32_t, 4>;
 }  // namespace
 
 TEST_CASE("the lane types are four lanes wide, and native where the target has vectors") {
-  static_assert(feeler::simd::Float4::size() == 4 && feeler::simd::Int4::size() == 4 && feeler::simd::UInt4::size() == 4);
+  static_assert(feeler::simd::Float4::size() == 4 && feeler::simd::Int4::size() == 4 &&
+                feeler::simd::UInt4::size() == 4);
   static_assert(feeler::simd::Double2::size() == 2 && feeler::simd::Float2::size() == 2);
-  static_assert(!feeler::simd::has_native<Fixed4f> && !feeler::simd::has_native<Fixed4i>, "the fallback is really taken");
+  static_assert(!feeler::simd::has_native<Fixed4f> && !feeler::simd::has_native<Fixed4i>,
+                "the fallback is really taken");
 #if defined(__x86_64__) || defined(__aarch64__)
   static_assert(feeler::simd::has_native<feeler::simd::Float4> && feeler::simd::has_native<feeler::simd::Int4>);
 #endif

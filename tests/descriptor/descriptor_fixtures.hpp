@@ -2,10 +2,10 @@
 // descriptor written from the paper's definitions with no code shared with the library.
 #pragma once
 
-#include <feeler/core/random.hpp>
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <feeler/core/random.hpp>
 #include <string>
 #include <vector>
 

@@ -15,8 +15,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     frame.emplace_back(v[0], v[1], v[2]);
   }
   static VoxelGrid<float> voxels({.leaf_size_m = 0.01f});  // reuses its buffers: not const
-  static const ReachAboveGround<float> reach{{Point3<float>(0.05f, 0.1f, 0), 1.0f}, GroundPlane<float>::level(0.3f),
-                                             0.02f};
+  static const ReachAboveGround<float> reach{
+      {Point3<float>(0.05f, 0.1f, 0), 1.0f}, GroundPlane<float>::level(0.3f), 0.02f};
   static const LineHistogram<16, 14> paper;
   static const LocalGeometry geometry;
   static const HapticPlanner<float> planner;

@@ -25,8 +25,7 @@ std::vector<unsigned char> header() {
   const feeler::ExponentialSimilarity sim;
   return feeler::detail::encode_header({static_cast<std::uint32_t>(kDim), s.memory.layout.id(),
                                         std::string(feeler::ScaledL1::name), feeler::metric_settings_id(metric),
-                                        std::string(feeler::ExponentialSimilarity::name), sim.settings_id(),
-                                        s.origin});
+                                        std::string(feeler::ExponentialSimilarity::name), sim.settings_id(), s.origin});
 }
 
 void put_u32(std::vector<unsigned char>& out, std::uint32_t v) {

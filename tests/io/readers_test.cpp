@@ -139,7 +139,7 @@ TEST_CASE("bad PCD files are errors naming the file and where") {
   CHECK(std::string(
             error("VERSION 0.7\nFIELDS a b c\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nPOINTS 1\nDATA ascii\n1 2 3\n").what())
             .find("no x, y and z") != std::string::npos);
-  CHECK(error(kHeader).what() != std::string());  // no DATA line
+  CHECK(error(kHeader).what() != std::string());                                   // no DATA line
   CHECK(std::string(error("").what()).find("no DATA line") != std::string::npos);  // an empty file
   const io::ReadError short_ascii = error(kHeader + "DATA ascii\n0.5 0.25 255 1 7.5\n-1.25 2 0\n");
   CHECK(short_ascii.line() == 13);
@@ -168,14 +168,15 @@ TEST_CASE("bad PCD files are errors naming the file and where") {
     fields += " f" + std::to_string(i), sizes += " 8", types += " F";
     counts += i < 16383 ? " 65536" : " 65534";
   }
-  CHECK(std::string(error(fields + "\n" + sizes + "\n" + types + "\n" + counts +
-                          "\nWIDTH 2147483648\nDATA binary_compressed\n" + raw(std::uint32_t(0)) +
-                          raw(std::uint32_t(0)))
-                        .what())
-            .find("do not fit in memory") != std::string::npos);
-  CHECK(std::string(error("FIELDS x y z w\nSIZE 4 4 4 4\nTYPE F F F F\nCOUNT 1 1 1 60000\nWIDTH 1\nDATA ascii\n1 2 3 4\n")
-                        .what())
-            .find("cannot hold one point") != std::string::npos);
+  CHECK(
+      std::string(error(fields + "\n" + sizes + "\n" + types + "\n" + counts +
+                        "\nWIDTH 2147483648\nDATA binary_compressed\n" + raw(std::uint32_t(0)) + raw(std::uint32_t(0)))
+                      .what())
+          .find("do not fit in memory") != std::string::npos);
+  CHECK(
+      std::string(
+          error("FIELDS x y z w\nSIZE 4 4 4 4\nTYPE F F F F\nCOUNT 1 1 1 60000\nWIDTH 1\nDATA ascii\n1 2 3 4\n").what())
+          .find("cannot hold one point") != std::string::npos);
   CHECK(std::string(error(huge + "DATA ascii\n1 2 3\n").what()).find("ends after 1 of") != std::string::npos);
   CHECK_THROWS_AS(io::read_pcd("/nonexistent/file.pcd"), io::ReadError);
 }

@@ -1,8 +1,8 @@
 // Shared fixtures for the memory tests: seeded descriptors from a tiny local generator.
 #pragma once
 
-#include <feeler/core/random.hpp>
 #include <cstdint>
+#include <feeler/core/random.hpp>
 #include <vector>
 
 namespace feeler::test {

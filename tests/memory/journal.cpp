@@ -24,7 +24,8 @@ constexpr std::size_t kAddFrame = 12 + 44 + 2 * 6 + 4 * kDim;
 
 DescriptorLayout layout_of(std::size_t dim) {
   DescriptorLayout l{"journal_test", "v1", dim, {}};
-  for (std::size_t b = 0; b < 4; ++b) l.blocks.push_back({std::string(1, 'b').append(std::to_string(b)), b * dim / 4, dim / 4, 1.0f, 0.1f});
+  for (std::size_t b = 0; b < 4; ++b)
+    l.blocks.push_back({std::string(1, 'b').append(std::to_string(b)), b * dim / 4, dim / 4, 1.0f, 0.1f});
   return l;
 }
 
@@ -186,12 +187,8 @@ TEST_CASE("a torn or damaged final record is set aside, reported and cut off") {
   auto kind = JournalTail::Kind::Torn;
   bool evidence = true;
 
-  SUBCASE("short write") {
-    bytes.resize(bytes.size() - 7);
-  }
-  SUBCASE("only part of the length prefix") {
-    bytes.resize(last + 3);
-  }
+  SUBCASE("short write") { bytes.resize(bytes.size() - 7); }
+  SUBCASE("only part of the length prefix") { bytes.resize(last + 3); }
   SUBCASE("a complete final frame failing its CRC is damage, not a tear") {
     bytes[bytes.size() - 20] ^= 0x5A;
     kind = JournalTail::Kind::Damaged;
@@ -512,8 +509,8 @@ TEST_CASE("record ids never wrap: a stored id of 2^64-1 is refused, and an exhau
   SUBCASE("an Add with the last id") {
     {
       JournalWriter w(detail::File<>::open_existing(path), test::read_bytes(path).size(), kDim, {});
-      w.append(JournalEvent{.kind = JournalEvent::Kind::Add, .id = kLastRecordId, .origin = "local", .time = t,
-                            .descriptor = d});
+      w.append(JournalEvent{
+          .kind = JournalEvent::Kind::Add, .id = kLastRecordId, .origin = "local", .time = t, .descriptor = d});
     }
     CHECK_THROWS_WITH_AS(PM::open(path, settings()), doctest::Contains("leaves no id for the next"), JournalError);
   }

@@ -12,8 +12,8 @@
 #include <cerrno>
 #include <csignal>
 #include <cstring>
-#include <filesystem>
 #include <feeler/memory/persistent_memory.hpp>
+#include <filesystem>
 #include <map>
 #include <memory>
 #include <optional>
@@ -38,9 +38,9 @@ struct Faults {
   std::string only{};  // when set, fail_at counts only the calls of this kind
   std::size_t counted = 0;
   std::vector<std::string> trace;
-  std::map<int, std::string> paths;          // open descriptors
-  std::map<std::string, off_t> durable;      // bytes known on disk, per path
-  std::size_t journal_syncs = 0;             // successful fdatasyncs of any file
+  std::map<int, std::string> paths;      // open descriptors
+  std::map<std::string, off_t> durable;  // bytes known on disk, per path
+  std::size_t journal_syncs = 0;         // successful fdatasyncs of any file
 };
 
 struct FaultyFs {
@@ -103,8 +103,10 @@ struct FaultyFs {
     if (rc == 0) {
       f->durable[to] = f->durable[from];
       for (auto& [fd, p] : f->paths) {
-        if (p == to) p = "(unlinked)";
-        else if (p == from) p = to;
+        if (p == to)
+          p = "(unlinked)";
+        else if (p == from)
+          p = to;
       }
     }
     return rc;
@@ -259,8 +261,8 @@ TEST_CASE("every file-system call of a scripted run can fail: acknowledged chang
         const ScriptResult r = run_script(path, s, fs);
         failures_seen += r.failed_once;
         const std::string call = fs.f->trace.size() >= at ? fs.f->trace[at - 1] : "?";
-        INFO("policy " << static_cast<int>(policy) << std::string(persistent ? ", every call from " : ", only call ") << at
-                       << " (" << call << ") failing");
+        INFO("policy " << static_cast<int>(policy) << std::string(persistent ? ", every call from " : ", only call ")
+                       << at << " (" << call << ") failing");
         if (!detail::file_exists(path)) {
           CHECK(r.acknowledged.empty());
           continue;
@@ -270,8 +272,8 @@ TEST_CASE("every file-system call of a scripted run can fail: acknowledged chang
         const Model got = loaded(*back);
         CHECK_FALSE(detail::file_exists(path + ".tmp"));
         if (!persistent || !r.in_doubt) {
-          CHECK_MESSAGE(got == r.acknowledged, "loaded " << describe(got) << "; acknowledged "
-                                                         << describe(r.acknowledged));
+          CHECK_MESSAGE(got == r.acknowledged,
+                        "loaded " << describe(got) << "; acknowledged " << describe(r.acknowledged));
         } else {  // nothing can be cut back any more: the first failed change may or may not have landed
           CHECK_MESSAGE((got == r.acknowledged || got == *r.in_doubt),
                         "loaded " << describe(got) << "; acknowledged " << describe(r.acknowledged)

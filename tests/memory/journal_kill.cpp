@@ -95,7 +95,7 @@ TEST_CASE("SIGKILL at random moments never loses a record reported as written") 
     ::close(fds[1]);
     std::vector<unsigned char> bytes;
     unsigned char buf[4096];
-    const std::size_t acknowledged = rng.below(8);  // the compaction's marker counts as one
+    const std::size_t acknowledged = rng.below(8);            // the compaction's marker counts as one
     while (bytes.size() < acknowledged * sizeof(RecordId)) {  // until the child has acknowledged that many
       const ssize_t n = ::read(fds[0], buf, sizeof buf);
       if (n < 0 && errno == EINTR) continue;

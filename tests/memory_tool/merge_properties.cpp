@@ -112,7 +112,8 @@ std::vector<History> make_histories(SplitMix64& g, const Universe& u) {
   }
   for (auto& h : hs) {
     // redeliveries: some events twice, and reserved ids
-    for (std::size_t j = h.events.empty() ? 0 : g.below(4); j-- > 0;) h.events.push_back(h.events[g.below(h.events.size())]);
+    for (std::size_t j = h.events.empty() ? 0 : g.below(4); j-- > 0;)
+      h.events.push_back(h.events[g.below(h.events.size())]);
     if (g.below(2)) h.events.push_back(JournalEvent{.kind = JournalEvent::Kind::ReserveIds, .id = 1 + g.below(20)});
     for (std::size_t i = h.events.size(); i > 1; --i) std::swap(h.events[i - 1], h.events[g.below(i)]);
   }
@@ -160,7 +161,8 @@ std::map<std::pair<std::string, RecordId>, Expected> oracle(const std::vector<Hi
         continue;
       }
       if (!best || later(*e, *best)) best = e;
-      if (e->kind == JournalEvent::Kind::Add) x.has_add = true, x.descriptor.assign(e->descriptor.begin(), e->descriptor.end());
+      if (e->kind == JournalEvent::Kind::Add)
+        x.has_add = true, x.descriptor.assign(e->descriptor.begin(), e->descriptor.end());
     }
     x.label = best ? best->label : Label::NotTraversable;
     x.label_time = best ? best->time : EventTime{std::numeric_limits<std::int64_t>::min(), 0, {}};
@@ -365,15 +367,15 @@ TEST_CASE("merge: inputs of another layout, metric or similarity are refused nam
 TEST_CASE("merge: two different Adds of one record are refused, or resolved to the smaller one") {
   const std::vector<float> d1{0.1f, 0.2f, 0.3f}, d2{0.1f, 0.2f, 0.4f};
   const auto add = [](const std::vector<float>& d) {
-    return JournalEvent{.kind = JournalEvent::Kind::Add, .id = 1, .origin = "a", .origin_id = 1,
-                        .time = {5, 0, "a"}, .descriptor = d};
+    return JournalEvent{
+        .kind = JournalEvent::Kind::Add, .id = 1, .origin = "a", .origin_id = 1, .time = {5, 0, "a"}, .descriptor = d};
   };
   const JournalEvent e1 = add(d1), e2 = add(d2);
   MemoryMerge refuse;
   refuse.add_history(test_format("a"), std::span(&e1, 1));
   const std::string before = refuse.canonical_dump();
-  const JournalEvent other{.kind = JournalEvent::Kind::Add, .id = 2, .origin = "b", .origin_id = 7,
-                           .time = {6, 0, "b"}, .descriptor = d1};
+  const JournalEvent other{
+      .kind = JournalEvent::Kind::Add, .id = 2, .origin = "b", .origin_id = 7, .time = {6, 0, "b"}, .descriptor = d1};
   const JournalEvent both[] = {other, e2};
   CHECK_THROWS_WITH_AS(refuse.add_history(test_format("b"), both), doctest::Contains("record (a, 1)"), InvalidArgument);
   CHECK(refuse.canonical_dump() == before);  // refused before anything changed
@@ -399,12 +401,21 @@ TEST_CASE("merge: two different Adds of one record are refused, or resolved to t
 TEST_CASE("merge: a removal wins only when it is later; a later relabel revives the record") {
   const std::vector<float> d{0.5f, 0.5f, 0.5f};
   const JournalFormat f = test_format("a");
-  const JournalEvent add{.kind = JournalEvent::Kind::Add, .id = 1, .label = Label::Traversable, .origin = "a",
-                         .origin_id = 1, .time = {10, 0, "a"}, .descriptor = d};
-  const JournalEvent remove{.kind = JournalEvent::Kind::Remove, .id = 1, .origin = "a", .origin_id = 1,
-                            .time = {20, 0, "b"}};
-  const JournalEvent relabel{.kind = JournalEvent::Kind::Relabel, .id = 3, .label = Label::NotTraversable,
-                             .origin = "a", .origin_id = 1, .time = {20, 1, "a"}};
+  const JournalEvent add{.kind = JournalEvent::Kind::Add,
+                         .id = 1,
+                         .label = Label::Traversable,
+                         .origin = "a",
+                         .origin_id = 1,
+                         .time = {10, 0, "a"},
+                         .descriptor = d};
+  const JournalEvent remove{
+      .kind = JournalEvent::Kind::Remove, .id = 1, .origin = "a", .origin_id = 1, .time = {20, 0, "b"}};
+  const JournalEvent relabel{.kind = JournalEvent::Kind::Relabel,
+                             .id = 3,
+                             .label = Label::NotTraversable,
+                             .origin = "a",
+                             .origin_id = 1,
+                             .time = {20, 1, "a"}};
   MemoryMerge m;
   const JournalEvent h1[] = {add, remove};
   m.add_history(f, h1);

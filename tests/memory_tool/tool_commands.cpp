@@ -41,12 +41,14 @@ Run run(std::vector<std::string> args) {
 void make_journals(const test::TempDir& dir) {
   auto a = PM::open(dir.file("alpha.journal"), settings("alpha"));
   for (std::uint64_t i = 1; i <= 6; ++i)
-    a.add(test::descriptor_for(i, kDim), i % 2 ? Label::Traversable : Label::NotTraversable, 10.0 * static_cast<double>(i));
+    a.add(test::descriptor_for(i, kDim), i % 2 ? Label::Traversable : Label::NotTraversable,
+          10.0 * static_cast<double>(i));
   a.relabel(2, Label::Traversable, 70.0);
   a.remove(3, 80.0);
   a.sync();
   auto b = PM::open(dir.file("beta.journal"), settings("beta"));
-  for (std::uint64_t i = 1; i <= 3; ++i) b.add(test::descriptor_for(100 + i, kDim), Label::NotTraversable, 5.0 * static_cast<double>(i));
+  for (std::uint64_t i = 1; i <= 3; ++i)
+    b.add(test::descriptor_for(100 + i, kDim), Label::NotTraversable, 5.0 * static_cast<double>(i));
   b.sync();
 }
 
@@ -161,7 +163,7 @@ TEST_CASE("memory tool: verify finds the first bad frame and never writes") {
     CHECK(same(mtime_of(path), before));
     CHECK_FALSE(std::filesystem::exists(path + ".lock"));
   };
-  check_damage(offs[2] + 20, offs[2], "payload damaged");  // a payload byte of the third frame
+  check_damage(offs[2] + 20, offs[2], "payload damaged");      // a payload byte of the third frame
   check_damage(offs[5] + 1, offs[5], "frame length damaged");  // its length field
   check_damage(offs[7] + 14, offs[7], "payload damaged");      // the final frame (a damaged tail)
   check_damage(30, 0, "header");

@@ -39,9 +39,7 @@ double march(const Ray& r, const S& s, double t_max, double dt) {
   return -1;
 }
 
-Eigen::Matrix3d random_rotation(detail::Rng& rng) {
-  return feeler::test::random_quaternion(rng).toRotationMatrix();
-}
+Eigen::Matrix3d random_rotation(detail::Rng& rng) { return feeler::test::random_quaternion(rng).toRotationMatrix(); }
 
 template <class S>
 void check_against_march(const S& shape, std::uint64_t seed) {

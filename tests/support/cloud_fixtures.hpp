@@ -2,12 +2,12 @@
 // random clouds, and brute-force references (O(n^2) or std::map) that share no code with the library.
 #pragma once
 
-#include <feeler/core/random.hpp>
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <feeler/core/random.hpp>
 #include <limits>
 #include <map>
 #include <tuple>
@@ -113,7 +113,7 @@ struct BytesModel {
 // for follow a model's access path, which the model decides, and the twelve cost it minutes of compile time;
 // the plain pass runs all twelve.
 #ifdef FEELER_TEST_EACH_MODEL_ONCE
-#define FEELER_ALL_CLOUD_MODELS                                                                         \
+#define FEELER_ALL_CLOUD_MODELS                                                                            \
   feeler::test::VectorModel<float>, feeler::test::MatrixModel<double>, feeler::test::RowMajorModel<float>, \
       feeler::test::ArrayModel<double>, feeler::test::PclLikeModel<float>, feeler::test::BytesModel<double>
 #else

@@ -46,11 +46,11 @@ struct AgentSettings {
   float max_novelty = 3.0f;
   /// p_A = T_antenna_camera * p_C (calibration, paper II.B).
   Isometry3<float> T_antenna_camera = Isometry3<float>::Identity();
-  float reach_m = 1.0f;                ///< crop radius around the joint; paper II: the antenna stretches to 1 m
+  float reach_m = 1.0f;  ///< crop radius around the joint; paper II: the antenna stretches to 1 m
   /// Camera-frame y of the ground (y down) for a level camera over flat ground; not in the paper (no height
   /// given). The ground estimate starts from it; without estimate_ground it is the ground of every frame.
   float ground_y_m = 0.3f;
-  float ground_clearance_m = 0.02f;    ///< points nearer the ground are ground (sensor noise); not in the paper
+  float ground_clearance_m = 0.02f;  ///< points nearer the ground are ground (sensor noise); not in the paper
   /// Fit the ground in every frame (agent/ground_estimator.hpp): needed on slopes or with a pitched camera.
   /// Off by default: the paper's experiments stand on flat ground, and the fixed plane costs nothing.
   bool estimate_ground = false;
@@ -65,8 +65,7 @@ struct AgentSettings {
 /// (PlanExecutor); `Gate` a TraversalGate (GistGate). The antenna driver is a call argument: it is hardware
 /// (or a simulated world) the caller owns.
 template <Descriptor DescriptorT = RecommendedDescriptor, AgentMemory MemoryT = Memory<>,
-          ProbePlanner Planner = HapticPlanner<float>, class Executor = PlanExecutor<>,
-          TraversalGate Gate = GistGate>
+          ProbePlanner Planner = HapticPlanner<float>, class Executor = PlanExecutor<>, TraversalGate Gate = GistGate>
 class Agent {
  public:
   using Settings = AgentSettings;
@@ -78,12 +77,11 @@ class Agent {
   Executor executor;
   Gate gate;
 
-  Agent()
-    requires std::default_initializable<DescriptorT> && std::constructible_from<MemoryT, const DescriptorLayout&>
+  Agent() requires std::default_initializable<DescriptorT> && std::constructible_from<MemoryT, const DescriptorLayout&>
       : Agent(Settings{}) {}
   /// A fresh memory for the descriptor's layout.
-  explicit Agent(const Settings& s, DescriptorT d = DescriptorT{})
-    requires std::constructible_from<MemoryT, const DescriptorLayout&>
+  explicit Agent(const Settings& s,
+                 DescriptorT d = DescriptorT{}) requires std::constructible_from<MemoryT, const DescriptorLayout&>
       : Agent(s, d, MemoryT(d.layout())) {}
   /// Throws InvalidArgument when the memory's layout is not the descriptor's (a memory of other descriptors).
   Agent(const Settings& s, DescriptorT d, MemoryT m, Planner p = Planner{}, Executor e = Executor{}, Gate g = Gate{})
@@ -120,7 +118,9 @@ class Agent {
 
   /// The object in `frame_C` (camera frame): its 1 cm voxel centroids within reach above the ground.
   template <FloatCloud C>
-  VoxelResult<float> perceive(const C& frame_C) { return voxels_.downsample(frame_C, region_); }
+  VoxelResult<float> perceive(const C& frame_C) {
+    return voxels_.downsample(frame_C, region_);
+  }
 
   /// One read of `frame_C`: the gist of the whole finite frame and the object within reach above the
   /// ground (cloud/frame_voxels.hpp). assess, traverse_step and begin_traversal all look through it;
@@ -138,8 +138,7 @@ class Agent {
   /// Assess the object ahead (paper Fig. 3) and learn from the probe when there is one. `time_s`
   /// stamps the record the probe adds.
   template <FloatCloud C, AntennaDriver D>
-  requires ProbeExecutor<Executor, D>
-  DecisionType assess(const C& frame_C, D& driver, double time_s = 0) {
+  DecisionType assess(const C& frame_C, D& driver, double time_s = 0) requires ProbeExecutor<Executor, D> {
     const auto t0 = Clock::now();
     look(frame_C);
     return decide(driver, time_s, t0);
@@ -148,8 +147,7 @@ class Agent {
   /// Assess the object of the last frame looked at (traverse_step's, when its gate opened) without
   /// reading the frame again. Nothing looked at yet: a NoObject decision.
   template <AntennaDriver D>
-  requires ProbeExecutor<Executor, D>
-  DecisionType reassess(D& driver, double time_s = 0) {
+  DecisionType reassess(D& driver, double time_s = 0) requires ProbeExecutor<Executor, D> {
     return decide(driver, time_s, Clock::now());
   }
 
@@ -175,11 +173,15 @@ class Agent {
 
   /// The gist of a whole frame, without touching the gate (say, of a frame where the robot made no progress).
   template <FloatCloud C>
-  Gist gist(const C& frame_C) { return gist_of(look(frame_C).frame); }
+  Gist gist(const C& frame_C) {
+    return gist_of(look(frame_C).frame);
+  }
 
   /// Traversal starts: the gist of this frame is the gate's reference (paper II.G).
   template <FloatCloud C>
-  Gist begin_traversal(const C& frame_C, double time_s = 0) { return begin_traversal(gist(frame_C), time_s); }
+  Gist begin_traversal(const C& frame_C, double time_s = 0) {
+    return begin_traversal(gist(frame_C), time_s);
+  }
   /// The same from a gist already measured: the Decision of the assessment that let the robot go.
   Gist begin_traversal(const Gist& g, double time_s = 0) {
     gate.start(g, time_s);
@@ -324,11 +326,11 @@ class Agent {
   }
 
   Settings settings_;
-  VoxelGrid<float> voxels_;              // perceive(): the object alone
-  FrameVoxels<float> frame_voxels_;      // look(): the object and the gist in one read
-  FrameVoxelsResult<float> seen_;        // the last look (empty before the first), reused between frames
+  VoxelGrid<float> voxels_;          // perceive(): the object alone
+  FrameVoxels<float> frame_voxels_;  // look(): the object and the gist in one read
+  FrameVoxelsResult<float> seen_;    // the last look (empty before the first), reused between frames
   ReachAboveGround<float> region_;
-  GroundEstimator<float> ground_;                        // with estimate_ground
+  GroundEstimator<float> ground_;                         // with estimate_ground
   std::optional<GroundEstimate<float>> ground_estimate_;  // of the last look, with estimate_ground
   Encounter current_;
   Cloud<float> ground_points_;  // the object in the ground frame, reused between frames

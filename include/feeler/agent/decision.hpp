@@ -74,8 +74,8 @@ struct Decision {
 struct TraverseStep {
   Gist gist;
   std::size_t object_voxels = 0;  ///< within reach above the ground, in the same frame: what reassess() assesses
-  double difference = 0;  ///< |gist - reference|
-  bool reassess = false;  ///< the gate is open: stop and assess again
+  double difference = 0;          ///< |gist - reference|
+  bool reassess = false;          ///< the gate is open: stop and assess again
 };
 
 /// What getting stuck changed in the memory (paper Fig. 3: the object is not traversable after all).

@@ -21,9 +21,12 @@ enum class MoveStatus {
 
 inline const char* to_string(MoveStatus s) {
   switch (s) {
-    case MoveStatus::Reached: return "reached";
-    case MoveStatus::Blocked: return "blocked";
-    case MoveStatus::Fault: return "fault";
+    case MoveStatus::Reached:
+      return "reached";
+    case MoveStatus::Blocked:
+      return "blocked";
+    case MoveStatus::Fault:
+      return "fault";
   }
   return "unknown";
 }
@@ -40,8 +43,7 @@ struct MoveResult {
 
   static MoveResult reached() { return with(MoveStatus::Reached); }
   /// Blocked with the tip at `extension_m`; `fraction` and `joints` say where along the move, when known.
-  static MoveResult blocked(double extension_m, double fraction = 1,
-                            std::optional<JointTarget> joints = std::nullopt) {
+  static MoveResult blocked(double extension_m, double fraction = 1, std::optional<JointTarget> joints = std::nullopt) {
     MoveResult r = with(MoveStatus::Blocked);
     r.blocked_at_extension_m = extension_m;
     r.contact_fraction = fraction;

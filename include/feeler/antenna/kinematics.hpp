@@ -29,12 +29,18 @@ enum class Reach { Ok, TooClose, TooFar, PanLimit, TiltLimit, NonFinite };
 
 inline const char* to_string(Reach r) {
   switch (r) {
-    case Reach::Ok: return "reachable";
-    case Reach::TooClose: return "closer than the retracted antenna";
-    case Reach::TooFar: return "beyond the maximum extension";
-    case Reach::PanLimit: return "outside the pan range";
-    case Reach::TiltLimit: return "outside the tilt range";
-    case Reach::NonFinite: return "not a finite point";
+    case Reach::Ok:
+      return "reachable";
+    case Reach::TooClose:
+      return "closer than the retracted antenna";
+    case Reach::TooFar:
+      return "beyond the maximum extension";
+    case Reach::PanLimit:
+      return "outside the pan range";
+    case Reach::TiltLimit:
+      return "outside the tilt range";
+    case Reach::NonFinite:
+      return "not a finite point";
   }
   return "unknown";
 }
@@ -62,13 +68,14 @@ class AntennaKinematics {
     const char* where = "AntennaKinematics::Settings";
     FEELER_CHECK(std::isfinite(s.pan_min_rad) && std::isfinite(s.pan_max_rad) && s.pan_min_rad <= s.pan_max_rad, where,
                  "pan range must be finite with pan_min_rad <= pan_max_rad");
-    FEELER_CHECK(s.pan_min_rad >= -std::numbers::pi && s.pan_max_rad <= std::numbers::pi, where, "pan range must lie in [-pi, pi]");
-    FEELER_CHECK(std::isfinite(s.tilt_min_rad) && std::isfinite(s.tilt_max_rad) && s.tilt_min_rad <= s.tilt_max_rad, where,
-                 "tilt range must be finite with tilt_min_rad <= tilt_max_rad");
+    FEELER_CHECK(s.pan_min_rad >= -std::numbers::pi && s.pan_max_rad <= std::numbers::pi, where,
+                 "pan range must lie in [-pi, pi]");
+    FEELER_CHECK(std::isfinite(s.tilt_min_rad) && std::isfinite(s.tilt_max_rad) && s.tilt_min_rad <= s.tilt_max_rad,
+                 where, "tilt range must be finite with tilt_min_rad <= tilt_max_rad");
     FEELER_CHECK(s.tilt_min_rad >= -std::numbers::pi / 2 && s.tilt_max_rad <= std::numbers::pi / 2, where,
                  "tilt range must lie in [-pi/2, pi/2]");
-    FEELER_CHECK(std::isfinite(s.extension_max_m) && s.extension_min_m >= 0 && s.extension_min_m < s.extension_max_m, where,
-                 "need 0 <= extension_min_m < extension_max_m, finite");
+    FEELER_CHECK(std::isfinite(s.extension_max_m) && s.extension_min_m >= 0 && s.extension_min_m < s.extension_max_m,
+                 where, "need 0 <= extension_min_m < extension_max_m, finite");
   }
 
   const Settings& settings() const { return s_; }
@@ -91,11 +98,11 @@ class AntennaKinematics {
     r.target = {std::atan2(p.x(), p.z()), std::atan2(-p.y(), horizontal), range};
     if (horizontal == 0) r.target.pan_rad = 0;  // straight up or down: pan is free, pick 0
     constexpr double eps = limit_tolerance;
-    r.reach = range < s_.extension_min_m - eps                                     ? Reach::TooClose
-              : range > s_.extension_max_m + eps                                   ? Reach::TooFar
-              : !within(r.target.pan_rad, s_.pan_min_rad, s_.pan_max_rad)          ? Reach::PanLimit
-              : !within(r.target.tilt_rad, s_.tilt_min_rad, s_.tilt_max_rad)       ? Reach::TiltLimit
-                                                                                   : Reach::Ok;
+    r.reach = range < s_.extension_min_m - eps                               ? Reach::TooClose
+              : range > s_.extension_max_m + eps                             ? Reach::TooFar
+              : !within(r.target.pan_rad, s_.pan_min_rad, s_.pan_max_rad)    ? Reach::PanLimit
+              : !within(r.target.tilt_rad, s_.tilt_min_rad, s_.tilt_max_rad) ? Reach::TiltLimit
+                                                                             : Reach::Ok;
     return r;
   }
 

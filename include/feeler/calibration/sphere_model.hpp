@@ -70,11 +70,9 @@ class SphereModel {
 
   SphereModel(const C& cloud, const Settings& s) : cloud_(cloud), s_(s) { validate(s); }
   explicit SphereModel(const C& cloud) : SphereModel(cloud, Settings{}) {}
-  SphereModel(std::span<const Point3<S>> points, const Settings& s)
-  requires std::same_as<C, StridedView<S>>
+  SphereModel(std::span<const Point3<S>> points, const Settings& s) requires std::same_as<C, StridedView<S>>
       : SphereModel(view_of(points), s) {}
-  explicit SphereModel(std::span<const Point3<S>> points)
-  requires std::same_as<C, StridedView<S>>
+  explicit SphereModel(std::span<const Point3<S>> points) requires std::same_as<C, StridedView<S>>
       : SphereModel(view_of(points), Settings{}) {}
 
   const Settings& settings() const { return s_; }
@@ -229,16 +227,16 @@ class SphereModel {
     const detail::SphereBandLanes lanes(band);
     const std::size_t n = size();
     std::size_t count = 0;
-    detail::for_each_block_from(
-        cloud_, 0, [&](std::size_t i0, const detail::PointBlock& b, unsigned) FEELER_ALWAYS_INLINE {
-          const detail::BlockVerdict v = detail::classify_block<View>(lanes, b);
-          unsigned in = v.in;
-          if (v.unsure) [[unlikely]]
-            in |= settle(v.unsure, sphere, threshold, i0);
-          count += detail::popcount4(in);
-          const std::size_t left = i0 + 4 < n ? n - (i0 + 4) : 0;
-          return count + left > to_beat;  // else the rest cannot lift the count above to_beat
-        });
+    detail::for_each_block_from(cloud_, 0,
+                                [&](std::size_t i0, const detail::PointBlock& b, unsigned) FEELER_ALWAYS_INLINE {
+                                  const detail::BlockVerdict v = detail::classify_block<View>(lanes, b);
+                                  unsigned in = v.in;
+                                  if (v.unsure) [[unlikely]]
+                                    in |= settle(v.unsure, sphere, threshold, i0);
+                                  count += detail::popcount4(in);
+                                  const std::size_t left = i0 + 4 < n ? n - (i0 + 4) : 0;
+                                  return count + left > to_beat;  // else the rest cannot lift the count above to_beat
+                                });
     return count;
   }
 

@@ -38,10 +38,10 @@ struct ForegroundCounts {
 
 template <class S>
 struct Foreground {
-  Cloud<S> points;             ///< foreground points, in input order
+  Cloud<S> points;                     ///< foreground points, in input order
   std::vector<std::uint32_t> indices;  ///< parallel to points: each one's index in the input cloud (its pixel)
-  std::size_t voxels = 0;      ///< foreground voxels kept
-  std::size_t voxels_cut = 0;  ///< new voxels rejected as border or sparse
+  std::size_t voxels = 0;              ///< foreground voxels kept
+  std::size_t voxels_cut = 0;          ///< new voxels rejected as border or sparse
   ForegroundCounts counts;
 };
 

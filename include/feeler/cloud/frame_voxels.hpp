@@ -23,8 +23,8 @@ namespace feeler {
 
 template <class S>
 struct FrameVoxelsResult {
-  VoxelCount frame;         ///< every finite point's voxels: VoxelCounter::count(frame)
-  VoxelResult<S> object;    ///< the region's centroids: VoxelGrid::downsample(frame, region)
+  VoxelCount frame;       ///< every finite point's voxels: VoxelCounter::count(frame)
+  VoxelResult<S> object;  ///< the region's centroids: VoxelGrid::downsample(frame, region)
 };
 
 /// Both passes in one. Keep one per pipeline so its buffers are reused frame to frame.

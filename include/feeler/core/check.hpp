@@ -23,9 +23,9 @@ namespace detail {
 }  // namespace feeler
 
 /// Throws feeler::InvalidArgument("<where>: <message>") unless cond holds.
-#define FEELER_CHECK(cond, where, message)                              \
-  do {                                                                  \
-    if (!(cond)) ::feeler::detail::throw_invalid((where), (message));   \
+#define FEELER_CHECK(cond, where, message)                            \
+  do {                                                                \
+    if (!(cond)) ::feeler::detail::throw_invalid((where), (message)); \
   } while (false)
 
 #define FEELER_ASSERT(cond) assert(cond)

@@ -11,9 +11,12 @@ enum class Label : unsigned char {
 
 inline const char* to_string(Label l) {
   switch (l) {
-    case Label::NotTraversable: return "not traversable";
-    case Label::Traversable: return "traversable";
-    case Label::Unknown: return "unknown";
+    case Label::NotTraversable:
+      return "not traversable";
+    case Label::Traversable:
+      return "traversable";
+    case Label::Unknown:
+      return "unknown";
   }
   return "invalid";
 }

@@ -53,8 +53,8 @@ using native_of = std::conditional_t<std::is_floating_point_v<typename V::value_
 /// takes the element-wise code. (A bit_cast, not libstdc++'s explicit conversion operator: that
 /// one does not compile for NEON in libstdc++ 12.)
 template <class V>
-inline constexpr bool has_native = sizeof(typename V::value_type) == 4 && V::size() == 4 && sizeof(V) == 16 &&
-                                   std::is_trivially_copyable_v<V> &&
+inline constexpr bool has_native = sizeof(typename V::value_type) == 4 && V::size() == 4 &&
+                                   sizeof(V) == 16 && std::is_trivially_copyable_v<V> &&
                                    !std::is_same_v<typename V::abi_type, stdx::simd_abi::fixed_size<4>>;
 
 template <class V>

@@ -29,8 +29,10 @@ constexpr std::size_t descriptor_dimension(std::size_t lines) { return kLineMetr
 /// window, so memories never mix histograms of other grids). Blocks N, W, P, rho of `lines` values each, with
 /// the paper's equal weights (it gives none) and a nominal scale of 0.1 (the values are ratios in [0, 1]).
 inline DescriptorLayout line_histogram_layout(std::size_t columns, std::size_t lines, const std::string& window) {
-  DescriptorLayout l{"line_histogram", "v1:" + std::to_string(columns) + "x" + std::to_string(lines) + ":" + window,
-                     descriptor_dimension(lines), {}};
+  DescriptorLayout l{"line_histogram",
+                     "v1:" + std::to_string(columns) + "x" + std::to_string(lines) + ":" + window,
+                     descriptor_dimension(lines),
+                     {}};
   const char* names[kLineMetricCount] = {"N", "W", "P", "rho"};
   for (std::size_t m = 0; m < kLineMetricCount; ++m) l.blocks.push_back({names[m], m * lines, lines, 0.25f, 0.1f});
   return l;

@@ -133,8 +133,8 @@ inline PcdData read_pcd(const std::string& path) {
   }
   if (xyz[0] < 0 || xyz[1] < 0 || xyz[2] < 0) throw ReadError(path, "the file has no x, y and z fields");
   if (point_bytes > std::numeric_limits<std::size_t>::max() / points)  // points * point_bytes must not wrap
-    throw ReadError(path, std::to_string(points) + " points of " + std::to_string(point_bytes) +
-                              " bytes do not fit in memory");
+    throw ReadError(
+        path, std::to_string(points) + " points of " + std::to_string(point_bytes) + " bytes do not fit in memory");
 
   // The header alone never sizes an allocation: each branch first checks that the data can hold `points`.
   PcdData out{width, height, {}};

@@ -225,7 +225,8 @@ JournalLoad scan_journal(const std::string& path, const JournalFormat& expected,
     EventFields ef;
     const auto values_at = decode_fields(p, len, ef);
     if (crc32(p, len) != get_u32(p + len)) {
-      if (off + len + kFrameOverhead != size) throw JournalError("memory journal record is damaged (CRC mismatch)", off);
+      if (off + len + kFrameOverhead != size)
+        throw JournalError("memory journal record is damaged (CRC mismatch)", off);
       ends(JournalTail::Kind::Damaged);  // complete but wrong: report what it seems to be, keep it as evidence
       if (values_at && ef.kind >= 1 && ef.kind <= JournalEvent::kLastKind) {
         r.tail.event = static_cast<JournalEvent::Kind>(ef.kind);

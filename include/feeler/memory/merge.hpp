@@ -63,10 +63,10 @@ inline JournalFormat read_journal_format(const std::string& path) {
 
 /// One record of a merge, as of every event seen.
 struct MergedRecord {
-  std::string origin;          ///< the robot that first learned it
-  RecordId origin_id = 0;      ///< its id there
+  std::string origin;      ///< the robot that first learned it
+  RecordId origin_id = 0;  ///< its id there
   Label label = Label::NotTraversable;
-  EventTime label_time{};      ///< the clock of the label event that set `label`
+  EventTime label_time{};                   ///< the clock of the label event that set `label`
   std::optional<EventTime> removed_time{};  ///< the latest Remove, if any
   Source source = Source::Probe;            ///< of the Add
   double timestamp_s = 0.0;                 ///< of the Add (the caller's clock)
@@ -171,10 +171,10 @@ class MemoryMerge {
   std::string canonical_dump() const {
     std::string out;
     for (const auto& [key, r] : records_) {
-      out += escape(r.origin) + ' ' + std::to_string(r.origin_id) + ' ' +
-             (r.label == Label::Traversable ? "T" : "N") + ' ' + (r.removed() ? "removed" : "live") + ' ' +
-             clock(r.latest()) + ' ' + clock(r.label_time) + ' ' + std::to_string(static_cast<unsigned>(r.source)) +
-             ' ' + hex(bits(r.timestamp_s)) + ' ' + std::to_string(r.relabels) + ' ';
+      out += escape(r.origin) + ' ' + std::to_string(r.origin_id) + ' ' + (r.label == Label::Traversable ? "T" : "N") +
+             ' ' + (r.removed() ? "removed" : "live") + ' ' + clock(r.latest()) + ' ' + clock(r.label_time) + ' ' +
+             std::to_string(static_cast<unsigned>(r.source)) + ' ' + hex(bits(r.timestamp_s)) + ' ' +
+             std::to_string(r.relabels) + ' ';
       if (!r.has_add) out += '-';
       for (float v : r.descriptor) out += hex(bits(v));
       out += '\n';
@@ -293,7 +293,8 @@ class MemoryMerge {
       next = std::max(next, e.id);
       return;
     }
-    FEELER_CHECK(!e.origin.empty(), "MemoryMerge", "an event without an origin (local id " + std::to_string(e.id) + ")");
+    FEELER_CHECK(!e.origin.empty(), "MemoryMerge",
+                 "an event without an origin (local id " + std::to_string(e.id) + ")");
     next = std::max(next, e.id + 1);
     const Identity key{e.origin, e.origin_id};
     MergedRecord r;
@@ -338,8 +339,8 @@ class MemoryMerge {
       c.relabels.erase(std::unique(c.relabels.begin(), c.relabels.end()), c.relabels.end());
       std::size_t n = c.adds.empty() ? c.relabels.size() : 0;
       for (const auto& [t, carried] : c.adds) {
-        const auto later = static_cast<std::size_t>(c.relabels.end() -
-                                                    std::upper_bound(c.relabels.begin(), c.relabels.end(), t));
+        const auto later =
+            static_cast<std::size_t>(c.relabels.end() - std::upper_bound(c.relabels.begin(), c.relabels.end(), t));
         n = std::max(n, static_cast<std::size_t>(carried) + later);
       }
       records_.at(key).relabels = static_cast<std::uint32_t>(std::min<std::size_t>(n, UINT32_MAX));

@@ -67,12 +67,12 @@ class PersistentMemory {
 
   /// Opens an existing journal for inspection or evaluation, beside its writer: no lock, nothing written, a
   /// torn tail reported but left in place; every change throws JournalError.
-  static PersistentMemory open_read_only(const std::string& path, const Settings& s) requires
-      std::constructible_from<M, const DescriptorLayout&> {
+  static PersistentMemory open_read_only(
+      const std::string& path, const Settings& s) requires std::constructible_from<M, const DescriptorLayout&> {
     return open_read_only(path, s, M(s.memory.layout), Sim{});
   }
-  static PersistentMemory open_read_only(const std::string& path, const Settings& s, M metric,
-                                         Sim similarity = Sim{}, FS fs = {}) {
+  static PersistentMemory open_read_only(const std::string& path, const Settings& s, M metric, Sim similarity = Sim{},
+                                         FS fs = {}) {
     PersistentMemory pm(path, s, MemoryType(s.memory, std::move(metric), std::move(similarity)), fs);
     if (!detail::file_exists(path)) throw JournalError("no memory journal at '" + path + "'");
     pm.replay_file();
@@ -210,7 +210,8 @@ class PersistentMemory {
 
   void replay_file() {
     detail::MemoryAccess::hold_fits(memory_);
-    load_ = scan_journal<FS>(path_, format_, [this](const JournalEvent& e) { replay(e); }, fs_);
+    load_ = scan_journal<FS>(
+        path_, format_, [this](const JournalEvent& e) { replay(e); }, fs_);
     detail::MemoryAccess::release_fits(memory_);
     clock_ = load_.latest;
   }

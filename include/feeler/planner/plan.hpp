@@ -63,8 +63,8 @@ struct Plan {
   std::optional<JointTarget> approach;  ///< Fig. 5: point at the first target, stretch to the furthest range
   std::vector<CutCandidate<S>> cut;     ///< every finite point that is not a target, best score first
   Point3<S> centroid_A = Point3<S>::Zero();
-  S confidence = 0;     ///< the recall confidence c the plan was made for
-  S cutoff = 0;         ///< max(score_floor, alpha * c)
+  S confidence = 0;  ///< the recall confidence c the plan was made for
+  S cutoff = 0;      ///< max(score_floor, alpha * c)
   /// Input points: kept = scored, non_finite = dropped, outside = finite but beyond
   /// kMaxPlannerCoordinateM, dropped.
   FilterCounts points;

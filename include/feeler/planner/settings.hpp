@@ -37,7 +37,7 @@ struct PlannerSettings {
   /// Paper II.F: cutoff alpha * c; value not given. 1 for the memory's calibrated confidence: a recall of
   /// confidence c keeps the targets scoring at least c (above the floor); the paper's experiments use 0.8.
   S alpha = S(1.0);
-  S shift_m = S(0.05);            ///< paper II.F: targets move 5 cm toward the centroid
+  S shift_m = S(0.05);  ///< paper II.F: targets move 5 cm toward the centroid
 };
 
 template <class S>

@@ -42,8 +42,9 @@ inline constexpr std::array<ObjectKind, 2> kDataSet2 = {ObjectKind::NovelTravers
 inline constexpr std::array<ObjectKind, 3> kChangeDetection = {ObjectKind::ShrubPatch, ObjectKind::FlimsyCanes,
                                                                ObjectKind::Twigs};
 /// The kinds beyond the paper, for sensors and descriptors; traversable: hedge and grass patch.
-inline constexpr std::array<ObjectKind, 6> kExtraKinds = {ObjectKind::Fence, ObjectKind::CarBody, ObjectKind::Pole,
-                                                          ObjectKind::Trunk, ObjectKind::Hedge, ObjectKind::GrassPatch};
+inline constexpr std::array<ObjectKind, 6> kExtraKinds = {ObjectKind::Fence, ObjectKind::CarBody,
+                                                          ObjectKind::Pole,  ObjectKind::Trunk,
+                                                          ObjectKind::Hedge, ObjectKind::GrassPatch};
 inline constexpr std::array<ObjectKind, 20> kAllObjectKinds = {ObjectKind::Wall,
                                                                ObjectKind::Rock,
                                                                ObjectKind::BigPlant,

@@ -33,7 +33,7 @@ class SimRobot {
   struct Settings {
     /// Not in the paper, which gives no height; the thesis (ch. 4) puts the sensor "around the bumper level".
     double camera_height_m = 0.3;
-    double width_m = 0.35;         ///< paper II: 45 cm x 35 cm x 65 cm robot
+    double width_m = 0.35;  ///< paper II: 45 cm x 35 cm x 65 cm robot
     double body_height_m = 0.65;
     double ground_clearance_m = 0.03;  ///< not in the paper
     double step_m = 0.05;              ///< one progression step; not in the paper

@@ -106,9 +106,10 @@ inline Scene make_scene(ObjectKind kind, std::uint64_t seed, Backdrop backdrop =
 /// (within the kind's yaw jitter) and draws its distance and offset anew. Several views of one instance are
 /// the group that grouped leave-one-out leaves out together. The robot meets it head-on: the part straight
 /// ahead, not a corner, is at the drawn distance.
-inline Scene make_scene_view(ObjectKind kind, std::uint64_t seed, std::uint64_t view, Backdrop backdrop = Backdrop::Open,
-                             const SceneSettings& s = {}) {
-  detail::Rng rng = detail::Rng::derived(seed ^ (view * 0xA24BAED4963EE407ull), 3000 + static_cast<std::uint64_t>(kind));
+inline Scene make_scene_view(ObjectKind kind, std::uint64_t seed, std::uint64_t view,
+                             Backdrop backdrop = Backdrop::Open, const SceneSettings& s = {}) {
+  detail::Rng rng =
+      detail::Rng::derived(seed ^ (view * 0xA24BAED4963EE407ull), 3000 + static_cast<std::uint64_t>(kind));
   const double jitter = detail::yaw_jitter_rad(kind);
   const double yaw = rng.uniform(-jitter, jitter);
   return detail::make_scene_at(kind, seed, rng, yaw, true, backdrop, s);

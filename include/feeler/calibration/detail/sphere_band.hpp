@@ -76,9 +76,18 @@ BandVerdict classify(const SphereBand<S>& b, const Point3<S>& p) {
 struct SphereBandLanes {
   simd::Float4 cx, cy, cz, sure_lo2, sure_hi2, maybe_lo2, maybe_hi2, vx, vy, vz, visible_sure, hidden_sure;
   explicit SphereBandLanes(const SphereBand<float>& b)
-      : cx(b.center.x()), cy(b.center.y()), cz(b.center.z()), sure_lo2(b.sure_lo2), sure_hi2(b.sure_hi2),
-        maybe_lo2(b.maybe_lo2), maybe_hi2(b.maybe_hi2), vx(b.view.x()), vy(b.view.y()), vz(b.view.z()),
-        visible_sure(b.visible_sure), hidden_sure(b.hidden_sure) {}
+      : cx(b.center.x()),
+        cy(b.center.y()),
+        cz(b.center.z()),
+        sure_lo2(b.sure_lo2),
+        sure_hi2(b.sure_hi2),
+        maybe_lo2(b.maybe_lo2),
+        maybe_hi2(b.maybe_hi2),
+        vx(b.view.x()),
+        vy(b.view.y()),
+        vz(b.view.z()),
+        visible_sure(b.visible_sure),
+        hidden_sure(b.hidden_sure) {}
 };
 
 /// Lane bits of a block: surely inliers, and unsure (for distance() to decide).

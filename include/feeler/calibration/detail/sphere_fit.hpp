@@ -108,8 +108,7 @@ inline Eigen::Matrix4d symmetric4(double a00, double a10, double a11, double a20
 /// double; the points are copied once, centred, so each pass reads packed arrays.
 template <class PointAt>
 std::optional<SphereD> sphere_least_squares(const PointAt& point, std::span<const std::uint32_t> idx,
-                                            double known_radius, const SphereD& start,
-                                            int gauss_newton_steps = 6) {
+                                            double known_radius, const SphereD& start, int gauss_newton_steps = 6) {
   const bool known = known_radius > 0;
   if (idx.size() < (known ? 3u : 4u)) return std::nullopt;
   const CentredPoints q = centred(point, idx);
@@ -122,8 +121,8 @@ std::optional<SphereD> sphere_least_squares(const PointAt& point, std::span<cons
       a[0] += x * x, a[1] += x * y, a[2] += y * y, a[3] += x * z, a[4] += y * z, a[5] += z * z;
       a[6] += x, a[7] += y, a[8] += z, a[9] += x * qq, a[10] += y * qq, a[11] += z * qq, a[12] += qq;
     });
-    const Eigen::Matrix4d ata = symmetric4(4 * s[0], 4 * s[1], 4 * s[2], 4 * s[3], 4 * s[4], 4 * s[5], 2 * s[6],
-                                           2 * s[7], 2 * s[8], n);
+    const Eigen::Matrix4d ata =
+        symmetric4(4 * s[0], 4 * s[1], 4 * s[2], 4 * s[3], 4 * s[4], 4 * s[5], 2 * s[6], 2 * s[7], 2 * s[8], n);
     const Eigen::Vector4d atb(2 * s[9], 2 * s[10], 2 * s[11], s[12]);
     const Eigen::LDLT<Eigen::Matrix4d> ldlt(ata);
     const Eigen::Vector4d x = ldlt.solve(atb);

@@ -22,7 +22,8 @@ using Mask4 = Float4::mask_type;
 
 /// Clouds the block scans take: contiguous float points (any stride >= 12 bytes).
 template <class C>
-concept BlockCloud = ContiguousCloud<C> && std::same_as<scalar_t<C>, float>;
+concept BlockCloud = ContiguousCloud<C> && std::same_as < scalar_t<C>,
+float > ;
 
 struct PointBlock {
   Float4 x, y, z;  ///< lane j holds point i0 + j

@@ -5,8 +5,8 @@
 #pragma once
 
 #include <cstddef>
-#include <cstring>
 #include <cstdint>
+#include <cstring>
 #include <vector>
 
 #include "feeler/cloud/detail/point_block.hpp"
@@ -38,7 +38,8 @@ class RecentVoxels {
   FEELER_ALWAYS_INLINE static simd::UInt4 slots(const Int4& kx, const Int4& ky, const Int4& kz) {
     using simd::UInt4;
     using simd::stdx::static_simd_cast;
-    const UInt4 h = static_simd_cast<UInt4>(kx) + 31u * static_simd_cast<UInt4>(ky) + 127u * static_simd_cast<UInt4>(kz);
+    const UInt4 h =
+        static_simd_cast<UInt4>(kx) + 31u * static_simd_cast<UInt4>(ky) + 127u * static_simd_cast<UInt4>(kz);
     return h & (capacity - 1);
   }
 
@@ -46,7 +47,9 @@ class RecentVoxels {
   struct BlockSlots {
     std::uint32_t slot[4];
     explicit BlockSlots(const BlockKeys& k) : BlockSlots(k.kx, k.ky, k.kz) {}
-    BlockSlots(const Int4& kx, const Int4& ky, const Int4& kz) { slots(kx, ky, kz).copy_to(slot, simd::stdx::element_aligned); }
+    BlockSlots(const Int4& kx, const Int4& ky, const Int4& kz) {
+      slots(kx, ky, kz).copy_to(slot, simd::stdx::element_aligned);
+    }
   };
 
   /// The entries of a block's four keys, and which of them hold their key already: the four
@@ -81,7 +84,9 @@ class RecentVoxels {
   /// Gives entry e to key (dense index `index`) with an empty payload. The key and index go in
   /// as one 16-byte store, so that hits_of() reading the row back is forwarded from it.
   static void assign(Entry& e, const VoxelKey& key, std::uint32_t index) {
-    const Int4 row([&](auto j) { return j == 0 ? key.x : j == 1 ? key.y : j == 2 ? key.z : static_cast<std::int32_t>(index); });
+    const Int4 row([&](auto j) {
+      return j == 0 ? key.x : j == 1 ? key.y : j == 2 ? key.z : static_cast<std::int32_t>(index);
+    });
     row.copy_to(reinterpret_cast<std::int32_t*>(&e), simd::stdx::element_aligned);
     e.payload = Payload{};
   }

@@ -41,7 +41,9 @@ class RegionScan {
 
   /// Bits of the lanes (of those in `lanes`) holding a finite point inside the region.
   FEELER_ALWAYS_INLINE unsigned inside(const PointBlock& b, unsigned lanes) {
-    if constexpr (std::same_as<S, float> && requires { { region_.contains(b) } -> std::same_as<Mask4>; }) {
+    if constexpr (std::same_as<S, float> && requires {
+                    { region_.contains(b) } -> std::same_as<Mask4>;
+                  }) {
       const Float4 zero = 0.0f;  // x * 0 is 0 exactly for finite x, NaN otherwise
       const Mask4 finite = b.x * zero == zero && b.y * zero == zero && b.z * zero == zero;
       const Mask4 in = finite && region_.contains(b);
@@ -70,7 +72,8 @@ class RegionScan {
 
   template <PointCloud C>
   FilterCounts counts(const C&) const {
-    FilterCounts c{.input = kept_ + non_finite_ + outside_, .kept = kept_, .non_finite = non_finite_, .outside = outside_};
+    FilterCounts c{
+        .input = kept_ + non_finite_ + outside_, .kept = kept_, .non_finite = non_finite_, .outside = outside_};
     const std::size_t finite = lane_sum(block_finite_), in = lane_sum(block_inside_);
     c.input += block_points_;
     c.kept += in;
@@ -120,9 +123,7 @@ class BallScan {
   }
 
   /// The same test on four lanes; padding lanes beyond `lanes` are NaN and land in no count.
-  FEELER_ALWAYS_INLINE unsigned inside(const PointBlock& b, unsigned lanes)
-    requires std::same_as<S, float>
-  {
+  FEELER_ALWAYS_INLINE unsigned inside(const PointBlock& b, unsigned lanes) requires std::same_as<S, float> {
     const Float4 dx = b.x - cx_, dy = b.y - cy_, dz = b.z - cz_;
     const Float4 d2 = dx * dx + dy * dy + dz * dz;
     Mask4 in = d2 <= r2_;
@@ -158,8 +159,10 @@ class BallScan {
       c.non_finite = c.outside = 0;
       for (std::size_t i = 0; i < feeler::size(cloud); ++i) {
         const Point3<S> p = feeler::point(cloud, i);
-        if (!p.allFinite()) ++c.non_finite;
-        else if (!region_.contains(p)) ++c.outside;
+        if (!p.allFinite())
+          ++c.non_finite;
+        else if (!region_.contains(p))
+          ++c.outside;
       }
     }
     return c;
@@ -168,8 +171,10 @@ class BallScan {
   /// The ball every kept point lies in.
   const Sphere<S>& reach() const { return reach_of(region_); }
   static const Sphere<S>& reach_of(const R& region) {
-    if constexpr (above_ground) return region.reach;
-    else return region;
+    if constexpr (above_ground)
+      return region.reach;
+    else
+      return region;
   }
 
  private:

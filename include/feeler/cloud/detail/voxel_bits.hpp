@@ -70,8 +70,8 @@ class VoxelBits {
   VoxelKey last_ = no_brick();  // the brick of the last mark, and its bits
   Brick* last_mask_ = nullptr;
 
-  VoxelTable bricks_;          // brick key -> index into masks_
-  std::vector<Brick> masks_;   // kept across passes, cleared brick by brick
+  VoxelTable bricks_;         // brick key -> index into masks_
+  std::vector<Brick> masks_;  // kept across passes, cleared brick by brick
   Recent recent_;
 };
 

@@ -24,6 +24,8 @@ struct Brick {
 /// The brick holding voxel k. Arithmetic shift (C++20) floors negative indices too.
 inline VoxelKey brick_of(const VoxelKey& k) { return {k.x >> 3, k.y >> 3, k.z >> 3}; }
 /// Voxel k's bit in its brick.
-inline unsigned bit_of(const VoxelKey& k) { return unsigned(k.x & 7) | unsigned(k.y & 7) << 3 | unsigned(k.z & 7) << 6; }
+inline unsigned bit_of(const VoxelKey& k) {
+  return unsigned(k.x & 7) | unsigned(k.y & 7) << 3 | unsigned(k.z & 7) << 6;
+}
 
 }  // namespace feeler::detail

@@ -28,7 +28,8 @@ inline float term_scalar(float q, float x, const float* w, std::size_t i) {
 }
 
 template <Term T>
-FEELER_ALWAYS_INLINE inline simd::Float4 term_vec(const simd::Float4& q, const float* x, const float* w, std::size_t i) {
+FEELER_ALWAYS_INLINE inline simd::Float4 term_vec(const simd::Float4& q, const float* x, const float* w,
+                                                  std::size_t i) {
   using simd::Float4, simd::stdx::element_aligned;
   const Float4 d = q - Float4(x + i, element_aligned);
   if constexpr (T == Term::Square)

@@ -186,42 +186,47 @@ inline void make_fence(Builder& b) {
     const int rails = b.rng.integer(2, 3);
     for (int r = 0; r < rails; ++r) {
       const double h = height * (0.3 + 0.6 * r / std::max(1, rails - 1));
-      b.bodies.push_back({Box{at(0, h, post_r + 0.01), Eigen::Matrix3d::Identity(), {width / 2, 0.04, 0.01}}, Material::Rigid});
+      b.bodies.push_back(
+          {Box{at(0, h, post_r + 0.01), Eigen::Matrix3d::Identity(), {width / 2, 0.04, 0.01}}, Material::Rigid});
     }
   } else {  // pickets
     const double pitch = b.u(0.11, 0.16);
     for (double x = -width / 2; x < width / 2; x += pitch)
-      b.bodies.push_back({Box{at(x, 0.45 * height, post_r + 0.01), Eigen::Matrix3d::Identity(), {0.04, 0.45 * height, 0.01}},
-                          Material::Rigid});
+      b.bodies.push_back(
+          {Box{at(x, 0.45 * height, post_r + 0.01), Eigen::Matrix3d::Identity(), {0.04, 0.45 * height, 0.01}},
+           Material::Rigid});
   }
 }
 
 inline void make_car_body(Builder& b) {
   const double length = b.u(3.8, 4.6), width = b.u(1.7, 1.9), body_h = b.u(0.6, 0.8), clearance = b.u(0.18, 0.28);
   // Side-on to the robot: the car's length along x.
-  b.bodies.push_back({Box{at(0, clearance + body_h / 2, width / 2), Eigen::Matrix3d::Identity(),
-                          {length / 2, body_h / 2, width / 2}},
-                      Material::Rigid});
-  b.bodies.push_back({Ellipsoid{at(b.u(-0.3, 0.1), clearance + body_h, width / 2), Eigen::Matrix3d::Identity(),
+  b.bodies.push_back(
+      {Box{at(0, clearance + body_h / 2, width / 2), Eigen::Matrix3d::Identity(), {length / 2, body_h / 2, width / 2}},
+       Material::Rigid});
+  b.bodies.push_back({Ellipsoid{at(b.u(-0.3, 0.1), clearance + body_h, width / 2),
+                                Eigen::Matrix3d::Identity(),
                                 {length * b.u(0.28, 0.34), b.u(0.4, 0.55), width * 0.45}},
                       Material::Rigid});
   for (double sx : {-1.0, 1.0})
     for (double sz : {0.1, width - 0.1})
-      b.bodies.push_back({Cylinder{at(sx * length * 0.32, 0.31, sz), Eigen::Vector3d::UnitZ(), 0.31, 0.1}, Material::Rigid});
+      b.bodies.push_back(
+          {Cylinder{at(sx * length * 0.32, 0.31, sz), Eigen::Vector3d::UnitZ(), 0.31, 0.1}, Material::Rigid});
 }
 
 inline void make_pole(Builder& b) {
   const double r = b.u(0.04, 0.12), h = b.u(2.0, 4.0);
   b.cylinder(at(0, 0, 0), b.tilted(0, 0.03), h, r, Material::Rigid);
   if (b.rng.chance(0.4))  // a sign
-    b.bodies.push_back({Box{at(0, h * b.u(0.6, 0.85), -r - 0.02), Eigen::Matrix3d::Identity(), {0.3, 0.25, 0.01}},
-                        Material::Rigid});
+    b.bodies.push_back(
+        {Box{at(0, h * b.u(0.6, 0.85), -r - 0.02), Eigen::Matrix3d::Identity(), {0.3, 0.25, 0.01}}, Material::Rigid});
 }
 
 inline void make_trunk(Builder& b) {
   const double r = b.u(0.12, 0.35), h = b.u(2.0, 3.0);
   const Eigen::Vector3d top = b.stem(at(0, 0, 0), b.tilted(0, 0.08), h, r, Material::Rigid);
-  b.bodies.push_back({Ellipsoid{at(0, 0.05, 0), Eigen::Matrix3d::Identity(), {r * 1.5, 0.1, r * 1.5}}, Material::Rigid});
+  b.bodies.push_back(
+      {Ellipsoid{at(0, 0.05, 0), Eigen::Matrix3d::Identity(), {r * 1.5, 0.1, r * 1.5}}, Material::Rigid});
   const int branches = b.rng.integer(2, 4);
   for (int i = 0; i < branches; ++i) {
     const Eigen::Vector3d from = at(0, 0, 0) + (top - at(0, 0, 0)) * b.u(0.55, 0.95);
@@ -242,7 +247,8 @@ inline void make_hedge(Builder& b) {
   const int leaves = b.rng.integer(160, 180);
   for (int i = 0; i < leaves; ++i) {
     const double front = std::pow(b.u(0, 1), 2.0);  // most leaves near the front face
-    const double leaf_w = b.u(0.06, 0.12), leaf_l = b.u(0.1, 0.18), h = b.u(0.05, height), x = b.u(-width / 2, width / 2);
+    const double leaf_w = b.u(0.06, 0.12), leaf_l = b.u(0.1, 0.18), h = b.u(0.05, height),
+                 x = b.u(-width / 2, width / 2);
     b.leaf(at(x, h, front * depth), leaf_l, leaf_w, 0.006);
   }
 }
