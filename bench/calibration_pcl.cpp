@@ -22,8 +22,8 @@
 #include <memory>
 #include <vector>
 
-#include <feeler/calibration/ransac.hpp>
-#include <feeler/calibration/sphere_model.hpp>
+#include <feeler/geometry/ransac.hpp>
+#include <feeler/geometry/sphere_model.hpp>
 #include <feeler/cloud.hpp>
 #include <feeler/cloud/background_model.hpp>
 

@@ -14,8 +14,8 @@
 #include <numbers>
 #include <vector>
 
-#include <feeler/calibration/rigid_fit.hpp>
-#include <feeler/calibration/sphere_model.hpp>
+#include <feeler/geometry/rigid_fit.hpp>
+#include <feeler/geometry/sphere_model.hpp>
 
 #include "feeler_pcl.hpp"
 

@@ -7,6 +7,7 @@
 #include "feeler/calibration.hpp"
 #include "feeler/cloud.hpp"
 #include "feeler/descriptor.hpp"
+#include "feeler/geometry.hpp"
 #include "feeler/gist.hpp"
 #include "feeler/io.hpp"
 #include "feeler/memory.hpp"

@@ -6,8 +6,8 @@
 #include <numbers>
 #include <vector>
 
-#include "calibration/synthetic_scene.hpp"
 #include "feeler/calibration/calibrator.hpp"
+#include "support/synthetic_scene.hpp"
 
 using feeler::AntennaKinematics;
 using feeler::CalibrationStatus;

@@ -10,10 +10,10 @@
 #include <tuple>
 #include <vector>
 
-#include "calibration/synthetic_scene.hpp"
 #include "feeler/cloud/background_model.hpp"
 #include "feeler/cloud/strided_view.hpp"
 #include "support/draws.hpp"
+#include "support/synthetic_scene.hpp"
 
 using feeler::BackgroundModel;
 using feeler::Cloud;

@@ -1,7 +1,7 @@
 // expect: RansacModel && [with M = NoRefit]
 // expect-clang: 'NoRefit' does not satisfy 'RansacModel'
 // RANSAC refits the best model on its inliers (RansacModel::refine): a model without that step is refused.
-#include <feeler/calibration/ransac.hpp>
+#include <feeler/geometry/ransac.hpp>
 struct NoRefit {
   using Params = float;
   static constexpr std::size_t sample_size = 1;

@@ -11,11 +11,11 @@
 #include <cstdint>
 #include <vector>
 
-#include "feeler/calibration/plane_model.hpp"
-#include "feeler/calibration/ransac.hpp"
 #include "feeler/cloud/region.hpp"
 #include "feeler/cloud/traits.hpp"
 #include "feeler/core/check.hpp"
+#include "feeler/geometry/plane_model.hpp"
+#include "feeler/geometry/ransac.hpp"
 
 namespace feeler {
 

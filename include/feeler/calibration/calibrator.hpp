@@ -15,10 +15,10 @@
 #include "feeler/antenna/kinematics.hpp"
 #include "feeler/calibration/babbling.hpp"
 #include "feeler/calibration/depth_source.hpp"
-#include "feeler/calibration/rigid_fit.hpp"
-#include "feeler/calibration/sphere_model.hpp"
 #include "feeler/cloud/background_model.hpp"
 #include "feeler/core/check.hpp"
+#include "feeler/geometry/rigid_fit.hpp"
+#include "feeler/geometry/sphere_model.hpp"
 
 namespace feeler {
 

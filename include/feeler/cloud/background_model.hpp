@@ -11,11 +11,11 @@
 #include <optional>
 #include <vector>
 
-#include "feeler/cloud/detail/point_block.hpp"
 #include "feeler/cloud/detail/recent_voxels.hpp"
 #include "feeler/cloud/detail/voxel_bricks.hpp"
 #include "feeler/cloud/filter.hpp"
 #include "feeler/cloud/for_each_point.hpp"
+#include "feeler/cloud/point_block.hpp"
 #include "feeler/cloud/traits.hpp"
 #include "feeler/cloud/voxel_key.hpp"
 #include "feeler/cloud/voxel_table.hpp"
@@ -270,9 +270,7 @@ class BackgroundModel {
   struct DepthLimit {
     S min_m, max_m;
     bool contains(const Point3<S>& p) const { return p.z() > min_m && p.z() <= max_m; }
-    detail::Mask4 contains(const detail::PointBlock& b) const requires std::same_as<S, float> {
-      return b.z > min_m && b.z <= max_m;
-    }
+    Mask4 contains(const PointBlock& b) const requires std::same_as<S, float> { return b.z > min_m && b.z <= max_m; }
   };
   DepthLimit depth_limit() const {
     constexpr S inf = std::numeric_limits<S>::infinity();
@@ -334,19 +332,18 @@ class BackgroundModel {
   template <PointCloud C, class F>
   FEELER_ALWAYS_INLINE void for_each_voxel(const C& cloud, detail::RegionScan<DepthLimit, S>& scan,
                                            std::size_t& out_of_range, F&& f) const {
-    if constexpr (detail::BlockCloud<C>) {
-      detail::for_each_block(
-          cloud, [&](std::size_t i0, const detail::PointBlock& b, unsigned lanes) FEELER_ALWAYS_INLINE {
-            unsigned m = scan.inside(b, lanes);
-            if (!m) return;
-            const detail::BlockKeys keys(b, inverse_leaf_);
-            if (m & ~keys.valid) out_of_range += static_cast<std::size_t>(std::popcount(m & ~keys.valid));
-            const BlockBricks bricks(keys);
-            for (m &= keys.valid; m; m &= m - 1) {
-              const int j = detail::lowest_lane(m);
-              f(bricks.slots.slot[j], bricks.key(j), bricks.bit[j], i0 + static_cast<std::size_t>(j), keys.key(j));
-            }
-          });
+    if constexpr (BlockCloud<C>) {
+      for_each_block(cloud, [&](std::size_t i0, const PointBlock& b, unsigned lanes) FEELER_ALWAYS_INLINE {
+        unsigned m = scan.inside(b, lanes);
+        if (!m) return;
+        const detail::BlockKeys keys(b, inverse_leaf_);
+        if (m & ~keys.valid) out_of_range += static_cast<std::size_t>(std::popcount(m & ~keys.valid));
+        const BlockBricks bricks(keys);
+        for (m &= keys.valid; m; m &= m - 1) {
+          const int j = lowest_lane(m);
+          f(bricks.slots.slot[j], bricks.key(j), bricks.bit[j], i0 + static_cast<std::size_t>(j), keys.key(j));
+        }
+      });
     } else {
       for_each_point(cloud, [&](std::size_t i, const Point3<S>& p) {
         if (!scan.inside(p)) return;

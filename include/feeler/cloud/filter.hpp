@@ -6,8 +6,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "feeler/cloud/detail/point_block.hpp"
 #include "feeler/cloud/detail/region_scan.hpp"
+#include "feeler/cloud/point_block.hpp"
 #include "feeler/cloud/region.hpp"
 #include "feeler/cloud/traits.hpp"
 #include "feeler/core/check.hpp"

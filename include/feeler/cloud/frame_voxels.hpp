@@ -11,9 +11,9 @@
 #include <vector>
 
 #include "feeler/cloud/detail/centroid_sums.hpp"
-#include "feeler/cloud/detail/point_block.hpp"
 #include "feeler/cloud/detail/voxel_bits.hpp"
 #include "feeler/cloud/filter.hpp"
+#include "feeler/cloud/point_block.hpp"
 #include "feeler/cloud/voxel_count.hpp"
 #include "feeler/cloud/voxel_grid.hpp"
 #include "feeler/cloud/voxel_key.hpp"
@@ -60,13 +60,13 @@ class FrameVoxels {
     std::size_t voxels = 0, frame_out_of_range = 0, object_out_of_range = 0;
     detail::RegionScan<Everywhere, S> finite(Everywhere{});
     detail::RegionScan<R, S> inside(region);
-    if constexpr (detail::BlockCloud<C>) {
+    if constexpr (BlockCloud<C>) {
       // The gist's loop marks every block and only notes the blocks with object lanes; the object's
       // sums follow over those (a few percent of the frame, still in cache). Adding them in the same
       // loop measured slower than the two passes apart: its state no longer fit the registers.
       object_blocks_.clear();
       const float inverse_leaf = inverse_leaf_;
-      auto mark = [&](std::size_t i0, const detail::PointBlock& b, unsigned lanes) FEELER_ALWAYS_INLINE {
+      auto mark = [&](std::size_t i0, const PointBlock& b, unsigned lanes) FEELER_ALWAYS_INLINE {
         const unsigned in = inside.inside(b, lanes);  // before the early return: it counts every block
         const unsigned m = finite.inside(b, lanes);
         if (!m) return;
@@ -76,12 +76,12 @@ class FrameVoxels {
         if (in) object_blocks_.push_back({i0, in});
         voxels += bits_.mark_block(keys, m & keys.valid);
       };
-      detail::for_each_block(frame, mark);
+      for_each_block(frame, mark);
       auto* const recent = sums_.entries();
       const auto* const base = reinterpret_cast<const unsigned char*>(cloud_traits_t<C>::data(frame));
       const std::size_t stride = cloud_traits_t<C>::stride_bytes(frame);
       for (const ObjectBlock& o : object_blocks_) {
-        const detail::BlockKeys keys(detail::load_block(frame, o.start), inverse_leaf);
+        const detail::BlockKeys keys(load_block(frame, o.start), inverse_leaf);
         if (o.lanes & ~keys.valid) [[unlikely]]
           object_out_of_range += static_cast<std::size_t>(std::popcount(o.lanes & ~keys.valid));
         if (const unsigned kept = o.lanes & keys.valid)

@@ -6,13 +6,13 @@
 #include <cmath>
 #include <concepts>
 
-#include "feeler/cloud/detail/point_block.hpp"
+#include "feeler/cloud/point_block.hpp"
 #include "feeler/cloud/traits.hpp"
 #include "feeler/core/check.hpp"
 
 namespace feeler {
 
-// A region may also offer `detail::Mask4 contains(const detail::PointBlock&) const` (float only):
+// A region may also offer `Mask4 contains(const PointBlock&) const` (float only):
 // the same test on four lanes, needing to be right only for finite lanes. The scans then take
 // four points at a time; without it they call contains() per lane.
 
@@ -22,7 +22,7 @@ struct Everywhere {
   constexpr bool contains(const Point3<S>&) const {
     return true;
   }
-  detail::Mask4 contains(const detail::PointBlock&) const { return detail::Mask4(true); }
+  Mask4 contains(const PointBlock&) const { return Mask4(true); }
 };
 
 /// Closed ball: |p - center| <= radius_m. The crops refuse a radius whose square is not finite.
@@ -45,7 +45,7 @@ struct Box {
   bool contains(const Point3<S>& p) const {
     return (p.array() >= min.array()).all() && (p.array() <= max.array()).all();
   }
-  detail::Mask4 contains(const detail::PointBlock& b) const requires std::same_as<S, float> {
+  Mask4 contains(const PointBlock& b) const requires std::same_as<S, float> {
     auto within = [](const detail::Float4& v, float lo, float hi) { return v >= lo && v <= hi; };
     return within(b.x, min.x(), max.x()) && within(b.y, min.y(), max.y()) && within(b.z, min.z(), max.z());
   }

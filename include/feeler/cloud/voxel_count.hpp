@@ -10,10 +10,10 @@
 #include <cstdint>
 #include <vector>
 
-#include "feeler/cloud/detail/point_block.hpp"
 #include "feeler/cloud/detail/voxel_bits.hpp"
 #include "feeler/cloud/filter.hpp"
 #include "feeler/cloud/for_each_point.hpp"
+#include "feeler/cloud/point_block.hpp"
 #include "feeler/cloud/voxel_key.hpp"
 #include "feeler/core/check.hpp"
 
@@ -49,9 +49,9 @@ class VoxelCounter {
     VoxelCount out;
     auto mark = [&](const VoxelKey& key) FEELER_ALWAYS_INLINE { out.voxels += bits_.mark(key); };
     detail::RegionScan<R, S> scan(region);
-    if constexpr (detail::BlockCloud<C>) {
+    if constexpr (BlockCloud<C>) {
       const float inverse_leaf = inverse_leaf_;
-      detail::for_each_block(cloud, [&](std::size_t, const detail::PointBlock& b, unsigned lanes) FEELER_ALWAYS_INLINE {
+      for_each_block(cloud, [&](std::size_t, const PointBlock& b, unsigned lanes) FEELER_ALWAYS_INLINE {
         unsigned m = scan.inside(b, lanes);
         if (!m) return;
         const detail::BlockKeys keys(b, inverse_leaf);

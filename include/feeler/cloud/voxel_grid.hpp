@@ -56,7 +56,7 @@ class VoxelGrid {
     sums_.clear();
     std::size_t out_of_range = 0;
     detail::RegionScan<R, S> scan(region);
-    if constexpr (detail::BlockCloud<C>) {
+    if constexpr (BlockCloud<C>) {
       // Two loops, each with the registers to itself: a lean scan up to a block with points
       // inside, then (out of line) the voxel work up to a block without; a frame crosses the
       // reach a few times per row. As one loop, the out-of-reach blocks measured 10% slower.
@@ -70,11 +70,11 @@ class VoxelGrid {
         unsigned m = 0;
         std::size_t at = 0;
         detail::RegionScan<R, S> lean = fresh;
-        i = detail::for_each_block_from(
-            cloud, i, [&](std::size_t i0, const detail::PointBlock& b, unsigned lanes) FEELER_ALWAYS_INLINE {
-              m = lean.inside(b, lanes), at = i0;
-              return m == 0;
-            });
+        i = for_each_block_from(cloud, i,
+                                [&](std::size_t i0, const PointBlock& b, unsigned lanes) FEELER_ALWAYS_INLINE {
+                                  m = lean.inside(b, lanes), at = i0;
+                                  return m == 0;
+                                });
         scan.merge(lean);
         if (m) i = add_inside(cloud, region, at, m, voxel_scan, out_of_range);
       }
@@ -116,14 +116,14 @@ class VoxelGrid {
     const auto* const base = reinterpret_cast<const unsigned char*>(cloud_traits_t<C>::data(cloud));
     const std::size_t stride = cloud_traits_t<C>::stride_bytes(cloud);
     const float inverse_leaf = inverse_leaf_;
-    auto add_block = [&](std::size_t i0, const detail::PointBlock& b, unsigned m) FEELER_ALWAYS_INLINE {
+    auto add_block = [&](std::size_t i0, const PointBlock& b, unsigned m) FEELER_ALWAYS_INLINE {
       const detail::BlockKeys keys(b, inverse_leaf);
       if (m & ~keys.valid) local_out_of_range += static_cast<std::size_t>(std::popcount(m & ~keys.valid));
       sums_.add_block(recent, base + i0 * stride, stride, keys, m & keys.valid);
     };
-    add_block(at, detail::load_block(cloud, at), m);
-    const std::size_t next = detail::for_each_block_from(
-        cloud, at + 4, [&](std::size_t i0, const detail::PointBlock& b, unsigned lanes) FEELER_ALWAYS_INLINE {
+    add_block(at, load_block(cloud, at), m);
+    const std::size_t next = for_each_block_from(
+        cloud, at + 4, [&](std::size_t i0, const PointBlock& b, unsigned lanes) FEELER_ALWAYS_INLINE {
           const unsigned inside = local.inside(b, lanes);
           if (inside) add_block(i0, b, inside);
           return inside != 0;

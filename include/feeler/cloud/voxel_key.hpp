@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <optional>
 
-#include "feeler/cloud/detail/point_block.hpp"
+#include "feeler/cloud/point_block.hpp"
 #include "feeler/cloud/traits.hpp"
 
 namespace feeler {

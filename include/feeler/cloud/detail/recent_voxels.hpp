@@ -9,7 +9,7 @@
 #include <cstring>
 #include <vector>
 
-#include "feeler/cloud/detail/point_block.hpp"
+#include "feeler/cloud/point_block.hpp"
 #include "feeler/cloud/voxel_key.hpp"
 
 namespace feeler::detail {

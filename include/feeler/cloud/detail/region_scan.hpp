@@ -9,7 +9,7 @@
 #include <limits>
 #include <type_traits>
 
-#include "feeler/cloud/detail/point_block.hpp"
+#include "feeler/cloud/point_block.hpp"
 #include "feeler/cloud/region.hpp"
 #include "feeler/cloud/traits.hpp"
 

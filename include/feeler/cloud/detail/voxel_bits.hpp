@@ -8,9 +8,9 @@
 #include <cstdint>
 #include <vector>
 
-#include "feeler/cloud/detail/point_block.hpp"
 #include "feeler/cloud/detail/recent_voxels.hpp"
 #include "feeler/cloud/detail/voxel_bricks.hpp"
+#include "feeler/cloud/point_block.hpp"
 #include "feeler/cloud/voxel_key.hpp"
 #include "feeler/cloud/voxel_table.hpp"
 

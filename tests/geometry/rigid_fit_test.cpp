@@ -5,9 +5,9 @@
 #include <cmath>
 #include <vector>
 
-#include "calibration/synthetic_scene.hpp"
-#include "feeler/calibration/rigid_fit.hpp"
+#include "feeler/geometry/rigid_fit.hpp"
 #include "support/draws.hpp"
+#include "support/synthetic_scene.hpp"
 
 using feeler::Cloud;
 using feeler::RigidFitStatus;

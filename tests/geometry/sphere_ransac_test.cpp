@@ -11,11 +11,11 @@
 #include <vector>
 
 #include "../../bench/tip_cloud.hpp"  // the benchmarks' tip fixture: the accuracy they report is checked here
-#include "calibration/synthetic_scene.hpp"
-#include "feeler/calibration/ransac.hpp"
-#include "feeler/calibration/sphere_model.hpp"
 #include "feeler/cloud/strided_view.hpp"
+#include "feeler/geometry/ransac.hpp"
+#include "feeler/geometry/sphere_model.hpp"
 #include "support/draws.hpp"
+#include "support/synthetic_scene.hpp"
 
 using feeler::Cloud;
 using feeler::Point3;

@@ -11,7 +11,7 @@
 #include <limits>
 #include <optional>
 
-#include "feeler/cloud/detail/point_block.hpp"
+#include "feeler/cloud/point_block.hpp"
 #include "feeler/cloud/traits.hpp"
 #include "feeler/core/simd.hpp"
 

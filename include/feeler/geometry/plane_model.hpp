@@ -1,4 +1,4 @@
-// A plane for Ransac (calibration/ransac.hpp) whose normal stays within a cone around a prior "up":
+// A plane for Ransac (geometry/ransac.hpp) whose normal stays within a cone around a prior "up":
 // the ground under a robot, never a wall or an object's flank.
 #pragma once
 

@@ -13,9 +13,9 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 
-#include "feeler/calibration/ransac.hpp"
 #include "feeler/cloud/traits.hpp"
 #include "feeler/core/check.hpp"
+#include "feeler/geometry/ransac.hpp"
 
 namespace feeler {
 

@@ -13,8 +13,8 @@
 #include <span>
 #include <vector>
 
-#include "feeler/calibration/detail/random_index.hpp"
 #include "feeler/core/check.hpp"
+#include "feeler/geometry/detail/random_index.hpp"
 
 namespace feeler {
 

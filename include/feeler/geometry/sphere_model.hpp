@@ -16,15 +16,15 @@
 
 #include <Eigen/Eigenvalues>
 
-#include "feeler/calibration/detail/sphere_band.hpp"
-#include "feeler/calibration/detail/sphere_fit.hpp"
-#include "feeler/calibration/ransac.hpp"
-#include "feeler/cloud/detail/point_block.hpp"
 #include "feeler/cloud/filter.hpp"
+#include "feeler/cloud/point_block.hpp"
 #include "feeler/cloud/region.hpp"
 #include "feeler/cloud/strided_view.hpp"
 #include "feeler/cloud/traits.hpp"
 #include "feeler/core/check.hpp"
+#include "feeler/geometry/detail/sphere_band.hpp"
+#include "feeler/geometry/detail/sphere_fit.hpp"
+#include "feeler/geometry/ransac.hpp"
 
 namespace feeler {
 
@@ -103,7 +103,7 @@ class SphereModel {
   /// time on float contiguous clouds.
   std::size_t count_inliers(const Params& sphere, double threshold, std::size_t to_beat) const {
     const auto band = detail::make_band(sphere.center, sphere.radius_m, threshold, s_.viewpoint);
-    if constexpr (detail::BlockCloud<C>) {
+    if constexpr (BlockCloud<C>) {
       return band.has_view ? count_blocks<true>(band, sphere, threshold, to_beat)
                            : count_blocks<false>(band, sphere, threshold, to_beat);
     } else {
@@ -121,7 +121,7 @@ class SphereModel {
   void collect_inliers(const Params& sphere, double threshold, std::vector<std::uint32_t>& out) const {
     out.clear();
     const auto band = detail::make_band(sphere.center, sphere.radius_m, threshold, s_.viewpoint);
-    if constexpr (detail::BlockCloud<C>) {
+    if constexpr (BlockCloud<C>) {
       if (band.has_view) {
         collect_blocks<true>(band, sphere, threshold, out);
       } else {
@@ -215,7 +215,7 @@ class SphereModel {
   unsigned settle(unsigned unsure, const Params& sphere, double threshold, std::size_t i0) const {
     unsigned in = 0;
     for (unsigned m = unsure; m; m &= m - 1) {
-      const int lane = detail::lowest_lane(m);
+      const int lane = lowest_lane(m);
       if (distance(sphere, i0 + std::size_t(lane)) <= threshold) in |= 1u << lane;
     }
     return in;
@@ -227,16 +227,15 @@ class SphereModel {
     const detail::SphereBandLanes lanes(band);
     const std::size_t n = size();
     std::size_t count = 0;
-    detail::for_each_block_from(cloud_, 0,
-                                [&](std::size_t i0, const detail::PointBlock& b, unsigned) FEELER_ALWAYS_INLINE {
-                                  const detail::BlockVerdict v = detail::classify_block<View>(lanes, b);
-                                  unsigned in = v.in;
-                                  if (v.unsure) [[unlikely]]
-                                    in |= settle(v.unsure, sphere, threshold, i0);
-                                  count += detail::popcount4(in);
-                                  const std::size_t left = i0 + 4 < n ? n - (i0 + 4) : 0;
-                                  return count + left > to_beat;  // else the rest cannot lift the count above to_beat
-                                });
+    for_each_block_from(cloud_, 0, [&](std::size_t i0, const PointBlock& b, unsigned) FEELER_ALWAYS_INLINE {
+      const detail::BlockVerdict v = detail::classify_block<View>(lanes, b);
+      unsigned in = v.in;
+      if (v.unsure) [[unlikely]]
+        in |= settle(v.unsure, sphere, threshold, i0);
+      count += detail::popcount4(in);
+      const std::size_t left = i0 + 4 < n ? n - (i0 + 4) : 0;
+      return count + left > to_beat;  // else the rest cannot lift the count above to_beat
+    });
     return count;
   }
 
@@ -244,12 +243,12 @@ class SphereModel {
   void collect_blocks(const detail::SphereBand<S>& band, const Params& sphere, double threshold,
                       std::vector<std::uint32_t>& out) const {
     const detail::SphereBandLanes lanes(band);
-    detail::for_each_block(cloud_, [&](std::size_t i0, const detail::PointBlock& b, unsigned) FEELER_ALWAYS_INLINE {
+    for_each_block(cloud_, [&](std::size_t i0, const PointBlock& b, unsigned) FEELER_ALWAYS_INLINE {
       const detail::BlockVerdict v = detail::classify_block<View>(lanes, b);
       unsigned in = v.in;
       if (v.unsure) [[unlikely]]
         in |= settle(v.unsure, sphere, threshold, i0);
-      for (unsigned m = in; m; m &= m - 1) out.push_back(static_cast<std::uint32_t>(i0 + detail::lowest_lane(m)));
+      for (unsigned m = in; m; m &= m - 1) out.push_back(static_cast<std::uint32_t>(i0 + lowest_lane(m)));
     });
   }
 
