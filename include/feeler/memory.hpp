@@ -9,7 +9,7 @@
 #include "feeler/memory/journal_v1.hpp"
 #include "feeler/memory/kdtree_index.hpp"
 #include "feeler/memory/memory.hpp"
-#include "feeler/memory/metric.hpp"
+#include "feeler/memory/metric_concepts.hpp"
 #include "feeler/memory/metrics.hpp"
 #include "feeler/memory/persistent_memory.hpp"
 #include "feeler/memory/recall.hpp"

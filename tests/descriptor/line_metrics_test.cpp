@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "feeler/descriptor/layout.hpp"
+#include "feeler/descriptor/line_histogram_layout.hpp"
 #include "feeler/descriptor/line_metrics.hpp"
 
 using feeler::BinGridView;

@@ -10,7 +10,7 @@
 #include "feeler/antenna/probe_result.hpp"
 #include "feeler/cloud/traits.hpp"
 #include "feeler/cloud/transform.hpp"
-#include "feeler/core/descriptor_layout.hpp"
+#include "feeler/descriptor/descriptor_layout.hpp"
 #include "feeler/gist/gist_meter.hpp"
 #include "feeler/memory/recall.hpp"
 #include "feeler/memory/record.hpp"

@@ -11,8 +11,8 @@
 #include <vector>
 
 #include "feeler/cloud/traits.hpp"
-#include "feeler/core/descriptor_layout.hpp"
 #include "feeler/descriptor/descriptor.hpp"
+#include "feeler/descriptor/descriptor_layout.hpp"
 
 namespace feeler {
 

@@ -9,12 +9,12 @@
 
 #include "feeler/cloud/traits.hpp"
 #include "feeler/core/check.hpp"
-#include "feeler/core/descriptor_layout.hpp"
+#include "feeler/descriptor/descriptor_layout.hpp"
 
 namespace feeler {
 
 /// A Descriptor turns an object's points into a fixed number of finite floats:
-///   - `d.layout()` states its name, version, dimension and named blocks (core/descriptor_layout.hpp);
+///   - `d.layout()` states its name, version, dimension and named blocks (descriptor/descriptor_layout.hpp);
 ///   - `d.describe(cloud, out)` writes layout().dimension finite values into `out` for any PointCloud
 ///     (checked here with float and double clouds). The points are the object's, in the levelled ground
 ///     frame: camera axes (x right, y down, z forward) turned so that y is along gravity, the ground at

@@ -13,7 +13,7 @@
 #include "feeler/descriptor/counts.hpp"
 #include "feeler/descriptor/descriptor.hpp"
 #include "feeler/descriptor/detail/binning.hpp"
-#include "feeler/descriptor/layout.hpp"
+#include "feeler/descriptor/line_histogram_layout.hpp"
 #include "feeler/descriptor/line_metrics.hpp"
 #include "feeler/descriptor/window.hpp"
 

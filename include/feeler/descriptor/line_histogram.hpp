@@ -8,12 +8,12 @@
 #include <span>
 
 #include "feeler/cloud/traits.hpp"
-#include "feeler/core/descriptor_layout.hpp"
 #include "feeler/descriptor/bin_grid.hpp"
 #include "feeler/descriptor/counts.hpp"
 #include "feeler/descriptor/descriptor.hpp"
+#include "feeler/descriptor/descriptor_layout.hpp"
 #include "feeler/descriptor/detail/binning.hpp"
-#include "feeler/descriptor/layout.hpp"
+#include "feeler/descriptor/line_histogram_layout.hpp"
 #include "feeler/descriptor/line_metrics.hpp"
 #include "feeler/descriptor/window.hpp"
 

@@ -8,7 +8,7 @@
 
 #include "feeler/core/check.hpp"
 #include "feeler/descriptor/bin_grid.hpp"
-#include "feeler/descriptor/layout.hpp"
+#include "feeler/descriptor/line_histogram_layout.hpp"
 
 namespace feeler {
 

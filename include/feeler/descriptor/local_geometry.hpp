@@ -19,8 +19,8 @@
 #include "feeler/cloud/traits.hpp"
 #include "feeler/cloud/voxel_grid.hpp"
 #include "feeler/core/check.hpp"
-#include "feeler/core/descriptor_layout.hpp"
 #include "feeler/descriptor/descriptor.hpp"
+#include "feeler/descriptor/descriptor_layout.hpp"
 #include "feeler/descriptor/detail/binning.hpp"
 #include "feeler/descriptor/local_shape.hpp"
 

@@ -8,7 +8,7 @@
 #include "feeler/memory/detail/rank.hpp"
 #include "feeler/memory/detail/top_k.hpp"
 #include "feeler/memory/index.hpp"
-#include "feeler/memory/metric.hpp"
+#include "feeler/memory/metric_concepts.hpp"
 #include "feeler/memory/store.hpp"
 
 namespace feeler {

@@ -8,7 +8,7 @@
 #include <span>
 #include <string_view>
 
-#include "feeler/memory/metric.hpp"
+#include "feeler/memory/metric_concepts.hpp"
 #include "feeler/memory/recall.hpp"
 #include "feeler/memory/store.hpp"
 

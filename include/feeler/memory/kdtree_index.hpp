@@ -14,7 +14,7 @@
 #include "feeler/core/nanoflann.hpp"
 #include "feeler/memory/brute_force_index.hpp"
 #include "feeler/memory/detail/top_k.hpp"
-#include "feeler/memory/metric.hpp"
+#include "feeler/memory/metric_concepts.hpp"
 #include "feeler/memory/store.hpp"
 
 namespace feeler {

@@ -15,11 +15,11 @@
 #include <vector>
 
 #include "feeler/core/check.hpp"
-#include "feeler/core/descriptor_layout.hpp"
 #include "feeler/core/label.hpp"
+#include "feeler/descriptor/descriptor_layout.hpp"
 #include "feeler/memory/brute_force_index.hpp"
 #include "feeler/memory/index.hpp"
-#include "feeler/memory/metric.hpp"
+#include "feeler/memory/metric_concepts.hpp"
 #include "feeler/memory/metrics.hpp"
 #include "feeler/memory/recall.hpp"
 #include "feeler/memory/record.hpp"

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "feeler/core/check.hpp"
-#include "feeler/core/descriptor_layout.hpp"
+#include "feeler/descriptor/descriptor_layout.hpp"
 #include "feeler/memory/detail/accumulate.hpp"
 
 namespace feeler {

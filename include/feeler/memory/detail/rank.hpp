@@ -5,7 +5,7 @@
 
 #include <cstddef>
 
-#include "feeler/memory/metric.hpp"
+#include "feeler/memory/metric_concepts.hpp"
 
 namespace feeler::detail {
 

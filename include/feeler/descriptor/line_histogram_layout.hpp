@@ -8,7 +8,7 @@
 #include <string_view>
 
 #include "feeler/core/check.hpp"
-#include "feeler/core/descriptor_layout.hpp"
+#include "feeler/descriptor/descriptor_layout.hpp"
 
 namespace feeler {
 
