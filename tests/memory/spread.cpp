@@ -7,6 +7,7 @@
 #include <feeler/memory/kdtree_index.hpp>
 #include <feeler/memory/memory.hpp>
 #include <new>
+#include <string>
 #include <vector>
 
 #include "memory/helpers.hpp"
@@ -174,6 +175,33 @@ TEST_CASE("a memory without a spread knows its duplicates only") {
   Memory<L1, BruteForceIndex, OneMinusDistance> paper(DescriptorLayout::plain(1));
   paper.add(one(0.5f), Label::Traversable, 0);
   CHECK(paper.recall(one(0.51f), 1).confidence == doctest::Approx(0.99f));
+}
+
+namespace {
+// 1 - d, with and without saying that it ignores the spread.
+struct UndeclaredOneMinus {
+  static constexpr const char* name = "undeclared_one_minus";
+  float similarity(float d, float) const { return d < 1.0f ? 1.0f - d : 0.0f; }
+  std::string settings_id() const { return {}; }
+};
+struct DeclaredOneMinus : UndeclaredOneMinus {
+  static constexpr bool uses_spread = false;
+};
+}  // namespace
+
+TEST_CASE("a similarity that declares no uses_spread is taken to read the spread (the safe side)") {
+  static_assert(similarity_uses_spread_v<UndeclaredOneMinus>);
+  static_assert(!similarity_uses_spread_v<DeclaredOneMinus>);
+  static_assert(!similarity_uses_spread_v<OneMinusDistance> && similarity_uses_spread_v<ExponentialSimilarity>);
+  static_assert(Memory<L1, BruteForceIndex, UndeclaredOneMinus>::fits_to_records);
+  static_assert(!Memory<L1, BruteForceIndex, DeclaredOneMinus>::fits_to_records);
+  // One record, so no spread yet: only the declared map is asked; the other knows duplicates only.
+  Memory<L1, BruteForceIndex, UndeclaredOneMinus> undeclared(DescriptorLayout::plain(1));
+  Memory<L1, BruteForceIndex, DeclaredOneMinus> declared(DescriptorLayout::plain(1));
+  undeclared.add(one(0.5f), Label::Traversable, 0);
+  declared.add(one(0.5f), Label::Traversable, 0);
+  CHECK(undeclared.recall(one(0.51f), 1).neighbors[0].similarity == 0.0f);
+  CHECK(declared.recall(one(0.51f), 1).neighbors[0].similarity == doctest::Approx(0.99f));
 }
 
 TEST_CASE("recall_into allocates nothing once warm") {

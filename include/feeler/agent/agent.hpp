@@ -266,7 +266,7 @@ class Agent {
     }
 
     // One geometry: a planner that takes the ground gets the agent's (fixed or estimated) rather than its own.
-    if constexpr (requires { planner.plan(object.centroids, settings_.T_antenna_camera, region_.ground, 0.5f); })
+    if constexpr (planner_takes_ground_v<Planner>)
       d.plan = planner.plan(object.centroids, settings_.T_antenna_camera, region_.ground, clamp01(d.recall.confidence));
     else
       d.plan = planner.plan(object.centroids, settings_.T_antenna_camera, clamp01(d.recall.confidence));

@@ -5,9 +5,11 @@
 
 #include <concepts>
 #include <span>
+#include <type_traits>
 
 #include "feeler/antenna/driver.hpp"
 #include "feeler/antenna/probe_result.hpp"
+#include "feeler/cloud/region.hpp"
 #include "feeler/cloud/traits.hpp"
 #include "feeler/cloud/transform.hpp"
 #include "feeler/descriptor/descriptor_layout.hpp"
@@ -30,12 +32,49 @@ concept AgentMemory = requires(M& m, const M& cm, std::span<const float> d, Reco
   m.relabel(id, l, t, s);
 };
 
+namespace detail {
+template <class P>
+concept PlansWithoutGround = requires(const P& p, const Cloud<float>& object_C, const Isometry3<float>& T, float c) {
+  { p.plan(object_C, T, c) } -> std::same_as<Plan<float>>;
+};
+template <class P>
+concept PlansAboveGround = requires(const P& p, const Cloud<float>& object_C, const Isometry3<float>& T,
+                                    const GroundPlane<float>& ground_C, float c) {
+  { p.plan(object_C, T, ground_C, c) } -> std::same_as<Plan<float>>;
+};
+/// A member named takes_ground of any kind (a constant, a function): declared, so it must be right.
+template <class P>
+concept DeclaresTakesGround = requires {
+  &P::takes_ground;
+};
+template <class P>
+concept TakesGroundIsBoolConstant = requires {
+  requires std::same_as<decltype(P::takes_ground), const bool>;
+  typename std::bool_constant<P::takes_ground>;
+};
+template <class P>
+concept DeclaresGround = TakesGroundIsBoolConstant<P> && std::bool_constant<P::takes_ground>::value;
+template <class P>
+concept DeclaresNoGround = TakesGroundIsBoolConstant<P> && !std::bool_constant<P::takes_ground>::value;
+}  // namespace detail
+
 /// The planner slot: `p.plan(object_C, T_antenna_camera, confidence)` -> Plan<float>, the object's points in the
 /// camera frame and the recall's confidence in [0, 1] (the cutoff of paper II.F). HapticPlanner<float> is one.
+/// A planner that scores heights above the agent's ground (one geometry for the crop, the descriptor and the
+/// plan) declares `static constexpr bool takes_ground = true;` and offers
+/// `p.plan(object_C, T_antenna_camera, ground_C, confidence)` -> Plan<float> instead; the agent then calls that
+/// overload with its fixed or estimated ground, the other never. Declared, the overload must match (a typo fails
+/// here, never falls back), and `takes_ground` must be a bool constant. A planner with a matching ground
+/// overload that declares nothing is refused too: say `takes_ground = false` to have the agent ignore it.
 template <class P>
-concept ProbePlanner = requires(const P& p, const Cloud<float>& object_C, const Isometry3<float>& T, float confidence) {
-  { p.plan(object_C, T, confidence) } -> std::same_as<Plan<float>>;
-};
+concept ProbePlanner = (detail::DeclaresGround<P> && detail::PlansAboveGround<P>) ||
+                       (detail::DeclaresNoGround<P> && detail::PlansWithoutGround<P>) ||
+                       (!detail::DeclaresTakesGround<P> && detail::PlansWithoutGround<P> &&
+                        !detail::PlansAboveGround<P>);
+
+/// Whether the agent hands planner P its ground (P declares takes_ground = true).
+template <ProbePlanner P>
+inline constexpr bool planner_takes_ground_v = detail::DeclaresGround<P>;
 
 /// The executor slot, for antenna drivers of type D: `e.execute(driver, plan)` -> ProbeResult, whose label is
 /// set only when the probe says traversable or not (a Fault or a timeout is never a label). PlanExecutor is one.

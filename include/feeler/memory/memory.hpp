@@ -34,15 +34,6 @@ inline constexpr std::size_t kMaxNeighbors = 4096;
 namespace detail {
 struct MemoryAccess;
 
-/// A similarity policy that ignores the spread says so with `static constexpr bool uses_spread = false`.
-template <class S>
-constexpr bool uses_spread() {
-  if constexpr (requires { S::uses_spread; })
-    return S::uses_spread;
-  else
-    return true;
-}
-
 /// The seeded order in which records enter the fit samples: a hash of the id, so the sample is a function of
 /// the set of live records, not of the order they came in.
 inline std::uint64_t sample_key(RecordId id, std::uint64_t seed) {
@@ -121,7 +112,7 @@ class Memory {
   float spread() const { return spread_; }
   /// Whether recalls depend on more than the neighbours themselves (a fitted metric, or a similarity relative
   /// to the spread): leave-one-out must then refit without the held-out records.
-  static constexpr bool fits_to_records = FittedMetric<M> || detail::uses_spread<Sim>();
+  static constexpr bool fits_to_records = FittedMetric<M> || similarity_uses_spread_v<Sim>;
 
   /// Stores a checked descriptor (dim finite values) with a label that is Traversable or NotTraversable.
   AddResult add(std::span<const float> descriptor, Label label, double timestamp_s, Source source = Source::Probe) {
@@ -236,7 +227,7 @@ class Memory {
     constexpr float inf = std::numeric_limits<float>::infinity();
     const bool scaled = spread_ > 0;  // see spread(): without one, only duplicates are known
     for (Neighbor& nb : out.neighbors) {
-      if (scaled || !detail::uses_spread<Sim>())
+      if (scaled || !similarity_uses_spread_v<Sim>)
         nb.similarity = similarity_.similarity(nb.distance, scaled ? spread_ : 1.0f);
       else
         nb.similarity = nb.distance == 0 ? 1.0f : 0.0f;

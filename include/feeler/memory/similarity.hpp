@@ -9,20 +9,52 @@
 #include <cstdio>
 #include <string>
 #include <string_view>
+#include <type_traits>
 
 #include "feeler/core/check.hpp"
 
 namespace feeler {
 
-/// A Similarity maps a distance d >= 0 (possibly +inf) and the memory's spread s > 0 (the median distance
-/// between a record and its nearest other record, see Memory::spread) to a similarity in [0, 1] that does
-/// not increase with d. `S::name` and `settings_id()` are written into journal headers.
+namespace detail {
+/// A member named uses_spread of any kind (a constant, a function): declared, so it must be right.
 template <class S>
-concept Similarity = requires(const S& s, float d) {
+concept DeclaresUsesSpread = requires {
+  &S::uses_spread;
+};
+template <class S>
+concept UsesSpreadIsBoolConstant = requires {
+  requires std::same_as<decltype(S::uses_spread), const bool>;
+  typename std::bool_constant<S::uses_spread>;
+};
+template <class S>
+concept MapsDistances = requires(const S& s, float d) {
   { s.similarity(d, d) } -> std::same_as<float>;
   { S::name } -> std::convertible_to<std::string_view>;
   { s.settings_id() } -> std::convertible_to<std::string>;
 };
+template <class S>
+concept StatesSpreadUse = !DeclaresUsesSpread<S> || UsesSpreadIsBoolConstant<S>;
+}  // namespace detail
+
+/// A Similarity maps a distance d >= 0 (possibly +inf) and the memory's spread s > 0 (the median distance
+/// between a record and its nearest other record, see Memory::spread) to a similarity in [0, 1] that does
+/// not increase with d. `S::name` and `settings_id()` are written into journal headers.
+/// `static constexpr bool uses_spread = false;` says the map ignores the spread: recalls use it before the
+/// memory has a spread, and leave-one-out need not refit the spread for it. Without the member a similarity is
+/// taken to read the spread, the safe side (until there is a spread only an exact duplicate is familiar, and
+/// leave-one-out refits it). Declared, it must be a bool constant: a function or a variable of that name is
+/// refused, never read as "not declared".
+template <class S>
+concept Similarity = detail::MapsDistances<S> && detail::StatesSpreadUse<S>;
+
+/// Whether similarity S reads the memory's spread: its `uses_spread`, true when it declares none.
+template <Similarity S>
+inline constexpr bool similarity_uses_spread_v = [] {
+  if constexpr (detail::DeclaresUsesSpread<S>)
+    return S::uses_spread;
+  else
+    return true;
+}();
 
 /// The paper's similarity, 1 - d, clamped to [0, 1] (exact for the paper's metric, whose d is in [0, 1]).
 /// An object unlike anything in memory still gets about 0.5 with the line histogram: thresholds taken

@@ -150,7 +150,7 @@ WeightTuning tune_weights(const MemoryT& memory, const WeightTuning::Settings& s
       Recall r;
       r.neighbors.assign(buffer.begin(), buffer.begin() + static_cast<std::ptrdiff_t>(top.size()));
       for (Neighbor& nb : r.neighbors)
-        nb.similarity = spread > 0 || !detail::uses_spread<typename MemoryT::SimilarityType>()
+        nb.similarity = spread > 0 || !similarity_uses_spread_v<typename MemoryT::SimilarityType>
                             ? memory.similarity().similarity(nb.distance, spread > 0 ? spread : 1.0f)
                             : (nb.distance == 0 ? 1.0f : 0.0f);
       vote(r);

@@ -23,6 +23,8 @@ template <std::floating_point S = float>
 class HapticPlanner {
  public:
   using Settings = PlannerSettings<S>;
+  /// The agent hands it its ground (agent/slots.hpp, ProbePlanner): heights above the plane it crops above.
+  static constexpr bool takes_ground = true;
 
   HapticPlanner() : HapticPlanner(Settings{}) {}
   explicit HapticPlanner(const Settings& settings, const AntennaKinematics& kinematics = AntennaKinematics{})

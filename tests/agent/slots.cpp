@@ -1,0 +1,100 @@
+// The agent's slots without the simulator: a hand-made frame, planners that record which overload the agent
+// called (the ground overload exactly when the planner declares takes_ground), and what a caller may change
+// in a constructed agent.
+#include <doctest/doctest.h>
+
+#include <span>
+#include <vector>
+
+#include "feeler/agent/agent.hpp"
+
+using namespace feeler;
+
+namespace {
+
+// An 11 x 11 patch of points 1 cm apart, 0.5 m ahead of the camera and 0.3 m above the default ground: 121
+// voxels in reach, an object for the agent.
+Cloud<float> patch_frame() {
+  Cloud<float> frame;
+  for (int i = -5; i <= 5; ++i)
+    for (int j = -5; j <= 5; ++j) frame.emplace_back(0.01f * float(i) + 0.005f, 0.01f * float(j) + 0.005f, 0.5f);
+  return frame;
+}
+
+struct StillDriver {
+  MoveResult move_to(const JointTarget&) { return MoveResult::reached(); }
+};
+
+struct Calls {
+  int with_ground = 0, without_ground = 0;
+  GroundPlane<float> ground{};
+};
+
+// Both overloads, returning empty plans (nothing to execute); `TakesGround` is what it declares.
+template <bool TakesGround>
+struct RecordingPlanner {
+  static constexpr bool takes_ground = TakesGround;
+  Calls* calls = nullptr;
+  Plan<float> plan(const Cloud<float>&, const Isometry3<float>&, float) const {
+    ++calls->without_ground;
+    return {};
+  }
+  Plan<float> plan(const Cloud<float>&, const Isometry3<float>&, const GroundPlane<float>& g, float) const {
+    ++calls->with_ground;
+    calls->ground = g;
+    return {};
+  }
+};
+
+// The overload without ground alone, declaring nothing.
+struct LevelPlanner {
+  Calls* calls = nullptr;
+  Plan<float> plan(const Cloud<float>&, const Isometry3<float>&, float) const {
+    ++calls->without_ground;
+    return {};
+  }
+};
+
+struct Count {  // a one-value descriptor: the point count
+  DescriptorLayout layout_ = DescriptorLayout::plain(1);
+  const DescriptorLayout& layout() const { return layout_; }
+  template <PointCloud C>
+  void describe(const C& cloud, std::span<float> out) const {
+    out[0] = static_cast<float>(feeler::size(cloud));
+  }
+};
+
+template <class P>
+Calls assess_once(AgentSettings settings = {}) {
+  Calls calls;
+  const DescriptorLayout layout = DescriptorLayout::plain(1);
+  Agent<Count, Memory<>, P> agent(settings, Count{}, Memory<>(layout), P{&calls});
+  StillDriver driver;
+  const Decision<float> d = agent.assess(patch_frame(), driver);
+  CHECK(d.plan.has_value());
+  return calls;
+}
+
+}  // namespace
+
+TEST_CASE("the agent calls a planner's ground overload exactly when the planner declares takes_ground") {
+  static_assert(planner_takes_ground_v<HapticPlanner<float>>);
+  static_assert(planner_takes_ground_v<RecordingPlanner<true>> && !planner_takes_ground_v<RecordingPlanner<false>>);
+  static_assert(!planner_takes_ground_v<LevelPlanner>);
+
+  AgentSettings s;
+  s.ground_y_m = 0.25f;
+  const Calls declared = assess_once<RecordingPlanner<true>>(s);
+  CHECK(declared.with_ground == 1);
+  CHECK(declared.without_ground == 0);
+  CHECK(declared.ground.offset_m == 0.25f);  // the agent's ground, not the planner's own
+  CHECK(declared.ground.up == Point3<float>(0, -1, 0));
+
+  // Declared false: the agent ignores the ground overload it could call.
+  const Calls declined = assess_once<RecordingPlanner<false>>(s);
+  CHECK(declined.with_ground == 0);
+  CHECK(declined.without_ground == 1);
+
+  const Calls level = assess_once<LevelPlanner>(s);
+  CHECK(level.without_ground == 1);
+}
