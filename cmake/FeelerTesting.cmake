@@ -27,6 +27,7 @@ function(feeler_add_header_tests)
     list(APPEND _sources ${_src})
   endforeach()
   add_library(feeler_header_selfcontained OBJECT ${_sources})
+  target_link_libraries(feeler_header_selfcontained PRIVATE doctest::doctest)  # feeler/testing/ includes doctest
   feeler_project_target(feeler_header_selfcontained)
   # Compiling is the test: no optimiser needed, and -O0 keeps this ~70-file target cheap.
   target_compile_options(feeler_header_selfcontained PRIVATE -O0)

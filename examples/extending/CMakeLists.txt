@@ -1,4 +1,5 @@
-# "Write your own" examples: a descriptor and a memory index of your own, each checked end to end.
+# "Write your own" examples: a descriptor and a memory index of your own, each checked end to end, and both
+# through the library's installed conformance suites (feeler/testing/), as a user's own doctest binary would.
 add_executable(feeler_custom_descriptor custom_descriptor.cpp)
 feeler_project_target(feeler_custom_descriptor)
 if(FEELER_BUILD_TESTS)
@@ -10,4 +11,8 @@ feeler_project_target(feeler_custom_index)
 if(FEELER_BUILD_TESTS)
   add_test(NAME example.custom_index COMMAND feeler_custom_index)
   set_tests_properties(example.custom_index PROPERTIES PASS_REGULAR_EXPRESSION "200 of 200 recalls")
+  add_executable(feeler_extending_conformance conformance_test.cpp)
+  target_link_libraries(feeler_extending_conformance PRIVATE doctest::doctest)
+  feeler_project_target(feeler_extending_conformance)
+  add_test(NAME example.extending_conformance COMMAND feeler_extending_conformance)
 endif()

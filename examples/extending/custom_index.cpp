@@ -1,55 +1,12 @@
-// Write your own memory index: a scan that abandons a record as soon as its partial distance exceeds the k-th
-// best found so far (early abandoning; it pays for long descriptors). A MemoryIndex is built once over the
-// memory's store and metric, is told of every change (sync), and writes the nearest live records into the
-// caller's span, nearest first, equal distances by lowest id. The memory, leave-one-out and the agent then take it.
-#include <algorithm>
+// Write your own memory index (early_abandon_index.hpp): the memory, leave-one-out and the agent take it as
+// they take the built-in ones. Here it recalls as the brute-force index does; conformance_test.cpp checks it
+// against the library's index conformance suite.
 #include <cmath>
 #include <cstdio>
-#include <tuple>
+
+#include "early_abandon_index.hpp"
 #include "feeler/core/random.hpp"
 #include "feeler/memory.hpp"
-
-template <feeler::SeparableMetric M>  // partial sums need the metric's per-dimension terms
-class EarlyAbandonIndex {
- public:
-  static constexpr const char* name = "early_abandon";
-  struct Settings {};
-  EarlyAbandonIndex(const feeler::RecordStore& store, const M& metric, const Settings& = {})
-      : store_(&store), metric_(&metric) {}
-  void sync() {}  // nothing cached: every search reads the store as it is now
-
-  std::size_t search(const float* q, std::span<feeler::Neighbor> out, std::size_t skip = feeler::kNoSlot) const {
-    // out[0, n) is a max-heap on (accumulated terms, id): out[0] is the worst of the best so far.
-    const auto before = [](const feeler::Neighbor& a, const feeler::Neighbor& b) {
-      return std::tie(a.distance, a.id) < std::tie(b.distance, b.id);
-    };
-    std::size_t n = 0;
-    for (std::size_t s = 0; s < store_->slots(); ++s) {
-      if (!store_->alive(s) || s == skip) continue;
-      const float bound = n == out.size() ? out[0].distance : INFINITY;
-      const float* row = store_->descriptor(s);
-      float acc = 0;
-      for (std::size_t i = 0; i < store_->dim() && acc <= bound; ++i) acc += metric_->term(q[i], row[i], i);
-      const feeler::Neighbor candidate{store_->id(s), store_->label(s), 0.0f, acc};
-      if (n < out.size()) {
-        out[n++] = candidate;
-        std::push_heap(out.begin(), out.begin() + n, before);
-      } else if (before(candidate, out[0])) {
-        std::pop_heap(out.begin(), out.begin() + n, before);
-        out[n - 1] = candidate;
-        std::push_heap(out.begin(), out.begin() + n, before);
-      }
-    }
-    std::sort_heap(out.begin(), out.begin() + n, before);
-    for (std::size_t i = 0; i < n; ++i) out[i].distance = metric_->to_distance(out[i].distance);
-    return n;
-  }
-
- private:
-  const feeler::RecordStore* store_;
-  const M* metric_;
-};
-static_assert(feeler::MemoryIndex<EarlyAbandonIndex<feeler::ScaledL1>, feeler::ScaledL1>);
 
 int main() {
   using namespace feeler;

@@ -19,9 +19,12 @@ namespace feeler {
 ///     (checked here with float and double clouds). The points are the object's, in the levelled ground
 ///     frame: camera axes (x right, y down, z forward) turned so that y is along gravity, the ground at
 ///     y = 0 below the points, so a point's height is -y. The agent supplies that frame. No points (or no
-///     finite ones) must give a defined result, never NaN.
+///     finite ones) must give a defined result, never NaN; the values must be the same for a cloud and its
+///     float copy, and within |v| <= 1e15 (what a memory accepts). An `out` of another size than the
+///     dimension is refused with InvalidArgument (FEELER_CHECK), never written past.
 /// const calls must be safe from several threads at once. LineHistogram, LocalGeometry and Concatenation
-/// are the models; examples/extending/custom_descriptor.cpp writes one.
+/// are the models; examples/extending/silhouette_profile.hpp writes one, and
+/// feeler/testing/descriptor_conformance.hpp checks any descriptor against all of this in a doctest.
 template <class D>
 concept Descriptor = requires(const D& d, const Cloud<float>& cf, const Cloud<double>& cd, std::span<float> out) {
   { d.layout() } -> std::convertible_to<const DescriptorLayout&>;

@@ -28,7 +28,8 @@ inline constexpr std::size_t kNoSlot = std::numeric_limits<std::size_t>::max();
 ///     and distance (the metric's d) are set; the memory fills in the similarity. `search` is const,
 ///     reentrant and allocates nothing the caller did not give it;
 ///   - `I::name`, and a `Settings` aggregate (possibly empty).
-/// BruteForceIndex and KdTreeIndex are the models; tests/memory/index_conformance.cpp checks any index.
+/// BruteForceIndex and KdTreeIndex are the models; feeler/testing/index_conformance.hpp checks any index in a
+/// doctest (examples/extending/conformance_test.cpp runs it on a user's index).
 template <class I, class M>
 concept MemoryIndex = Metric<M> &&
     std::constructible_from<I, const RecordStore&, const M&, const typename I::Settings&> &&
