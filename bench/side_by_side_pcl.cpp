@@ -361,10 +361,11 @@ WholeFrameAgent whole_frame_agent() {
   feeler::AgentSettings s;
   s.skip_confidence = 0;
   s.max_novelty = std::numeric_limits<float>::infinity();
-  WholeFrameAgent agent(s);
+  const feeler::LineHistogram<> histogram;
+  feeler::PaperMemory<> memory(histogram.layout());
   const Records& r = records(10000);
-  agent.memory.add_many(r.values, alternating_labels(r.n), 0.0);
-  return agent;
+  memory.add_many(r.values, alternating_labels(r.n), 0.0);
+  return WholeFrameAgent(s, histogram, std::move(memory));  // the agent checks the filled memory's layout
 }
 
 /// The same by hand from PCL: front end and gist through PCL filters, feeler's descriptor on PCL's
@@ -382,7 +383,7 @@ struct PclComposite {
     std::vector<std::size_t> ids;
   };
   explicit PclComposite(const WholeFrameAgent& agent) {
-    const auto w = agent.memory.metric().per_value_weights();
+    const auto w = agent.memory().metric().per_value_weights();
     weights.assign(w.begin(), w.end());
     const Records& r = records(10000);
     scaled_records.n = r.n;
@@ -526,7 +527,7 @@ void check_outputs() {
       const auto theirs = composite.run(f.cloud);
       std::vector<std::size_t> ids;
       for (const auto& nb : d.recall.neighbors)
-        ids.push_back(static_cast<std::size_t>(nb.id - agent.memory.store().id(0)));
+        ids.push_back(static_cast<std::size_t>(nb.id - agent.memory().store().id(0)));
       check(d.action == feeler::Action::FromMemory && d.voxels == theirs.object_voxels &&
                 d.gist.voxel_count == theirs.frame_voxels && same_set(ids, theirs.ids),
             "whole_frame:" + f.name + ": " + std::to_string(d.voxels) + " object voxels, " +
@@ -694,7 +695,7 @@ void register_all() {
     reg("probe_plan:" + f.name + "/feeler", [frame](benchmark::State& s) {
       WholeFrameAgent agent = whole_frame_agent();
       const Cloud<float> object = agent.look(*frame).object.centroids;
-      for (auto _ : s) benchmark::DoNotOptimize(agent.planner.plan(object, agent.settings().T_antenna_camera, 0.5f));
+      for (auto _ : s) benchmark::DoNotOptimize(agent.planner().plan(object, agent.settings().T_antenna_camera, 0.5f));
     });
   }
 }

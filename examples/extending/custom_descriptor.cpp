@@ -39,5 +39,5 @@ int main() {
   std::filesystem::remove(path);
   // The agent: the descriptor is a template argument, the memory takes its layout.
   Agent<SilhouetteProfile> agent(AgentSettings{}, profile);
-  std::printf("agent ready: memory of %zu-value descriptors\n", agent.memory.layout().dimension);
+  std::printf("agent ready: memory of %zu-value descriptors\n", agent.memory().layout().dimension);
 }

@@ -170,7 +170,7 @@ std::vector<Table1Row> table1_seed(SeedContext& c) {
   std::vector<Table1Row> rows;
   for (const Encounter& e : c.data.set1) {
     Table1Row r;
-    const Plan<float> plan = c.agent.planner.plan(e.object, c.T(), c.agent.ground(), 0.0f);
+    const Plan<float> plan = c.agent.planner().plan(e.object, c.T(), c.agent.ground(), 0.0f);
     std::vector<JointTarget> high;
     double reach = 0;
     for (const auto& t : plan.targets) {
@@ -181,7 +181,7 @@ std::vector<Table1Row> table1_seed(SeedContext& c) {
       sim::SimAntenna antenna(e.scene.world, e.scene.T_world_camera);
       JointTarget approach = high.front();
       approach.extension_m = reach;
-      const ProbeResult p = c.agent.executor.execute(antenna, std::span<const JointTarget>(high), approach);
+      const ProbeResult p = c.agent.executor().execute(antenna, std::span<const JointTarget>(high), approach);
       r.moves = antenna.moves();
       r.label = p.label.value_or(Label::Unknown);
     }
@@ -240,8 +240,8 @@ Fig9Seed fig9_seed(const SeedContext& c) {
   PaperAgent learner = make_agent(c.T(), kNeverSkip, kAlpha);
   Agent<> robot = make_robot_agent(c.T());
   for (const Encounter& e : c.data.set1) {
-    learner.memory.add(e.descriptor, e.truth(), 0, Source::External);
-    robot.memory.add(robot.describe(e.object), e.truth(), 0, Source::External);
+    learner.learn(e.descriptor, e.truth(), 0, Source::External);
+    robot.learn(robot.describe(e.object), e.truth(), 0, Source::External);
   }
   std::vector<double> xa, ya, xb, yb;
   for (std::size_t i = 0; i < c.data.set2.size(); ++i) {
@@ -297,7 +297,7 @@ Fig10Seed fig10_seed(const SeedContext& c) {
         std::vector<JointTarget> targets;
         for (const auto& t : plan.targets) targets.push_back(t.joints);
         sim::SimAntenna antenna(q.scene.world, q.scene.T_world_camera);
-        c.agent.executor.execute(antenna, std::span<const JointTarget>(targets), plan.approach);
+        c.agent.executor().execute(antenna, std::span<const JointTarget>(targets), plan.approach);
         moves[a] += antenna.moves();
       }
     }
@@ -356,7 +356,7 @@ Table3Row traverse(const SeedContext& c, const Table3Case& tc, std::uint64_t see
     }
     // No progress: nothing moved, so nothing is evaluated; the difference is recorded for the table.
     row.stuck = true;
-    row.stuck_differences.push_back(std::abs(agent.gist(frame).value - agent.gate.reference()));
+    row.stuck_differences.push_back(std::abs(agent.gist(frame).value - agent.gate().reference()));
     if (++attempts_stuck == 3) break;
   }
   if (row.stuck) row.relabelled = agent.stuck(double(kTable3MaxEvaluations)).changed();
@@ -496,7 +496,7 @@ SeedRun run_seed(const sim::DepthCamera& camera, const Sizes& sizes, std::uint64
   r.table3 = table3_seed(c);
   r.loop = loop_seed(c);
   r.descriptors = descriptors_seed(c, first_seed, index < sizes.study_replicates ? index : -1);
-  r.shrub_plan = c.agent.planner.plan(c.data.set1[3].object, c.T(), c.agent.ground(), 0.0f);
+  r.shrub_plan = c.agent.planner().plan(c.data.set1[3].object, c.T(), c.agent.ground(), 0.0f);
   return r;
 }
 

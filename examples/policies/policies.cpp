@@ -30,7 +30,7 @@ void run(const char* name, AgentT agent) {
       ++total;
     }
   }
-  std::printf("%-34s %2d/%d right, %3d antenna moves, %zu records\n", name, right, total, moves, agent.memory.size());
+  std::printf("%-34s %2d/%d right, %3d antenna moves, %zu records\n", name, right, total, moves, agent.memory().size());
 }
 
 }  // namespace

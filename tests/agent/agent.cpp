@@ -111,7 +111,7 @@ TEST_CASE("from an empty memory the agent learns data set 1 and probes less as i
   // Planned targets follow the confidence (cutoff alpha c); moves also depend on where a block comes.
   CHECK(targets[3] + targets[4] + targets[5] < 0.8 * (targets[0] + targets[1] + targets[2]));
   CHECK(moves[3] + moves[4] + moves[5] < moves[0] + moves[1] + moves[2]);
-  CHECK(agent.memory.size() >= 9);
+  CHECK(agent.memory().size() >= 9);
 
   // Held-out instances (unseen seeds): recall alone, no probing.
   int correct = 0, total = 0;
@@ -122,7 +122,7 @@ TEST_CASE("from an empty memory the agent learns data set 1 and probes less as i
       const sim::Scene scene = sim::make_scene(kind, 9000 + 10 * j + k);
       const Cloud<float> frame = camera.render(scene.world, scene.T_world_camera, 77 + j);
       const auto object = agent.perceive(frame);
-      const Recall r = agent.memory.recall(agent.describe(object.centroids));
+      const Recall r = agent.memory().recall(agent.describe(object.centroids));
       const bool ok = (r.label == Label::Traversable) == scene.object.traversable;
       correct += ok;
       kind_correct[k] += ok;
@@ -148,7 +148,7 @@ TEST_CASE("a Fault never becomes a label and the memory does not learn from it")
     REQUIRE(d.probe.has_value());
     CHECK(d.probe->outcome == ProbeOutcome::Fault);
     CHECK_FALSE(d.learned.has_value());
-    CHECK(agent.memory.empty());
+    CHECK(agent.memory().empty());
     CHECK(driver.calls == reached + 1);
   }
   // With a memory that knows the object, a Fault still gives no label (the recall is reported).
@@ -163,11 +163,11 @@ TEST_CASE("a Fault never becomes a label and the memory does not learn from it")
   CHECK(d.recall.label == Label::Traversable);
   CHECK(d.label == Label::Unknown);
   CHECK(d.action == Action::Undecided);
-  CHECK(agent.memory.size() == 1);
+  CHECK(agent.memory().size() == 1);
   const StuckReport stuck = agent.stuck(3);
   CHECK_FALSE(stuck.relabelled.has_value());  // the faulted encounter has no record to correct
   CHECK(stuck.added.has_value());             // being stuck is evidence in its own right
-  CHECK(agent.memory.find(*stuck.added)->provenance.source == Source::Stuck);
+  CHECK(agent.memory().find(*stuck.added)->provenance.source == Source::Stuck);
 }
 
 TEST_CASE("above the skip threshold the agent acts on memory without moving the antenna") {
@@ -208,8 +208,8 @@ TEST_CASE("getting stuck corrects the encounter's record in place") {
   REQUIRE(r.relabelled.has_value());
   CHECK(*r.relabelled == *d.learned);
   CHECK_FALSE(r.added.has_value());
-  CHECK(agent.memory.size() == 1);
-  CHECK(agent.memory.find(*d.learned)->label == Label::NotTraversable);
+  CHECK(agent.memory().size() == 1);
+  CHECK(agent.memory().find(*d.learned)->label == Label::NotTraversable);
   // The next encounter with the same object recalls the correction.
   CountingDriver driver;
   const auto again = agent.assess(frame, driver, 2);
@@ -227,7 +227,7 @@ TEST_CASE("no object in reach: a defined result, nothing learned, no motion") {
   CHECK(d.frame.non_finite == 1);
   CHECK(d.frame.outside == 100);
   CHECK(driver.calls == 0);
-  CHECK(agent.memory.empty());
+  CHECK(agent.memory().empty());
   CHECK_FALSE(agent.stuck().changed());  // nothing assessed, nothing to correct
 }
 
@@ -244,7 +244,7 @@ TEST_CASE("the gist gate opens when the robot leaves a shrub for open space") {
   }
   CHECK_FALSE(robot.stuck());
   CHECK(opened);
-  CHECK(agent.gate.series().back().difference > agent.gate.settings().rho);
+  CHECK(agent.gate().series().back().difference > agent.gate().settings().rho);
 }
 
 TEST_CASE("one read of a frame gives assess and traverse_step what the separate passes give") {
@@ -369,7 +369,7 @@ TEST_CASE("a novel object is probed whatever its vote") {
     sim::SimAntenna antenna(rock.world, rock.T_world_camera);
     agent.assess(camera.render(rock.world, rock.T_world_camera, seed), antenna, double(seed));
   }
-  REQUIRE(agent.memory.size() >= 1);
+  REQUIRE(agent.memory().size() >= 1);
   const sim::Scene rock = sim::make_scene(sim::ObjectKind::Rock, 4);
   CountingDriver driver;
   const auto familiar = agent.assess(camera.render(rock.world, rock.T_world_camera, 4), driver, 5);

@@ -82,7 +82,7 @@ TEST_CASE("mission in simulation: stuck in flimsy canes: the wheels kept countin
     CHECK(last.kind == MissionEvent::Kind::Stuck);
     CHECK(last.window.stuck);
     REQUIRE(last.relabel.relabelled);  // the last verification's record, probed traversable, is corrected
-    const auto record = agent.memory.find(*last.relabel.relabelled);
+    const auto record = agent.memory().find(*last.relabel.relabelled);
     REQUIRE(record);
     CHECK(record->label == Label::NotTraversable);
     for (std::size_t i = 0; i + 1 < r.trace.size(); ++i) CHECK(verified_traversable(r.trace[i]));
@@ -97,5 +97,5 @@ TEST_CASE("mission in simulation: a rock is probed once and the robot turns back
   CHECK(r.steps == 0);
   CHECK(wheels == 0);
   CHECK(r.trace.size() == 1);
-  CHECK(agent.memory.count(Label::NotTraversable) == 1);
+  CHECK(agent.memory().count(Label::NotTraversable) == 1);
 }

@@ -4,6 +4,8 @@
 #include <doctest/doctest.h>
 
 #include <span>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "feeler/agent/agent.hpp"
@@ -97,4 +99,30 @@ TEST_CASE("the agent calls a planner's ground overload exactly when the planner 
 
   const Calls level = assess_once<LevelPlanner>(s);
   CHECK(level.without_ground == 1);
+}
+
+TEST_CASE("the agent's slots are read-only from outside: a filled memory goes in through the constructor") {
+  using A = Agent<Count, Memory<>, LevelPlanner>;
+  static_assert(std::is_const_v<std::remove_reference_t<decltype(std::declval<A&>().memory())>>);
+  static_assert(std::is_const_v<std::remove_reference_t<decltype(std::declval<A&>().descriptor())>>);
+
+  Memory<> filled(DescriptorLayout::plain(1));
+  filled.add(std::vector<float>{5.0f}, Label::Traversable, 0);
+  Calls calls;
+  A agent(AgentSettings{}, Count{}, std::move(filled), LevelPlanner{&calls});
+  CHECK(agent.memory().size() == 1);
+  CHECK(agent.memory().layout().id() == agent.descriptor().layout().id());
+  CHECK(agent.planner().calls == &calls);
+  // The agent still changes its own memory: an assessment without a probe adds nothing, being stuck adds one
+  // (assigning a memory through the accessor: tests/compile_fail/reject_agent_assign_through_accessor.cpp).
+  StillDriver driver;
+  agent.assess(patch_frame(), driver);
+  CHECK(agent.memory().size() == 1);
+  CHECK(agent.stuck(1.0).added.has_value());
+  CHECK(agent.memory().size() == 2);
+  // A label from elsewhere goes in through learn(), as an add of the memory's own dimension.
+  const AddResult taught = agent.learn(std::vector<float>{7.0f}, Label::NotTraversable, 2.0);
+  CHECK(agent.memory().find(taught.id)->provenance.source == Source::External);
+  CHECK_THROWS_AS(agent.learn(std::vector<float>{7.0f, 1.0f}, Label::NotTraversable, 2.0), InvalidArgument);
+  CHECK(agent.memory().size() == 3);
 }

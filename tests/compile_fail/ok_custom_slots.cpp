@@ -5,5 +5,6 @@ int main() {
   Agent<TinyDescriptor, Memory<>, NoProbePlanner, RefuseExecutor, NeverGate> agent;
   StillDriver driver;
   const Cloud<float> frame;
-  return agent.assess(frame, driver).probe ? 1 : 0;
+  // The slots are read through const accessors.
+  return agent.assess(frame, driver).probe || agent.memory().layout().dimension != 1 ? 1 : 0;
 }

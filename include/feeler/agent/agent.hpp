@@ -1,5 +1,5 @@
 // The assessing agent: paper Fig. 3 (assess -> recall -> probe if unsure -> learn -> traverse with
-// the gist gate -> relabel when stuck), composed from policy classes that are public members.
+// the gist gate -> relabel when stuck), composed from policy classes given at construction.
 #pragma once
 
 #include <chrono>
@@ -71,12 +71,6 @@ class Agent {
   using Settings = AgentSettings;
   using DecisionType = Decision<float>;
 
-  DescriptorT descriptor;
-  MemoryT memory;
-  Planner planner;
-  Executor executor;
-  Gate gate;
-
   Agent() requires std::default_initializable<DescriptorT> && std::constructible_from<MemoryT, const DescriptorLayout&>
       : Agent(Settings{}) {}
   /// A fresh memory for the descriptor's layout.
@@ -85,17 +79,17 @@ class Agent {
       : Agent(s, d, MemoryT(d.layout())) {}
   /// Throws InvalidArgument when the memory's layout is not the descriptor's (a memory of other descriptors).
   Agent(const Settings& s, DescriptorT d, MemoryT m, Planner p = Planner{}, Executor e = Executor{}, Gate g = Gate{})
-      : descriptor(std::move(d)),
-        memory(std::move(m)),
-        planner(std::move(p)),
-        executor(std::move(e)),
-        gate(std::move(g)),
+      : descriptor_(std::move(d)),
+        memory_(std::move(m)),
+        planner_(std::move(p)),
+        executor_(std::move(e)),
+        gate_(std::move(g)),
         settings_(validated(s)),
         voxels_({.leaf_size_m = s.leaf_size_m}),
         frame_voxels_({.leaf_size_m = s.leaf_size_m}),
         ground_(GroundPlane<float>::level(s.ground_y_m), s.ground_estimator) {
-    const DescriptorLayout& dl = descriptor.layout();
-    const DescriptorLayout& ml = memory.layout();
+    const DescriptorLayout& dl = descriptor_.layout();
+    const DescriptorLayout& ml = memory_.layout();
     FEELER_CHECK(dl.dimension == ml.dimension && dl.id() == ml.id(), "Agent",
                  "the memory holds descriptors of layout '" + ml.id() + "' (" + std::to_string(ml.dimension) +
                      " values), the descriptor makes '" + dl.id() + "' (" + std::to_string(dl.dimension) + ")");
@@ -105,6 +99,14 @@ class Agent {
   }
 
   const Settings& settings() const { return settings_; }
+  /// The policies, read-only: the constructor checked that the memory holds the descriptor's layout, and only
+  /// the agent changes them afterwards (assess and learn add, stuck relabels, the traversal drives the gate).
+  /// To start from other policies, build another agent: a memory filled beforehand is the constructor's to check.
+  const DescriptorT& descriptor() const { return descriptor_; }
+  const MemoryT& memory() const { return memory_; }
+  const Planner& planner() const { return planner_; }
+  const Executor& executor() const { return executor_; }
+  const Gate& gate() const { return gate_; }
   /// The crop of the last frame looked at (its ground the estimate's, with estimate_ground).
   const ReachAboveGround<float>& region() const { return region_; }
   /// The ground of the last frame looked at, in the camera frame.
@@ -167,7 +169,7 @@ class Agent {
       for (std::size_t i = 0; i < ground_points_.size(); ++i)
         ground_points_[i] = R * Point3<float>(feeler::point(object_C, i).template cast<float>()) - shift;
     }
-    descriptor.describe(ground_points_, std::span<float>(values_));
+    descriptor_.describe(ground_points_, std::span<float>(values_));
     return values_;
   }
 
@@ -184,7 +186,7 @@ class Agent {
   }
   /// The same from a gist already measured: the Decision of the assessment that let the robot go.
   Gist begin_traversal(const Gist& g, double time_s = 0) {
-    gate.start(g, time_s);
+    gate_.start(g, time_s);
     return g;
   }
 
@@ -195,9 +197,16 @@ class Agent {
     TraverseStep step;
     step.gist = gist(frame_C);
     step.object_voxels = seen_.object.centroids.size();
-    step.reassess = gate.update(step.gist, time_s);
-    step.difference = std::abs(step.gist.value - gate.reference());
+    step.reassess = gate_.update(step.gist, time_s);
+    step.difference = std::abs(step.gist.value - gate_.reference());
     return step;
+  }
+
+  /// A label from elsewhere (an operator, a labelled data set, another robot) for an object this agent
+  /// described (describe()): stored as a probe's would be, with `source`. The memory refuses a descriptor of
+  /// another dimension, so this cannot change what the memory holds, only add to it.
+  AddResult learn(std::span<const float> descriptor, Label label, double time_s, Source source = Source::External) {
+    return memory_.add(descriptor, label, time_s, source);
   }
 
   /// The robot got stuck in the object of the last assessment: it is not traversable. Its record
@@ -206,11 +215,11 @@ class Agent {
     StuckReport r;
     if (!current_.assessed) return r;
     if (current_.record) {
-      memory.relabel(*current_.record, Label::NotTraversable, time_s, Source::Stuck);
+      memory_.relabel(*current_.record, Label::NotTraversable, time_s, Source::Stuck);
       r.relabelled = current_.record;
     } else {
       current_.record =
-          memory.add(std::span<const float>(current_.descriptor), Label::NotTraversable, time_s, Source::Stuck).id;
+          memory_.add(std::span<const float>(current_.descriptor), Label::NotTraversable, time_s, Source::Stuck).id;
       r.added = current_.record;
     }
     return r;
@@ -253,7 +262,7 @@ class Agent {
     d.descriptor.assign(values_.begin(), values_.end());
     d.times.describe_s = lap();
 
-    d.recall = memory.recall(std::span<const float>(d.descriptor));
+    d.recall = memory_.recall(std::span<const float>(d.descriptor));
     d.times.recall_s = lap();
     current_ = Encounter{d.descriptor, std::nullopt, true};
     const bool known = d.recall.label != Label::Unknown;
@@ -267,9 +276,10 @@ class Agent {
 
     // One geometry: a planner that takes the ground gets the agent's (fixed or estimated) rather than its own.
     if constexpr (planner_takes_ground_v<Planner>)
-      d.plan = planner.plan(object.centroids, settings_.T_antenna_camera, region_.ground, clamp01(d.recall.confidence));
+      d.plan =
+          planner_.plan(object.centroids, settings_.T_antenna_camera, region_.ground, clamp01(d.recall.confidence));
     else
-      d.plan = planner.plan(object.centroids, settings_.T_antenna_camera, clamp01(d.recall.confidence));
+      d.plan = planner_.plan(object.centroids, settings_.T_antenna_camera, clamp01(d.recall.confidence));
     d.times.plan_s = lap();
     if (d.plan->empty()) {
       d.action = known ? Action::FromMemory : Action::Undecided;
@@ -279,7 +289,7 @@ class Agent {
       return finish(d, t0);
     }
 
-    d.probe = executor.execute(driver, *d.plan);
+    d.probe = executor_.execute(driver, *d.plan);
     d.times.execute_s = lap();
     if (!d.probe->labelled()) {  // a Fault or Timeout is an error, never a label
       d.action = Action::Undecided;
@@ -291,7 +301,7 @@ class Agent {
     d.reason = std::string("probed: ") + to_string(d.probe->outcome);
     if (novel) d.reason += " (novel object: nearest record " + std::to_string(d.recall.novelty) + " spreads away)";
     try {  // the probe's label stands even when the memory cannot store it (a full disk, say)
-      d.learned = memory.add(std::span<const float>(d.descriptor), d.label, time_s, Source::Probe).id;
+      d.learned = memory_.add(std::span<const float>(d.descriptor), d.label, time_s, Source::Probe).id;
       current_.record = d.learned;
     } catch (const std::exception& e) {
       d.learn_error = e.what();
@@ -325,6 +335,11 @@ class Agent {
     return std::move(d);
   }
 
+  DescriptorT descriptor_;
+  MemoryT memory_;
+  Planner planner_;
+  Executor executor_;
+  Gate gate_;
   Settings settings_;
   VoxelGrid<float> voxels_;          // perceive(): the object alone
   FrameVoxels<float> frame_voxels_;  // look(): the object and the gist in one read
