@@ -8,9 +8,3 @@ foreach(_dir IN LISTS _feeler_example_dirs)
   endif()
 endforeach()
 
-# The program scripts/demo runs. The field-trial demo replaces the quickstart here when it lands.
-if(NOT TARGET feeler_demo)
-  add_executable(feeler_demo quickstart/quickstart.cpp)
-  feeler_project_target(feeler_demo)
-  set_target_properties(feeler_demo PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-endif()

@@ -1,4 +1,4 @@
-// feeler_memory: inspect, verify, dump, correct, compact and merge memory journals (issue 17). The commands
+// feeler_memory: inspect, verify, dump, correct, compact and merge memory journals. The commands
 // live in memory_tool.hpp so the tests run them in-process; README.md beside this file describes them and the
 // merge semantics.
 #include <iostream>

@@ -1,5 +1,5 @@
-// feeler_memory's commands, as functions over streams so the tests run them in-process (issue 17: "Where
-// users already are"). The library never prints; this program does. See README.md beside it.
+// feeler_memory's commands, as functions over streams so the tests run them in-process. The library never
+// prints; this program does. See README.md beside it.
 #pragma once
 
 #include <chrono>

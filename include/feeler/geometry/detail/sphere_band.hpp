@@ -1,4 +1,4 @@
-// SphereModel's inlier test without a square root (paper II.B's tip; issue 13): a point is an
+// SphereModel's inlier test without a square root (paper II.B's tip): a point is an
 // inlier when | |p - c| - r | <= t, i.e. when |p - c|^2 lies in [(r - t)^2, (r + t)^2], and,
 // with a viewpoint, when p is on the sphere's camera-facing side. The squared test is decided with
 // a margin for rounding: a point clearly inside or outside is decided here, one within rounding
