@@ -31,4 +31,19 @@ endif()
 if(FEELER_HEADER_TESTS)
   feeler_add_header_tests()
 endif()
+
+# The folder rules of docs/decisions.md ("Folders") hold for every include under include/feeler; the checker
+# fails on the planted tree in folder_rules/planted/ with exactly the violations it lists, and refuses a table
+# whose edges form a cycle. Python's standard library only: a second or so, no compile.
+find_program(FEELER_PYTHON3 NAMES python3 HINTS /usr/bin)
+if(FEELER_PYTHON3)
+  set(_check ${FEELER_PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/check_folders --rules ${PROJECT_SOURCE_DIR}/docs/decisions.md)
+  add_test(NAME folder_rules COMMAND ${_check} --include ${PROJECT_SOURCE_DIR}/include)
+  add_test(NAME folder_rules.planted_violation
+           COMMAND ${_check} --include ${CMAKE_CURRENT_SOURCE_DIR}/folder_rules/planted/include
+                   --expect ${CMAKE_CURRENT_SOURCE_DIR}/folder_rules/planted/expected.txt)
+  add_test(NAME folder_rules.cycle COMMAND ${FEELER_PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/check_folders
+           --rules ${CMAKE_CURRENT_SOURCE_DIR}/folder_rules/cycle.md --include ${PROJECT_SOURCE_DIR}/include)
+  set_tests_properties(folder_rules.cycle PROPERTIES PASS_REGULAR_EXPRESSION "form a cycle: cloud -> memory -> cloud")
+endif()
 feeler_add_compile_fail_tests()

@@ -1,0 +1,2 @@
+// A folder's private helper.
+#pragma once

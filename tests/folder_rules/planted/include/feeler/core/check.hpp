@@ -1,0 +1,2 @@
+// A stand-in for the real header.
+#pragma once

@@ -1,0 +1,6 @@
+// Follows the rules: a folder may include itself.
+#pragma once
+
+#include <cstddef>
+
+#include "feeler/core/check.hpp"

@@ -1,0 +1,2 @@
+// Planted: a new folder without a row in the table.
+#pragma once
