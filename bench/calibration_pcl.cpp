@@ -22,10 +22,10 @@
 #include <memory>
 #include <vector>
 
-#include <feeler/geometry/ransac.hpp>
-#include <feeler/geometry/sphere_model.hpp>
 #include <feeler/cloud.hpp>
 #include <feeler/cloud/background_model.hpp>
+#include <feeler/geometry/ransac.hpp>
+#include <feeler/geometry/sphere_model.hpp>
 
 #include "../examples/pcl/feeler_pcl.hpp"
 #include "kinect_frame.hpp"
