@@ -26,6 +26,7 @@
 #include "feeler/core/descriptor_layout.hpp"
 #include "feeler/descriptor/descriptor.hpp"
 #include "feeler/descriptor/recommended.hpp"
+#include "feeler/geometry/rotation.hpp"
 #include "feeler/gist/gist_gate.hpp"
 #include "feeler/gist/gist_meter.hpp"
 #include "feeler/memory/memory.hpp"
@@ -163,7 +164,7 @@ class Agent {
       for (std::size_t i = 0; i < ground_points_.size(); ++i)
         ground_points_[i] = Point3<float>(feeler::point(object_C, i).template cast<float>()) - shift;
     } else {
-      const Eigen::Matrix3f R = Eigen::Quaternionf::FromTwoVectors(g.up, Point3<float>(0, -1, 0)).toRotationMatrix();
+      const Eigen::Matrix3f R = rotation_between(g.up, Point3<float>(0, -1, 0)).toRotationMatrix();
       for (std::size_t i = 0; i < ground_points_.size(); ++i)
         ground_points_[i] = R * Point3<float>(feeler::point(object_C, i).template cast<float>()) - shift;
     }

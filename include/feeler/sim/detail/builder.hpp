@@ -11,6 +11,7 @@
 
 #include <Eigen/Geometry>
 
+#include "feeler/geometry/rotation.hpp"
 #include "feeler/sim/detail/rng.hpp"
 #include "feeler/sim/world.hpp"
 
@@ -26,7 +27,7 @@ inline Eigen::Vector3d upward(double tilt_rad, double az_rad) {
 
 /// Rotation taking the local y axis onto unit `dir` (for blades and tilted leaves).
 inline Eigen::Matrix3d y_onto(const Eigen::Vector3d& dir) {
-  return Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitY(), dir).toRotationMatrix();
+  return rotation_between<double>(Eigen::Vector3d::UnitY(), dir).toRotationMatrix();
 }
 
 inline Eigen::Matrix3d yaw(double rad) { return Eigen::AngleAxisd(rad, Eigen::Vector3d::UnitY()).toRotationMatrix(); }
