@@ -5,6 +5,8 @@
 # Tests that need ../shared/data find it through FEELER_SHARED_DIR (they skip when absent).
 function(feeler_add_doctest name)
   add_executable(${name} ${ARGN} $<TARGET_OBJECTS:feeler_doctest_main>)
+  # One translation unit per binary: the library's templates and the simulator are compiled once, not once per file.
+  set_target_properties(${name} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
   target_link_libraries(${name} PRIVATE doctest::doctest)
   feeler_project_target(${name})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)

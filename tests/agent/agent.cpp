@@ -10,17 +10,12 @@
 #include "feeler/descriptor.hpp"
 #include "feeler/memory/journal_error.hpp"
 #include "feeler/sim.hpp"
+#include "support/sim_fixtures.hpp"
 
 using namespace feeler;
+using feeler::test::small_camera;
 
 namespace {
-
-// Quarter-resolution camera (same field of view): four times fewer rays keeps the test fast
-// under sanitizers, and 1 cm voxels at < 1.5 m stay well covered.
-sim::DepthCamera small_camera() {
-  return sim::DepthCamera(
-      {.width_px = 320, .height_px = 240, .fx_px = 262.5, .fy_px = 262.5, .cx_px = 159.5, .cy_px = 119.5});
-}
 
 // The paper's thresholds for its confidence 1 - d: skip at 0.9, plan with alpha = 0.8 (its experiments' value).
 constexpr float kPaperSkip = 0.9f;

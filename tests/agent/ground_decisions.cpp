@@ -11,17 +11,13 @@
 
 #include "feeler/agent.hpp"
 #include "feeler/sim.hpp"
+#include "support/sim_fixtures.hpp"
 
 using namespace feeler;
+using feeler::test::kDeg;
+using feeler::test::small_camera;
 
 namespace {
-
-constexpr double kDeg = std::numbers::pi / 180;
-
-sim::DepthCamera small_camera() {
-  return sim::DepthCamera(
-      {.width_px = 320, .height_px = 240, .fx_px = 262.5, .fy_px = 262.5, .cx_px = 159.5, .cy_px = 119.5});
-}
 
 AgentSettings settings(bool estimate_ground, float skip) {
   AgentSettings s = sim::agent_settings(skip);

@@ -10,18 +10,19 @@
 #include "feeler/agent/ground_estimator.hpp"
 #include "feeler/core/random.hpp"
 #include "feeler/sim.hpp"
+#include "support/sim_fixtures.hpp"
 
 using namespace feeler;
+using feeler::test::kDeg;
+using feeler::test::small_camera;
 
 namespace {
-
-constexpr double kDeg = std::numbers::pi / 180;
 
 // The ground under a level camera 0.3 m up, tilted by `slope` about x (rising ahead): up = (0, -cos, -sin).
 GroundPlane<double> sloped(double slope) { return {{0, -std::cos(slope), -std::sin(slope)}, 0.3 * std::cos(slope)}; }
 
 // Points of `g` over 0.5-3 m ahead with 5 mm noise, plus a cloud of clutter up to 0.5 m above it.
-Cloud<float> frame_of(const GroundPlane<double>& g, std::uint64_t seed, int ground_points, int clutter) {
+Cloud<float> ground_frame(const GroundPlane<double>& g, std::uint64_t seed, int ground_points, int clutter) {
   SplitMix64 rng(seed);
   Cloud<float> out;
   const Eigen::Vector3d up = g.up.normalized();
@@ -45,7 +46,7 @@ TEST_CASE("ground: a plane tilted 10 degrees is found under clutter, within 0.3 
   const GroundPlane<double> truth = sloped(10 * kDeg);
   for (std::uint64_t seed = 1; seed <= 5; ++seed) {
     GroundEstimator<float> est(GroundPlane<float>::level(0.3f));
-    const GroundEstimate<float> g = est.estimate(frame_of(truth, seed, 6000, 2000));
+    const GroundEstimate<float> g = est.estimate(ground_frame(truth, seed, 6000, 2000));
     CAPTURE(seed);
     REQUIRE(g.source == GroundSource::Fitted);
     CHECK(tilt_between(g.plane.up.cast<double>(), truth.up) < 0.3 * kDeg);
@@ -67,7 +68,7 @@ TEST_CASE("ground: no ground in the frame keeps the prior; a wall is refused by 
   CHECK(w.plane.offset_m == 0.3f);
   CHECK(w.inliers == 0);
 
-  const GroundEstimate<float> fitted = est.estimate(frame_of(sloped(5 * kDeg), 1, 6000, 0));
+  const GroundEstimate<float> fitted = est.estimate(ground_frame(sloped(5 * kDeg), 1, 6000, 0));
   REQUIRE(fitted.source == GroundSource::Fitted);
   const GroundEstimate<float> blind = est.estimate(Cloud<float>(100, Point3<float>::Constant(NAN)));
   CHECK(blind.source == GroundSource::Prior);
@@ -80,11 +81,6 @@ TEST_CASE("ground: no ground in the frame keeps the prior; a wall is refused by 
 }
 
 namespace {
-
-sim::DepthCamera small_camera() {
-  return sim::DepthCamera(
-      {.width_px = 320, .height_px = 240, .fx_px = 262.5, .fy_px = 262.5, .cx_px = 159.5, .cy_px = 119.5});
-}
 
 // The true ground in the camera frame of a scene with `slope` and `pitch`.
 GroundPlane<double> true_ground(const sim::Scene& scene, double slope) {

@@ -6,15 +6,12 @@
 
 #include "feeler/agent.hpp"
 #include "feeler/sim.hpp"
+#include "support/sim_fixtures.hpp"
 
 using namespace feeler;
+using feeler::test::small_camera;
 
 namespace {
-
-sim::DepthCamera small_camera() {  // quarter resolution, same field of view: fast under sanitizers
-  return sim::DepthCamera(
-      {.width_px = 320, .height_px = 240, .fx_px = 262.5, .fy_px = 262.5, .cx_px = 159.5, .cy_px = 119.5});
-}
 
 MissionReport run_mission(Agent<>& agent, sim::ObjectKind kind, sim::Backdrop backdrop, std::uint64_t seed,
                           double* wheel_odometry_m = nullptr) {

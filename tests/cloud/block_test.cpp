@@ -16,8 +16,7 @@ namespace {
 using feeler::test::finite3;
 using feeler::test::Ref;
 
-template <class S>
-using P3 = Eigen::Matrix<S, 3, 1>;
+using feeler::test::P3;
 
 /// A user region with no block path: a slab |y| <= 0.3, through contains() lane by lane.
 struct Slab {

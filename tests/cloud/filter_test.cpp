@@ -15,8 +15,8 @@ namespace {
 using feeler::test::finite3;
 using feeler::test::Ref;
 
-template <class S>
-using P3 = Eigen::Matrix<S, 3, 1>;
+using feeler::test::check_counts;
+using feeler::test::P3;
 
 /// Brute-force filter: indices of finite points with inside(p), and the counts it implies.
 template <class S, class Inside>
@@ -37,11 +37,9 @@ std::pair<std::vector<std::uint32_t>, feeler::FilterCounts> ref_filter(const Ref
   return {idx, c};
 }
 
-void check_counts(const feeler::FilterCounts& got, const feeler::FilterCounts& want) {
-  CHECK(got.input == want.input);
-  CHECK(got.kept == want.kept);
-  CHECK(got.non_finite == want.non_finite);
-  CHECK(got.outside == want.outside);
+/// A filter's counts partition its input: input == kept + non_finite + outside.
+void check_filter_counts(const feeler::FilterCounts& got, const feeler::FilterCounts& want) {
+  feeler::test::check_counts(got, want);
   CHECK(got.input == got.kept + got.non_finite + got.outside);
 }
 
@@ -52,14 +50,14 @@ void check_region(const Ref<typename M::Scalar>& ref, const Region& region, Insi
   const auto [want_idx, want_counts] = ref_filter(ref, inside);
 
   const feeler::Filtered<S> cropped = feeler::crop(model.cloud(), region);
-  check_counts(cropped.counts, want_counts);
+  check_filter_counts(cropped.counts, want_counts);
   REQUIRE(cropped.points.size() == want_idx.size());
   Ref<S> want_points;
   for (auto i : want_idx) want_points.push_back(ref[i]);
   CHECK(feeler::test::identical(cropped.points, want_points));  // copied exactly, in input order
 
   const feeler::FilteredIndices indices = feeler::crop_indices(model.cloud(), region);
-  check_counts(indices.counts, want_counts);
+  check_filter_counts(indices.counts, want_counts);
   CHECK(indices.indices == want_idx);
 
   // Determinism: the same input gives the identical output.
@@ -78,7 +76,7 @@ TEST_CASE_TEMPLATE("finite, crop and crop_indices match a brute-force filter on 
       const M model(ref);
       const auto [want_idx, want_counts] = ref_filter(ref, [](const P3<S>&) { return true; });
       const auto f = feeler::finite(model.cloud());
-      check_counts(f.counts, want_counts);
+      check_filter_counts(f.counts, want_counts);
       CHECK(f.counts.outside == 0);
       Ref<S> want;
       for (auto i : want_idx) want.push_back(ref[i]);
@@ -239,7 +237,7 @@ TEST_CASE_TEMPLATE("transform applies R p + t to the finite points, in input ord
 
   const auto out = feeler::transform(model.cloud(), T);
   const auto [want_idx, want_counts] = ref_filter(ref, [](const P3<S>&) { return true; });
-  check_counts(out.counts, want_counts);
+  check_filter_counts(out.counts, want_counts);
   REQUIRE(out.points.size() == want_idx.size());
   const double tol = std::is_same_v<S, float> ? 2e-5 : 1e-12;
   for (std::size_t k = 0; k < want_idx.size(); ++k) {

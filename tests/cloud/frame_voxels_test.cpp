@@ -14,15 +14,8 @@ namespace {
 
 using feeler::test::Ref;
 
-template <class S>
-using P3 = Eigen::Matrix<S, 3, 1>;
-
-void check_counts(const feeler::FilterCounts& got, const feeler::FilterCounts& want) {
-  CHECK(got.input == want.input);
-  CHECK(got.kept == want.kept);
-  CHECK(got.non_finite == want.non_finite);
-  CHECK(got.outside == want.outside);
-}
+using feeler::test::check_counts;
+using feeler::test::P3;
 
 /// One pass of `frame` against the two separate passes, with fresh and with reused objects.
 template <class S, class C, class R>

@@ -12,7 +12,7 @@
 namespace {
 
 using feeler::test::Ref;
-using P3 = Eigen::Vector3f;
+using P3f = Eigen::Vector3f;
 
 const std::string kFrame = std::string(FEELER_SHARED_DIR) + "/data/rgbd/kinect_milk_cartoon.pcd";
 
@@ -28,7 +28,7 @@ TEST_CASE("Kinect frame: finite, sphere crop and 1 cm voxels match the reference
   REQUIRE(frame.height == 480);
   REQUIRE(frame.points.size() == 640u * 480u);
   Ref<float> ref;
-  for (const auto& p : frame.points) ref.push_back(P3(p.x, p.y, p.z));
+  for (const auto& p : frame.points) ref.push_back(P3f(p.x, p.y, p.z));
   // Zero-copy view of the PCL-like records (16 bytes: x y z rgba).
   const feeler::StridedView<float> view(&frame.points.front().x, frame.points.size(), sizeof(feeler::test::PcdPoint));
 
@@ -43,8 +43,8 @@ TEST_CASE("Kinect frame: finite, sphere crop and 1 cm voxels match the reference
   CHECK(finite.points.size() == ref.size() - nan);
 
   // The camera sees the table about 1 m away: a 1 m sphere around a point 1 m ahead cuts a real part.
-  const feeler::Sphere<float> sphere{.center = P3(0, 0, 1), .radius_m = 1};
-  const auto inside = [&](const P3& p) { return feeler::test::dist2(p, sphere.center) <= 1.0f; };
+  const feeler::Sphere<float> sphere{.center = P3f(0, 0, 1), .radius_m = 1};
+  const auto inside = [&](const P3f& p) { return feeler::test::dist2(p, sphere.center) <= 1.0f; };
   const auto cropped = feeler::crop(view, sphere);
   std::size_t want_kept = 0;
   for (const auto& p : ref) want_kept += feeler::test::finite3(p) && inside(p);
@@ -58,7 +58,7 @@ TEST_CASE("Kinect frame: finite, sphere crop and 1 cm voxels match the reference
     CAPTURE(fused);
     const auto out = fused ? grid.downsample(view, sphere) : grid.downsample(cropped.points);
     const auto want = fused ? feeler::test::ref_voxels<float>(ref, 0.01f, inside)
-                            : feeler::test::ref_voxels<float>(cropped.points, 0.01f, [](const P3&) { return true; });
+                            : feeler::test::ref_voxels<float>(cropped.points, 0.01f, [](const P3f&) { return true; });
     REQUIRE(out.centroids.size() == want.voxels.size());
     std::size_t bad = 0;
     for (std::size_t v = 0; v < want.voxels.size(); ++v) {

@@ -14,8 +14,7 @@ namespace {
 using feeler::test::finite3;
 using feeler::test::Ref;
 
-template <class S>
-using P3 = Eigen::Matrix<S, 3, 1>;
+using feeler::test::P3;
 
 template <class S>
 void check_against_reference(const Ref<S>& ref, const feeler::NeighborCounts& got, S r) {

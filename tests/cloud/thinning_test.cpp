@@ -16,8 +16,7 @@ using feeler::test::dist2;
 using feeler::test::finite3;
 using feeler::test::Ref;
 
-template <class S>
-using P3 = Eigen::Matrix<S, 3, 1>;
+using feeler::test::P3;
 
 /// The thinning laws checked directly on the output, independent of the reference.
 template <class S>

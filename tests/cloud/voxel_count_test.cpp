@@ -12,8 +12,7 @@ namespace {
 
 using feeler::test::Ref;
 
-template <class S>
-using P3 = Eigen::Matrix<S, 3, 1>;
+using feeler::test::P3;
 
 template <class S>
 void check_count(const feeler::VoxelCount& got, const feeler::test::RefVoxels<S>& want, std::size_t input) {
@@ -25,7 +24,7 @@ void check_count(const feeler::VoxelCount& got, const feeler::test::RefVoxels<S>
   CHECK(got.counts.input == got.counts.kept + got.counts.non_finite + got.counts.outside + got.out_of_range);
 }
 
-constexpr auto everywhere = [](const auto&) { return true; };
+using feeler::test::everywhere;
 
 }  // namespace
 

@@ -14,8 +14,7 @@ namespace {
 
 using feeler::test::Ref;
 
-template <class S>
-using P3 = Eigen::Matrix<S, 3, 1>;
+using feeler::test::P3;
 
 /// The whole VoxelResult against the reference, voxel by voxel in first-occurrence order.
 template <class S>
@@ -55,7 +54,7 @@ bool same_result(const feeler::VoxelResult<S>& a, const feeler::VoxelResult<S>& 
          a.out_of_range == b.out_of_range;
 }
 
-constexpr auto everywhere = [](const auto&) { return true; };
+using feeler::test::everywhere;
 
 }  // namespace
 

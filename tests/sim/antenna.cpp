@@ -8,9 +8,16 @@
 
 #include "feeler/sim/antenna.hpp"
 #include "feeler/sim/scene.hpp"
+#include "support/sim_fixtures.hpp"
 
-using namespace feeler;
+using feeler::AntennaDriver;
+using feeler::IkResult;
+using feeler::InvalidArgument;
+using feeler::JointTarget;
+using feeler::MoveResult;
+using feeler::MoveStatus;
 using namespace feeler::sim;
+using feeler::test::kIdentity;
 
 namespace {
 
@@ -20,8 +27,6 @@ World slab(Material m) {
   w.add({Box{{0.05, 0.10, 0.55}, Eigen::Matrix3d::Identity(), {0.5, 0.5, 0.05}}, m});
   return w;
 }
-
-const Eigen::Isometry3d kIdentity = Eigen::Isometry3d::Identity();
 
 }  // namespace
 

@@ -8,13 +8,19 @@
 #include "feeler/calibration/babbling.hpp"
 #include "feeler/calibration/calibrator.hpp"
 #include "feeler/sim/calibration_rig.hpp"
+#include "support/sim_fixtures.hpp"
 
-using namespace feeler;
+using feeler::CalibrationResult;
+using feeler::Calibrator;
+using feeler::Cloud;
+using feeler::InvalidArgument;
+using feeler::JointTarget;
+using feeler::MoveStatus;
+using feeler::PoseOutcome;
 using namespace feeler::sim;
+using feeler::test::kDeg;
 
 namespace {
-
-constexpr double kDeg = std::numbers::pi / 180;
 
 World ground_only() {
   World w;

@@ -8,8 +8,10 @@
 
 #include "feeler/sim/depth_camera.hpp"
 #include "feeler/sim/world.hpp"
+#include "support/sim_fixtures.hpp"
 
 using namespace feeler::sim;
+using feeler::test::kIdentity;
 
 namespace {
 
@@ -34,8 +36,6 @@ std::size_t count_valid(const feeler::Cloud<float>& c) {
   for (const auto& p : c) n += std::isfinite(p.z()) ? 1 : 0;
   return n;
 }
-
-const Eigen::Isometry3d kIdentity = Eigen::Isometry3d::Identity();
 
 }  // namespace
 
@@ -112,7 +112,7 @@ TEST_CASE("depth edges drop pixels on the far side only") {
   s.edge_drop_probability = 1.0;
   const DepthCamera cam(s);
   World w = plane_at(2.0);
-  w.add({Box{{0, 0, 1.0}, Eigen::Matrix3d::Identity(), {0.2, 0.2, 0.05}}, Material::Rigid});
+  w.add({feeler::sim::Box{{0, 0, 1.0}, Eigen::Matrix3d::Identity(), {0.2, 0.2, 0.05}}, Material::Rigid});
   const auto ideal = cam.render_ideal_depth(w, kIdentity);
   const auto cloud = cam.sense(ideal, 5);
   std::size_t dropped = 0;

@@ -9,11 +9,12 @@
 #include "feeler/sim/lidar.hpp"
 #include "feeler/sim/scene.hpp"
 #include "feeler/sim/views.hpp"
+#include "support/sim_fixtures.hpp"
 
 using namespace feeler::sim;
+using feeler::test::kDeg;
 
 namespace {
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 // A wall 20 m wide and 30 m tall whose face is the plane z = distance of the sensor frame.
 World wall_at(double distance_m, double sensor_height_m) {

@@ -17,6 +17,7 @@
 
 #include <Eigen/Core>
 
+#include "feeler/cloud/filter.hpp"
 #include "feeler/cloud/strided_view.hpp"
 #include "feeler/cloud/traits.hpp"
 
@@ -24,6 +25,19 @@ namespace feeler::test {
 
 template <class S>
 using Ref = std::vector<Eigen::Matrix<S, 3, 1>>;
+
+template <class S>
+using P3 = Eigen::Matrix<S, 3, 1>;
+
+/// A region that keeps everything, for the brute-force references.
+inline constexpr auto everywhere = [](const auto&) { return true; };
+
+inline void check_counts(const feeler::FilterCounts& got, const feeler::FilterCounts& want) {
+  CHECK(got.input == want.input);
+  CHECK(got.kept == want.kept);
+  CHECK(got.non_finite == want.non_finite);
+  CHECK(got.outside == want.outside);
+}
 
 // ---- cloud models: each holds its storage and exposes cloud() of the model type -----------------
 
