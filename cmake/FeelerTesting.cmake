@@ -18,21 +18,48 @@ function(feeler_add_doctest name)
   add_test(NAME ${name} COMMAND ${name})
 endfunction()
 
-# Every public header compiles on its own: one generated .cpp per header, all in one library.
+# Every public header compiles on its own: one generated .cpp per header, each checked by a compiler run of its own
+# without code generation (-fsyntax-only: a header check needs no object file), under clang++ when it is installed
+# (it parses these headers about 1.4x faster than g++; both read the same libstdc++, so a missing include fails
+# under either). Forwarding headers left at old paths are one #include of a checked header and are skipped.
 function(feeler_add_header_tests)
+  find_program(FEELER_HEADER_CHECK_CXX NAMES clang++-14 clang++ DOC "Compiler for the header checks")
+  set(_cxx ${CMAKE_CXX_COMPILER})
+  if(FEELER_HEADER_CHECK_CXX)
+    set(_cxx ${FEELER_HEADER_CHECK_CXX})
+  endif()
+  set(_includes -I${PROJECT_SOURCE_DIR}/include)
+  foreach(_dep Eigen3::Eigen nanoflann::nanoflann doctest::doctest)  # feeler/testing/ includes doctest
+    get_target_property(_dirs ${_dep} INTERFACE_INCLUDE_DIRECTORIES)
+    foreach(_dir IN LISTS _dirs)
+      if(_dir AND NOT _dir IN_LIST CMAKE_CXX_IMPLICIT_INCLUDE_DIRECTORIES)  # -isystem /usr/include breaks include_next
+        list(APPEND _includes -isystem ${_dir})
+      endif()
+    endforeach()
+  endforeach()
   file(GLOB_RECURSE _headers CONFIGURE_DEPENDS RELATIVE ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/include/feeler/*.hpp)
-  set(_sources)
+  set(_stamps)
   foreach(_h IN LISTS _headers)
+    file(STRINGS ${PROJECT_SOURCE_DIR}/include/${_h} _forwarding REGEX "This forwarding header" LIMIT_COUNT 1)
+    if(_forwarding)
+      continue()
+    endif()
     string(MAKE_C_IDENTIFIER ${_h} _id)
     set(_src ${CMAKE_CURRENT_BINARY_DIR}/headers/${_id}.cpp)
+    set(_stamp ${CMAKE_CURRENT_BINARY_DIR}/headers/${_id}.checked)
     file(CONFIGURE OUTPUT ${_src} CONTENT "#include <${_h}>\n#include <${_h}>  // twice: include guards hold\n")
-    list(APPEND _sources ${_src})
+    add_custom_command(OUTPUT ${_stamp}
+      COMMAND ${_cxx} -std=c++20 -fsyntax-only -Wall -Wextra -Wpedantic -Werror ${_includes}
+              -MD -MF ${_stamp}.d -MT ${_stamp} ${_src}
+      COMMAND ${CMAKE_COMMAND} -E touch ${_stamp}
+      DEPENDS ${_src} DEPFILE ${_stamp}.d VERBATIM
+      COMMENT "Header check ${_h}")
+    list(APPEND _stamps ${_stamp})
   endforeach()
-  add_library(feeler_header_selfcontained OBJECT ${_sources})
-  target_link_libraries(feeler_header_selfcontained PRIVATE doctest::doctest)  # feeler/testing/ includes doctest
-  feeler_project_target(feeler_header_selfcontained)
-  # Compiling is the test: no optimiser needed, and -O0 keeps this ~70-file target cheap.
-  target_compile_options(feeler_header_selfcontained PRIVATE -O0)
+  add_custom_target(feeler_header_selfcontained ALL DEPENDS ${_stamps})
+  list(LENGTH _stamps _n)
+  get_filename_component(_name ${_cxx} NAME)
+  message(STATUS "feeler: ${_n} header checks with ${_name}")
 endfunction()
 
 # Each tests/compile_fail/*.cpp must fail to compile and name the concept in the diagnostic
