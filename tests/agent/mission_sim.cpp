@@ -2,6 +2,7 @@
 // its wheels keep turning, the camera reads frames as it goes, and the antenna moves with it.
 #include <doctest/doctest.h>
 
+#include <cmath>
 #include <cstdint>
 
 #include "feeler/agent.hpp"
@@ -44,9 +45,34 @@ TEST_CASE("mission in simulation: through a shrub patch, with new verifications 
     CAPTURE(seed);
     CHECK(r.outcome == MissionOutcome::Completed);
     CHECK(r.measured_m >= 2.0);
-    CHECK(r.assessments >= 2);  // the gate opened on the way (paper III.D: A-1 left the patch into open space)
+    // The gate starts at the patch's near side. Whether it opens on leaving the patch is Table III's question
+    // (the change is about rho there; the demo counts it); it used to open on the approach, before the patch.
+    CHECK(r.trace.at(1).kind == MissionEvent::Kind::Approach);
     for (const MissionEvent& e : r.trace) CHECK(verified_traversable(e));
     CHECK(r.trace.front().action == Action::Probed);  // an empty memory: the first encounter is probed
+  }
+}
+
+// Paper II.G: "a scene's reference gist is computed before the robot starts traversing the object". With exact
+// odometry the measured progress is the true one, so where the reference was read can be checked against the scene.
+TEST_CASE("mission in simulation: the gate starts at the object's near side, not where the robot assessed") {
+  for (std::uint64_t seed : {1, 2, 3}) {
+    for (sim::ObjectKind kind : {sim::ObjectKind::ShrubPatch, sim::ObjectKind::Twigs}) {
+      const sim::Scene scene = sim::make_scene(kind, seed);
+      const sim::DepthCamera camera = small_camera();
+      sim::MissionRig rig(scene.world, camera, {}, seed, {.progress_noise_m = 0});
+      Agent<> agent = fresh_agent();
+      const MissionReport r = MissionRunner({.goal_m = 1.0}).run(agent, rig.base(), rig.camera(), rig.antenna());
+      CAPTURE(seed);
+      CAPTURE(to_string(kind));
+      std::size_t ref = 0;
+      while (ref < r.trace.size() && r.trace[ref].kind != MissionEvent::Kind::Reference) ++ref;
+      REQUIRE(ref < r.trace.size());
+      for (std::size_t i = 1; i < ref; ++i) CHECK(r.trace[i].kind == MissionEvent::Kind::Approach);  // no gate
+      const double near_z = scene.object.bounds().min.z();       // the camera starts at z = 0, heading +z
+      CHECK(std::abs(r.trace[ref].measured_m - near_z) < 0.03);  // the nearest voxel seen, not the box's corner
+      CHECK(r.trace[ref].measured_m > 0.5);                      // the assessment stood 0.6-0.75 m short
+    }
   }
 }
 

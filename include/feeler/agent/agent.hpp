@@ -249,6 +249,7 @@ class Agent {
       d.reason = std::to_string(d.voxels) + " voxels in reach, fewer than min_object_voxels";
       return finish(d, t0);
     }
+    d.nearest_m = nearest_ahead(object.centroids, region_.ground);
 
     describe(object.centroids);
     d.descriptor.assign(values_.begin(), values_.end());

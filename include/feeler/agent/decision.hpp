@@ -57,7 +57,10 @@ struct Decision {
   std::string reason;            ///< one sentence for the operator
   FilterCounts frame;            ///< the frame: kept = in reach above the ground, outside, non_finite
   std::size_t voxels = 0;        ///< object voxels (the descriptor's and the planner's input)
-  Gist gist;                     ///< of the whole frame, read in the same pass: begin_traversal(gist) takes it
+  /// How far ahead the object begins (agent/object_region.hpp, nearest_ahead): where the robot sees its near
+  /// side, so a runner can drive up to it before traversing. 0 when there are too few voxels for an object.
+  float nearest_m = 0;
+  Gist gist;  ///< of the whole frame, read in the same pass: begin_traversal(gist) takes it
   std::optional<GroundEstimate<float>> ground;  ///< the frame's ground, when the agent estimates it
   std::vector<float> descriptor;
   Recall recall;                     ///< neighbours, their votes and the confidence
