@@ -21,11 +21,6 @@
 
 namespace field_trial {
 
-/// The mission runner's clock in the demo: the step count, so results.json does not depend on the machine.
-struct StepClock {
-  double t = 0;
-  double now_s() { return t += 1; }
-};
 inline constexpr double kLoopGoal_m = 2.0;  // far enough past A-2's patch to meet its wall (0.5 m behind)
 
 using LoopSeed = std::array<MissionReport, 4>;  ///< kTable3Cases' order

@@ -39,6 +39,12 @@ inline Agent<> make_robot_agent(const Isometry3<float>& T_antenna_camera) {
                  sim::haptic_planner());
 }
 
+/// The mission runner's clock in the demo: the event count, so results.json does not depend on the machine.
+struct StepClock {
+  double t = 0;
+  double now_s() { return t += 1; }
+};
+
 /// One approach to one object: the scene, what the camera saw and what the agent made of it.
 struct Encounter {
   sim::ObjectKind kind{};
