@@ -74,26 +74,59 @@ std::vector<T> column(const std::vector<SeedRun>& runs, T SeedRun::*experiment) 
   return v;
 }
 
+/// What the agents of the run were built with, read back from agents built as the experiments build theirs.
+template <class A>
+Json agent_settings_json(const A& agent, const char* memory, const char* skip_note, const char* alpha_note) {
+  const AgentSettings& s = agent.settings();
+  const PlannerSettings<float>& p = agent.planner.settings();
+  return Json::Object()
+      .add("descriptor", Json::string(agent.descriptor.layout().id()))
+      .add("memory", Json::string(memory))
+      .add("k", Json::integer(long(agent.memory.settings().k)))
+      .add("skip_confidence", Json::number(s.skip_confidence, 2))
+      .add("skip_note", Json::string(skip_note))
+      .add("max_novelty", Json::number(s.max_novelty, 2))
+      .add("alpha", Json::number(p.alpha, 2))
+      .add("alpha_note", Json::string(alpha_note))
+      .add("score_floor", Json::number(p.score_floor, 2))
+      .add("score_weights_height_centroid_density",
+           Json::array({Json::number(p.weight_height, 2), Json::number(p.weight_centroid, 2),
+                        Json::number(p.weight_density, 2)}))
+      .json(4);
+}
+
 void report_settings(Report& rep) {
   std::vector<Json> seeds;
   for (std::uint64_t s : rep.seeds) seeds.push_back(Json::integer(long(s)));
   rep.results.add("seed", Json::integer(long(rep.opt.seed)));
   rep.results.add("seeds", Json::array(seeds));
+  const Isometry3<float> T = sim::T_antenna_camera();  // the settings do not depend on the mount
+  const sim::DepthCamera camera = trial_camera(rep.sizes);
   rep.results.add(
       "settings",
       Json::Object()
           .add("quick", Json::boolean(rep.opt.quick))
           .add("camera", Json::string(rep.sizes.half_vga ? "320x240, fx = fy = 262.5, at the robot's front face"
                                                          : "640x480, fx = fy = 525, at the robot's front face"))
-          .add("skip_confidence", Json::number(kSkip))
-          .add("alpha", Json::number(kAlpha))
-          .add("voxel_leaf_m", Json::number(0.01))
-          .add("descriptor", Json::string("line histogram 16 x 14, 56 floats"))
-          .add("metric", Json::string("weighted L1, equal weights"))
+          .add("camera_range_m", Json::array({Json::number(camera.settings().min_range_m, 2),
+                                              Json::number(camera.settings().max_range_m, 2)}))
+          .add("paper_agent",
+               agent_settings_json(make_agent(T, kNeverSkip, kAlpha),
+                                   "weighted L1, equal block weights (ours: the paper's are empirical and not given), "
+                                   "similarity 1 - d",
+                                   "above 1: never skips; every paper agent probes every encounter",
+                                   "ours: the paper calls alpha empirical and gives no value"))
+          .add("robot_agent",
+               agent_settings_json(make_robot_agent(T), "scaled L1, exponential similarity (the library's Memory<>)",
+                                   "the library's default for its calibrated confidence (ours)",
+                                   "the library's default (ours)"))
+          .add("voxel_leaf_m", Json::number(AgentSettings{}.leaf_size_m, 2))
           .add("rho", Json::number(GistGate::Settings{}.rho))
           .add("views_per_object", Json::integer(rep.sizes.views_per_object))
           .add("novel_encounters_each", Json::integer(rep.sizes.novel_encounters))
           .add("fig10_queries", Json::integer(rep.sizes.fig10_queries))
+          .add("labels", Json::string("Fig. 7 and the descriptor study: hand-labelled (the truth); Fig. 9, Table II "
+                                      "and Fig. 10: the labels the robot's probes gave"))
           .add("spread", Json::string("sample standard deviation over the seeds"))
           .json(2));
 }

@@ -33,8 +33,11 @@ inline Fig10Seed fig10_seed(const SeedContext& c) {
   for (float a : kFig10Alphas) planners.push_back(sim::haptic_planner(a));
   const auto& T = c.agent.settings().T_antenna_camera;
   for (int n = 0; n <= c.sizes.novel_encounters; n += 2) {
-    PaperMemory<> m = memory_of(c.data.set1, 5);
-    for (int i = 0; i < n; ++i) m.add(c.data.set2[std::size_t(i)].descriptor, Label::Traversable, 1, Source::Probe);
+    PaperMemory<> m = probed_memory_of(c.data.set1, c.data.set1_probed, 5);
+    const std::vector<Label> labels = set2_labels(c);
+    for (int i = 0; i < n; ++i)
+      if (labels[std::size_t(i)] != Label::Unknown)
+        m.add(c.data.set2[std::size_t(i)].descriptor, labels[std::size_t(i)], 1, Source::Probe);
     double conf = 0, right = 0;
     std::array<double, 5> planned{}, moves{};
     for (const Encounter& q : c.data.fig10_queries) {

@@ -31,8 +31,8 @@ struct Fig7Seed {
 
 inline Fig7Seed fig7_seed(const SeedContext& c) {
   Fig7Seed f;
-  const PaperMemory<> m1 = memory_of(c.data.set1, 5), mv = memory_of(c.data.set1_views, 5);
-  std::map<RecordId, std::uint64_t> group_of;  // memory_of adds in order: ids follow the views
+  const PaperMemory<> m1 = hand_labelled_memory_of(c.data.set1, 5), mv = hand_labelled_memory_of(c.data.set1_views, 5);
+  std::map<RecordId, std::uint64_t> group_of;  // the memory adds in order: ids follow the views
   for (std::size_t s = 0; s < mv.store().slots(); ++s) group_of[mv.store().id(s)] = c.data.view_group[s];
   const std::size_t ks[2] = {1, 3};
   for (int i = 0; i < 2; ++i) {

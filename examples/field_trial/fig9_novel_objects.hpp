@@ -28,23 +28,25 @@ struct Fig9Seed {
 inline Fig9Point fig9_point(const Decision<float>& d, const Encounter& e) {
   return {d.recall.confidence, d.recall.label, d.action, d.label, d.label == e.truth()};
 }
+inline Fig9Point fig9_point(const Met& m, const Encounter& e) {
+  return {m.confidence, m.recalled, m.action, m.label, m.label == e.truth()};
+}
 
-/// The paper's agent (never skips) and the robot's own (recommended descriptor, calibrated memory, skip at
-/// 0.8, novelty gate) meet the two novel objects in turn, each memory starting with data set 1.
+/// The paper's agent (never skips; it met data set 2 in the seed's context, whose labels are its probes') and
+/// the robot's own (recommended descriptor, calibrated memory, skip at 0.8, novelty gate) meet the two novel
+/// objects in turn, each memory starting with data set 1 as the robot's first probes labelled it.
 inline Fig9Seed fig9_seed(const SeedContext& c) {
   Fig9Seed f;
-  PaperAgent learner = make_agent(c.T(), kNeverSkip, kAlpha);
   Agent<> robot = make_robot_agent(c.T());
-  for (const Encounter& e : c.data.set1) {
-    learner.memory.add(e.descriptor, e.truth(), 0, Source::External);
-    robot.memory.add(robot.describe(e.object), e.truth(), 0, Source::External);
-  }
+  for (std::size_t i = 0; i < c.data.set1.size(); ++i)
+    if (c.data.set1_probed[i] != Label::Unknown)
+      robot.memory.add(robot.describe(c.data.set1[i].object), c.data.set1_probed[i], 0, Source::Probe);
   std::vector<double> xa, ya, xb, yb;
   for (std::size_t i = 0; i < c.data.set2.size(); ++i) {
     const Encounter& e = c.data.set2[i];
-    sim::SimAntenna a1(e.scene.world, e.scene.T_world_camera), a2(e.scene.world, e.scene.T_world_camera);
-    f.paper_agent.push_back(fig9_point(learner.assess(e.frame, a1, double(i + 1)), e));
-    f.robot.push_back(fig9_point(robot.assess(e.frame, a2, double(i + 1)), e));
+    sim::SimAntenna antenna(e.scene.world, e.scene.T_world_camera);
+    f.paper_agent.push_back(fig9_point(c.data.set2_met[i], e));
+    f.robot.push_back(fig9_point(robot.assess(e.frame, antenna, double(i + 1)), e));
     const bool first = i < std::size_t(c.sizes.novel_encounters);
     (first ? xa : xb).push_back(double(i + 1));
     (first ? ya : yb).push_back(f.paper_agent.back().confidence);
@@ -98,6 +100,7 @@ inline void report_fig9(Report& rep, const std::vector<Fig9Seed>& runs) {
       return c;
     });
   };
+  const Stats probes_right = count(&Fig9Seed::paper_agent, [](const Fig9Point& p) { return p.right; });
   const Stats robot_probed = count(&Fig9Seed::robot, [](const Fig9Point& p) { return p.action == Action::Probed; });
   const Stats robot_memory = count(&Fig9Seed::robot, [](const Fig9Point& p) { return p.action == Action::FromMemory; });
   const Stats robot_memory_wrong =
@@ -111,6 +114,8 @@ inline void report_fig9(Report& rep, const std::vector<Fig9Seed>& runs) {
       "\n  fit slope per encounter: object 1 %s, object 2 %s; first meeting of object 2: %s "
       "(last of object 1: %s)\n",
       pm(s1).c_str(), pm(s2).c_str(), pm(conf[std::size_t(n)]).c_str(), pm(conf[std::size_t(n - 1)]).c_str());
+  std::printf("  the paper agent's probes, data set 2's labels, right at %s of %d encounters\n",
+              pm(probes_right).c_str(), 2 * n);
   std::printf(
       "  the robot's agent (recommended descriptor, calibrated memory, skip at 0.8): probed %s of %d "
       "encounters, acted on memory %s times (%s of them wrong); first meeting of object 2: %s\n",
@@ -125,6 +130,7 @@ inline void report_fig9(Report& rep, const std::vector<Fig9Seed>& runs) {
                               .add("slope_object1", stats_json(s1))
                               .add("slope_object2", stats_json(s2))
                               .add("first_meeting_object2", stats_json(conf[std::size_t(n)]))
+                              .add("probes_right", stats_json(probes_right, 2))
                               .add("paper", Json::string("rising confidence for both objects; low at the second "
                                                          "object's first meeting"))
                               .add("robot_confidence_mean", Json::array(rmeans))

@@ -23,6 +23,7 @@ struct Table1Row {
   Label label = Label::Unknown;
   Label truth = Label::Unknown;
   bool correct = false;
+  bool full_plan_correct = false;  // the full plan's probe (the label data set 1 holds in Fig. 9 and Fig. 10)
 };
 using Table1Seed = std::vector<Table1Row>;  ///< data set 1's objects, (a)-(i)
 
@@ -47,6 +48,7 @@ inline Table1Seed table1_seed(SeedContext& c) {
     }
     r.truth = e.truth();
     r.correct = r.label == r.truth;
+    r.full_plan_correct = c.data.set1_probed[rows.size()] == r.truth;
     rows.push_back(r);
   }
   return rows;
@@ -55,19 +57,21 @@ inline Table1Seed table1_seed(SeedContext& c) {
 inline void report_table1(Report& rep, const std::vector<Table1Seed>& runs) {
   std::printf(
       "\nTable I. Probe points per score band at confidence 0 (paper / ours, mean +- sd over %zu seeds);\n"
-      "         probing only the points > 0.7 classifies right in how many seeds?\n",
+      "         probing only the points > 0.7 classifies right in how many seeds? (and the full plan, down to 0.5)\n",
       runs.size());
   std::printf("  %-20s %-8s %-15s %-15s %-15s %s\n", "object", "", "[0.9, 1.0]", "[0.7, 0.9)", "[0.5, 0.7)",
-              "> 0.7 right");
+              "> 0.7 right    full plan right");
   std::vector<Json> rows;
   for (std::size_t i = 0; i < 9; ++i) {
     Stats bands[3];
     for (int b = 0; b < 3; ++b) bands[b] = over_seeds(runs, [&](const Table1Seed& r) { return r[i].bands[b]; });
     const Stats right = over_seeds(runs, [&](const Table1Seed& r) { return r[i].correct; });
     const Stats moves = over_seeds(runs, [&](const Table1Seed& r) { return r[i].moves; });
+    const Stats full = over_seeds(runs, [&](const Table1Seed& r) { return r[i].full_plan_correct; });
     std::printf("  %-20s", object_name(i).c_str());
     for (int b = 0; b < 3; ++b) std::printf(" %2d / %4.1f +- %-4.1f", kPaperTable1[b][i], bands[b].mean, bands[b].sd);
-    std::printf("  yes / %.0f of %zu\n", right.mean * double(right.n), right.n);
+    std::printf("  yes / %.0f of %zu   %.0f of %zu\n", right.mean * double(right.n), right.n,
+                full.mean * double(full.n), full.n);
     rows.push_back(
         Json::Object()
             .add("object", Json::string(object_name(i)))
@@ -79,6 +83,7 @@ inline void report_table1(Report& rep, const std::vector<Table1Seed>& runs) {
                                              Json::integer(kPaperTable1[2][i])}))
             .add("moves_above_0.7", stats_json(moves, 2))
             .add("seeds_right_above_0.7", Json::integer(std::lround(right.mean * double(right.n))))
+            .add("seeds_right_full_plan", Json::integer(std::lround(full.mean * double(full.n))))
             .json(4));
   }
   rep.results.add("table1", Json::array(rows));

@@ -25,7 +25,7 @@ struct Table2Row {
 using Table2Seed = std::vector<Table2Row>;  ///< data set 1's objects, (a)-(i)
 
 inline Table2Seed table2_seed(const SeedContext& c) {
-  const PaperMemory<> m2 = memory_of(c.data.set2, 5);
+  const PaperMemory<> m2 = probed_memory_of(c.data.set2, set2_labels(c), 5);
   Table2Seed out;
   for (const Encounter& e : c.data.set1) out.push_back({m2.recall(e.descriptor, 5), e.truth()});
   return out;
