@@ -29,5 +29,19 @@ if(FEELER_BUILD_TESTS)
              COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/check_text_inside.py
                      ${CMAKE_CURRENT_BINARY_DIR}/determinism/a)
     set_tests_properties(demo_figures_text_inside PROPERTIES FIXTURES_REQUIRED field_trial_quick_run SKIP_RETURN_CODE 77)
+    # Every number the docs quote from the default run, against the committed results.json; and the checker itself.
+    add_test(NAME demo_results_text COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/check_results_text.py)
+    add_test(NAME demo_results_text_checker
+             COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/check_results_text_test.py)
+  endif()
+
+  # The default run itself (about 110 s of CPU on two threads), against the committed results.json. Not under the
+  # sanitizers (an hour there); the plain pass runs it.
+  if(NOT FEELER_SANITIZE)
+    add_test(NAME demo_default_run_matches_committed
+             COMMAND ${CMAKE_COMMAND} -DDEMO=$<TARGET_FILE:feeler_demo> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/default_run
+                     -DCOMMITTED=${PROJECT_SOURCE_DIR}/docs/results/results.json -P
+                     ${CMAKE_CURRENT_SOURCE_DIR}/default_run_matches.cmake)
+    set_tests_properties(demo_default_run_matches_committed PROPERTIES COST 2000 PROCESSORS 2)
   endif()
 endif()

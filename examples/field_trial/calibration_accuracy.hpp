@@ -1,5 +1,6 @@
-// Calibration (paper II.B, thesis ch. 4.3): how far each seed's own calibration lies from the simulator's
-// mount, and the error of the estimate against the number of babbling poses and the sensor's noise.
+// Calibration (paper II.B, thesis 4.3): how far each seed's own calibration lies from the simulator's mount, and
+// our own study of the estimate's error against the number of babbling poses and the sensor's noise (the thesis
+// names a calibration experiment, 6.1.1 and Table 6.1, only by captions: its poses and figures are not known).
 #pragma once
 
 #include <algorithm>
@@ -94,8 +95,8 @@ inline void report_calibration(Report& rep, const std::vector<CalibrationSeed>& 
       cells[g].push_back(
           cell_over(runs, [g, k](const CalibrationSeed& r) -> const CalibrationError& { return r.study[g][k]; }));
   std::printf(
-      "Calibration error vs babbling poses and sensor noise (thesis ch. 4.3; the text we have gives no figures to\n"
-      "  compare), translation mm / rotation deg, mean +- sd over %zu seeds\n  poses",
+      "Calibration error vs babbling poses and sensor noise (our own study: the thesis names one only by its\n"
+      "  captions), translation mm / rotation deg, mean +- sd over %zu seeds\n  poses",
       n);
   for (std::size_t k = 0; k < columns; ++k) std::printf("   noise %gx Kinect        ", kStudyNoise[k]);
   std::printf("\n");

@@ -1,6 +1,6 @@
 // The babbling calibration (paper II.B, thesis Algorithm 1) as the first step of every simulated field trial,
-// and the thesis's calibration experiment (ch. 4.3): the error of the estimated T_antenna_camera against the
-// number of babbling poses and against the sensor's noise. Only the simulator knows the true mount; the
+// and our calibration study: the error of the estimated T_antenna_camera against the number of babbling poses
+// and against the sensor's noise. Only the simulator knows the true mount; the
 // agent is given the estimate, and the truth only serves to print the error.
 #pragma once
 

@@ -17,7 +17,8 @@ int main() {
   for (int ix = -10; ix <= 10; ++ix)
     for (int iy = 0; iy <= 15; ++iy) face_A.push_back({0.02f * float(ix), 0.3f - 0.02f * float(iy), 0.6f});
 
-  const feeler::HapticPlanner<float> planner;  // paper defaults: 5 cm spacing, 5 cm shift, alpha 0.8
+  // The paper's 5 cm spacing and 5 cm shift; alpha 1 and the 0.5 floor are the library's (the paper gives neither).
+  const feeler::HapticPlanner<float> planner;
   const auto& s = planner.settings();
   std::printf("%zu points; weights a %.1f (low), b %.1f (central), g %.1f (dense); floor %.2f, alpha %.2f\n\n",
               face_A.size(), s.weight_height, s.weight_centroid, s.weight_density, s.score_floor, s.alpha);

@@ -17,7 +17,7 @@ using feeler::test::small_camera;
 
 namespace {
 
-// The paper's thresholds for its confidence 1 - d: skip at 0.9, plan with alpha = 0.8 (its experiments' value).
+// Thresholds of ours for the paper's confidence 1 - d (the paper gives neither): skip at 0.9, plan with alpha = 0.8.
 constexpr float kPaperSkip = 0.9f;
 constexpr float kPaperAlpha = 0.8f;
 

@@ -37,8 +37,8 @@ namespace feeler {
 struct AgentSettings {
   /// Paper II.A: "when confidence rises to a certain level the interaction is skipped altogether";
   /// the level is not in the paper. For the memory's calibrated confidence (exponential similarity, width 8
-  /// spreads), recalls at 0.8 or more were right 99.9% of the time in simulation (docs/decisions.md); with
-  /// the paper's 1 - d the demo uses 0.9. > 1 never skips.
+  /// spreads), recalls at 0.8 or more were right 99.9% of the time in simulation (docs/decisions.md). Ours, as is
+  /// 0.9 for the paper's 1 - d in the agent tests; the demo's paper agents never skip. > 1 never skips.
   float skip_confidence = 0.8f;
   /// A recall whose nearest record is farther than this many spreads (Recall::novelty) is of a novel object:
   /// it is probed whatever its vote. In simulation 99% of objects of kinds the memory knew recalled within 3.2

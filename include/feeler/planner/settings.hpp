@@ -33,9 +33,10 @@ struct PlannerSettings {
   S joint_height_m = S(0.3);      ///< pan-tilt joint above the ground; not in the paper (bumper level)
   S neighbor_radius_m = S(0.05);  ///< r_n of C_rho; not in the paper (matches the 5 cm spacing)
   S spacing_m = S(0.05);          ///< paper II.E: no two targets closer than 5 cm; 0 disables
-  S score_floor = S(0.5);         ///< not in the paper: Table I's lowest score band starts at 0.5
-  /// Paper II.F: cutoff alpha * c; value not given. 1 for the memory's calibrated confidence: a recall of
-  /// confidence c keeps the targets scoring at least c (above the floor); the paper's experiments use 0.8.
+  S score_floor = S(0.5);         ///< ours, not in the paper (docs/deviations.md): Table I's lowest band starts at 0.5
+  /// Paper II.F: cutoff alpha * c, alpha "empirically defined" and not given. Ours: 1 for the memory's calibrated
+  /// confidence, so a recall of confidence c keeps the targets scoring at least c (above the floor); the demo's
+  /// paper agent uses 0.8, also ours.
   S alpha = S(1.0);
   S shift_m = S(0.05);  ///< paper II.F: targets move 5 cm toward the centroid
 };

@@ -19,7 +19,8 @@ inline Isometry3<float> T_antenna_camera(const SimAntenna::Settings& antenna = {
   return T_camera_antenna.inverse();
 }
 
-/// `skip_confidence` differs on purpose: the paper's 1 - d wants 0.9, the calibrated memory the default 0.8.
+/// `skip_confidence`: the paper gives no level. The default 0.8 is ours for the calibrated memory; for the paper's
+/// 1 - d, which reads higher for the same evidence, the agent tests use 0.9 (also ours).
 inline AgentSettings agent_settings(float skip_confidence = AgentSettings{}.skip_confidence) {
   AgentSettings s;
   s.skip_confidence = skip_confidence;
@@ -28,7 +29,8 @@ inline AgentSettings agent_settings(float skip_confidence = AgentSettings{}.skip
   return s;
 }
 
-/// `alpha` differs on purpose: the paper's experiments use 0.8, the calibrated memory the default 1.
+/// `alpha`: the paper gives no value. The default 1 is ours for the calibrated memory; the demo's paper agent uses
+/// 0.8 (also ours).
 inline PlannerSettings<float> planner_settings(float alpha = PlannerSettings<float>{}.alpha) {
   PlannerSettings<float> p;
   // The joint hangs below the camera by its mount's y (y down): 0.3 - 0.1 = 0.2 m above the ground.
