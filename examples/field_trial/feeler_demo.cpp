@@ -78,11 +78,11 @@ std::vector<T> column(const std::vector<SeedRun>& runs, T SeedRun::*experiment) 
 template <class A>
 Json agent_settings_json(const A& agent, const char* memory, const char* skip_note, const char* alpha_note) {
   const AgentSettings& s = agent.settings();
-  const PlannerSettings<float>& p = agent.planner.settings();
+  const PlannerSettings<float>& p = agent.planner().settings();
   return Json::Object()
-      .add("descriptor", Json::string(agent.descriptor.layout().id()))
+      .add("descriptor", Json::string(agent.descriptor().layout().id()))
       .add("memory", Json::string(memory))
-      .add("k", Json::integer(long(agent.memory.settings().k)))
+      .add("k", Json::integer(long(agent.memory().settings().k)))
       .add("skip_confidence", Json::number(s.skip_confidence, 2))
       .add("skip_note", Json::string(skip_note))
       .add("max_novelty", Json::number(s.max_novelty, 2))

@@ -50,7 +50,7 @@ inline Fig10Seed fig10_seed(const SeedContext& c) {
         std::vector<JointTarget> targets;
         for (const auto& t : plan.targets) targets.push_back(t.joints);
         sim::SimAntenna antenna(q.scene.world, q.scene.T_world_camera);
-        c.agent.executor.execute(antenna, std::span<const JointTarget>(targets), plan.approach);
+        c.agent.executor().execute(antenna, std::span<const JointTarget>(targets), plan.approach);
         moves[a] += antenna.moves();
       }
     }

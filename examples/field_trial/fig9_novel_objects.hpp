@@ -40,7 +40,7 @@ inline Fig9Seed fig9_seed(const SeedContext& c) {
   Agent<> robot = make_robot_agent(c.T());
   for (std::size_t i = 0; i < c.data.set1.size(); ++i)
     if (c.data.set1_probed[i] != Label::Unknown)
-      robot.memory.add(robot.describe(c.data.set1[i].object), c.data.set1_probed[i], 0, Source::Probe);
+      robot.learn(robot.describe(c.data.set1[i].object), c.data.set1_probed[i], 0, Source::Probe);
   std::vector<double> xa, ya, xb, yb;
   for (std::size_t i = 0; i < c.data.set2.size(); ++i) {
     const Encounter& e = c.data.set2[i];

@@ -98,7 +98,7 @@ inline void label_data_sets(SeedContext& c) {
   PaperAgent learner = make_agent(c.T(), kNeverSkip, kAlpha);
   for (std::size_t i = 0; i < c.data.set1.size(); ++i)
     if (c.data.set1_probed[i] != Label::Unknown)
-      learner.memory.add(c.data.set1[i].descriptor, c.data.set1_probed[i], 0, Source::Probe);
+      learner.learn(c.data.set1[i].descriptor, c.data.set1_probed[i], 0, Source::Probe);
   for (std::size_t i = 0; i < c.data.set2.size(); ++i) {
     const Encounter& e = c.data.set2[i];
     sim::SimAntenna antenna(e.scene.world, e.scene.T_world_camera);
