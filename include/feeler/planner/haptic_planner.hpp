@@ -12,6 +12,7 @@
 #include "feeler/antenna/kinematics.hpp"
 #include "feeler/cloud/region.hpp"
 #include "feeler/cloud/transform.hpp"
+#include "feeler/planner/detail/best_first.hpp"
 #include "feeler/planner/detail/spacing_grid.hpp"
 #include "feeler/planner/ordering.hpp"
 #include "feeler/planner/plan.hpp"
@@ -77,24 +78,20 @@ class HapticPlanner {
     const PointScores<S> scores = score_points(points, settings_, ground_A);
     out.centroid_A = scores.centroid_A;
 
-    std::vector<std::uint32_t> candidates;  // into `points`, best first
-    for (std::uint32_t j = 0; j < points.size(); ++j) {
-      if (scores.total[j] >= out.cutoff) {
-        candidates.push_back(j);
-      } else {
-        out.cut.push_back({input_index[j], points[j], scores.total[j], CutReason::BelowCutoff, Reach::Ok, kNoIndex});
-      }
-    }
-    std::sort(candidates.begin(), candidates.end(), [&](std::uint32_t a, std::uint32_t b) {
-      return scores.total[a] != scores.total[b] ? scores.total[a] > scores.total[b] : input_index[a] < input_index[b];
-    });
+    // Every point best first, once: the candidates are the prefix at or above the cutoff, and the cut
+    // list (best first, ties to the smaller input index) is their cuts in this order, then the rest.
+    const std::vector<std::uint32_t> ranked = detail::best_first(scores.total);
+    std::size_t below = 0;  // the first point below the cutoff
+    while (below < ranked.size() && scores.total[ranked[below]] >= out.cutoff) ++below;
+    out.cut.reserve(points.size());
 
     // Greedy in score order. Reachability first, so an unreachable point never crowds out a
     // reachable neighbour; then the spacing against the targets accepted so far.
     detail::SpacingGrid<S> spacing(settings_.spacing_m);
     std::vector<ProbeTarget<S>> accepted;
     std::uint32_t at_centroid = kNoIndex;
-    for (std::uint32_t j : candidates) {
+    for (std::size_t k = 0; k < below; ++k) {
+      const std::uint32_t j = ranked[k];
       const Point3<S>& p = points[j];
       auto cut = [&](CutReason reason, Reach reach, std::uint32_t conflict) {
         out.cut.push_back({input_index[j], p, scores.total[j], reason, reach, conflict});
@@ -119,6 +116,10 @@ class HapticPlanner {
       accepted.push_back({input_index[j], p, shifted, ik.target, scores.total[j], scores.height[j], scores.centroid[j],
                           scores.density[j]});
     }
+    for (std::size_t k = below; k < ranked.size(); ++k) {
+      const std::uint32_t j = ranked[k];
+      out.cut.push_back({input_index[j], points[j], scores.total[j], CutReason::BelowCutoff, Reach::Ok, kNoIndex});
+    }
 
     std::vector<Point3<S>> positions;
     std::vector<std::uint32_t> keys;
@@ -134,9 +135,6 @@ class HapticPlanner {
       for (const auto& t : out.targets) approach.extension_m = std::max(approach.extension_m, t.joints.extension_m);
       out.approach = approach;
     }
-    std::sort(out.cut.begin(), out.cut.end(), [](const CutCandidate<S>& a, const CutCandidate<S>& b) {
-      return a.score != b.score ? a.score > b.score : a.index < b.index;
-    });
     return out;
   }
 
