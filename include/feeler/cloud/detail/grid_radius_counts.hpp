@@ -5,6 +5,7 @@
 // Use it through radius_neighbor_counts (cloud/neighbor_count.hpp).
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <optional>
 #include <vector>
@@ -23,7 +24,9 @@ std::optional<std::vector<std::uint32_t>> grid_radius_counts(const Cloud<S>& poi
   const std::size_t n = points.size();
   const CellGrid grid(radius_m);
   VoxelTable table;
-  table.reserve(n / 4 + 1);
+  // A guess, never a bound: the table grows as cells come. n / 4 alone over-reserved dense objects
+  // (50,000 points of a shrub fill some 400 cells of 5 cm), and allocated and cleared 0.5 MB per call.
+  table.reserve(std::min<std::size_t>(n / 4 + 1, 2048));
   std::vector<std::uint32_t> cell(n);
   for (std::size_t i = 0; i < n; ++i) {
     const auto key = grid.cell_of(points[i]);
