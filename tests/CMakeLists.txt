@@ -21,7 +21,7 @@ if(FEELER_NANOFLANN_INCLUDE_DIR)
   file(STRINGS ${FEELER_NANOFLANN_INCLUDE_DIR}/nanoflann.hpp _nf REGEX "^#define NANOFLANN_VERSION 0x")
   string(REGEX MATCH "0x[0-9A-Fa-f]+" _nf_version "${_nf}")
   # test_nanoflann: only the sources that build a kd-tree, so a check against another release is quick.
-  feeler_add_doctest(test_nanoflann cloud/neighbor_count_test.cpp memory/index_conformance.cpp memory/journal.cpp
+  feeler_add_doctest(test_nanoflann cloud/neighbor_count_test.cpp memory/index_conformance.cpp persistence/journal.cpp
                      memory/spread.cpp planner/scoring.cpp)
   foreach(_t test_memory test_cloud test_nanoflann)
     target_compile_definitions(${_t} PRIVATE FEELER_EXPECTED_NANOFLANN_VERSION=${_nf_version})

@@ -1,5 +1,5 @@
-// The fleet's MQTT message: a short header, then journal frames in the journal's own encoding (format 2), each
-// with its origin, origin id and hybrid logical clock (paper II.D, shared across robots; docs/fleet.md).
+// The fleet's MQTT message: a short header, then journal frames in the journal's own encoding (format 3's codec),
+// each with its origin, origin id and hybrid logical clock (paper II.D, shared across robots; docs/fleet.md).
 #pragma once
 
 #include <cmath>
@@ -10,10 +10,11 @@
 #include <vector>
 
 #include <feeler/core/label.hpp>
-#include <feeler/memory/detail/crc32.hpp>
-#include <feeler/memory/detail/journal_codec.hpp>
-#include <feeler/memory/journal.hpp>
 #include <feeler/memory/record.hpp>
+#include <feeler/persistence/codec.hpp>
+#include <feeler/persistence/crc32.hpp>
+#include <feeler/persistence/event.hpp>
+#include <feeler/persistence/format.hpp>
 
 namespace feeler::fleet {
 
@@ -62,17 +63,14 @@ inline constexpr std::size_t kMessageHeaderBytes = 8;  // magic, u32 format fing
 /// crc32, so a robot with another descriptor refuses it instead of merging values it would misread.
 inline std::uint32_t format_fingerprint(const JournalFormat& f) {
   const std::string s = std::to_string(f.dimension) + '\n' + f.layout + '\n' + f.metric + '\n' + f.similarity;
-  return detail::crc32(reinterpret_cast<const unsigned char*>(s.data()), s.size());
+  return crc32(reinterpret_cast<const unsigned char*>(s.data()), s.size());
 }
 
 /// The message holding `events`, each as the journal frame it is in its author's journal (local id 0).
 inline std::vector<unsigned char> encode_message(std::uint32_t fingerprint, std::span<const FleetEvent> events) {
   std::vector<unsigned char> out(kMessageMagic, kMessageMagic + 4);
-  detail::ByteWriter{out}.u32(fingerprint);
-  for (const FleetEvent& e : events) {
-    const auto frame = detail::encode_frame(detail::fields_of(e.journal_event(0)), e.descriptor);
-    out.insert(out.end(), frame.begin(), frame.end());
-  }
+  for (int i = 0; i < 4; ++i) out.push_back(static_cast<unsigned char>(fingerprint >> (8 * i)));
+  for (const FleetEvent& e : events) append_frame(out, e.journal_event(0));
   return out;
 }
 
@@ -82,58 +80,41 @@ struct DecodedMessage {
   std::string error;  ///< empty when it decoded
 };
 
-/// Decodes a message for a fleet of `fingerprint` with descriptors of `dim` values. Checks what the journal's
-/// reader checks (both CRCs, lengths, kinds, labels, sources) plus finite descriptor values and named origins;
-/// only Adds and Relabels are shared.
+/// Decodes a message for a fleet of `fingerprint` with descriptors of `dim` values. Each frame goes through the
+/// journal's own decoder (decode_frame: both CRCs, the length bound, every rule an event meets in a journal, so
+/// nothing a journal would refuse is merged), plus the fleet's rules: only Adds and Relabels are shared, with
+/// finite timestamps. A message is taken whole or not at all.
 inline DecodedMessage decode_message(std::span<const unsigned char> bytes, std::uint32_t fingerprint, std::size_t dim) {
-  using namespace detail;
   DecodedMessage m;
   const auto refuse = [&](const std::string& why, std::size_t at) {
     m.events.clear();
     m.error = why + " (at byte " + std::to_string(at) + ")";
     return m;
   };
+  const auto u32 = [&](std::size_t at) {
+    return std::uint32_t{bytes[at]} | std::uint32_t{bytes[at + 1]} << 8 | std::uint32_t{bytes[at + 2]} << 16 |
+           std::uint32_t{bytes[at + 3]} << 24;
+  };
   if (bytes.size() < kMessageHeaderBytes || std::memcmp(bytes.data(), kMessageMagic, 4) != 0)
     return refuse("not a feeler fleet message", 0);
-  if (get_u32(bytes.data() + 4) != fingerprint)
-    return refuse("a message of another descriptor layout, metric or similarity", 4);
+  if (u32(4) != fingerprint) return refuse("a message of another descriptor layout, metric or similarity", 4);
   std::size_t off = kMessageHeaderBytes;
   if (off == bytes.size()) return refuse("a message without events", off);
+  std::vector<float> values;
   while (off < bytes.size()) {
-    const unsigned char* frame = bytes.data() + off;
-    const std::size_t left = bytes.size() - off;
-    if (left < kFrameOverhead) return refuse("a truncated frame", off);
-    const std::uint32_t len = get_u32(frame);
-    if (crc32(frame, 4) != get_u32(frame + 4)) return refuse("a frame length failing its CRC", off);
-    if (len < kPayloadFixedBytes || left < len + kFrameOverhead) return refuse("a frame of impossible length", off);
-    const unsigned char* p = frame + 8;
-    if (crc32(p, len) != get_u32(p + len)) return refuse("a frame failing its CRC", off);
-    EventFields f;
-    const auto values_at = decode_fields(p, len, f);
-    if (!values_at) return refuse("a frame whose fields run past its length", off);
-    const auto kind = static_cast<JournalEvent::Kind>(f.kind);
-    if (kind != JournalEvent::Kind::Add && kind != JournalEvent::Kind::Relabel)
-      return refuse("an event of kind " + std::to_string(f.kind) + " (the fleet shares adds and relabels)", off);
-    if (len - *values_at != (kind == JournalEvent::Kind::Add ? 4 * dim : 0))
-      return refuse("a frame whose length does not match its kind and the fleet's dimension", off);
-    if (!is_record_label(static_cast<Label>(f.label)) || !is_valid(static_cast<Source>(f.source)))
-      return refuse("an invalid label or source", off);
-    if (f.origin.empty() || f.clock_origin.empty()) return refuse("an event without its origin", off);
-    FleetEvent e{.kind = kind,
-                 .label = static_cast<Label>(f.label),
-                 .source = static_cast<Source>(f.source),
-                 .relabels = f.relabels,
-                 .timestamp_s = f.timestamp_s,
-                 .origin = f.origin,
-                 .origin_id = f.origin_id,
-                 .time = {f.wall_ns, f.counter, f.clock_origin}};
-    for (std::size_t i = 0; i < (kind == JournalEvent::Kind::Add ? dim : 0); ++i) {
-      e.descriptor.push_back(get_f32(p + *values_at + 4 * i));
-      if (!std::isfinite(e.descriptor.back())) return refuse("a descriptor value that is not finite", off);
-    }
-    if (!std::isfinite(e.timestamp_s)) return refuse("a timestamp that is not finite", off);
-    m.events.push_back(std::move(e));
-    off += len + kFrameOverhead;
+    const FrameDecode d = decode_frame(bytes.subspan(off), dim, kJournalVersion, values);
+    if (d.status != JournalVerdict::Kind::Ok)
+      return refuse(
+          std::string(d.status == JournalVerdict::Kind::Torn ? "a truncated frame: " : "a bad frame: ") + d.reason,
+          off);
+    const JournalEvent& j = d.event;
+    if (j.kind != JournalEvent::Kind::Add && j.kind != JournalEvent::Kind::Relabel)
+      return refuse(
+          "an event of kind " + std::to_string(static_cast<unsigned>(j.kind)) + " (the fleet shares adds and relabels)",
+          off);
+    if (!std::isfinite(j.timestamp_s)) return refuse("a timestamp that is not finite", off);
+    m.events.push_back(FleetEvent::of(j));
+    off += d.bytes;
   }
   return m;
 }

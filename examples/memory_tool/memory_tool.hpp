@@ -1,5 +1,6 @@
-// feeler_memory's commands, as functions over streams so the tests run them in-process (issue 17: "Where
-// users already are"). The library never prints; this program does. See README.md beside it.
+// feeler_memory's commands, as functions over streams so the tests run them in-process. The library never
+// prints; this program does. Every command reads through the library's one journal reader and reports its
+// verdict; the changes go through PersistentMemory (its lock, its clock, its compaction). See README.md beside it.
 #pragma once
 
 #include <chrono>
@@ -18,11 +19,12 @@
 #include <vector>
 
 #include <feeler/core/check.hpp>
-#include <feeler/memory/detail/crc32.hpp>
-#include <feeler/memory/detail/file.hpp>
-#include <feeler/memory/detail/journal_codec.hpp>
-#include <feeler/memory/journal.hpp>
-#include <feeler/memory/merge.hpp>
+#include <feeler/memory/brute_force_index.hpp>
+#include <feeler/memory/metrics.hpp>
+#include <feeler/memory/similarity.hpp>
+#include <feeler/persistence/merge.hpp>
+#include <feeler/persistence/persistent_memory.hpp>
+#include <feeler/persistence/reader.hpp>
 
 namespace feeler::memory_tool {
 
@@ -33,8 +35,8 @@ inline constexpr int kUsage = 2;   ///< bad arguments, or (verify) the file coul
 inline const char* const kUsageText =
     "usage: feeler_memory COMMAND ...\n"
     "  info FILE                          header, frames, records per label, origin and source, time span\n"
-    "  verify FILE                        check every frame's CRC and the history (read-only); exit 0 ok,\n"
-    "                                     1 damaged (the first bad frame's byte offset is printed), 2 unreadable\n"
+    "  verify FILE                        the journal reader's verdict (read-only): exit 0 ok, 1 torn, damaged\n"
+    "                                     or refused (the first bad frame's byte offset is printed), 2 unreadable\n"
     "  dump FILE [--format csv|json]      every record with its provenance (csv by default)\n"
     "  relabel FILE ID LABEL [--time S]   journal a correction of record ID (LABEL: traversable | not_traversable)\n"
     "  forget FILE ID [--time S]          journal the removal of record ID\n"
@@ -146,107 +148,30 @@ inline std::string tail_text(const JournalTail& t) {
 /// What verify found; the file is only read.
 struct VerifyReport {
   bool ok = true;
-  std::size_t frames = 0;      ///< frames whose CRCs hold
-  std::size_t bad_frames = 0;  ///< complete frames failing their payload CRC (the walk goes on past them)
+  JournalVerdict verdict{};    ///< the reader's, as every other consumer reports it
+  std::size_t frames = 0;      ///< valid frames before the first problem
+  std::size_t bad_frames = 0;  ///< complete frames failing their payload CRC from the first problem on
   std::uint64_t size = 0;
   std::optional<std::uint64_t> first_bad{};  ///< byte offset of the first bad frame (or of the header)
   std::string problem{};                     ///< what is wrong there
 };
 
-/// Reads `path` (opened O_RDONLY) and checks the header, every frame's length and payload CRCs, and, when
-/// they hold, the history (kinds, labels, increasing ids, relabels and removals of live records).
-/// Throws JournalError when the file cannot be read.
+/// Reads `path` (opened O_RDONLY) through the journal reader: the header, every frame's length and payload CRCs,
+/// every event's rules and the history's (ids increase, relabels and removals name a live record). Past a frame
+/// failing its payload CRC it counts the others whose lengths can still be trusted. Throws JournalError when
+/// the file cannot be read.
 inline VerifyReport verify_journal(const std::string& path) {
-  using namespace feeler::detail;
+  const JournalReader reader(path);
+  const JournalLoad l = reader.read();
   VerifyReport v;
-  const std::vector<unsigned char> bytes = File<>::open_read(path).read_all();
-  v.size = bytes.size();
-  const auto bad = [&](std::uint64_t at, std::string what) {
-    if (!v.first_bad) {
-      v.first_bad = at;
-      v.problem = std::move(what);
-    }
-    v.ok = false;
-  };
-  const HeaderDecode h = decode_header(bytes.data(), bytes.size());
-  if (!h.fields) {
-    bad(0, h.error == "unsupported version" ? "format version " + std::to_string(h.version) + " (this build reads 2)"
-                                            : "header: " + h.error);
-    return v;
-  }
-  const std::size_t dim = h.fields->dimension;
-  const std::size_t max_len = kPayloadFixedBytes + 2 * kMaxOriginBytes + 4 * dim;
-  std::size_t off = h.bytes;
-  while (off < bytes.size()) {
-    const std::size_t left = bytes.size() - off;
-    const unsigned char* f = bytes.data() + off;
-    if (left < 8) {
-      bad(off, "torn tail: " + std::to_string(left) + " bytes, too short for a frame");
-      break;
-    }
-    const std::uint32_t len = get_u32(f);
-    if (crc32(f, 4) != get_u32(f + 4)) {
-      if (all_zero(f, left))
-        bad(off, "zero-filled tail of " + std::to_string(left) + " bytes (a write that never finished)");
-      else
-        bad(off,
-            "frame length damaged (CRC mismatch); the " + std::to_string(left) + " bytes from here cannot be checked");
-      break;
-    }
-    if (len < kPayloadFixedBytes || len > max_len) {
-      bad(off, "frame has an impossible length " + std::to_string(len));
-      break;
-    }
-    if (left < len + kFrameOverhead) {
-      bad(off, "torn tail: an incomplete final frame (" + std::to_string(left) + " of " +
-                   std::to_string(len + kFrameOverhead) + " bytes)");
-      break;
-    }
-    if (crc32(f + 8, len) != get_u32(f + 8 + len)) {
-      bad(off, "frame payload damaged (CRC mismatch)");
-      ++v.bad_frames;
-    } else {
-      ++v.frames;
-    }
-    off += len + kFrameOverhead;
-  }
-  if (!v.ok) return v;
-  // the CRCs hold: the decoder's checks, and a replay of the ids
-  const JournalFormat f{dim,
-                        h.fields->layout,
-                        h.fields->metric,
-                        h.fields->metric_settings,
-                        h.fields->similarity,
-                        h.fields->similarity_settings,
-                        h.fields->origin};
-  std::set<RecordId> live;
-  std::optional<RecordId> last_add;
-  try {
-    scan_journal(path, f, [&](const JournalEvent& e) {
-      switch (e.kind) {
-        case JournalEvent::Kind::Add:
-          if (last_add && e.id <= *last_add)
-            throw JournalError("record " + std::to_string(e.id) + " added after record " + std::to_string(*last_add) +
-                                   " (ids must increase)",
-                               e.offset);
-          if (e.id == kLastRecordId) throw JournalError("record id 2^64-1 leaves no next id", e.offset);
-          last_add = e.id;
-          live.insert(e.id);
-          break;
-        case JournalEvent::Kind::Relabel:
-        case JournalEvent::Kind::Remove:
-          if (!live.count(e.id))
-            throw JournalError(std::string(e.kind == JournalEvent::Kind::Relabel ? "a relabel" : "a removal") +
-                                   " of record " + std::to_string(e.id) + ", which is not live",
-                               e.offset);
-          if (e.kind == JournalEvent::Kind::Remove) live.erase(e.id);
-          break;
-        case JournalEvent::Kind::ReserveIds:
-          break;
-      }
-    });
-  } catch (const JournalError& e) {
-    bad(e.offset().value_or(0), e.what());
+  v.size = reader.bytes().size();
+  v.verdict = l.verdict;
+  v.frames = l.frames;
+  v.ok = l.verdict.ok();
+  if (!v.ok) {
+    v.first_bad = l.verdict.offset;
+    v.problem = l.verdict.reason;
+    if (l.header_bytes != 0) v.bad_frames = reader.damaged_frames_from(l.verdict.offset, l.written.dimension);
   }
   return v;
 }
@@ -257,13 +182,14 @@ inline int info(const std::string& path, std::ostream& out) {
   const detail::Loaded l = detail::load(path);
   const JournalFormat& f = l.format;
   out << "file: " << path << " (" << std::filesystem::file_size(path) << " bytes)\n"
-      << "format: 2, dimension " << f.dimension << ", layout " << f.layout << "\n"
+      << "format: " << l.load.version << ", dimension " << f.dimension << ", layout " << f.layout << "\n"
       << "metric: " << f.metric << (f.metric_settings.empty() ? "" : " (" + f.metric_settings + ")") << "\n"
       << "similarity: " << (f.similarity.empty() ? "-" : f.similarity)
       << (f.similarity_settings.empty() ? "" : " (" + f.similarity_settings + ")") << "\n"
       << "origin: " << f.origin << "\n"
       << "frames: " << l.load.frames << " (adds " << l.load.adds << ", relabels " << l.load.relabels << ", removes "
       << l.load.removes << "), header " << l.load.header_bytes << " bytes\n"
+      << "evidence: " << l.load.evidence << " events\n"
       << "tail: " << detail::tail_text(l.load.tail) << "\n";
   std::size_t live = 0, removed = 0, trav = 0;
   std::map<std::string, std::size_t> origins;
@@ -307,7 +233,8 @@ inline int verify(const std::string& path, std::ostream& out, std::ostream& err)
     out << "ok: " << path << ": " << v.frames << " frames, " << v.size << " bytes\n";
     return kOk;
   }
-  out << "damaged: " << path << ": first bad frame at byte offset " << *v.first_bad << ": " << v.problem << "\n";
+  out << JournalVerdict::name(v.verdict.kind) << ": " << path << ": first bad frame at byte offset " << *v.first_bad
+      << ": " << v.problem << "\n";
   if (v.bad_frames > 1) out << v.bad_frames << " frames fail their CRC\n";
   out << v.frames << " frames check out\n";
   return kFailed;
@@ -353,41 +280,21 @@ inline int dump(const std::string& path, const std::string& format, std::ostream
 
 namespace detail {
 
-/// A journal opened for one change by this tool: the writer lock, its records, and its clock.
-struct Edit {
-  feeler::detail::WriterLock<> lock;
-  Loaded l;
-  EventTime clock;
-
-  explicit Edit(const std::string& path) : lock(feeler::detail::WriterLock<>::acquire(path)), l(load(path)) {
-    if (l.load.tail.kind != JournalTail::Kind::None)
-      throw JournalError("'" + path + "' ends in a " + tail_text(l.load.tail) +
-                         "; see `feeler_memory verify` (PersistentMemory::open sets such a tail aside)");
-    clock = l.load.latest;
-  }
-  const MergedRecord& live(RecordId id) const {
-    const auto it = l.by_local_id.find(id);
-    if (it == l.by_local_id.end()) throw JournalError("no record with id " + std::to_string(id));
-    if (it->second->removed()) throw JournalError("record " + std::to_string(id) + " was removed");
-    return *it->second;
-  }
-  // The hybrid logical clock, as PersistentMemory ticks it.
-  EventTime tick(double timestamp_s) {
-    const std::int64_t now = feeler::detail::to_wall_ns(timestamp_s);
-    if (now > clock.wall_ns) {
-      clock.wall_ns = now;
-      clock.counter = 0;
-    } else if (++clock.counter == 0) {
-      ++clock.wall_ns;
-    }
-    clock.origin = l.format.origin;
-    return clock;
-  }
-  void append(const std::string& path, const JournalEvent& e) {
-    JournalWriter w(feeler::detail::File<>::open_existing(path), l.load.valid_bytes, l.format.dimension, {});
-    w.append(e);  // FsyncPolicy::EveryRecord: on disk when this returns
-  }
-};
+/// A journal opened for one change by this tool: a PersistentMemory over the header's format whatever its
+/// metric (the tool never recalls), so the change takes the journal's writer lock and ticks its clock, and a
+/// compaction is the library's. A journal ending in a torn or damaged tail is refused (see `verify`).
+using EditMemory = PersistentMemory<L1, BruteForceIndex, OneMinusDistance>;
+inline EditMemory open_for_edit(const std::string& path) {
+  const JournalLoad l = JournalReader(path).read();
+  if (l.verdict.kind == JournalVerdict::Kind::Refused) throw JournalError(path, l.verdict);
+  if (l.tail.kind != JournalTail::Kind::None)
+    throw JournalError("'" + path + "' ends in a " + tail_text(l.tail) +
+                       "; see `feeler_memory verify` (PersistentMemory::open sets such a tail aside)");
+  EditMemory::Settings s;
+  s.memory.layout = DescriptorLayout::plain(l.written.dimension);
+  s.origin = l.written.origin;
+  return EditMemory::open_as_written(path, s, L1(s.memory.layout));
+}
 
 inline double now_s() {
   return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
@@ -396,61 +303,36 @@ inline double now_s() {
 }  // namespace detail
 
 inline int relabel(const std::string& path, RecordId id, Label label, double timestamp_s, std::ostream& out) {
-  detail::Edit ed(path);
-  const MergedRecord& r = ed.live(id);
-  const JournalEvent e{.kind = JournalEvent::Kind::Relabel,
-                       .id = id,
-                       .label = label,
-                       .source = Source::External,
-                       .timestamp_s = timestamp_s,
-                       .origin = r.origin,
-                       .origin_id = r.origin_id,
-                       .time = ed.tick(timestamp_s)};
-  ed.append(path, e);
-  out << "record " << id << " (" << r.origin << " " << r.origin_id << "): " << detail::label_name(r.label) << " -> "
-      << detail::label_name(label) << " at clock " << detail::clock_text(e.time) << "\n";
+  detail::EditMemory pm = detail::open_for_edit(path);
+  const std::optional<Record> before = pm.memory().find(id);
+  if (!before) throw JournalError("no record with id " + std::to_string(id) + " (removed, or never there)");
+  pm.relabel(id, label, timestamp_s, Source::External);  // FsyncPolicy::EveryRecord: on disk when this returns
+  const RecordJournalInfo r = *pm.journal_info(id);
+  out << "record " << id << " (" << r.origin << " " << r.origin_id << "): " << detail::label_name(before->label)
+      << " -> " << detail::label_name(label) << " at clock " << detail::clock_text(r.label_time) << "\n";
   return kOk;
 }
 
 inline int forget(const std::string& path, RecordId id, double timestamp_s, std::ostream& out) {
-  detail::Edit ed(path);
-  const MergedRecord& r = ed.live(id);
-  const JournalEvent e{.kind = JournalEvent::Kind::Remove,
-                       .id = id,
-                       .timestamp_s = timestamp_s,
-                       .origin = r.origin,
-                       .origin_id = r.origin_id,
-                       .time = ed.tick(timestamp_s)};
-  ed.append(path, e);
-  out << "record " << id << " (" << r.origin << " " << r.origin_id << ") removed at clock "
-      << detail::clock_text(e.time) << "\n";
+  detail::EditMemory pm = detail::open_for_edit(path);
+  const std::optional<RecordJournalInfo> r = pm.journal_info(id);
+  if (!r) throw JournalError("no record with id " + std::to_string(id) + " (removed, or never there)");
+  pm.remove(id, timestamp_s);
+  out << "record " << id << " (" << r->origin << " " << r->origin_id << ") removed at clock "
+      << detail::clock_text(pm.clock().now()) << "\n";
   return kOk;
 }
 
-/// The same rewrite as PersistentMemory::compact (a ReserveIds, then one Add per live record with its current
-/// label, the clock of that label and its relabel count), keeping the header as it is.
+/// PersistentMemory::compact (a ReserveIds, then one Add per live record with its current label, the clock of
+/// that label and its relabel count, then the evidence), keeping the header as it is. Through a symlink it
+/// compacts the file the link points to.
 inline int compact(const std::string& path, std::ostream& out) {
-  detail::Edit ed(path);
-  const auto before = std::filesystem::file_size(path);
-  RecordId next = 1;
-  if (const auto it = ed.l.state.next_ids().find(ed.l.format.origin); it != ed.l.state.next_ids().end())
-    next = it->second;
-  std::vector<JournalEvent> events{JournalEvent{.kind = JournalEvent::Kind::ReserveIds, .id = next}};
-  std::size_t dropped = 0;
-  for (const auto& [id, r] : ed.l.by_local_id) {
-    if (r->removed()) {
-      ++dropped;
-      continue;
-    }
-    events.push_back(r->add_event(id));
-  }
-  const auto w = JournalWriter::write_atomically(path, ed.l.format, events);
-  out << "compacted " << path << ": " << events.size() - 1 << " records kept, " << dropped << " removed dropped, "
-      << before << " -> " << w.end << " bytes\n";
-  if (!w.directory_error.empty()) {
-    out << "warning: " << w.directory_error << " (the rename might not survive a power cut)\n";
-    return kFailed;
-  }
+  detail::EditMemory pm = detail::open_for_edit(path);
+  const auto before = std::filesystem::file_size(pm.real_path());
+  const std::size_t dropped = pm.load_report().adds - pm.size();
+  pm.compact();
+  out << "compacted " << path << ": " << pm.size() << " records kept, " << dropped << " removed dropped, " << before
+      << " -> " << std::filesystem::file_size(pm.real_path()) << " bytes\n";
   return kOk;
 }
 
@@ -475,15 +357,15 @@ inline int merge(const std::vector<std::string>& inputs, const std::string& outp
     out << "read " << in << ": " << l.frames << " frames\n";
   }
   if (origin.empty()) origin = read_journal_format(inputs.front()).origin;
-  std::optional<feeler::detail::WriterLock<>> lock;
-  if (fs::exists(output)) lock.emplace(feeler::detail::WriterLock<>::acquire(output));  // not while a robot writes it
-  const MemoryMerge::Written w = m.write_journal(output, origin);
+  const MemoryMerge::Written w = m.write_journal(output, origin);  // under OUT's lock: not while a robot writes it
   out << "wrote " << output << " for robot " << origin << ": " << w.records - w.removed << " live records, "
-      << w.removed << " removed (kept as tombstones)";
+      << w.removed << " removed (kept as tombstones), " << w.evidence << " evidence events";
   if (w.skipped) out << ", " << w.skipped << " known only from relabels or removals (not written)";
   out << "\n";
   for (const auto& [o, id] : m.conflicts())
     err << "warning: record (" << o << ", " << id << ") had two different Adds; kept the smaller\n";
+  for (const EventTime& t : m.evidence_conflicts())
+    err << "warning: two different Evidence events at clock " << detail::clock_text(t) << "; kept the smaller\n";
   if (!w.directory_error.empty()) {
     err << "warning: " << w.directory_error << " (the rename might not survive a power cut)\n";
     return kFailed;

@@ -10,5 +10,6 @@
 #include "feeler/gist.hpp"
 #include "feeler/io.hpp"
 #include "feeler/memory.hpp"
+#include "feeler/persistence.hpp"
 #include "feeler/planner.hpp"
 #include "feeler/version.hpp"

@@ -2,8 +2,8 @@
 // takes it as frame payloads ([u8 length][payload]...) behind a valid header, with lengths and CRCs made
 // right, so the fuzzer gets past the checksums to the decoder and the replay (relabels of missing records,
 // ids out of order, evictions, a record id of 2^64-1).
-#include <feeler/memory/detail/crc32.hpp>
-#include <feeler/memory/persistent_memory.hpp>
+#include <feeler/persistence/crc32.hpp>
+#include <feeler/persistence/persistent_memory.hpp>
 #include <vector>
 
 #include "fuzz/fuzz_support.hpp"
@@ -23,9 +23,9 @@ std::vector<unsigned char> header() {
   const PM::Settings s = settings();
   const feeler::ScaledL1 metric(s.memory.layout);
   const feeler::ExponentialSimilarity sim;
-  return feeler::detail::encode_header({static_cast<std::uint32_t>(kDim), s.memory.layout.id(),
-                                        std::string(feeler::ScaledL1::name), feeler::metric_settings_id(metric),
-                                        std::string(feeler::ExponentialSimilarity::name), sim.settings_id(), s.origin});
+  return feeler::encode_header({kDim, s.memory.layout.id(), std::string(feeler::ScaledL1::name),
+                                feeler::metric_settings_id(metric), std::string(feeler::ExponentialSimilarity::name),
+                                sim.settings_id(), s.origin});
 }
 
 void put_u32(std::vector<unsigned char>& out, std::uint32_t v) {
@@ -45,9 +45,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       const unsigned char* p = data + at + 1;
       const std::size_t start = file.size();
       put_u32(file, static_cast<std::uint32_t>(n));
-      put_u32(file, feeler::detail::crc32(file.data() + start, 4));
+      put_u32(file, feeler::crc32(file.data() + start, 4));
       file.insert(file.end(), p, p + n);
-      put_u32(file, feeler::detail::crc32(p, n));
+      put_u32(file, feeler::crc32(p, n));
       at += 1 + n;
     }
   }

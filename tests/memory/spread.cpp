@@ -47,11 +47,11 @@ std::vector<float> one(float v) { return {v}; }
 template <class Mem>
 Mem from_scratch(const Mem& m) {
   Mem fresh(m.settings(), typename Mem::MetricType(m.layout()));
-  detail::MemoryAccess::hold_fits(fresh);
   const RecordStore& st = m.store();
-  for (std::size_t s = 0; s < st.slots(); ++s)
-    if (st.alive(s)) detail::MemoryAccess::restore(fresh, st.provenance(s), {st.descriptor(s), st.dim()}, st.label(s));
-  detail::MemoryAccess::release_fits(fresh);
+  fresh.batch([&] {
+    for (std::size_t s = 0; s < st.slots(); ++s)
+      if (st.alive(s)) fresh.restore(st.provenance(s), {st.descriptor(s), st.dim()}, st.label(s));
+  });
   return fresh;
 }
 }  // namespace

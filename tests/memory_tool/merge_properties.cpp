@@ -1,17 +1,17 @@
-// MemoryMerge (memory/merge.hpp): its properties on seeded random histories against a brute-force oracle, and
+// MemoryMerge (persistence/merge.hpp): its properties on seeded random histories against a brute-force oracle, and
 // its journal round trip.
 #include <doctest/doctest.h>
 
 #include <algorithm>
 #include <cstring>
-#include <feeler/memory/merge.hpp>
-#include <feeler/memory/persistent_memory.hpp>
+#include <feeler/persistence/merge.hpp>
+#include <feeler/persistence/persistent_memory.hpp>
 #include <map>
 #include <set>
 #include <string>
 #include <vector>
 
-#include "memory/journal_fixtures.hpp"
+#include "persistence/journal_fixtures.hpp"
 
 using namespace feeler;
 

@@ -1,16 +1,19 @@
 // feeler_memory's commands (examples/memory_tool/memory_tool.hpp) on real journals in a temporary directory.
 #include <doctest/doctest.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 
-#include <feeler/memory/merge.hpp>
-#include <feeler/memory/persistent_memory.hpp>
+#include <csignal>
+
+#include <feeler/persistence/merge.hpp>
+#include <feeler/persistence/persistent_memory.hpp>
 #include <filesystem>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "../../examples/memory_tool/memory_tool.hpp"
-#include "memory/journal_fixtures.hpp"
+#include "persistence/journal_fixtures.hpp"
 
 using namespace feeler;
 using PM = PersistentMemory<>;
@@ -52,9 +55,12 @@ void make_journals(const test::TempDir& dir) {
   b.sync();
 }
 
+// Where each frame begins: the valid ones, then the one the reader stopped at (it checks the history too).
 std::vector<std::uint64_t> frame_offsets(const std::string& path) {
   std::vector<std::uint64_t> offs;
-  scan_journal(path, read_journal_format(path), [&](const JournalEvent& e) { offs.push_back(e.offset); });
+  const JournalLoad l =
+      JournalReader(path).read(std::nullopt, [&](const JournalEvent& e) { offs.push_back(e.offset); });
+  if (!l.verdict.ok()) offs.push_back(l.verdict.offset);
   return offs;
 }
 
@@ -246,7 +252,7 @@ TEST_CASE("memory tool: relabel, forget and compact") {
   REQUIRE(r.code == 0);
   CHECK(r.out.find("4 records kept, 2 removed dropped") != std::string::npos);
   CHECK(std::filesystem::file_size(a) < size_before);
-  CHECK_FALSE(std::filesystem::exists(a + ".tmp"));
+  CHECK(test::temporaries_beside(a).empty());
   CHECK(run({"verify", a}).code == 0);
   // the live records keep their labels, clocks, relabel counts and ids; the removed ones are gone
   MemoryMerge kept;
@@ -326,30 +332,54 @@ TEST_CASE("memory tool: merge") {
   CHECK_FALSE(std::filesystem::exists(dir.file("bad.journal")));
 }
 
+// Files may not grow past `bytes` while it lives (a write beyond fails with EFBIG instead of raising SIGXFSZ): a
+// full disk that no name on it can dodge, for the whole test process.
+struct FileSizeLimit {
+  rlimit old{};
+  void (*old_handler)(int) = nullptr;
+  explicit FileSizeLimit(rlim_t bytes) {
+    REQUIRE(::getrlimit(RLIMIT_FSIZE, &old) == 0);
+    old_handler = std::signal(SIGXFSZ, SIG_IGN);
+    const rlimit lim{bytes, old.rlim_max};
+    REQUIRE(::setrlimit(RLIMIT_FSIZE, &lim) == 0);
+  }
+  ~FileSizeLimit() {
+    ::setrlimit(RLIMIT_FSIZE, &old);
+    std::signal(SIGXFSZ, old_handler);
+  }
+};
+
 TEST_CASE("memory tool: a compaction or merge that cannot finish leaves every file as it was") {
   test::TempDir dir;
   make_journals(dir);
   const std::string a = dir.file("alpha.journal"), b = dir.file("beta.journal");
   const auto a_bytes = test::read_bytes(a);
-  // the temp file cannot be created (a directory is in its way): nothing is renamed over the journal
-  std::filesystem::create_directory(a + ".tmp");
-  Run r = run({"compact", a});
+  // the temporary file cannot be written whole: nothing is renamed over the journal, the temporary is removed
+  Run r;
+  {
+    FileSizeLimit full(100);
+    r = run({"compact", a});
+  }
   CHECK(r.code == memory_tool::kFailed);
-  CHECK(r.err.find("cannot create") != std::string::npos);
+  CHECK(r.err.find("cannot write") != std::string::npos);
   CHECK(test::read_bytes(a) == a_bytes);
+  CHECK(test::temporaries_beside(a).empty());
   CHECK(run({"verify", a}).code == 0);
-  std::filesystem::remove(a + ".tmp");
 
   const std::string out = dir.file("out.journal");
-  std::filesystem::create_directory(out + ".tmp");
-  r = run({"merge", a, b, "-o", out});
+  {
+    FileSizeLimit full(100);
+    r = run({"merge", a, b, "-o", out});
+  }
   CHECK(r.code == memory_tool::kFailed);
   CHECK_FALSE(std::filesystem::exists(out));
+  CHECK(test::temporaries_beside(out).empty());
   CHECK(test::read_bytes(a) == a_bytes);
-  std::filesystem::remove(out + ".tmp");
   REQUIRE(run({"merge", a, b, "-o", out}).code == 0);
   const auto out_bytes = test::read_bytes(out);
-  std::filesystem::create_directory(out + ".tmp");
-  CHECK(run({"merge", b, "-o", out, "--force"}).code == memory_tool::kFailed);
+  {
+    FileSizeLimit full(100);
+    CHECK(run({"merge", b, "-o", out, "--force"}).code == memory_tool::kFailed);
+  }
   CHECK(test::read_bytes(out) == out_bytes);  // the old OUT survives
 }

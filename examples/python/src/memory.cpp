@@ -1,11 +1,15 @@
-// Bindings of memory/ (paper II.D): the robot's memory and the paper's, recall with neighbours and confidence,
-// relabel, remove, leave-one-out, and the journal-backed PersistentMemory (save and load).
+// Bindings of memory/ and persistence/ (paper II.D): the robot's memory and the paper's, recall with neighbours
+// and confidence, relabel, remove, leave-one-out, and the journal-backed PersistentMemory (save and load) with
+// the journal reader's whole report.
+#include <mutex>
 #include <optional>
+#include <shared_mutex>
 #include <unordered_map>
 
 #include <feeler/memory/evaluation.hpp>
 #include <feeler/memory/memory.hpp>
-#include <feeler/memory/persistent_memory.hpp>
+#include <feeler/persistence/persistent_memory.hpp>
+#include <feeler/persistence/reader.hpp>
 
 #include "common.hpp"
 
@@ -35,84 +39,89 @@ typename Mem::Settings memory_settings(const DescriptorLayout& layout, std::size
 
 /// Live record ids, in slot order (ascending ids).
 template <class Mem>
-py::array_t<RecordId> live_ids(const Mem& m) {
+std::vector<RecordId> live_ids(const Mem& m) {
   std::vector<RecordId> ids;
   const RecordStore& st = m.store();
   for (std::size_t s = 0; s < st.slots(); ++s)
     if (st.alive(s)) ids.push_back(st.id(s));
-  return to_numpy(std::move(ids));
+  return ids;
 }
 
-template <class Mem>
-std::vector<Recall> recall_many(const Mem& m, const py::handle& queries, std::optional<std::size_t> k) {
-  std::size_t rows = 0;
-  const std::span<const float> q = float_rows(queries, m.dim(), "recall_many", rows);
-  std::vector<Recall> out(rows);
-  py::gil_scoped_release release;
-  for (std::size_t i = 0; i < rows; ++i)
-    m.recall_into(q.subspan(i * m.dim(), m.dim()), out[i], k.value_or(m.settings().k));
-  return out;
-}
-
-/// Leave-one-out with `groups` (a dict id -> group: views of one object leave together) or each record alone.
-template <class Mem>
-LeaveOneOut leave_one_out_of(const Mem& m, std::optional<std::size_t> k, const std::optional<py::dict>& groups) {
-  const std::size_t kk = k.value_or(m.settings().k);
-  if (!groups) {
-    py::gil_scoped_release release;
-    return feeler::leave_one_out(m, kk);
-  }
-  std::unordered_map<RecordId, std::uint64_t> group_of;
-  for (const auto& [id, g] : *groups) group_of[py::cast<RecordId>(id)] = py::cast<std::uint64_t>(g);
-  const RecordStore& st = m.store();
-  for (std::size_t s = 0; s < st.slots(); ++s)
-    if (st.alive(s) && !group_of.count(st.id(s)))
-      value_error("leave_one_out: groups has no entry for record " + std::to_string(st.id(s)));
-  py::gil_scoped_release release;
-  return feeler::leave_one_out(m, kk, [&](RecordId id) { return group_of.at(id); });
-}
-
-/// Read access shared by Memory, PaperMemory and PersistentMemory (`get` returns the library Memory).
-template <class Py, class Get>
-void read_methods(Py& c, Get get) {
+/// Read access shared by Memory, PaperMemory and PersistentMemory. `with(self, f)` runs f(const Memory&) with the
+/// GIL released (and, for a PersistentMemory, beside other calls and never beside close()) and returns its C++
+/// result, which is converted after: arguments are read, and results made Python objects, with the GIL held.
+template <class Py, class With>
+void read_methods(Py& c, With with) {
+  using Self = typename Py::type;
   c.def(
        "recall",
-       [get](const typename Py::type& self, const py::handle& query, std::optional<std::size_t> k) {
-         const auto& m = get(self);
+       [with](const Self& self, const py::handle& query, std::optional<std::size_t> k) {
          const std::span<const float> q = float_vector(query, "recall");
-         py::gil_scoped_release release;
-         return m.recall(q, k.value_or(m.settings().k));
+         return with(self, [&](const auto& m) { return m.recall(q, k.value_or(m.settings().k)); });
        },
        py::arg("query"), py::arg("k") = py::none(), "The k nearest records voted by the paper's rule")
       .def(
           "recall_many",
-          [get](const typename Py::type& self, const py::handle& queries, std::optional<std::size_t> k) {
-            return recall_many(get(self), queries, k);
+          [with](const Self& self, const py::handle& queries, std::optional<std::size_t> k) {
+            const std::size_t dim = with(self, [](const auto& m) { return m.dim(); });
+            std::size_t rows = 0;
+            const std::span<const float> q = float_rows(queries, dim, "recall_many", rows);
+            return with(self, [&](const auto& m) {
+              FEELER_CHECK(m.dim() == dim, "recall_many", "the memory changed");
+              std::vector<Recall> out(rows);
+              for (std::size_t i = 0; i < rows; ++i)
+                m.recall_into(q.subspan(i * dim, dim), out[i], k.value_or(m.settings().k));
+              return out;
+            });
           },
           py::arg("queries"), py::arg("k") = py::none(), "One Recall per row of a float32 (M, dim) array")
       .def(
-          "find", [get](const typename Py::type& self, RecordId id) { return get(self).find(id); }, py::arg("id"))
+          "find",
+          [with](const Self& self, RecordId id) { return with(self, [&](const auto& m) { return m.find(id); }); },
+          py::arg("id"))
       .def(
-          "ids", [get](const typename Py::type& self) { return live_ids(get(self)); }, "uint64 ids of live records")
+          "ids", [with](const Self& self) { return to_numpy(with(self, [](const auto& m) { return live_ids(m); })); },
+          "uint64 ids of live records")
       .def(
-          "count", [get](const typename Py::type& self, Label l) { return get(self).count(l); }, py::arg("label"))
-      .def("__len__", [get](const typename Py::type& self) { return get(self).size(); })
-      .def_property_readonly("size", [get](const typename Py::type& self) { return get(self).size(); })
-      .def_property_readonly("next_id", [get](const typename Py::type& self) { return get(self).next_id(); })
-      .def_property_readonly("spread", [get](const typename Py::type& self) { return get(self).spread(); })
-      .def_property_readonly("k", [get](const typename Py::type& self) { return get(self).settings().k; })
-      .def_property_readonly("layout", [get](const typename Py::type& self) { return get(self).layout(); })
+          "count", [with](const Self& self, Label l) { return with(self, [&](const auto& m) { return m.count(l); }); },
+          py::arg("label"))
+      .def("__len__", [with](const Self& self) { return with(self, [](const auto& m) { return m.size(); }); })
+      .def_property_readonly("size",
+                             [with](const Self& self) { return with(self, [](const auto& m) { return m.size(); }); })
+      .def_property_readonly("next_id",
+                             [with](const Self& self) { return with(self, [](const auto& m) { return m.next_id(); }); })
+      .def_property_readonly("spread",
+                             [with](const Self& self) { return with(self, [](const auto& m) { return m.spread(); }); })
+      .def_property_readonly(
+          "k", [with](const Self& self) { return with(self, [](const auto& m) { return m.settings().k; }); })
+      .def_property_readonly("layout",
+                             [with](const Self& self) { return with(self, [](const auto& m) { return m.layout(); }); })
       .def_property_readonly(
           "metric_weights",
-          [get](const typename Py::type& self) {
-            const auto w = get(self).metric().per_value_weights();
-            return to_numpy(std::vector<float>(w.begin(), w.end()));
+          [with](const Self& self) {
+            return to_numpy(with(self, [](const auto& m) {
+              const auto w = m.metric().per_value_weights();
+              return std::vector<float>(w.begin(), w.end());
+            }));
           },
           "The weight of each value's |a_i - b_i| in the current distance (block weights, scales folded in)")
       .def(
           "leave_one_out",
-          [get](const typename Py::type& self, std::optional<std::size_t> k, const std::optional<py::dict>& groups) {
-            return leave_one_out_of(get(self), k, groups);
+          [with](const Self& self, std::optional<std::size_t> k, const std::optional<py::dict>& groups) {
+            std::optional<std::unordered_map<RecordId, std::uint64_t>> group_of;
+            if (groups) {
+              group_of.emplace();
+              for (const auto& [id, g] : *groups) (*group_of)[py::cast<RecordId>(id)] = py::cast<std::uint64_t>(g);
+            }
+            return with(self, [&](const auto& m) {
+              const std::size_t kk = k.value_or(m.settings().k);
+              if (!group_of) return feeler::leave_one_out(m, kk);
+              const RecordStore& st = m.store();
+              for (std::size_t s = 0; s < st.slots(); ++s)
+                if (st.alive(s) && !group_of->count(st.id(s)))
+                  throw py::value_error("leave_one_out: groups has no entry for record " + std::to_string(st.id(s)));
+              return feeler::leave_one_out(m, kk, [&](RecordId id) { return group_of->at(id); });
+            });
           },
           py::arg("k") = py::none(), py::arg("groups") = py::none(),
           "Recall every record from the memory without its group (a dict id -> group; default: itself)");
@@ -148,24 +157,59 @@ void bind_memory_type(py::module_& m, const char* name, const char* doc) {
       .def("relabel", &Mem::relabel, py::arg("id"), py::arg("label"), py::arg("timestamp_s") = 0.0,
            py::arg("source") = Source::Stuck)
       .def("remove", &Mem::remove, py::arg("id"));
-  read_methods(c, [](const Mem& self) -> const Mem& { return self; });
+  read_methods(c, [](const Mem& self, auto&& f) {
+    py::gil_scoped_release release;
+    return f(self);
+  });
 }
 
-/// PersistentMemory with an explicit close (Python's del is not a destructor call one can rely on).
+/// PersistentMemory with an explicit close (Python's del is not a destructor call one can rely on). Every call
+/// runs with the GIL released under a lock: reads share it, changes and close() take it alone, so close() waits
+/// for the calls in flight (another thread's recall_many) and a call after it raises ValueError; a change never
+/// overlaps a recall either.
 class PyPersistent {
  public:
   explicit PyPersistent(Persistent&& pm) : pm_(std::move(pm)) {}
-  Persistent& get() {
-    if (!pm_) value_error("PersistentMemory: the journal is closed");
-    return *pm_;
+  template <class F>
+  auto read(F&& f) const {
+    py::gil_scoped_release release;
+    std::shared_lock lock(mutex_);
+    return f(open_one());
   }
-  const Persistent& get() const { return const_cast<PyPersistent*>(this)->get(); }
-  void close() { pm_.reset(); }
-  bool closed() const { return !pm_; }
+  template <class F>
+  auto write(F&& f) {
+    py::gil_scoped_release release;
+    std::unique_lock lock(mutex_);
+    return f(const_cast<Persistent&>(open_one()));
+  }
+  void close() {
+    py::gil_scoped_release release;
+    std::unique_lock lock(mutex_);
+    pm_.reset();  // syncs what the policy left pending
+  }
+  bool closed() const {
+    py::gil_scoped_release release;
+    std::shared_lock lock(mutex_);
+    return !pm_;
+  }
 
  private:
+  const Persistent& open_one() const {
+    if (!pm_) throw py::value_error("PersistentMemory: the journal is closed");
+    return *pm_;
+  }
+  mutable std::shared_mutex mutex_;
   std::optional<Persistent> pm_;
 };
+
+/// A journal path as the library takes it; a NUL byte (which the system would cut the name at) is refused here,
+/// before anything is opened.
+const std::string& journal_path(const std::string& path, const char* where) {
+  if (path.find('\0') != std::string::npos)
+    value_error(std::string(where) + ": the journal path holds a NUL byte at " + std::to_string(path.find('\0')) +
+                ": the system would cut the name there");
+  return path;
+}
 
 Persistent::Settings persistent_settings(const DescriptorLayout& layout, const std::string& origin, std::size_t k,
                                          std::size_t capacity, const std::string& fsync, std::size_t every_n) {
@@ -194,6 +238,10 @@ const char* tail_kind(JournalTail::Kind k) {
       return "damaged";
   }
   return "unknown";
+}
+
+py::object optional_kind(const std::optional<JournalEvent::Kind>& k) {
+  return k ? py::object(py::str(to_string(*k))) : py::object(py::none());
 }
 
 }  // namespace
@@ -267,14 +315,68 @@ void bind_memory(py::module_& m) {
                                 "to the memory's spread, brute-force kNN");
   bind_memory_type<PaperMemoryType>(m, "PaperMemory", "The paper's memory: weighted L1 and similarity 1 - d");
 
-  py::class_<JournalLoad>(m, "JournalLoad", "What opening a journal replayed")
+  py::class_<JournalVerdict>(m, "JournalVerdict",
+                             "The journal reader's verdict, the same from every consumer of the same bytes")
+      .def_property_readonly(
+          "kind", [](const JournalVerdict& v) { return JournalVerdict::name(v.kind); },
+          "'ok', 'torn', 'damaged' or 'refused'")
+      .def_readonly("offset", &JournalVerdict::offset, "the byte where the tail begins or the problem is")
+      .def_readonly("reason", &JournalVerdict::reason)
+      .def_property_readonly("ok", &JournalVerdict::ok)
+      .def("__str__", &JournalVerdict::text)
+      .def("__repr__", [](const JournalVerdict& v) { return "JournalVerdict(" + v.text() + ")"; });
+  py::class_<JournalFormat>(m, "JournalFormat", "What a journal's header names")
+      .def_readonly("dimension", &JournalFormat::dimension)
+      .def_readonly("layout", &JournalFormat::layout)
+      .def_readonly("metric", &JournalFormat::metric)
+      .def_readonly("metric_settings", &JournalFormat::metric_settings)
+      .def_readonly("similarity", &JournalFormat::similarity)
+      .def_readonly("similarity_settings", &JournalFormat::similarity_settings)
+      .def_readonly("origin", &JournalFormat::origin);
+  py::class_<EventTime>(m, "EventTime", "A hybrid logical clock reading")
+      .def_readonly("wall_ns", &EventTime::wall_ns)
+      .def_readonly("counter", &EventTime::counter)
+      .def_readonly("origin", &EventTime::origin);
+  py::class_<JournalTail>(m, "JournalTail", "What follows a journal's last valid frame, and what became of it")
+      .def_property_readonly(
+          "kind", [](const JournalTail& t) { return tail_kind(t.kind); }, "'none', 'torn', 'damaged'")
+      .def_readonly("offset", &JournalTail::offset)
+      .def_readonly("bytes", &JournalTail::bytes)
+      .def_property_readonly(
+          "event", [](const JournalTail& t) { return optional_kind(t.event); },
+          "a damaged frame's kind as it decodes ('add', 'relabel', 'remove', 'reserve_ids', 'evidence'), or None")
+      .def_readonly("id", &JournalTail::id, "a damaged frame's record id as it decodes, or None")
+      .def_readonly("label", &JournalTail::label)
+      .def_readonly("salvaged", &JournalTail::salvaged,
+                    "the damaged frame's safe reading (a removal, a correction to NotTraversable) was applied")
+      .def_readonly("quarantine_path", &JournalTail::quarantine_path, "the side file now holding the tail's bytes")
+      .def_readonly("quarantine_error", &JournalTail::quarantine_error, "why they could not be set aside");
+  py::class_<JournalLoad>(m, "JournalLoad", "What reading a journal found: the verdict, the frames, the tail")
+      .def_readonly("verdict", &JournalLoad::verdict)
+      .def_readonly("version", &JournalLoad::version)
       .def_readonly("frames", &JournalLoad::frames)
       .def_readonly("adds", &JournalLoad::adds)
       .def_readonly("relabels", &JournalLoad::relabels)
       .def_readonly("removes", &JournalLoad::removes)
+      .def_readonly("evidence", &JournalLoad::evidence)
+      .def_readonly("header_bytes", &JournalLoad::header_bytes)
       .def_readonly("valid_bytes", &JournalLoad::valid_bytes)
+      .def_readonly("tail", &JournalLoad::tail)
+      .def_readonly("written", &JournalLoad::written)
+      .def_readonly("latest", &JournalLoad::latest)
+      .def_readonly("original", &JournalLoad::original, "where a converted format 2 journal was kept")
       .def_property_readonly("tail_kind", [](const JournalLoad& l) { return tail_kind(l.tail.kind); })
       .def_property_readonly("tail_offset", [](const JournalLoad& l) { return l.tail.offset; });
+  m.def(
+      "read_journal",
+      [](const std::string& path) {
+        const std::string& p = journal_path(path, "read_journal");
+        py::gil_scoped_release release;
+        return JournalReader(p).read();
+      },
+      py::arg("path"),
+      "The journal reader's report on the file at `path` (any layout; read-only): its verdict, frames and tail. "
+      "Raises JournalError when the file cannot be read.");
 
   py::class_<PyPersistent> pm(m, "PersistentMemory",
                               "A Memory kept in a crash-safe journal: open() replays it, every change is written "
@@ -284,8 +386,9 @@ void bind_memory(py::module_& m) {
         [](const std::string& path, const DescriptorLayout& layout, const std::string& origin, std::size_t k,
            std::size_t capacity, const std::string& fsync, std::size_t fsync_every_n) {
           const auto s = persistent_settings(layout, origin, k, capacity, fsync, fsync_every_n);
+          const std::string& p = journal_path(path, "PersistentMemory.open");
           py::gil_scoped_release release;
-          return PyPersistent(Persistent::open(path, s));
+          return std::make_unique<PyPersistent>(Persistent::open(p, s));
         },
         py::arg("path"), py::arg("layout"), py::arg("origin") = "local", py::arg("k") = 5, py::arg("capacity") = 0,
         py::arg("fsync") = "every_record", py::arg("fsync_every_n") = 32,
@@ -294,39 +397,53 @@ void bind_memory(py::module_& m) {
           "open_read_only",
           [](const std::string& path, const DescriptorLayout& layout, const std::string& origin, std::size_t k) {
             const auto s = persistent_settings(layout, origin, k, 0, "every_record", 32);
+            const std::string& p = journal_path(path, "PersistentMemory.open_read_only");
             py::gil_scoped_release release;
-            return PyPersistent(Persistent::open_read_only(path, s));
+            return std::make_unique<PyPersistent>(Persistent::open_read_only(p, s));
           },
           py::arg("path"), py::arg("layout"), py::arg("origin") = "local", py::arg("k") = 5,
           "Opens an existing journal for reading beside its writer; every change raises JournalError")
       .def(
           "add",
           [](PyPersistent& self, const py::handle& d, Label label, double timestamp_s, Source source) {
-            return self.get().add(float_vector(d, "PersistentMemory.add"), label, timestamp_s, source);
+            const std::span<const float> values = float_vector(d, "PersistentMemory.add");
+            return self.write([&](Persistent& pm) { return pm.add(values, label, timestamp_s, source); });
           },
           py::arg("descriptor"), py::arg("label"), py::arg("timestamp_s") = 0.0, py::arg("source") = Source::Probe)
       .def(
           "relabel",
           [](PyPersistent& self, RecordId id, Label label, double t, Source source) {
-            self.get().relabel(id, label, t, source);
+            self.write([&](Persistent& pm) { pm.relabel(id, label, t, source); });
           },
           py::arg("id"), py::arg("label"), py::arg("timestamp_s") = 0.0, py::arg("source") = Source::Stuck)
       .def(
-          "remove", [](PyPersistent& self, RecordId id, double t) { self.get().remove(id, t); }, py::arg("id"),
-          py::arg("timestamp_s") = 0.0)
-      .def("sync", [](PyPersistent& self) { self.get().sync(); })
+          "remove",
+          [](PyPersistent& self, RecordId id, double t) { self.write([&](Persistent& pm) { pm.remove(id, t); }); },
+          py::arg("id"), py::arg("timestamp_s") = 0.0)
+      .def("sync", [](PyPersistent& self) { self.write([](Persistent& pm) { pm.sync(); }); })
       .def(
-          "compact", [](PyPersistent& self) { self.get().compact(); }, "Rewrites the journal with the live records")
-      .def("close", &PyPersistent::close, "Syncs and closes the journal (later calls raise ValueError)")
+          "compact", [](PyPersistent& self) { self.write([](Persistent& pm) { pm.compact(); }); },
+          "Rewrites the journal with the live records")
+      .def("close", &PyPersistent::close,
+           "Syncs and closes the journal, after the calls other threads have in flight (later calls raise ValueError)")
       .def_property_readonly("closed", &PyPersistent::closed)
       .def(
           "__enter__", [](PyPersistent& self) -> PyPersistent& { return self; }, py::return_value_policy::reference)
       .def("__exit__", [](PyPersistent& self, const py::args&) { self.close(); })
-      .def_property_readonly("path", [](const PyPersistent& self) { return self.get().path(); })
-      .def_property_readonly("origin", [](const PyPersistent& self) { return self.get().origin(); })
-      .def_property_readonly("write_failure", [](const PyPersistent& self) { return self.get().write_failure(); })
-      .def_property_readonly("load_report", [](const PyPersistent& self) { return self.get().load_report(); });
-  read_methods(pm, [](const PyPersistent& self) -> const RobotMemory& { return self.get().memory(); });
+      .def_property_readonly(
+          "path", [](const PyPersistent& self) { return self.read([](const Persistent& p) { return p.path(); }); })
+      .def_property_readonly(
+          "origin", [](const PyPersistent& self) { return self.read([](const Persistent& p) { return p.origin(); }); })
+      .def_property_readonly(
+          "write_failure",
+          [](const PyPersistent& self) { return self.read([](const Persistent& p) { return p.write_failure(); }); })
+      .def_property_readonly(
+          "load_report",
+          [](const PyPersistent& self) { return self.read([](const Persistent& p) { return p.load_report(); }); },
+          "What opening it found: the reader's verdict, the frames per kind, the tail (its event, id, side file)");
+  read_methods(pm, [](const PyPersistent& self, auto&& f) {
+    return self.read([&](const Persistent& p) { return f(p.memory()); });
+  });
 }
 
 }  // namespace feeler::python

@@ -4,8 +4,8 @@
 
 #include <feeler/cloud/detail/region_scan.hpp>
 #include <feeler/core/label.hpp>
-#include <feeler/memory/journal_error.hpp>
 #include <feeler/memory/record.hpp>
+#include <feeler/persistence/journal_error.hpp>
 #include <feeler/version.hpp>
 
 #include "common.hpp"
@@ -64,7 +64,8 @@ PYBIND11_MODULE(feeler, m) {
   py::object bases = py::make_tuple(py::handle(PyExc_OSError), py::handle(PyExc_RuntimeError));
   journal_error_type = PyErr_NewExceptionWithDoc("feeler.JournalError",
                                                  "A memory journal could not be read or written (damage, a foreign "
-                                                 "layout, a failed file operation); `offset` names the damaged byte.",
+                                                 "layout, a failed file operation); `offset` names the damaged byte, "
+                                                 "`verdict` and `reason` the journal reader's refusal.",
                                                  bases.ptr(), nullptr);
   if (!journal_error_type) throw py::error_already_set();
   m.attr("JournalError") = py::handle(journal_error_type);
@@ -74,6 +75,10 @@ PYBIND11_MODULE(feeler, m) {
     } catch (const feeler::JournalError& e) {
       py::object error = py::reinterpret_borrow<py::object>(journal_error_type)(py::str(e.what()));
       error.attr("offset") = e.offset() ? py::cast(*e.offset()) : py::none();
+      // The reader's verdict when the bytes were refused ('refused', with its reason); None for a failed call.
+      error.attr("verdict") =
+          e.verdict() ? py::object(py::str(feeler::JournalVerdict::name(e.verdict()->kind))) : py::none();
+      error.attr("reason") = e.verdict() ? py::object(py::str(e.verdict()->reason)) : py::none();
       PyErr_SetObject(journal_error_type, error.ptr());
     }
   });

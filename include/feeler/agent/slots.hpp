@@ -12,23 +12,14 @@
 #include "feeler/cloud/transform.hpp"
 #include "feeler/core/descriptor_layout.hpp"
 #include "feeler/gist/gist_meter.hpp"
+#include "feeler/memory/agent_memory.hpp"
 #include "feeler/memory/recall.hpp"
 #include "feeler/memory/record.hpp"
 #include "feeler/planner/plan.hpp"
 
 namespace feeler {
 
-/// The memory slot: what Memory and PersistentMemory offer.
-///   - `m.layout()`: the descriptor layout its records have (the agent checks it against its descriptor's);
-///   - `m.recall(descriptor)` -> Recall; `m.add(descriptor, label, time_s, source)` -> AddResult;
-///   - `m.relabel(id, label, time_s, source)`: a correction of a stored record.
-template <class M>
-concept AgentMemory = requires(M& m, const M& cm, std::span<const float> d, RecordId id, Label l, double t, Source s) {
-  { cm.layout() } -> std::convertible_to<const DescriptorLayout&>;
-  { cm.recall(d) } -> std::same_as<Recall>;
-  { m.add(d, l, t, s) } -> std::same_as<AddResult>;
-  m.relabel(id, l, t, s);
-};
+// The memory slot's concept, AgentMemory, is in memory/agent_memory.hpp (persistence/ names it too).
 
 /// The planner slot: `p.plan(object_C, T_antenna_camera, confidence)` -> Plan<float>, the object's points in the
 /// camera frame and the recall's confidence in [0, 1] (the cutoff of paper II.F). HapticPlanner<float> is one.

@@ -124,11 +124,10 @@ template <class MemoryT, class LeaveOut>
 MemoryT training_memory(const MemoryT& memory, LeaveOut&& leave_out) {
   MemoryT fold(memory.settings(), memory.metric(), memory.similarity());
   const RecordStore& st = memory.store();
-  MemoryAccess::hold_fits(fold);
-  for (std::size_t s = 0; s < st.slots(); ++s)
-    if (st.alive(s) && !leave_out(s))
-      MemoryAccess::restore(fold, st.provenance(s), {st.descriptor(s), st.dim()}, st.label(s));
-  MemoryAccess::release_fits(fold);
+  fold.batch([&] {
+    for (std::size_t s = 0; s < st.slots(); ++s)
+      if (st.alive(s) && !leave_out(s)) fold.restore(st.provenance(s), {st.descriptor(s), st.dim()}, st.label(s));
+  });
   return fold;
 }
 }  // namespace detail
@@ -150,7 +149,7 @@ LeaveOneOut leave_one_out(const MemoryT& memory, std::size_t k, GroupOf&& group_
   std::vector<Prediction> predictions;
   Recall recall;
   const auto predict = [&](const auto& mem, std::size_t slot, std::uint64_t group, std::size_t skip) {
-    detail::MemoryAccess::recall_skipping(mem, st.descriptor(slot), k, skip, recall);
+    mem.recall_without({st.descriptor(slot), st.dim()}, skip, recall, k);
     predictions.push_back({st.id(slot), group, st.label(slot), recall.label, recall.confidence, recall.novelty});
   };
   for (std::size_t i = 0; i < order.size();) {

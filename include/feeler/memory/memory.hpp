@@ -32,8 +32,6 @@ namespace feeler {
 inline constexpr std::size_t kMaxNeighbors = 4096;
 
 namespace detail {
-struct MemoryAccess;
-
 /// A similarity policy that ignores the spread says so with `static constexpr bool uses_spread = false`.
 template <class S>
 constexpr bool uses_spread() {
@@ -196,9 +194,57 @@ class Memory {
     recall_skipping(query.data(), k, kNoSlot, out);
   }
 
- private:
-  friend struct detail::MemoryAccess;
+  /// As recall_into, as if the record in store slot `skip_slot` were absent (leave-one-out without a copy; kNoSlot
+  /// skips nothing). The fits (scales, spread) are the memory's, held-out record included.
+  void recall_without(std::span<const float> query, std::size_t skip_slot, Recall& out, std::size_t k) const {
+    detail::check_descriptor(query, dim(), "Memory::recall_without");
+    check_k(k, "Memory::recall_without");
+    recall_skipping(query.data(), k, skip_slot, out);
+  }
 
+  // ---- what a journal's replay and an evaluation's folds need (persistence/replay.hpp) --------------------
+
+  /// Throws InvalidArgument (naming `where`) when `add` would refuse these arguments; changes nothing.
+  void check_add(std::span<const float> descriptor, Label label, double timestamp_s, Source source,
+                 const char* where = "Memory::add") const {
+    check_new(descriptor, label, timestamp_s, source, where);
+  }
+  /// The record `add(..., label)` would evict now to respect the capacity, if any (a journal writes the
+  /// eviction down before the add).
+  std::optional<RecordId> eviction_for(Label label) const { return eviction_victim(label); }
+  /// The record the eviction rule drops first from the records as they are (to trim a memory whose capacity is
+  /// below its size); nullopt when empty.
+  std::optional<RecordId> eviction_for_trim() const { return surplus_victim(); }
+
+  /// Stores a record under its own id and provenance (a replayed or copied record): ids must increase and stay
+  /// below kLastRecordId; the descriptor, label and source are checked as `add` checks them. No eviction: a
+  /// replay applies the evictions its journal holds.
+  void restore(const Provenance& p, std::span<const float> descriptor, Label label) {
+    FEELER_CHECK(p.id < kLastRecordId, "Memory::restore",
+                 "record id " + std::to_string(p.id) + " leaves no id for the next");
+    FEELER_CHECK(!std::isnan(p.timestamp_s), "Memory::restore", "timestamp_s must not be NaN");
+    append(p, descriptor, label);
+  }
+  /// Ids below `next` are never handed out (they were, in a history this memory was rebuilt from).
+  void reserve_ids(RecordId next) { next_id_ = std::max(next_id_, next); }
+  /// Runs `changes` (any adds, restores, relabels and removals) and fits the metric and the spread once at the
+  /// end instead of after each change: the same memory, in one fit (replay, evaluation folds). Nested batches
+  /// fit once, at the end of the outermost.
+  template <class F>
+  void batch(F&& changes) {
+    const bool was_held = std::exchange(held_, true);
+    try {
+      changes();
+    } catch (...) {
+      held_ = was_held;
+      if (!held_) refit();
+      throw;
+    }
+    held_ = was_held;
+    if (!held_) refit();
+  }
+
+ private:
   struct Core {
     RecordStore store;
     M metric;
@@ -387,7 +433,7 @@ class Memory {
   Sim similarity_;
   RecordId next_id_ = 1;
   float spread_ = 0;
-  bool held_ = false;                                       // replay and fold building fit once at the end
+  bool held_ = false;                                       // inside batch(): fit once at the end
   std::vector<std::pair<std::uint64_t, RecordId>> sample_;  // the fit sample: (sample key, id), ascending
   std::vector<SpreadMember> members_;                       // the first spread_sample of it
   std::vector<float> scratch_;
@@ -397,50 +443,5 @@ class Memory {
 /// experiments in the demo use it with the line histogram so their rows stay comparable.
 template <template <class> class Index = BruteForceIndex>
 using PaperMemory = Memory<WeightedL1, Index, OneMinusDistance>;
-
-namespace detail {
-/// What journal replay and evaluation need beyond the public API: re-inserting records with their own
-/// provenance, eviction queries, recalls that leave one slot out, and fitting once after many changes.
-struct MemoryAccess {
-  template <class Mem>
-  static void restore(Mem& m, const Provenance& p, std::span<const float> descriptor, Label label) {
-    FEELER_CHECK(p.id < kLastRecordId, "Memory", "record id " + std::to_string(p.id) + " leaves no id for the next");
-    m.append(p, descriptor, label);
-  }
-  template <class Mem>
-  static void reserve_ids(Mem& m, RecordId id) {
-    m.next_id_ = std::max(m.next_id_, id);
-  }
-  /// The checks `add` makes before it changes anything.
-  template <class Mem>
-  static void check_new(const Mem& m, std::span<const float> d, Label label, double timestamp_s, Source source,
-                        const char* where) {
-    m.check_new(d, label, timestamp_s, source, where);
-  }
-  template <class Mem>
-  static std::optional<RecordId> eviction_victim(const Mem& m, Label label) {
-    return m.eviction_victim(label);
-  }
-  template <class Mem>
-  static std::optional<RecordId> surplus_victim(const Mem& m) {
-    return m.surplus_victim();
-  }
-  /// Recall as if the record at `skip_slot` were absent; the query is trusted to be valid.
-  template <class Mem>
-  static void recall_skipping(const Mem& m, const float* query, std::size_t k, std::size_t skip_slot, Recall& out) {
-    m.recall_skipping(query, k, skip_slot, out);
-  }
-  /// Changes between hold and release skip the metric fit and the spread; release fits once.
-  template <class Mem>
-  static void hold_fits(Mem& m) {
-    m.held_ = true;
-  }
-  template <class Mem>
-  static void release_fits(Mem& m) {
-    m.held_ = false;
-    m.refit();
-  }
-};
-}  // namespace detail
 
 }  // namespace feeler

@@ -204,10 +204,9 @@ WeightTuning tune_weights(const MemoryT& memory, const WeightTuning::Settings& s
   typename M::Settings tuned = metric.settings();
   tuned.weights = best.weights;
   MemoryT check(memory.settings(), M(layout, tuned), memory.similarity());
-  detail::MemoryAccess::hold_fits(check);
-  for (std::size_t slot : live)
-    detail::MemoryAccess::restore(check, st.provenance(slot), {st.descriptor(slot), st.dim()}, st.label(slot));
-  detail::MemoryAccess::release_fits(check);
+  check.batch([&] {
+    for (std::size_t slot : live) check.restore(st.provenance(slot), {st.descriptor(slot), st.dim()}, st.label(slot));
+  });
   best.evaluation = leave_one_out(check, s.k, group_of);
   return best;
 }

@@ -5,14 +5,14 @@
 #include <filesystem>
 #include <limits>
 
-#include <feeler/memory/detail/crc32.hpp>
-#include <feeler/memory/journal_v1.hpp>
 #include <feeler/memory/kdtree_index.hpp>
-#include <feeler/memory/persistent_memory.hpp>
+#include <feeler/persistence/crc32.hpp>
+#include <feeler/persistence/migration.hpp>
+#include <feeler/persistence/persistent_memory.hpp>
 #include <string>
 #include <vector>
 
-#include "memory/journal_fixtures.hpp"
+#include "persistence/journal_fixtures.hpp"
 
 using namespace feeler;
 using PM = PersistentMemory<>;
@@ -38,7 +38,7 @@ PM::Settings settings(std::size_t capacity = 0, FsyncPolicy fsync = FsyncPolicy:
 }
 
 // The header's length, from its own field (bytes 12-15).
-std::size_t header_bytes(const std::vector<unsigned char>& b) { return detail::get_u32(b.data() + 12); }
+std::size_t header_bytes(const std::vector<unsigned char>& b) { return test::get_u32(b.data() + 12); }
 
 Label label_for(std::uint64_t id) { return id % 3 == 0 ? Label::NotTraversable : Label::Traversable; }
 
@@ -60,7 +60,7 @@ void check_record(const PM& pm, RecordId id) {
 
 TEST_CASE("crc32 check value") {
   const std::string s = "123456789";
-  CHECK(detail::crc32(reinterpret_cast<const unsigned char*>(s.data()), s.size()) == 0xCBF43926u);
+  CHECK(crc32(reinterpret_cast<const unsigned char*>(s.data()), s.size()) == 0xCBF43926u);
 }
 
 TEST_CASE("journal round trip: adds, relabels, removes, provenance") {
@@ -240,8 +240,16 @@ TEST_CASE("a flipped bit in a final Remove is reported as that removal, not sile
   CHECK(t.kind == JournalTail::Kind::Damaged);
   CHECK(t.event == JournalEvent::Kind::Remove);
   CHECK(t.id == RecordId{2});
-  CHECK(pm.memory().find(2).has_value());  // the removal is lost, and the report says so
+  // The removal is applied (the safe reading: the worst a wrong id does is make the robot probe again), reported,
+  // and journalled anew behind the cut, so it lasts; the damaged bytes are kept aside.
+  CHECK_FALSE(pm.memory().find(2).has_value());
+  CHECK(t.salvaged);
   CHECK_FALSE(t.quarantine_path.empty());
+  CHECK(pm.size() == 3);
+  const PM again = PM::open_read_only(path, settings());
+  CHECK(again.load_report().tail.kind == JournalTail::Kind::None);
+  CHECK(again.load_report().removes == 1);
+  CHECK_FALSE(again.memory().find(2).has_value());
 }
 
 TEST_CASE("damage before the end is an error naming the byte offset") {
@@ -270,7 +278,7 @@ TEST_CASE("damage before the end is an error naming the byte offset") {
   b = good;
   const std::size_t payload = kAddFrame - 12;
   auto recrc = [&](std::vector<unsigned char>& v) {  // so only the semantics are wrong
-    const std::uint32_t crc = detail::crc32(v.data() + third + 8, payload);
+    const std::uint32_t crc = crc32(v.data() + third + 8, payload);
     for (std::size_t i = 0; i < 4; ++i) v[third + 8 + payload + i] = static_cast<unsigned char>(crc >> (8 * i));
   };
   b[third + 8] = 9;  // the type byte
@@ -331,7 +339,7 @@ TEST_CASE("a record that cannot be applied is an error at its offset") {
   const std::string path = dir.file("j");
   { PM::open(path, settings()); }  // a header as PersistentMemory writes it
   {
-    JournalWriter w(detail::File<>::open_existing(path), test::read_bytes(path).size(), kDim, {});
+    JournalWriter w = JournalWriter::open(path, test::read_bytes(path).size(), kDim);
     const auto d = test::descriptor_for(1, kDim);
     const EventTime t{0, 0, "local"};
     w.append(JournalEvent{.kind = JournalEvent::Kind::Add, .id = 1, .origin = "local", .time = t, .descriptor = d});
@@ -358,7 +366,7 @@ TEST_CASE("compaction rewrites live records only and keeps ids retired") {
     const auto before = test::read_bytes(path).size();
     pm.compact();
     CHECK(test::read_bytes(path).size() < before);
-    CHECK_FALSE(detail::file_exists(path + ".tmp"));
+    CHECK(test::temporaries_beside(path).empty());
     CHECK(pm.add(test::descriptor_for(31, kDim), Label::Traversable, 70.0).id == 31);
   }
   PM pm = PM::open(path, settings());
@@ -387,7 +395,7 @@ struct V1Writer {
     u32(1), u32(static_cast<std::uint32_t>(dim)), u32(1), u32(0);
     const std::string metric = "scaled_l1";
     for (std::size_t i = 0; i < 96; ++i) bytes.push_back(i < metric.size() ? static_cast<unsigned char>(metric[i]) : 0);
-    u32(detail::crc32(bytes.data(), 120)), u32(0);
+    u32(crc32(bytes.data(), 120)), u32(0);
   }
   void frame(unsigned kind, RecordId id, Label l, double t, const std::vector<float>& d) {
     std::vector<unsigned char> p{static_cast<unsigned char>(kind), static_cast<unsigned char>(l), 0, 0, 0, 0, 0, 0};
@@ -402,9 +410,9 @@ struct V1Writer {
     }
     const std::size_t at = bytes.size();
     u32(static_cast<std::uint32_t>(p.size()));
-    u32(detail::crc32(bytes.data() + at, 4));
+    u32(crc32(bytes.data() + at, 4));
     bytes.insert(bytes.end(), p.begin(), p.end());
-    u32(detail::crc32(p.data(), p.size()));
+    u32(crc32(p.data(), p.size()));
   }
 };
 }  // namespace
@@ -475,7 +483,7 @@ TEST_CASE("a read-only opening leaves a torn tail as it found it") {
   CHECK(reader.size() == 2);
   CHECK(reader.load_report().tail.kind == JournalTail::Kind::Torn);
   CHECK(test::read_bytes(path) == bytes);
-  CHECK_FALSE(detail::file_exists(path + ".quarantine-" + std::to_string(reader.load_report().tail.offset)));
+  CHECK_FALSE(std::filesystem::exists(path + ".quarantine-" + std::to_string(reader.load_report().tail.offset)));
 }
 
 TEST_CASE("bad input changes neither the memory nor the file") {
@@ -508,7 +516,7 @@ TEST_CASE("record ids never wrap: a stored id of 2^64-1 is refused, and an exhau
   const EventTime t{0, 0, "local"};
   SUBCASE("an Add with the last id") {
     {
-      JournalWriter w(detail::File<>::open_existing(path), test::read_bytes(path).size(), kDim, {});
+      JournalWriter w = JournalWriter::open(path, test::read_bytes(path).size(), kDim);
       w.append(JournalEvent{
           .kind = JournalEvent::Kind::Add, .id = kLastRecordId, .origin = "local", .time = t, .descriptor = d});
     }
@@ -516,7 +524,7 @@ TEST_CASE("record ids never wrap: a stored id of 2^64-1 is refused, and an exhau
   }
   SUBCASE("ids reserved up to the last") {
     {
-      JournalWriter w(detail::File<>::open_existing(path), test::read_bytes(path).size(), kDim, {});
+      JournalWriter w = JournalWriter::open(path, test::read_bytes(path).size(), kDim);
       w.append(JournalEvent{.kind = JournalEvent::Kind::ReserveIds, .id = kLastRecordId});
     }
     PM pm = PM::open(path, settings());

@@ -3,11 +3,11 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <feeler/memory/persistent_memory.hpp>
+#include <feeler/persistence/persistent_memory.hpp>
 #include <set>
 #include <vector>
 
-#include "memory/journal_fixtures.hpp"
+#include "persistence/journal_fixtures.hpp"
 
 using namespace feeler;
 using PM = PersistentMemory<>;

@@ -1,8 +1,10 @@
-// Shared fixtures for the journal tests: a private temporary directory and deterministic descriptors.
+// Shared fixtures for the journal tests: a private temporary directory, deterministic descriptors, and reads of
+// the files independent of the library.
 #pragma once
 
 #include <stdlib.h>
 
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -41,6 +43,21 @@ inline std::vector<unsigned char> read_bytes(const std::string& path) {
 inline void write_bytes(const std::string& path, const std::vector<unsigned char>& b) {
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   out.write(reinterpret_cast<const char*>(b.data()), static_cast<std::streamsize>(b.size()));
+}
+
+/// A little-endian u32 (the journal's integers), read independently of the library.
+inline std::uint32_t get_u32(const unsigned char* p) {
+  return std::uint32_t{p[0]} | std::uint32_t{p[1]} << 8 | std::uint32_t{p[2]} << 16 | std::uint32_t{p[3]} << 24;
+}
+
+/// The temporary files a replacement of `journal` left beside it (`<journal>.tmp*`): none, once it finished.
+inline std::vector<std::string> temporaries_beside(const std::string& journal) {
+  const std::filesystem::path p(journal);
+  const std::string prefix = p.filename().string() + ".tmp";
+  std::vector<std::string> out;
+  for (const auto& e : std::filesystem::directory_iterator(p.parent_path()))
+    if (e.path().filename().string().rfind(prefix, 0) == 0) out.push_back(e.path().string());
+  return out;
 }
 
 }  // namespace feeler::test

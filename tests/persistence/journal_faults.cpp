@@ -12,7 +12,7 @@
 #include <cerrno>
 #include <csignal>
 #include <cstring>
-#include <feeler/memory/persistent_memory.hpp>
+#include <feeler/persistence/persistent_memory.hpp>
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -20,7 +20,7 @@
 #include <string>
 #include <vector>
 
-#include "memory/journal_fixtures.hpp"
+#include "persistence/journal_fixtures.hpp"
 
 using namespace feeler;
 
@@ -168,7 +168,7 @@ ScriptResult run_script(const std::string& path, const FaultyPM::Settings& s, Fa
     }
   };
   auto add = [&](RecordId id) {
-    const std::optional<RecordId> evicted = detail::MemoryAccess::eviction_victim(pm->memory(), label_for(id));
+    const std::optional<RecordId> evicted = pm->memory().eviction_for(label_for(id));
     change(
         [&] {
           const AddResult a = pm->add(test::descriptor_for(id, kDim), label_for(id), 1.0 * id);
@@ -263,14 +263,14 @@ TEST_CASE("every file-system call of a scripted run can fail: acknowledged chang
         const std::string call = fs.f->trace.size() >= at ? fs.f->trace[at - 1] : "?";
         INFO("policy " << static_cast<int>(policy) << std::string(persistent ? ", every call from " : ", only call ")
                        << at << " (" << call << ") failing");
-        if (!detail::file_exists(path)) {
+        if (!std::filesystem::exists(path)) {
           CHECK(r.acknowledged.empty());
           continue;
         }
         std::optional<PM> back;
         REQUIRE_NOTHROW(back.emplace(PM::open(path, plain(s))));
         const Model got = loaded(*back);
-        CHECK_FALSE(detail::file_exists(path + ".tmp"));
+        CHECK(test::temporaries_beside(path).empty());
         if (!persistent || !r.in_doubt) {
           CHECK_MESSAGE(got == r.acknowledged,
                         "loaded " << describe(got) << "; acknowledged " << describe(r.acknowledged));
