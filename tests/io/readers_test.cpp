@@ -207,3 +207,29 @@ TEST_CASE("XYZ text files: comments, blank lines and extra columns are fine, a b
   REQUIRE(io::read_xyz(f.path).size() == 1);
   CHECK(std::isinf(io::read_xyz(f.path)[0].x()));
 }
+
+TEST_CASE("a directory named like a point file, and a 20 MB bad line, get short ReadErrors") {
+  const std::string dir =
+      (std::filesystem::temp_directory_path() / ("feeler_io_dir_" + std::to_string(::getpid()))).string();
+  for (const char* ext : {".pcd", ".xyz"}) {
+    CAPTURE(ext);
+    std::filesystem::create_directory(dir + ext);
+    try {
+      io::read_points(dir + ext);
+      FAIL("read a directory");
+    } catch (const io::ReadError& e) {  // not std::ios_base::failure
+      CHECK(std::string(e.what()).find("directory") != std::string::npos);
+    }
+    std::filesystem::remove(dir + ext);
+  }
+  TempFile f("long.xyz");
+  f.write(std::string(20'000'000, 'x') + "\n");
+  try {
+    io::read_xyz(f.path);
+    FAIL("read a line of no numbers");
+  } catch (const io::ReadError& e) {
+    CHECK(e.line() == 1);
+    CHECK(std::string(e.what()).size() < 300);  // the line is cut, its length said
+    CHECK(std::string(e.what()).find("20000000 bytes") != std::string::npos);
+  }
+}

@@ -37,9 +37,14 @@ struct PcdField {
 };
 
 inline std::vector<unsigned char> read_file(const std::string& path) {
+  require_regular_file(path);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ReadError(path, "cannot open the file");
-  return std::vector<unsigned char>(std::istreambuf_iterator<char>(in), {});
+  try {
+    return std::vector<unsigned char>(std::istreambuf_iterator<char>(in), {});
+  } catch (const std::ios_base::failure& e) {  // the stream may throw from underflow whatever its mask
+    throw ReadError(path, std::string("cannot read the file: ") + e.what());
+  }
 }
 
 inline float field_value(const unsigned char* p, const PcdField& f) {

@@ -13,6 +13,7 @@ namespace feeler::io {
 
 /// Throws ReadError naming the file and line of the first line that does not start with three numbers.
 inline Cloud<float> read_xyz(const std::string& path) {
+  detail::require_regular_file(path);
   std::ifstream in(path);
   if (!in) throw ReadError(path, "cannot open the file");
   Cloud<float> out;
@@ -25,7 +26,7 @@ inline Cloud<float> read_xyz(const std::string& path) {
     for (float& x : v) {
       char* end = nullptr;
       x = std::strtof(c, &end);
-      if (end == c) throw ReadError(path, "expected x y z, got '" + text + "'", line);
+      if (end == c) throw ReadError(path, "expected x y z, got " + detail::quoted_line(text), line);
       c = end;
     }
     out.push_back({v[0], v[1], v[2]});
