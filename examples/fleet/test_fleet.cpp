@@ -251,3 +251,31 @@ TEST_CASE("merge refuses an event the journal could not hold, before writing any
   CHECK(fs::file_size(r.path()) == size);
   CHECK(r.memory().size() == 0);
 }
+
+TEST_CASE("a peer with a 255-byte name is merged and the journal reopens; an event at the clock's limit is refused") {
+  TempDir dir("long_name");
+  const std::string path = dir.file("c.journal");
+  const std::string peer(255, 'p');
+  const FleetEvent add = add_event(peer, 1, 100);
+  {
+    Replica r(path, "c", kLayout);
+    const auto bytes = encode_message(r.fingerprint(), std::vector{add});
+    const DecodedMessage d = decode_message(bytes, r.fingerprint(), 4);
+    REQUIRE(d.error.empty());
+    REQUIRE(r.merge(d.events[0]).what == Replica::Merged::Applied);
+    CHECK(r.merge(relabel_event(peer, 1, {200, 0, peer}, Label::NotTraversable)).what == Replica::Merged::Applied);
+  }
+  Replica r(path, "c", kLayout);  // the restart that failed: "impossible length"
+  REQUIRE(r.memory().size() == 1);
+  CHECK(r.memory().find(1)->label == Label::NotTraversable);
+
+  // {INT64_MAX, UINT32_MAX} would make the next tick overflow: the message is refused, the clock untouched.
+  FleetEvent late =
+      relabel_event(peer, 1, {std::numeric_limits<std::int64_t>::max(), 0xFFFFFFFFu, "d"}, Label::Traversable);
+  CHECK(decode_message(encode_message(r.fingerprint(), std::vector{late}), r.fingerprint(), 4).error.find("range") !=
+        std::string::npos);
+  CHECK(r.merge(late).what == Replica::Merged::Refused);
+  const FleetEvent mine = r.correct(1, Label::Traversable, 300.0);
+  CHECK(EventTime{200, 0, peer} < mine.time);  // a correction made after the peer's label is later than it
+  CHECK(r.memory().find(1)->label == Label::Traversable);
+}

@@ -392,6 +392,33 @@ TEST_CASE("a tail that cannot be set aside stays in place and writes are refused
   CHECK(test::read_bytes(path) == bytes);  // nothing cut, nothing added
 }
 
+TEST_CASE("a full disk while a tail is set aside leaves no partial side file; the tail stays, writes are refused") {
+  test::TempDir dir;
+  const std::string path = dir.file("j");
+  const auto s = settings(FsyncPolicy::EveryRecord);
+  {
+    PM pm = PM::open(path, plain(s));
+    for (RecordId id = 1; id <= 3; ++id) pm.add(test::descriptor_for(id, kDim), label_for(id), 1.0 * id);
+  }
+  auto bytes = test::read_bytes(path);
+  bytes.resize(bytes.size() - 9);
+  test::write_bytes(path, bytes);
+  FaultyFs fs;
+  fs.f->only = "write";
+  fs.f->fail_at = 2;  // the lock's note, then the side file: half of it lands, then ENOSPC
+  auto pm = open_faulty(path, s, fs);
+  const JournalTail& t = pm.load_report().tail;
+  CHECK(t.kind == JournalTail::Kind::Torn);
+  CHECK(t.quarantine_path.empty());
+  CHECK(t.quarantine_error.find("No space") != std::string::npos);
+  CHECK(pm.write_failure().find("could not be set aside") != std::string::npos);
+  std::size_t side_files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir.path))
+    side_files += e.path().filename().string().find(".quarantine") != std::string::npos;
+  CHECK(side_files == 0);                  // the partial copy was removed
+  CHECK(test::read_bytes(path) == bytes);  // the evidence stays in place
+}
+
 TEST_CASE("power loss: whatever follows the last successful sync may vanish, nothing before it does") {
   test::SplitMix g{2024};
   std::size_t rounds = 0, cut_bytes = 0;
