@@ -241,14 +241,7 @@ class PersistentMemory {
   std::size_t evidence_count() const { return evidence_count_; }
   template <class Sink>
   void replay_evidence(Sink&& sink) const {
-    std::vector<float> values;
-    for (std::size_t off = 0; off < evidence_frames_.size();) {
-      const FrameDecode d =
-          decode_frame(std::span(evidence_frames_).subspan(off), memory_.dim(), kJournalVersion, values);
-      FEELER_ASSERT(d.status == JournalVerdict::Kind::Ok);
-      sink(evidence_of(d.event));
-      off += d.bytes;
-    }
+    for_each_evidence_event([&](const JournalEvent& e) { sink(evidence_of(e)); });
   }
 
   /// Reads the journal's events again from the file, in order, as far as this memory has read or written it
@@ -372,6 +365,18 @@ class PersistentMemory {
     clock_.observe(load_.latest);
   }
 
+  template <class F>
+  void for_each_evidence_event(F&& f) const {
+    std::vector<float> values;
+    for (std::size_t off = 0; off < evidence_frames_.size();) {
+      const FrameDecode d =
+          decode_frame(std::span(evidence_frames_).subspan(off), memory_.dim(), kJournalVersion, values);
+      FEELER_ASSERT(d.status == JournalVerdict::Kind::Ok);
+      f(d.event);
+      off += d.bytes;
+    }
+  }
+
   void keep_evidence(const JournalEvent& e) {
     append_frame(evidence_frames_, e);
     ++evidence_count_;
@@ -434,6 +439,7 @@ class PersistentMemory {
     writer_.emplace(std::move(r.file), r.end, memory_.dim(), journal_);
     history_ = {};
     for (const JournalEvent& e : events) history_.apply(e);
+    for_each_evidence_event([&](const JournalEvent& e) { history_.apply(e); });
     if (r.directory_error.empty()) return true;
     failure_ = "the journal was replaced but " + r.directory_error + " (the rename might not survive a power cut)";
     return false;

@@ -106,11 +106,13 @@ inline std::string format_mismatch(const JournalFormat& file, const JournalForma
 }
 
 // The rules of a history: Add ids increase, an identity is added once, a relabel or removal names a live record
-// under its identity. What a journal's replay into any memory relies on.
+// under its identity, an Evidence event's clock reading (its name in a merge) appears once. What a journal's
+// replay into any memory, and a merge, rely on.
 class HistoryCheck {
  public:
   std::string apply(const JournalEvent& e) {
     using K = JournalEvent::Kind;
+    if (e.kind == K::Evidence && !evidence_.insert(e.time).second) return evidence_twice(e.time);
     if (e.kind == K::ReserveIds || e.kind == K::Evidence) return {};
     const std::uint32_t o = intern(e.origin);
     if (e.kind == K::Add) {
@@ -151,8 +153,11 @@ class HistoryCheck {
     };
     std::vector<Added> added;
     std::vector<RecordId> removed;
+    std::set<EventTime> evidence;
     for (std::size_t i = 0; i < events.size(); ++i) {
       const JournalEvent& e = events[i];
+      if (e.kind == K::Evidence && (evidence_.count(e.time) || !evidence.insert(e.time).second))
+        return {i, evidence_twice(e.time)};
       if (e.kind == K::ReserveIds || e.kind == K::Evidence) continue;
       const auto known = std::find(origins_.begin(), origins_.end(), e.origin);
       const auto o = static_cast<std::uint32_t>(known - origins_.begin());
@@ -213,9 +218,14 @@ class HistoryCheck {
     origins_.push_back(s);
     return static_cast<std::uint32_t>(origins_.size() - 1);
   }
+  static std::string evidence_twice(const EventTime& t) {
+    return "a second Evidence event at clock " + std::to_string(t.wall_ns) + ":" + std::to_string(t.counter) + ":" +
+           t.origin;
+  }
   std::vector<Entry> adds_;  // every Add, ascending ids
   std::vector<std::string> origins_;
   std::set<std::pair<std::uint32_t, RecordId>> identities_;
+  std::set<EventTime> evidence_;
 };
 
 }  // namespace detail
