@@ -308,6 +308,29 @@ TEST_CASE("a failed fdatasync is not retried: the journal is rewritten and the s
   CHECK(loaded(back) == Model{{1, label_for(1)}, {2, label_for(2)}, {3, label_for(3)}});
 }
 
+TEST_CASE(
+    "a failed fdatasync rewrites the journal with its evidence: acknowledged evidence is kept, the failed "
+    "one is not") {
+  test::TempDir dir;
+  const std::string path = dir.file("j");
+  FaultyFs fs;
+  const auto s = settings(FsyncPolicy::EveryRecord);
+  auto pm = open_faulty(path, s, fs);
+  pm.add(test::descriptor_for(1, kDim), label_for(1), 1.0);
+  const Evidence first = pm.add_evidence({.record = 1, .outcome = Label::Traversable}, 1.0);
+  fs.f->fail_at = fs.f->counted + 2;  // the evidence's write, then its fdatasync (which drops what it had)
+  const std::string error = journal_error_of(
+      [&] { pm.add_evidence({.outcome = Label::NotTraversable, .source = EvidenceSource::Stuck}, 2.0); });
+  CHECK(error.find("the evidence was not stored") != std::string::npos);
+  CHECK(error.find("rewritten") != std::string::npos);
+  const Evidence third = pm.add_evidence({.outcome = Label::Traversable}, 3.0);
+  const PM back = PM::open_read_only(path, plain(s));
+  std::vector<Evidence> kept;
+  back.replay_evidence([&](const Evidence& e) { kept.push_back(e); });
+  CHECK(kept == std::vector{first, third});
+  CHECK(back.size() == 1);
+}
+
 TEST_CASE("a full disk leaves no partial frame behind: later records stay loadable") {
   test::TempDir dir;
   const std::string path = dir.file("j");
