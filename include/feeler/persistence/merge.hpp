@@ -136,8 +136,8 @@ class MemoryMerge {
   void add_history(const JournalFormat& format, std::span<const JournalEvent> events, const std::string& name = "") {
     for (std::size_t i = 0; i < events.size(); ++i)
       if (const std::string p = event_problem(events[i], format.dimension); !p.empty())
-        detail::throw_invalid("MemoryMerge",
-                              "event " + std::to_string(i) + (name.empty() ? "" : " of '" + name + "'") + ": " + p);
+        throw InvalidArgument("MemoryMerge: event " + std::to_string(i) + (name.empty() ? "" : " of '" + name + "'") +
+                              ": " + p);
     MemoryMerge h(s_);
     h.adopt_format(format, name);
     HistoryCounts counts;

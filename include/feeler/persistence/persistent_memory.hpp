@@ -156,8 +156,11 @@ class PersistentMemory {
 
   /// A correction, journalled with its time and cause (by default the robot got stuck); the record keeps its id.
   void relabel(RecordId id, Label label, double timestamp_s, Source source = Source::Stuck) {
-    detail::check_record_label(label, "PersistentMemory::relabel");
-    detail::check_source(source, "PersistentMemory::relabel");
+    FEELER_CHECK(
+        is_record_label(label), "PersistentMemory::relabel",
+        "a record's label must be Traversable or NotTraversable, got " + std::to_string(static_cast<unsigned>(label)));
+    FEELER_CHECK(is_valid(source), "PersistentMemory::relabel",
+                 "source must be Probe, Stuck or External, got " + std::to_string(static_cast<unsigned>(source)));
     FEELER_CHECK(!std::isnan(timestamp_s), "PersistentMemory::relabel", "timestamp_s must not be NaN");
     const auto info = ledger_.info(id);
     FEELER_CHECK(info.has_value(), "PersistentMemory::relabel", "no record with id " + std::to_string(id));
@@ -190,7 +193,7 @@ class PersistentMemory {
         e.context.origin == format_.origin, "PersistentMemory::add_evidence",
         "the context's origin '" + e.context.origin + "' is not this journal's robot '" + format_.origin + "'");
     if (const std::string p = detail::evidence_problem(e); !p.empty())
-      detail::throw_invalid("PersistentMemory::add_evidence", p);
+      throw InvalidArgument("PersistentMemory::add_evidence: " + p);
     FEELER_CHECK(!std::isnan(timestamp_s), "PersistentMemory::add_evidence", "timestamp_s must not be NaN");
     std::optional<RecordJournalInfo> info;
     if (e.record) {
@@ -216,7 +219,7 @@ class PersistentMemory {
     for (std::size_t i = 0; i < events.size(); ++i) {
       const JournalEvent& e = events[i];
       const std::string where = "PersistentMemory::append: event " + std::to_string(i);
-      if (const std::string p = event_problem(e, memory_.dim()); !p.empty()) detail::throw_invalid(where.c_str(), p);
+      if (const std::string p = event_problem(e, memory_.dim()); !p.empty()) throw InvalidArgument(where + ": " + p);
       if (e.kind == JournalEvent::Kind::Add) {
         FEELER_CHECK(e.id >= next, where.c_str(),
                      "an Add with id " + std::to_string(e.id) + " below the next id " + std::to_string(next));
@@ -225,7 +228,7 @@ class PersistentMemory {
       if (e.kind == JournalEvent::Kind::ReserveIds) next = std::max(next, e.id);
     }
     if (const auto [at, why] = history_.check(events); at < events.size())
-      detail::throw_invalid(("PersistentMemory::append: event " + std::to_string(at)).c_str(), why);
+      throw InvalidArgument("PersistentMemory::append: event " + std::to_string(at) + ": " + why);
     HybridClock clock = clock_;
     for (const JournalEvent& e : events)
       if (e.kind != JournalEvent::Kind::ReserveIds) clock.observe(e.time);
