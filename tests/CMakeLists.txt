@@ -34,7 +34,7 @@ endif()
 feeler_add_compile_fail_tests()
 
 # Not yet one translation unit: these files still define helpers of the same name at namespace scope.
-foreach(_t test_memory test_memory_tool test_persistence)
+foreach(_t test_memory test_memory_tool)
   if(TARGET ${_t})
     set_target_properties(${_t} PROPERTIES UNITY_BUILD OFF)
   endif()

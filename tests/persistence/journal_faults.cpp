@@ -23,9 +23,10 @@
 #include "persistence/journal_fixtures.hpp"
 
 using namespace feeler;
+using PM = PersistentMemory<>;
 
 namespace {
-constexpr std::size_t kDim = 12;
+constexpr std::size_t kFaultsDim = 12;
 
 // Counts the calls that can fail (creating a file, write, fdatasync, directory fsync, ftruncate, rename) and
 // fails the chosen one, or every one from it on. A failed write first writes half its bytes, as a full disk
@@ -117,11 +118,10 @@ struct FaultyFs {
 static_assert(FileSystem<FaultyFs>);
 
 using FaultyPM = PersistentMemory<ScaledL1, BruteForceIndex, ExponentialSimilarity, FaultyFs>;
-using PM = PersistentMemory<>;
 
-FaultyPM::Settings settings(FsyncPolicy policy, std::size_t capacity = 0) {
+FaultyPM::Settings faulty_settings(FsyncPolicy policy, std::size_t capacity = 0) {
   FaultyPM::Settings s;
-  s.memory.layout = DescriptorLayout::plain(kDim);
+  s.memory.layout = DescriptorLayout::plain(kFaultsDim);
   s.memory.capacity = capacity;
   s.journal.fsync = policy;
   s.journal.fsync_every_n = 3;
@@ -133,7 +133,7 @@ FaultyPM open_faulty(const std::string& path, const FaultyPM::Settings& s, const
   return FaultyPM::open(path, s, ScaledL1(s.memory.layout), {}, fs);
 }
 
-Label label_for(std::uint64_t id) { return id % 3 == 0 ? Label::NotTraversable : Label::Traversable; }
+Label faults_label_for(std::uint64_t id) { return id % 3 == 0 ? Label::NotTraversable : Label::Traversable; }
 
 // What the caller was told: the live records and their labels (descriptors follow from the ids).
 using Model = std::map<RecordId, Label>;
@@ -168,16 +168,16 @@ ScriptResult run_script(const std::string& path, const FaultyPM::Settings& s, Fa
     }
   };
   auto add = [&](RecordId id) {
-    const std::optional<RecordId> evicted = pm->memory().eviction_for(label_for(id));
+    const std::optional<RecordId> evicted = pm->memory().eviction_for(faults_label_for(id));
     change(
         [&] {
-          const AddResult a = pm->add(test::descriptor_for(id, kDim), label_for(id), 1.0 * id);
+          const AddResult a = pm->add(test::descriptor_for(id, kFaultsDim), faults_label_for(id), 1.0 * id);
           REQUIRE(a.id == id);
           REQUIRE(a.evicted == evicted);
         },
         [&](Model& m) {
           if (evicted) m.erase(*evicted);
-          m[id] = label_for(id);
+          m[id] = faults_label_for(id);
         });
   };
   auto relabel = [&](RecordId id, Label l) {
@@ -213,7 +213,7 @@ Model loaded(const PM& pm) {
     if (!st.alive(slot)) continue;
     const RecordId id = st.provenance(slot).id;
     const auto rec = pm.memory().find(id);
-    REQUIRE(rec->descriptor == test::descriptor_for(id, kDim));
+    REQUIRE(rec->descriptor == test::descriptor_for(id, kFaultsDim));
     m[id] = rec->label;
   }
   return m;
@@ -240,7 +240,7 @@ std::string describe(const Model& m) {
 TEST_CASE("every file-system call of a scripted run can fail: acknowledged changes load, nothing else appears") {
   for (const FsyncPolicy policy : {FsyncPolicy::EveryRecord, FsyncPolicy::EveryN}) {
     for (const bool persistent : {false, true}) {
-      const auto s = settings(policy, 6);
+      const auto s = faulty_settings(policy, 6);
       std::size_t total = 0;
       {
         const test::TempDir dir = test::TempDir::in_memory();
@@ -280,7 +280,7 @@ TEST_CASE("every file-system call of a scripted run can fail: acknowledged chang
                                   << "; or with the failed change " << describe(*r.in_doubt));
         }
         // The reopened memory takes changes again.
-        CHECK_NOTHROW(back->add(test::descriptor_for(1000, kDim), Label::Traversable, 0.0));
+        CHECK_NOTHROW(back->add(test::descriptor_for(1000, kFaultsDim), Label::Traversable, 0.0));
       }
       // Every injected fault surfaced as an error, except in the lock file's holder note (a courtesy) and a
       // final sync on close.
@@ -293,19 +293,19 @@ TEST_CASE("a failed fdatasync is not retried: the journal is rewritten and the s
   test::TempDir dir;
   const std::string path = dir.file("j");
   FaultyFs fs;
-  const auto s = settings(FsyncPolicy::EveryRecord);
+  const auto s = faulty_settings(FsyncPolicy::EveryRecord);
   auto pm = open_faulty(path, s, fs);
-  pm.add(test::descriptor_for(1, kDim), label_for(1), 1.0);
+  pm.add(test::descriptor_for(1, kFaultsDim), faults_label_for(1), 1.0);
   fs.f->fail_at = fs.f->counted + 2;  // the add's write, then its fdatasync
-  const std::string error = journal_error_of([&] { pm.add(test::descriptor_for(2, kDim), label_for(2), 2.0); });
+  const std::string error = journal_error_of([&] { pm.add(test::descriptor_for(2, kFaultsDim), faults_label_for(2), 2.0); });
   CHECK(error.find("record 2 was not stored") != std::string::npos);
   CHECK(error.find("rewritten") != std::string::npos);
   CHECK(fs.f->trace.back() != "fdatasync");  // after the failure came a rewrite, not a second fdatasync
   CHECK(pm.write_failure().empty());
-  CHECK(pm.add(test::descriptor_for(2, kDim), label_for(2), 2.0).id == 2);  // the retry writes id 2 once
-  pm.add(test::descriptor_for(3, kDim), label_for(3), 3.0);
+  CHECK(pm.add(test::descriptor_for(2, kFaultsDim), faults_label_for(2), 2.0).id == 2);  // the retry writes id 2 once
+  pm.add(test::descriptor_for(3, kFaultsDim), faults_label_for(3), 3.0);
   const PM back = PM::open_read_only(path, plain(s));
-  CHECK(loaded(back) == Model{{1, label_for(1)}, {2, label_for(2)}, {3, label_for(3)}});
+  CHECK(loaded(back) == Model{{1, faults_label_for(1)}, {2, faults_label_for(2)}, {3, faults_label_for(3)}});
 }
 
 TEST_CASE(
@@ -314,9 +314,9 @@ TEST_CASE(
   test::TempDir dir;
   const std::string path = dir.file("j");
   FaultyFs fs;
-  const auto s = settings(FsyncPolicy::EveryRecord);
+  const auto s = faulty_settings(FsyncPolicy::EveryRecord);
   auto pm = open_faulty(path, s, fs);
-  pm.add(test::descriptor_for(1, kDim), label_for(1), 1.0);
+  pm.add(test::descriptor_for(1, kFaultsDim), faults_label_for(1), 1.0);
   const Evidence first = pm.add_evidence({.record = 1, .outcome = Label::Traversable}, 1.0);
   fs.f->fail_at = fs.f->counted + 2;  // the evidence's write, then its fdatasync (which drops what it had)
   const std::string error = journal_error_of(
@@ -335,18 +335,18 @@ TEST_CASE("a full disk leaves no partial frame behind: later records stay loadab
   test::TempDir dir;
   const std::string path = dir.file("j");
   FaultyFs fs;
-  const auto s = settings(FsyncPolicy::Never);
+  const auto s = faulty_settings(FsyncPolicy::Never);
   auto pm = open_faulty(path, s, fs);
-  pm.add(test::descriptor_for(1, kDim), label_for(1), 1.0);
+  pm.add(test::descriptor_for(1, kFaultsDim), faults_label_for(1), 1.0);
   const auto before = test::read_bytes(path);
   fs.f->fail_at = fs.f->counted + 1;  // the write: half of it lands, then ENOSPC
-  const std::string error = journal_error_of([&] { pm.add(test::descriptor_for(2, kDim), label_for(2), 2.0); });
+  const std::string error = journal_error_of([&] { pm.add(test::descriptor_for(2, kFaultsDim), faults_label_for(2), 2.0); });
   CHECK(error.find("record 2 was not stored") != std::string::npos);
   CHECK(error.find("No space") != std::string::npos);
   CHECK(test::read_bytes(path) == before);  // cut back to the last good frame
   CHECK(pm.size() == 1);
   // Space freed: appends go on behind a clean frame boundary.
-  for (RecordId id = 2; id <= 4; ++id) CHECK(pm.add(test::descriptor_for(id, kDim), label_for(id), 1.0 * id).id == id);
+  for (RecordId id = 2; id <= 4; ++id) CHECK(pm.add(test::descriptor_for(id, kFaultsDim), faults_label_for(id), 1.0 * id).id == id);
   pm.sync();
   const PM back = PM::open_read_only(path, plain(s));
   CHECK(back.size() == 4);
@@ -354,14 +354,14 @@ TEST_CASE("a full disk leaves no partial frame behind: later records stay loadab
 }
 
 TEST_CASE("compaction failing after its rename: the writer follows the new file or refuses writes") {
-  const auto s = settings(FsyncPolicy::EveryRecord);
+  const auto s = faulty_settings(FsyncPolicy::EveryRecord);
   for (const char* failing : {"fsync directory", "rename", "fdatasync", "write", "create"}) {
     INFO("failing call: " << failing);
     test::TempDir dir;
     const std::string path = dir.file("j");
     FaultyFs fs;
     auto pm = open_faulty(path, s, fs);
-    for (RecordId id = 1; id <= 5; ++id) pm.add(test::descriptor_for(id, kDim), label_for(id), 1.0 * id);
+    for (RecordId id = 1; id <= 5; ++id) pm.add(test::descriptor_for(id, kFaultsDim), faults_label_for(id), 1.0 * id);
     pm.remove(3, 9.0);
     // Find the first call of that kind inside compact() by a dry run on a copy of the counters.
     FaultyFs probe;
@@ -379,13 +379,13 @@ TEST_CASE("compaction failing after its rename: the writer follows the new file 
     const bool renamed = std::string(failing) == "fsync directory";
     CHECK(pm.write_failure().empty() == !renamed);  // before the rename nothing changed; after it, writes stop
     if (renamed)
-      CHECK_THROWS_WITH_AS(pm.add(test::descriptor_for(6, kDim), label_for(6), 6.0),
+      CHECK_THROWS_WITH_AS(pm.add(test::descriptor_for(6, kFaultsDim), faults_label_for(6), 6.0),
                            doctest::Contains("refuses writes"), JournalError);
     else
-      CHECK(pm.add(test::descriptor_for(6, kDim), label_for(6), 6.0).id == 6);
+      CHECK(pm.add(test::descriptor_for(6, kFaultsDim), faults_label_for(6), 6.0).id == 6);
     const PM back = PM::open_read_only(path, plain(s));
-    Model want{{1, label_for(1)}, {2, label_for(2)}, {4, label_for(4)}, {5, label_for(5)}};
-    if (!renamed) want[6] = label_for(6);
+    Model want{{1, faults_label_for(1)}, {2, faults_label_for(2)}, {4, faults_label_for(4)}, {5, faults_label_for(5)}};
+    if (!renamed) want[6] = faults_label_for(6);
     CHECK(loaded(back) == want);
   }
 }
@@ -393,10 +393,10 @@ TEST_CASE("compaction failing after its rename: the writer follows the new file 
 TEST_CASE("a tail that cannot be set aside stays in place and writes are refused") {
   test::TempDir dir;
   const std::string path = dir.file("j");
-  const auto s = settings(FsyncPolicy::EveryRecord);
+  const auto s = faulty_settings(FsyncPolicy::EveryRecord);
   {
     PM pm = PM::open(path, plain(s));
-    for (RecordId id = 1; id <= 3; ++id) pm.add(test::descriptor_for(id, kDim), label_for(id), 1.0 * id);
+    for (RecordId id = 1; id <= 3; ++id) pm.add(test::descriptor_for(id, kFaultsDim), faults_label_for(id), 1.0 * id);
   }
   auto bytes = test::read_bytes(path);
   bytes.resize(bytes.size() - 9);
@@ -410,7 +410,7 @@ TEST_CASE("a tail that cannot be set aside stays in place and writes are refused
   CHECK(pm.load_report().tail.quarantine_path.empty());
   CHECK(pm.load_report().tail.quarantine_error.find("No space") != std::string::npos);
   CHECK(pm.write_failure().find("could not be set aside") != std::string::npos);
-  CHECK_THROWS_WITH_AS(pm.add(test::descriptor_for(9, kDim), Label::Traversable, 0.0),
+  CHECK_THROWS_WITH_AS(pm.add(test::descriptor_for(9, kFaultsDim), Label::Traversable, 0.0),
                        doctest::Contains("refuses writes"), JournalError);
   CHECK(test::read_bytes(path) == bytes);  // nothing cut, nothing added
 }
@@ -418,10 +418,10 @@ TEST_CASE("a tail that cannot be set aside stays in place and writes are refused
 TEST_CASE("a full disk while a tail is set aside leaves no partial side file; the tail stays, writes are refused") {
   test::TempDir dir;
   const std::string path = dir.file("j");
-  const auto s = settings(FsyncPolicy::EveryRecord);
+  const auto s = faulty_settings(FsyncPolicy::EveryRecord);
   {
     PM pm = PM::open(path, plain(s));
-    for (RecordId id = 1; id <= 3; ++id) pm.add(test::descriptor_for(id, kDim), label_for(id), 1.0 * id);
+    for (RecordId id = 1; id <= 3; ++id) pm.add(test::descriptor_for(id, kFaultsDim), faults_label_for(id), 1.0 * id);
   }
   auto bytes = test::read_bytes(path);
   bytes.resize(bytes.size() - 9);
@@ -450,7 +450,7 @@ TEST_CASE("power loss: whatever follows the last successful sync may vanish, not
       const test::TempDir dir = test::TempDir::in_memory();  // the power cut is modelled: no disk needed
       const std::string path = dir.file("j");
       FaultyFs fs;
-      const auto s = settings(policy);
+      const auto s = faulty_settings(policy);
       std::map<RecordId, std::size_t> acked_at;  // id -> successful syncs when its add began
       {
         auto pm = open_faulty(path, s, fs);
@@ -458,7 +458,7 @@ TEST_CASE("power loss: whatever follows the last successful sync may vanish, not
         for (std::size_t i = 0; i < n; ++i) {
           const RecordId id = pm.memory().next_id();
           const std::size_t syncs = fs.f->journal_syncs;
-          pm.add(test::descriptor_for(id, kDim), label_for(id), 1.0 * id);
+          pm.add(test::descriptor_for(id, kFaultsDim), faults_label_for(id), 1.0 * id);
           acked_at[id] = syncs;
           if (g.below(8) == 0) pm.sync();
           if (g.below(16) == 0) pm.compact();
@@ -493,7 +493,7 @@ TEST_CASE("power loss: whatever follows the last successful sync may vanish, not
 TEST_CASE("a real short write (RLIMIT_FSIZE in a child): records before the limit load, the file stays clean") {
   test::TempDir dir;
   const std::string path = dir.file("j");
-  const auto s = plain(settings(FsyncPolicy::EveryRecord));
+  const auto s = plain(faulty_settings(FsyncPolicy::EveryRecord));
   { PM::open(path, s); }
   const auto header = test::read_bytes(path).size();
   int fds[2];
@@ -510,7 +510,7 @@ TEST_CASE("a real short write (RLIMIT_FSIZE in a child): records before the limi
       PM pm = PM::open(path, s);
       for (RecordId id = 1; id <= 20; ++id) {
         try {
-          pm.add(test::descriptor_for(id, kDim), label_for(id), 1.0 * id);
+          pm.add(test::descriptor_for(id, kFaultsDim), faults_label_for(id), 1.0 * id);
           ++stored;
         } catch (const JournalError&) {
           ++refused;
@@ -543,12 +543,12 @@ TEST_CASE("when neither the cut nor the rewrite works, writes stop until the mem
   test::TempDir dir;
   const std::string path = dir.file("j");
   FaultyFs fs;
-  const auto s = settings(FsyncPolicy::EveryRecord);
+  const auto s = faulty_settings(FsyncPolicy::EveryRecord);
   auto pm = open_faulty(path, s, fs);
-  for (RecordId id = 1; id <= 3; ++id) pm.add(test::descriptor_for(id, kDim), label_for(id), 1.0 * id);
+  for (RecordId id = 1; id <= 3; ++id) pm.add(test::descriptor_for(id, kFaultsDim), faults_label_for(id), 1.0 * id);
   fs.f->fail_at = fs.f->counted + 2;  // the add's fdatasync and everything after it (the rewrite too)
   fs.f->persistent = true;
-  const std::string error = journal_error_of([&] { pm.add(test::descriptor_for(4, kDim), label_for(4), 4.0); });
+  const std::string error = journal_error_of([&] { pm.add(test::descriptor_for(4, kFaultsDim), faults_label_for(4), 4.0); });
   CHECK(error.find("record 4 was not stored") != std::string::npos);
   CHECK(error.find("refuses writes from now on") != std::string::npos);
   CHECK(pm.write_failure().find("rewriting the journal from the memory failed") != std::string::npos);
@@ -560,8 +560,8 @@ TEST_CASE("when neither the cut nor the rewrite works, writes stop until the mem
   fs.f->fail_at = 0;            // the disk is back; a reopen re-verifies the file
   pm = FaultyPM::open_read_only(path, s, ScaledL1(s.memory.layout), {}, fs);
   const Model got = loaded(PM::open(path, plain(s)));
-  CHECK((got == Model{{1, label_for(1)}, {2, label_for(2)}, {3, label_for(3)}} ||
-         got == Model{{1, label_for(1)}, {2, label_for(2)}, {3, label_for(3)}, {4, label_for(4)}}));
+  CHECK((got == Model{{1, faults_label_for(1)}, {2, faults_label_for(2)}, {3, faults_label_for(3)}} ||
+         got == Model{{1, faults_label_for(1)}, {2, faults_label_for(2)}, {3, faults_label_for(3)}, {4, faults_label_for(4)}}));
 }
 
 TEST_CASE("a real full disk (a 64 KiB tmpfs): refused records are not stored, freed space lets writes go on") {
@@ -575,14 +575,14 @@ TEST_CASE("a real full disk (a 64 KiB tmpfs): refused records are not stored, fr
     ~Unmount() { ::umount2(at.c_str(), MNT_DETACH); }
   } unmount{dir.path};
   const std::string path = dir.file("j");
-  const auto s = plain(settings(FsyncPolicy::EveryRecord));
+  const auto s = plain(faulty_settings(FsyncPolicy::EveryRecord));
   test::write_bytes(dir.file("filler"), std::vector<unsigned char>(24 * 1024, 0xAB));
   std::size_t stored = 0, refused = 0;
   {
     PM pm = PM::open(path, s);
     for (RecordId id = 1; refused < 3 && id < 10000; ++id) {
       try {
-        pm.add(test::descriptor_for(pm.memory().next_id(), kDim), Label::Traversable, 1.0 * id);
+        pm.add(test::descriptor_for(pm.memory().next_id(), kFaultsDim), Label::Traversable, 1.0 * id);
         ++stored;
       } catch (const JournalError& e) {
         CHECK(std::string(e.what()).find("No space") != std::string::npos);
@@ -592,7 +592,7 @@ TEST_CASE("a real full disk (a 64 KiB tmpfs): refused records are not stored, fr
     REQUIRE(refused == 3);
     CHECK(stored > 10);
     std::filesystem::remove(dir.file("filler"));  // space freed: the same memory goes on
-    for (int i = 0; i < 5; ++i) pm.add(test::descriptor_for(pm.memory().next_id(), kDim), Label::Traversable, 0.0);
+    for (int i = 0; i < 5; ++i) pm.add(test::descriptor_for(pm.memory().next_id(), kFaultsDim), Label::Traversable, 0.0);
     stored += 5;
   }
   const PM back = PM::open(path, s);

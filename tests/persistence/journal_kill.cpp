@@ -13,14 +13,14 @@ using namespace feeler;
 using PM = PersistentMemory<>;
 
 namespace {
-constexpr std::size_t kDim = 56;
+constexpr std::size_t kKillDim = 56;
 constexpr std::size_t kMaxAddsPerRound = 6000;  // 8 bytes each stays under the 64 KiB pipe buffer
 
-Label label_for(std::uint64_t id) { return id % 5 < 2 ? Label::NotTraversable : Label::Traversable; }
+Label kill_label_for(std::uint64_t id) { return id % 5 < 2 ? Label::NotTraversable : Label::Traversable; }
 
 PM::Settings settings_for(int round) {
   PM::Settings s;
-  s.memory.layout = DescriptorLayout::plain(kDim);
+  s.memory.layout = DescriptorLayout::plain(kKillDim);
   s.journal.fsync = round % 4 == 0   ? FsyncPolicy::EveryRecord
                     : round % 4 == 1 ? FsyncPolicy::EveryN
                                      : FsyncPolicy::Never;
@@ -40,7 +40,7 @@ PM::Settings settings_for(int round) {
     }
     for (std::size_t i = 0; i < kMaxAddsPerRound; ++i) {
       const RecordId id = pm.memory().next_id();
-      pm.add(test::descriptor_for(id, kDim), label_for(id), static_cast<double>(id), Source::Probe);
+      pm.add(test::descriptor_for(id, kKillDim), kill_label_for(id), static_cast<double>(id), Source::Probe);
       const auto* p = reinterpret_cast<const unsigned char*>(&id);
       std::size_t left = sizeof id;
       while (left > 0) {
@@ -136,8 +136,8 @@ TEST_CASE("SIGKILL at random moments never loses a record reported as written") 
     for (RecordId id : all ? std::vector<RecordId>(reported.begin(), reported.end()) : fresh) {
       const auto r = pm.memory().find(id);
       REQUIRE_MESSAGE(r.has_value(), "record " << id << " was reported written but is missing after round " << round);
-      REQUIRE(r->descriptor == test::descriptor_for(id, kDim));
-      REQUIRE(r->label == label_for(id));
+      REQUIRE(r->descriptor == test::descriptor_for(id, kKillDim));
+      REQUIRE(r->label == kill_label_for(id));
       REQUIRE(r->provenance.timestamp_s == static_cast<double>(id));
     }
   }
