@@ -297,7 +297,8 @@ TEST_CASE("a failed fdatasync is not retried: the journal is rewritten and the s
   auto pm = open_faulty(path, s, fs);
   pm.add(test::descriptor_for(1, kFaultsDim), faults_label_for(1), 1.0);
   fs.f->fail_at = fs.f->counted + 2;  // the add's write, then its fdatasync
-  const std::string error = journal_error_of([&] { pm.add(test::descriptor_for(2, kFaultsDim), faults_label_for(2), 2.0); });
+  const std::string error =
+      journal_error_of([&] { pm.add(test::descriptor_for(2, kFaultsDim), faults_label_for(2), 2.0); });
   CHECK(error.find("record 2 was not stored") != std::string::npos);
   CHECK(error.find("rewritten") != std::string::npos);
   CHECK(fs.f->trace.back() != "fdatasync");  // after the failure came a rewrite, not a second fdatasync
@@ -340,13 +341,15 @@ TEST_CASE("a full disk leaves no partial frame behind: later records stay loadab
   pm.add(test::descriptor_for(1, kFaultsDim), faults_label_for(1), 1.0);
   const auto before = test::read_bytes(path);
   fs.f->fail_at = fs.f->counted + 1;  // the write: half of it lands, then ENOSPC
-  const std::string error = journal_error_of([&] { pm.add(test::descriptor_for(2, kFaultsDim), faults_label_for(2), 2.0); });
+  const std::string error =
+      journal_error_of([&] { pm.add(test::descriptor_for(2, kFaultsDim), faults_label_for(2), 2.0); });
   CHECK(error.find("record 2 was not stored") != std::string::npos);
   CHECK(error.find("No space") != std::string::npos);
   CHECK(test::read_bytes(path) == before);  // cut back to the last good frame
   CHECK(pm.size() == 1);
   // Space freed: appends go on behind a clean frame boundary.
-  for (RecordId id = 2; id <= 4; ++id) CHECK(pm.add(test::descriptor_for(id, kFaultsDim), faults_label_for(id), 1.0 * id).id == id);
+  for (RecordId id = 2; id <= 4; ++id)
+    CHECK(pm.add(test::descriptor_for(id, kFaultsDim), faults_label_for(id), 1.0 * id).id == id);
   pm.sync();
   const PM back = PM::open_read_only(path, plain(s));
   CHECK(back.size() == 4);
@@ -548,7 +551,8 @@ TEST_CASE("when neither the cut nor the rewrite works, writes stop until the mem
   for (RecordId id = 1; id <= 3; ++id) pm.add(test::descriptor_for(id, kFaultsDim), faults_label_for(id), 1.0 * id);
   fs.f->fail_at = fs.f->counted + 2;  // the add's fdatasync and everything after it (the rewrite too)
   fs.f->persistent = true;
-  const std::string error = journal_error_of([&] { pm.add(test::descriptor_for(4, kFaultsDim), faults_label_for(4), 4.0); });
+  const std::string error =
+      journal_error_of([&] { pm.add(test::descriptor_for(4, kFaultsDim), faults_label_for(4), 4.0); });
   CHECK(error.find("record 4 was not stored") != std::string::npos);
   CHECK(error.find("refuses writes from now on") != std::string::npos);
   CHECK(pm.write_failure().find("rewriting the journal from the memory failed") != std::string::npos);
@@ -561,7 +565,10 @@ TEST_CASE("when neither the cut nor the rewrite works, writes stop until the mem
   pm = FaultyPM::open_read_only(path, s, ScaledL1(s.memory.layout), {}, fs);
   const Model got = loaded(PM::open(path, plain(s)));
   CHECK((got == Model{{1, faults_label_for(1)}, {2, faults_label_for(2)}, {3, faults_label_for(3)}} ||
-         got == Model{{1, faults_label_for(1)}, {2, faults_label_for(2)}, {3, faults_label_for(3)}, {4, faults_label_for(4)}}));
+         got == Model{{1, faults_label_for(1)},
+                      {2, faults_label_for(2)},
+                      {3, faults_label_for(3)},
+                      {4, faults_label_for(4)}}));
 }
 
 TEST_CASE("a real full disk (a 64 KiB tmpfs): refused records are not stored, freed space lets writes go on") {
@@ -592,7 +599,8 @@ TEST_CASE("a real full disk (a 64 KiB tmpfs): refused records are not stored, fr
     REQUIRE(refused == 3);
     CHECK(stored > 10);
     std::filesystem::remove(dir.file("filler"));  // space freed: the same memory goes on
-    for (int i = 0; i < 5; ++i) pm.add(test::descriptor_for(pm.memory().next_id(), kFaultsDim), Label::Traversable, 0.0);
+    for (int i = 0; i < 5; ++i)
+      pm.add(test::descriptor_for(pm.memory().next_id(), kFaultsDim), Label::Traversable, 0.0);
     stored += 5;
   }
   const PM back = PM::open(path, s);
