@@ -259,6 +259,10 @@ TEST_CASE(
   CHECK_THROWS_WITH_AS(PM::open(path, s), doctest::Contains("symlink"), JournalError);
   CHECK(test::read_bytes(victim) == precious);
   std::filesystem::remove(path + ".lock");
+  std::filesystem::create_hard_link(victim, path + ".lock");  // a lock that is another file's second name
+  CHECK_THROWS_WITH_AS(PM::open(path, s), doctest::Contains("not a regular file of its own"), JournalError);
+  CHECK(test::read_bytes(victim) == precious);
+  std::filesystem::remove(path + ".lock");
 
   journal_with(dir, "a.journal", 3);
   std::filesystem::create_symlink(victim, path + ".tmp");
