@@ -11,7 +11,7 @@
 #include "feeler/memory/index.hpp"
 #include "feeler/memory/kdtree_index.hpp"
 #include "feeler/memory/memory.hpp"
-#include "feeler/memory/metric.hpp"
+#include "feeler/memory/metric_concepts.hpp"
 #include "feeler/memory/metrics.hpp"
 #include "feeler/memory/recall.hpp"
 #include "feeler/memory/record.hpp"

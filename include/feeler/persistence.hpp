@@ -9,6 +9,7 @@
 #include "feeler/persistence/file_system.hpp"
 #include "feeler/persistence/format.hpp"
 #include "feeler/persistence/hybrid_clock.hpp"
+#include "feeler/persistence/journal.hpp"
 #include "feeler/persistence/journal_error.hpp"
 #include "feeler/persistence/merge.hpp"
 #include "feeler/persistence/migration.hpp"

@@ -5,7 +5,7 @@
 #include <concepts>
 #include <span>
 
-#include "feeler/core/descriptor_layout.hpp"
+#include "feeler/descriptor/descriptor_layout.hpp"
 #include "feeler/core/label.hpp"
 #include "feeler/memory/recall.hpp"
 #include "feeler/memory/record.hpp"

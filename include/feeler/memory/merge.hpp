@@ -1,5 +1,4 @@
-// Forwarding header, kept for one release: the journal moved to persistence/ (see docs/decisions.md "Folders").
+// Forwarding header, kept for one release: the merge moved to persistence/ (see docs/decisions.md "Folders").
 #pragma once
 
 #include "feeler/persistence/merge.hpp"
-#include "feeler/persistence/reader.hpp"
