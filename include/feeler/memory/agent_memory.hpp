@@ -5,8 +5,8 @@
 #include <concepts>
 #include <span>
 
-#include "feeler/descriptor/descriptor_layout.hpp"
 #include "feeler/core/label.hpp"
+#include "feeler/descriptor/descriptor_layout.hpp"
 #include "feeler/memory/recall.hpp"
 #include "feeler/memory/record.hpp"
 
