@@ -47,10 +47,3 @@ if(FEELER_PYTHON3)
   set_tests_properties(folder_rules.cycle PROPERTIES PASS_REGULAR_EXPRESSION "form a cycle: cloud -> memory -> cloud")
 endif()
 feeler_add_compile_fail_tests()
-
-# Not yet one translation unit: these files still define helpers of the same name at namespace scope.
-foreach(_t test_memory test_memory_tool)
-  if(TARGET ${_t})
-    set_target_properties(${_t} PROPERTIES UNITY_BUILD OFF)
-  endif()
-endforeach()

@@ -10,7 +10,7 @@
 using namespace feeler;
 
 namespace {
-auto c4(float v) { return std::vector<float>(4, v); }
+using feeler::test::c4;
 using PaperL1 = Memory<L1, BruteForceIndex, OneMinusDistance>;
 }  // namespace
 

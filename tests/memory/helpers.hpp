@@ -22,4 +22,7 @@ inline std::vector<float> grid_descriptor(SplitMix& g, std::size_t dim) {
   return d;
 }
 
+/// A constant descriptor of dimension 4: under L1 two of them are as far apart as their constants.
+inline std::vector<float> c4(float v) { return std::vector<float>(4, v); }
+
 }  // namespace feeler::test

@@ -5,12 +5,14 @@
 #include <limits>
 #include <vector>
 
+#include "memory/helpers.hpp"
+
 using namespace feeler;
 
 namespace {
 // dim 4 with L1 and the paper's similarity 1 - d: d = mean |a - b|; constant vectors make d the difference of
 // the constants.
-std::vector<float> c4(float v) { return std::vector<float>(4, v); }
+using feeler::test::c4;
 using Mem = Memory<L1, BruteForceIndex, OneMinusDistance>;
 // min_fit_records 2: the spread of these hand-sized memories is measured (hand arithmetic below).
 const Mem::Settings four{.layout = DescriptorLayout::plain(4), .min_fit_records = 2};
