@@ -17,10 +17,10 @@ using namespace feeler;
 
 namespace {
 
-constexpr std::size_t kDim = 3;
+constexpr std::size_t kMergeDim = 3;
 
 JournalFormat test_format(const std::string& origin) {
-  return {kDim, DescriptorLayout::plain(kDim).id(), "ScaledL1", "", "exponential", "", origin};
+  return {kMergeDim, DescriptorLayout::plain(kMergeDim).id(), "ScaledL1", "", "exponential", "", origin};
 }
 
 // A universe of events over a few robots, and histories that each hold a random part of it.
@@ -51,7 +51,7 @@ Universe make_universe(SplitMix64& g) {
   u.descriptors.reserve(n_records);
   for (std::size_t r = 0; r < n_robots; ++r) {
     for (RecordId k = 1; k <= per[r]; ++k) {
-      u.descriptors.push_back(test::random_descriptor(g, kDim));
+      u.descriptors.push_back(test::random_descriptor(g, kMergeDim));
       const std::string& origin = u.robots[r];
       const Label first = g.below(2) ? Label::Traversable : Label::NotTraversable;
       JournalEvent add{.kind = JournalEvent::Kind::Add,
@@ -278,7 +278,7 @@ TEST_CASE("merge: the written journal reads back to the same state, merges on, a
   test::TempDir dir;
   // a real header, as PersistentMemory writes it for a plain layout
   PersistentMemory<>::Settings ps;
-  ps.memory.layout = DescriptorLayout::plain(kDim);
+  ps.memory.layout = DescriptorLayout::plain(kMergeDim);
   ps.journal.fsync = FsyncPolicy::Never;
   ps.origin = "r0";
   { PersistentMemory<>::open(dir.file("seed.journal"), ps); }
@@ -331,7 +331,7 @@ TEST_CASE("merge: the written journal reads back to the same state, merges on, a
       ++seen;
       // find it by descriptor (unique in the universe with overwhelming probability) and compare the label
       for (const auto& [k, r] : m.records())
-        if (!r.removed() && std::memcmp(r.descriptor.data(), st.descriptor(s), kDim * sizeof(float)) == 0)
+        if (!r.removed() && std::memcmp(r.descriptor.data(), st.descriptor(s), kMergeDim * sizeof(float)) == 0)
           CHECK(st.label(s) == r.label);
     }
     CHECK(seen == live);
@@ -342,7 +342,7 @@ TEST_CASE("merge: inputs of another layout, metric or similarity are refused nam
   MemoryMerge m;
   m.add_history(test_format("a"), {}, "a.journal");
   JournalFormat other = test_format("b");
-  other.layout = DescriptorLayout::plain(kDim, "other").id();
+  other.layout = DescriptorLayout::plain(kMergeDim, "other").id();
   try {
     m.add_history(other, {}, "b.journal");
     FAIL("expected a refusal");
