@@ -2,6 +2,7 @@
 // labelled segments, by leave-one-out and (with groups) leave-one-group-out, k nearest neighbours.
 //
 //   feeler_evaluate --segments LIST.csv [--k K] [--json OUT] [--descriptor NAME]... [--ground-y M]
+//                   [--choose-by-site]
 //
 // LIST.csv: header path,label[,group]; a row per segment; path absolute or relative to the CSV's folder; label
 // traversable or not_traversable. A segment is the object's points only (ground removed), .xyz or .pcd, in the
@@ -18,6 +19,7 @@
 
 #include "../common/descriptor_evaluation.hpp"
 #include "../common/json.hpp"
+#include "choose_by_site.hpp"
 #include "feeler/descriptor.hpp"
 #include "feeler/io/points.hpp"
 #include "feeler/memory.hpp"
@@ -34,11 +36,14 @@ struct Options {
   std::size_t k = 5;
   float ground_y_m = 0.3f;
   std::vector<std::string> descriptors;
+  bool choose_by_site = false;
 };
 
 const char* kUsage =
     "usage: feeler_evaluate --segments LIST.csv [--k K] [--json OUT] [--descriptor NAME]... [--ground-y M]\n"
-    "  descriptors: line_histogram, local_geometry, line_histogram+local_geometry (default: all)\n";
+    "                       [--choose-by-site]\n"
+    "  descriptors: line_histogram, local_geometry, line_histogram+local_geometry (default: all)\n"
+    "  --choose-by-site: choose among the local-geometry variants by leaving one site (environment) out\n";
 
 bool parse(int argc, char** argv, Options& o) {
   for (int i = 1; i < argc; ++i) {
@@ -46,6 +51,8 @@ bool parse(int argc, char** argv, Options& o) {
     const bool has_value = i + 1 < argc;
     if (a == "--segments" && has_value) {
       o.segments = argv[++i];
+    } else if (a == "--choose-by-site") {
+      o.choose_by_site = true;
     } else if (a == "--json" && has_value) {
       o.json = argv[++i];
     } else if (a == "--descriptor" && has_value) {
@@ -81,7 +88,9 @@ int main(int argc, char** argv) {
     const feeler_examples::SegmentList list = feeler_examples::read_segment_list(opt.segments);
     SegmentData data;
     data.has_groups = list.has_groups;
-    std::map<std::string, std::uint64_t> group_index;
+    std::map<std::string, std::uint64_t> group_index, site_index;
+    std::vector<std::uint64_t> sites;
+    std::vector<std::string> site_names;
     std::size_t empty = 0;
     for (const auto& s : list.segments) {
       Cloud<float> c = io::read_points(s.path);
@@ -95,6 +104,9 @@ int main(int argc, char** argv) {
       const auto [it, inserted] = group_index.try_emplace(g, data.group_names.size());
       if (inserted) data.group_names.push_back(g);
       data.groups.push_back(it->second);
+      const auto [at, added] = site_index.try_emplace(s.environment, site_names.size());
+      if (added) site_names.push_back(s.environment);
+      sites.push_back(at->second);
     }
     std::size_t traversable = 0;
     for (Label l : data.labels) traversable += l == Label::Traversable;
@@ -119,18 +131,19 @@ int main(int argc, char** argv) {
                             "default (scaled L1, exp)", data, opt.k));
     }
     std::printf("recommended: %s (the library's default descriptor, fixed in code)\n", kRecommendedDescriptorName);
+    if (opt.choose_by_site && site_names.size() < 2)
+      throw std::runtime_error("--choose-by-site needs at least two sites (an environment or group column)");
+    Json::Object out;
+    out.add("segments", Json::integer(static_cast<long long>(data.clouds.size())))
+        .add("k", Json::integer(static_cast<long long>(opt.k)))
+        .add("recommended", Json::string(kRecommendedDescriptorName))
+        .add("ground_y_m", Json::number(opt.ground_y_m, 3))
+        .add("confusion_order", Json::string("rows truth, columns predicted: not_traversable, traversable"))
+        .add("descriptors", descriptors.json(2));
+    if (opt.choose_by_site) out.add("choose_by_site", feeler_examples::choose_by_site(data, sites, site_names, opt.k));
     if (!opt.json.empty()) {
-      const Json out =
-          Json::Object()
-              .add("segments", Json::integer(static_cast<long long>(data.clouds.size())))
-              .add("k", Json::integer(static_cast<long long>(opt.k)))
-              .add("recommended", Json::string(kRecommendedDescriptorName))
-              .add("ground_y_m", Json::number(opt.ground_y_m, 3))
-              .add("confusion_order", Json::string("rows truth, columns predicted: not_traversable, traversable"))
-              .add("descriptors", descriptors.json(2))
-              .json();
       std::ofstream f(opt.json);
-      f << out.text() << "\n";
+      f << out.json().text() << "\n";
       if (!f) throw std::runtime_error("'" + opt.json + "': cannot write");
     }
   } catch (const std::exception& e) {

@@ -7,6 +7,7 @@
 #include "feeler/descriptor/counts.hpp"
 #include "feeler/descriptor/descriptor.hpp"
 #include "feeler/descriptor/dynamic_line_histogram.hpp"
+#include "feeler/descriptor/front_view.hpp"
 #include "feeler/descriptor/layout.hpp"
 #include "feeler/descriptor/line_histogram.hpp"
 #include "feeler/descriptor/line_metrics.hpp"

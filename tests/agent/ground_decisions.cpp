@@ -31,12 +31,13 @@ struct Learned {
   Label label;
 };
 
-// Probes every kind of data set 1 on flat ground for three seeds: 27 records with the antenna's labels.
+// Probes every kind of data set 1 on flat ground for five seeds: 45 records with the antenna's labels (with
+// three seeds, 27 records, one object's recall decided the checks below for the recommended descriptor).
 std::vector<Learned> learned_on_flat_ground(const sim::DepthCamera& camera) {
   std::vector<Learned> out;
   Agent<> agent(settings(false, 2.0f), RecommendedDescriptor{}, Memory<>(RecommendedDescriptor{}.layout()),
                 sim::haptic_planner());
-  for (std::uint64_t seed = 1; seed <= 3; ++seed)
+  for (std::uint64_t seed = 1; seed <= 5; ++seed)
     for (sim::ObjectKind kind : sim::kDataSet1) {
       const sim::Scene scene = sim::make_scene(kind, seed);
       sim::SimAntenna antenna(scene.world, scene.T_world_camera);
@@ -52,10 +53,10 @@ Memory<> memory_of(const std::vector<Learned>& learned) {
   return m;
 }
 
-// Share of data set 1's objects (seeds 11, 12) whose label from memory is right, on the given ground.
-double right_from_memory(const std::vector<Learned>& memory, const sim::DepthCamera& camera, bool estimate_ground,
-                         double slope, double pitch) {
-  int right = 0, total = 0;
+// How many of data set 1's 18 objects (seeds 11, 12) are labelled right from memory, on the given ground.
+int right_from_memory(const std::vector<Learned>& memory, const sim::DepthCamera& camera, bool estimate_ground,
+                      double slope, double pitch) {
+  int right = 0;
   for (std::uint64_t seed = 11; seed <= 12; ++seed)
     for (sim::ObjectKind kind : sim::kDataSet1) {
       Agent<> judge(settings(estimate_ground, 0.0f), RecommendedDescriptor{}, memory_of(memory), sim::haptic_planner());
@@ -67,9 +68,8 @@ double right_from_memory(const std::vector<Learned>& memory, const sim::DepthCam
       const Decision<float> d = judge.assess(camera.render(scene.world, scene.T_world_camera, seed), antenna);
       CHECK(d.action != Action::Probed);  // from memory only
       right += d.label == (sim::is_traversable(kind) ? Label::Traversable : Label::NotTraversable);
-      ++total;
     }
-  return double(right) / total;
+  return right;
 }
 
 }  // namespace
@@ -77,17 +77,18 @@ double right_from_memory(const std::vector<Learned>& memory, const sim::DepthCam
 TEST_CASE("ground decisions: slopes and a pitched camera, fixed against estimated ground") {
   const sim::DepthCamera camera = small_camera();
   const std::vector<Learned> memory = learned_on_flat_ground(camera);
-  REQUIRE(memory.size() >= 20);  // a few encounters plan no target above the cutoff: nothing learned
-  const double flat = right_from_memory(memory, camera, false, 0, 0);
+  REQUIRE(memory.size() >= 35);  // a few encounters plan no target above the cutoff: nothing learned
+  const int flat = right_from_memory(memory, camera, false, 0, 0);
   CHECK(right_from_memory(memory, camera, true, 0, 0) == flat);  // on flat ground the estimate changes nothing
   for (const auto& angles : {std::pair{5.0, 0.0}, std::pair{10.0, 0.0}, std::pair{15.0, 0.0}, std::pair{0.0, 10.0}}) {
     const double slope = angles.first, pitch = angles.second;  // locals: CAPTURE cannot take structured bindings
-    const double fixed = right_from_memory(memory, camera, false, slope, pitch);
-    const double estimated = right_from_memory(memory, camera, true, slope, pitch);
+    const int fixed = right_from_memory(memory, camera, false, slope, pitch);
+    const int estimated = right_from_memory(memory, camera, true, slope, pitch);
     CAPTURE(slope);
     CAPTURE(pitch);
-    MESSAGE("flat " << flat << ", fixed ground " << fixed << ", estimated ground " << estimated);
-    CHECK(estimated >= flat - 2.0 / 18);  // at most two more of the 18 wrong than on flat ground
-    if (slope >= 10 || pitch > 0) CHECK(fixed <= estimated - 0.2);  // the fixed ground fails where it is wrong
+    MESSAGE("right of 18: flat " << flat << ", fixed ground " << fixed << ", estimated ground " << estimated);
+    // Counts, not shares: 13/18 >= 15/18 - 2/18 failed in floating point when exactly two more were wrong.
+    CHECK(estimated >= flat - 2);  // at most two more of the 18 wrong than on flat ground
+    if (slope >= 10 || pitch > 0) CHECK(fixed <= estimated - 4);  // the fixed ground fails where it is wrong
   }
 }

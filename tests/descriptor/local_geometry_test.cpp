@@ -198,6 +198,49 @@ TEST_CASE("extent, height and depth spread of known shapes") {
   CHECK(profile[4] == 0.0f);
 }
 
+TEST_CASE("porosity, facing and thickness of known shapes") {
+  const LocalGeometry lg;
+  const DescriptorLayout& l = lg.layout();
+  const auto block = [&](const std::vector<float>& v, const char* name) {
+    const DescriptorBlock& b = l.blocks[*l.find(name)];
+    return std::vector<float>(v.begin() + static_cast<std::ptrdiff_t>(b.offset),
+                              v.begin() + static_cast<std::ptrdiff_t>(b.offset + b.size));
+  };
+  // A wall 1 m wide and 0.6 m tall, 3 m straight ahead, leaning back by `lean` (its top farther): a 1 cm grid.
+  const auto wall = [](double lean) {
+    Cloud<float> c;
+    for (int i = 0; i <= 100; ++i)
+      for (int j = 0; j <= 60; ++j)
+        c.push_back(Point3<float>(-0.5f + 0.01f * i, -0.01f * j, static_cast<float>(3.0 + 0.01 * j * std::tan(lean))));
+    return c;
+  };
+  const auto upright = lg.compute(wall(0)).values;
+  for (const char* name : {"front_roughness", "front_step", "front_step_share", "facing", "thickness"})
+    for (float v : block(upright, name)) CHECK(v == doctest::Approx(0.0).scale(1e-5));
+  // Leaning back by 30 degrees: the normal's verticality is sin 30; the tilt is atan of the ridge-shrunk depth
+  // slope, tan 30 x var / (var + 0.02^2) with var the variance of 61 heights 1 cm apart; still one layer.
+  const double lean = std::numbers::pi / 6, var = 0.01 * 0.01 * (61.0 * 61.0 - 1) / 12;
+  const auto leaning = lg.compute(wall(lean)).values;
+  const auto facing = block(leaning, "facing");
+  CHECK(facing[0] == doctest::Approx(0.5).epsilon(1e-4));
+  CHECK(facing[1] ==
+        doctest::Approx(std::atan(std::tan(lean) * var / (var + 4e-4)) / (0.5 * std::numbers::pi)).epsilon(1e-4));
+  // The plane's residual is the ridge's shrinkage times the height's offset: at most 1.3% of 0.35 m.
+  CHECK(block(leaning, "thickness")[1] < 0.005f);
+  CHECK(block(leaning, "front_roughness")[1] < 0.005f);  // the same shrinkage within each disc: millimetres
+  // The upright wall with 3 of every 8 columns 20 cm back: every neighbourhood's depths are two layers in
+  // proportion 3 : 5, whose rms about their mean is 0.2 sqrt(3/8 x 5/8) = 0.097 m.
+  Cloud<float> porous = wall(0);
+  for (auto& p : porous)
+    if (static_cast<int>(std::lround((p.x() + 0.5f) / 0.01f)) % 8 < 3) p.z() += 0.2f;
+  const auto holes = lg.compute(porous).values;
+  CHECK(block(holes, "front_roughness")[0] == doctest::Approx(0.2 * std::sqrt(15.0 / 64)).epsilon(0.15));
+  CHECK(block(holes, "front_roughness")[1] == doctest::Approx(0.2 * std::sqrt(15.0 / 64)).epsilon(0.15));
+  CHECK(block(holes, "front_step_share")[0] > 0.1f);
+  CHECK(block(holes, "front_step")[1] == doctest::Approx(0.2).epsilon(0.05));  // the 90th percentile: a layer apart
+  CHECK(block(holes, "thickness")[1] == doctest::Approx(0.2 * 5 / 8).epsilon(0.15));  // a back point off the mean
+}
+
 TEST_CASE("turning the scene about the sensor's vertical changes nothing; no points gives zeros") {
   SplitMix64 g(3);
   Cloud<double> shrub;
@@ -248,12 +291,23 @@ TEST_CASE("the local-geometry layout names its blocks and settings") {
   const LocalGeometry lg;
   const DescriptorLayout& l = lg.layout();
   CHECK(l.name == "local_geometry");
-  CHECK(l.dimension == 2 * (5 * 4 + 1) + 3 + 2 + 5 + 3);
+  CHECK(l.dimension == 2 * (5 * 4 + 1) + 3 + 2 + 5 + 3 + 2 + 2 + 1 + 2 + 2);
+  CHECK(l.version.rfind("v2:", 0) == 0);
   l.validate("test");
   CHECK(LocalGeometry({.radii_m = {0.1f, 0.2f}}).layout().id() != l.id());
   CHECK_THROWS_AS(LocalGeometry({.radii_m = {}}), InvalidArgument);
   CHECK_THROWS_AS(LocalGeometry({.min_neighbors = 2}), InvalidArgument);
   CHECK_THROWS_AS(LocalGeometry({.height_bands_m = {0.5f, 0.1f}}), InvalidArgument);
+  CHECK_THROWS_AS(LocalGeometry({.porosity_leaf_m = -0.01f}), InvalidArgument);
+  CHECK_THROWS_AS(LocalGeometry({.porosity_radius_m = 0}), InvalidArgument);
+  CHECK_THROWS_AS(LocalGeometry({.porosity_step_m = std::numeric_limits<float>::quiet_NaN()}), InvalidArgument);
+  CHECK_THROWS_AS(LocalGeometry({.porosity_step_m = -1}), InvalidArgument);
+  CHECK_THROWS_AS(LocalGeometry({.plane_min_spread_m = -1}), InvalidArgument);
+  LocalGeometry::Settings bad_weight;
+  bad_weight.weights.porosity = -1;
+  CHECK_THROWS_AS(LocalGeometry{bad_weight}, InvalidArgument);
+  CHECK(LocalGeometry({.porosity_radius_m = 0.2f}).layout().id() != l.id());
+  CHECK(LocalGeometry({.plane_min_spread_m = 0.01f}).layout().id() != l.id());
   static_assert(Descriptor<LocalGeometry>);
 }
 

@@ -1,6 +1,7 @@
 // A descriptor for real, sparse, noisy and partial views: histograms of local eigenvalue features at
-// several radii, the object's extent and shape, its height profile above the ground and how deep its
-// points spread behind its front (vegetation is porous; walls, rocks and car bodies are one layer).
+// several radii, the object's extent and shape, its height profile above the ground, how deep its points
+// spread behind its front and step between neighbours (vegetation is porous; walls, rocks and car bodies are
+// one layer), and which way its surface faces.
 // docs/decisions.md "Descriptors for real views" says how the defaults were chosen.
 #pragma once
 
@@ -9,6 +10,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
+#include <numbers>
 #include <span>
 #include <string>
 #include <utility>
@@ -22,6 +24,7 @@
 #include "feeler/core/descriptor_layout.hpp"
 #include "feeler/descriptor/descriptor.hpp"
 #include "feeler/descriptor/detail/binning.hpp"
+#include "feeler/descriptor/front_view.hpp"
 #include "feeler/descriptor/local_shape.hpp"
 
 namespace feeler {
@@ -52,9 +55,23 @@ class LocalGeometry {
     /// tree reads the same to a Kinect that sees a metre of it and a LiDAR that sees all of it.
     float window_height_m = 1.0f;
     float window_half_width_m = 0.75f;
+    /// Porosity in the front view (front_view.hpp), on voxel centroids `porosity_leaf_m` wide (a dense camera
+    /// comes down to a LiDAR's density and cost; a LiDAR a few metres away keeps nearly every point): each
+    /// point's roughness and step among the points within `porosity_radius_m` across and in height; the median
+    /// and 90th percentile of both, and the share of steps above `porosity_step_m`. (No share of rough points:
+    /// a disc this wide covers most of a small object, so every point's roughness is nearly one number and a
+    /// share above a threshold flips between 0 and 1 from one approach to the next.)
+    float porosity_leaf_m = 0.03f;
+    float porosity_radius_m = 0.3f;
+    float porosity_step_m = 0.1f;
+    /// The ridge of every depth-plane fit, local and global (DepthPlaneSums): slopes are fitted as if the points
+    /// also spread this much in every direction, so one scan line does not fit a steep plane.
+    float plane_min_spread_m = 0.02f;
     /// Default block weights of a weighted metric, per group of blocks (a group's blocks share its weight).
-    /// Chosen on simulated development data (docs/decisions.md): the extent and the local shape at the
-    /// smallest radius carry most; the larger radii add a little.
+    /// The first seven were chosen on simulated development data: the extent and the local shape at the
+    /// smallest radius carry most; the larger radii add a little. Porosity and orientation, and the porosity
+    /// radius, were chosen among fixed candidates on real LiDAR segments by leaving one site out
+    /// (docs/decisions.md "Descriptors for real views"; `feeler_evaluate --choose-by-site`).
     struct Weights {
       std::vector<float> radii{1.0f, 0.25f};  ///< the five feature histograms of each radius (the last repeats)
       float sparse = 0.5f;                    ///< the sparse shares of all radii
@@ -62,6 +79,8 @@ class LocalGeometry {
       float shape_ratios = 0.25f;
       float height_profile = 1.0f;
       float depth_spread = 0.5f;
+      float porosity = 4.0f;     ///< front_roughness, front_step and front_step_share, a third each
+      float orientation = 3.0f;  ///< facing and thickness, half each
     } weights{};
   };
 
@@ -85,7 +104,7 @@ class LocalGeometry {
     const auto& w = s.weights;
     FEELER_CHECK(!w.radii.empty(), where, "weights.radii needs at least one weight");
     for (float v : w.radii) FEELER_CHECK(std::isfinite(v) && v >= 0, where, "weights must be finite and >= 0");
-    for (float v : {w.sparse, w.extent, w.shape_ratios, w.height_profile, w.depth_spread})
+    for (float v : {w.sparse, w.extent, w.shape_ratios, w.height_profile, w.depth_spread, w.porosity, w.orientation})
       FEELER_CHECK(std::isfinite(v) && v >= 0, where, "weights must be finite and >= 0");
     FEELER_CHECK(
         !s.height_bands_m.empty() && s.height_bands_m.size() <= 32 &&
@@ -97,6 +116,13 @@ class LocalGeometry {
       FEELER_CHECK(
           std::isfinite(v) && v > 0, where,
           "roughness_window_m, roughness_leaf_m, rough_m, window_height_m and window_half_width_m must be > 0");
+    for (float v : {s.porosity_radius_m, s.porosity_step_m})
+      FEELER_CHECK(std::isfinite(v) && v > 0 && v < 100, where,
+                   "porosity_radius_m and porosity_step_m must be in (0, 100)");
+    FEELER_CHECK(std::isfinite(s.porosity_leaf_m) && s.porosity_leaf_m >= 0 && s.porosity_leaf_m < 100, where,
+                 "porosity_leaf_m must be in [0, 100) (0: every point)");
+    FEELER_CHECK(std::isfinite(s.plane_min_spread_m) && s.plane_min_spread_m >= 0 && s.plane_min_spread_m < 100, where,
+                 "plane_min_spread_m must be in [0, 100)");
     layout_ = make_layout();
   }
 
@@ -224,7 +250,8 @@ class LocalGeometry {
     });
   }
 
-  // extent (3), shape ratios (2), height profile (bands), depth spread (3).
+  // extent (3), shape ratios (2), height profile (bands), depth spread (3), front roughness (2), front step (2),
+  // front step share (1), facing (2), thickness (2).
   void write_global(const Cloud<float>& points, const Cloud<float>& voxels, float* out) const {
     Eigen::Vector3d mean = Eigen::Vector3d::Zero();
     for (const auto& p : points) mean += p.cast<double>();
@@ -232,6 +259,9 @@ class LocalGeometry {
     const View view = view_of(points);
     const auto across = [&](const Point3<float>& p) { return view.across(p); };
     const auto along = [&](const Point3<float>& p) { return view.along(p); };
+    const auto view_point = [&](const Point3<float>& p) {
+      return ViewPoint{view.across(p), -static_cast<double>(p.y()), view.along(p)};
+    };
     double w0 = 1e300, w1 = -1e300, d0 = 1e300, d1 = -1e300, top = 0;
     Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
     for (const auto& p : points) {
@@ -288,19 +318,50 @@ class LocalGeometry {
     }
     std::size_t rough = 0;
     for (double v : roughness) rough += v > s_.rough_m;
-    const auto quantile = [&](double q) {
-      if (roughness.empty()) return 0.0f;
-      const auto k = static_cast<std::size_t>(q * static_cast<double>(roughness.size() - 1) + 0.5);
-      std::nth_element(roughness.begin(), roughness.begin() + static_cast<std::ptrdiff_t>(k), roughness.end());
-      return static_cast<float>(roughness[k]);
-    };
-    *out++ = quantile(0.5);
-    *out++ = quantile(0.9);
-    *out++ = roughness.empty() ? 0.0f : static_cast<float>(rough) / static_cast<float>(roughness.size());
+    *out++ = quantile(roughness, 0.5);
+    *out++ = quantile(roughness, 0.9);
+    *out++ = share(rough, roughness.size());
+
+    // Porosity in the front view: roughness and step of every voxel centroid (front_view.hpp).
+    std::vector<ViewPoint> front;
+    for (const auto& p : downsampled(points, s_.porosity_leaf_m)) front.push_back(view_point(p));
+    FrontView fv = front_view(front, s_.porosity_radius_m, s_.plane_min_spread_m);
+    std::size_t steps = 0;
+    for (double x : fv.step) steps += x > s_.porosity_step_m;
+    *out++ = quantile(fv.roughness, 0.5);
+    *out++ = quantile(fv.roughness, 0.9);
+    *out++ = quantile(fv.step, 0.5);
+    *out++ = quantile(fv.step, 0.9);
+    *out++ = share(steps, fv.step.size());
+
+    // Facing: the verticality of the object's normal (the eigenvector of its covariance's smallest eigenvalue) and
+    // the tilt of its depth plane, atan(|depth slope per metre up|) / (pi / 2): 0 for a wall, 1 for a top seen from
+    // above. Thickness: the median and 90th percentile of |depth - that plane| over the points.
+    *out++ = static_cast<float>(std::min(1.0, std::abs(eig.eigenvectors().col(0).y())));
+    DepthPlaneSums global(view_point(points.front()));
+    for (const auto& p : points) global.add(view_point(p));
+    const DepthPlaneSums::Fit plane = global.fit(s_.plane_min_spread_m);
+    *out++ = static_cast<float>(std::atan(std::abs(plane.slope_height)) / (0.5 * std::numbers::pi));
+    std::vector<double> off;
+    off.reserve(points.size());
+    for (const auto& p : points) off.push_back(std::abs(plane.residual(view_point(p))));
+    *out++ = quantile(off, 0.5);
+    *out++ = quantile(off, 0.9);
+  }
+
+  // The nearest-rank quantile, k = round(q (n - 1)); reorders v. Empty: 0.
+  static float quantile(std::vector<double>& v, double q) {
+    if (v.empty()) return 0.0f;
+    const auto k = static_cast<std::size_t>(q * static_cast<double>(v.size() - 1) + 0.5);
+    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
+    return static_cast<float>(v[k]);
+  }
+  static float share(std::size_t part, std::size_t whole) {
+    return whole ? static_cast<float>(part) / static_cast<float>(whole) : 0.0f;
   }
 
   DescriptorLayout make_layout() const {
-    DescriptorLayout l{"local_geometry", "v1", 0, {}};
+    DescriptorLayout l{"local_geometry", "v2", 0, {}};
     // Settings that change the values belong in the version, so memories never mix two configurations.
     char buf[160];
     for (float r : s_.radii_m) std::snprintf(buf, sizeof buf, ":r%.9g", static_cast<double>(r)), l.version += buf;
@@ -309,6 +370,10 @@ class LocalGeometry {
                   static_cast<double>(s_.roughness_band_m), static_cast<double>(s_.roughness_leaf_m),
                   static_cast<double>(s_.rough_m), static_cast<double>(s_.window_height_m),
                   static_cast<double>(s_.window_half_width_m));
+    l.version += buf;
+    std::snprintf(buf, sizeof buf, ":porosity%.9g,%.9g,%.9g:plane%.9g", static_cast<double>(s_.porosity_leaf_m),
+                  static_cast<double>(s_.porosity_radius_m), static_cast<double>(s_.porosity_step_m),
+                  static_cast<double>(s_.plane_min_spread_m));
     l.version += buf;
     for (float h : s_.height_bands_m)
       std::snprintf(buf, sizeof buf, ":h%.9g", static_cast<double>(h)), l.version += buf;
@@ -329,6 +394,12 @@ class LocalGeometry {
     add("shape_ratios", 2, w.shape_ratios, 0.1f);
     add("height_profile", s_.height_bands_m.size(), w.height_profile, 0.1f);
     add("depth_spread", 3, w.depth_spread, 0.05f);
+    // Nominal scales: 2 cm for depths, 0.1 for shares and the facing's [0, 1] values.
+    add("front_roughness", 2, w.porosity / 3, 0.02f);
+    add("front_step", 2, w.porosity / 3, 0.02f);
+    add("front_step_share", 1, w.porosity / 3, 0.1f);
+    add("facing", 2, w.orientation / 2, 0.1f);
+    add("thickness", 2, w.orientation / 2, 0.02f);
     return l;
   }
 

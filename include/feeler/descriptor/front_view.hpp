@@ -1,0 +1,115 @@
+// How an object's points lie in depth behind its front, seen along the view: around every point, the depths
+// of the points beside it (across the view and in height, whatever their depth) fitted by a plane, and the
+// depth step to the nearest point beside it. A surface, curved or oblique, fits its plane to the sensor's
+// noise and steps smoothly; foliage lets the sensor see tens of centimetres behind its front, so its depths
+// scatter about any plane and jump between neighbours. The local-geometry descriptor summarises both.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "feeler/cloud/radius_grid.hpp"
+#include "feeler/cloud/traits.hpp"
+#include "feeler/core/check.hpp"
+
+namespace feeler {
+
+/// A point in view coordinates: across the view, height above the ground, depth along the view (metres).
+struct ViewPoint {
+  double across = 0, height = 0, depth = 0;
+};
+
+/// Least-squares depth = d0 + a (across - mean) + b (height - mean) over some points, with a ridge: the slopes
+/// are fitted as if every direction also had a spread of `min_spread_m` (so points on one scan line, which
+/// barely vary in height, do not explain depth jumps along the line by a steep plane).
+class DepthPlaneSums {
+ public:
+  /// Sums relative to `reference` (no cancellation far from the sensor).
+  explicit DepthPlaneSums(const ViewPoint& reference) : ref_(reference) {}
+  void add(const ViewPoint& p) {
+    const double u = p.across - ref_.across, v = p.height - ref_.height, d = p.depth - ref_.depth;
+    n_ += 1, su_ += u, sv_ += v, sd_ += d;
+    suu_ += u * u, suv_ += u * v, svv_ += v * v, sud_ += u * d, svd_ += v * d, sdd_ += d * d;
+  }
+  std::size_t count() const { return static_cast<std::size_t>(n_); }
+
+  struct Fit {
+    ViewPoint mean;                             ///< the points' mean: the plane passes through it
+    double slope_across = 0, slope_height = 0;  ///< depth change per metre across and per metre up
+    double rms_residual = 0;                    ///< root mean square of depth minus the plane, metres
+    /// Depth minus the plane at p.
+    double residual(const ViewPoint& p) const {
+      return p.depth - mean.depth - slope_across * (p.across - mean.across) - slope_height * (p.height - mean.height);
+    }
+  };
+  /// The ridge fit: (C + s^2 I) [a b]^T = g, with C the covariance of (across, height) and g their covariance
+  /// with depth (population, 1/n); the residual is var(depth) - 2 [a b] g + [a b] C [a b]^T. No points: zeros.
+  Fit fit(double min_spread_m) const {
+    Fit f;
+    if (n_ == 0) return f;
+    const double mu = su_ / n_, mv = sv_ / n_, md = sd_ / n_;
+    f.mean = {ref_.across + mu, ref_.height + mv, ref_.depth + md};
+    const double cuu = suu_ / n_ - mu * mu, cuv = suv_ / n_ - mu * mv, cvv = svv_ / n_ - mv * mv;
+    const double gu = sud_ / n_ - mu * md, gv = svd_ / n_ - mv * md, vd = sdd_ / n_ - md * md;
+    const double l = min_spread_m * min_spread_m;
+    const double a11 = cuu + l, a22 = cvv + l, det = a11 * a22 - cuv * cuv;  // > 0: C is positive semidefinite
+    if (det > 0) {
+      f.slope_across = (a22 * gu - cuv * gv) / det;
+      f.slope_height = (a11 * gv - cuv * gu) / det;
+    }
+    const double a = f.slope_across, b = f.slope_height;
+    const double r2 = vd - 2 * (a * gu + b * gv) + (a * a * cuu + 2 * a * b * cuv + b * b * cvv);
+    f.rms_residual = std::sqrt(std::max(0.0, r2));
+    return f;
+  }
+
+ private:
+  ViewPoint ref_;
+  double n_ = 0, su_ = 0, sv_ = 0, sd_ = 0, suu_ = 0, suv_ = 0, svv_ = 0, sud_ = 0, svd_ = 0, sdd_ = 0;
+};
+
+/// Per point of `points`, in order: its roughness (the rms depth residual of the plane fitted to every point
+/// within `radius_m` of it across and in height, itself included, when there are at least `min_points`) and
+/// its step (|depth difference| to the nearest other point within `radius_m` across and in height, the lowest
+/// index on a tie). Distances across and in height are compared in float, relative to the first point (the
+/// neighbour search's). Points without enough neighbours have no roughness, points alone have no step.
+struct FrontView {
+  std::vector<double> roughness;
+  std::vector<double> step;
+};
+
+inline FrontView front_view(const std::vector<ViewPoint>& points, double radius_m, double min_spread_m,
+                            std::size_t min_points = 3) {
+  FEELER_CHECK(std::isfinite(radius_m) && radius_m > 0, "front_view", "radius_m must be finite and > 0");
+  FEELER_CHECK(std::isfinite(min_spread_m) && min_spread_m >= 0, "front_view", "min_spread_m must be >= 0");
+  FrontView out;
+  if (points.empty()) return out;
+  // The search is in (across, height) only, in float relative to the first point (the view's scale is metres).
+  Cloud<float> flat;
+  flat.reserve(points.size());
+  for (const ViewPoint& p : points)
+    flat.emplace_back(static_cast<float>(p.across - points[0].across), static_cast<float>(p.height - points[0].height),
+                      0.0f);
+  const RadiusGrid<float> grid(flat, static_cast<float>(radius_m));
+  out.roughness.reserve(points.size());
+  out.step.reserve(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    DepthPlaneSums sums(points[i]);
+    float best = std::numeric_limits<float>::infinity();
+    std::uint32_t nearest = std::numeric_limits<std::uint32_t>::max();
+    grid.for_each_within(flat[i], [&](std::uint32_t j, float d2) {
+      sums.add(points[j]);
+      if (j != i && (d2 < best || (d2 == best && j < nearest))) best = d2, nearest = j;
+    });
+    if (sums.count() >= min_points) out.roughness.push_back(sums.fit(min_spread_m).rms_residual);
+    if (nearest != std::numeric_limits<std::uint32_t>::max())
+      out.step.push_back(std::abs(points[nearest].depth - points[i].depth));
+  }
+  return out;
+}
+
+}  // namespace feeler
