@@ -48,3 +48,14 @@ TEST_CASE("bad segment lists name the line") {
   fails_at("path,label\n\"a.xyz,traversable\n", "line 2");
   fails_at("path,label\n", "no segments");
 }
+
+TEST_CASE("the environment column; without one, environments are the groups") {
+  const auto with = feeler_examples::read_segment_list(
+      write("path,label,group,environment\na.xyz,traversable,g1,park\nb.xyz,not_traversable,g2,road\n"));
+  CHECK(with.has_environments);
+  CHECK(with.segments[0].environment == "park");
+  CHECK(with.segments[1].environment == "road");
+  const auto without = feeler_examples::read_segment_list(write("path,label,group\na.xyz,traversable,g1\n"));
+  CHECK_FALSE(without.has_environments);
+  CHECK(without.segments[0].environment == "g1");
+}

@@ -168,3 +168,97 @@ TEST_CASE("another view of an instance: the same object turned and moved, met he
     CHECK(ahead <= 0.8);
   }
 }
+
+TEST_CASE("the HDL-32E and Livox presets: rings of the data sheet, a rosette within its field of view") {
+  const LidarSettings h = LidarSettings::hdl32e();
+  REQUIRE(h.elevations_deg.size() == 32);
+  CHECK(h.elevations_deg.front() == doctest::Approx(10.67));
+  CHECK(h.elevations_deg.back() == doctest::Approx(-30.67).epsilon(1e-3));
+  const LidarSettings l = LidarSettings::livox_mid40();
+  REQUIRE(l.directions_deg.size() == 10000);
+  std::set<std::pair<double, double>> distinct;
+  double widest = 0;
+  for (const auto& d : l.directions_deg) {
+    widest = std::max(widest, std::hypot(d[0], d[1]));
+    distinct.insert({d[0], d[1]});
+  }
+  CHECK(widest <= 19.2 + 1e-9);  // the 38.4 degree circle
+  CHECK(widest > 19.0);
+  CHECK(distinct.size() == l.directions_deg.size());  // a frame never retraces itself
+  for (const LidarSettings& s :
+       {LidarSettings::hdl64e_kitti(), LidarSettings::hdl32e_nuscenes(), LidarSettings::livox_mid40_robot()})
+    CHECK_NOTHROW(SpinningLidar{s});
+  LidarSettings bad = l;
+  bad.directions_deg.push_back({0, 95});
+  CHECK_THROWS_AS(SpinningLidar{bad}, feeler::InvalidArgument);
+  bad = h;
+  bad.footprint_rays = 17;
+  CHECK_THROWS_AS(SpinningLidar{bad}, feeler::InvalidArgument);
+}
+
+TEST_CASE("a pattern fires its directions in the sector only: a wall ahead is hit where each direction says") {
+  LidarSettings s;
+  s.elevations_deg = {0};
+  s.range_noise_m = 0, s.dropout = 0;
+  s.directions_deg = {{-5, 1}, {0, 0}, {3, -2}, {12, 0}};
+  s.azimuth_min_deg = -10, s.azimuth_max_deg = 10;
+  const LidarScan scan = SpinningLidar(s).scan(wall_at(6.0, 0), Eigen::Isometry3d::Identity(), 3);
+  REQUIRE(scan.points.size() == 3);  // 12 degrees lies outside the sector
+  for (std::size_t i = 0; i < 3; ++i) {
+    const auto& d = s.directions_deg[i];
+    const auto& p = scan.points[i];
+    CHECK(p.z() == doctest::Approx(6.0).epsilon(1e-6));
+    CHECK(std::atan2(p.x(), p.z()) == doctest::Approx(d[0] * kDeg).epsilon(1e-6).scale(1e-9));
+    CHECK(p.y() == doctest::Approx(-6.0 * std::tan(d[1] * kDeg) / std::cos(d[0] * kDeg)).epsilon(1e-5).scale(1e-9));
+    CHECK(scan.ring[i] == 0);
+  }
+}
+
+TEST_CASE("a beam's footprint: it returns from a pole a thin ray misses, and blends an edge with what is behind") {
+  // A pole 5 cm in radius, 5 m ahead, its axis 7 cm to the right of the ray: a thin ray passes 2 cm beside it.
+  World pole;
+  pole.add(Body{Cylinder{{0.07, 0, 5}, Eigen::Vector3d::UnitY(), 0.05, 10}, Material::Rigid});
+  LidarSettings s;
+  s.elevations_deg = {0};
+  s.range_noise_m = 0, s.dropout = 0;
+  s.directions_deg = {{0, 0}};
+  s.azimuth_min_deg = -1, s.azimuth_max_deg = 1;
+  CHECK(SpinningLidar(s).scan(pole, Eigen::Isometry3d::Identity(), 1).points.empty());
+  // 1 degree of divergence: the footprint's edge is 4.4 cm off the axis at 5 m, and four edge rays evenly round
+  // it always put one within 45 degrees of the pole's side, 3.1 cm or more to the right: it hits.
+  s.beam_divergence_deg = 1.0, s.footprint_rays = 4;
+  const LidarScan wide = SpinningLidar(s).scan(pole, Eigen::Isometry3d::Identity(), 1);
+  REQUIRE(wide.points.size() == 1);
+  CHECK(wide.points[0].z() > 4.9f);
+  CHECK(wide.points[0].z() < 5.0f);
+  // A wall edge: a near wall covering x < 1 cm at 5 m, a far wall 0.3 m behind it. Straddling the edge, the hits
+  // of the centre and the edge rays within echo_blend_m of the nearest average: the range lies between the two.
+  World edge;
+  edge.add(Body{Box{Eigen::Vector3d(-4.99, 0, 5.05), Eigen::Matrix3d::Identity(), {5, 5, 0.05}}, Material::Rigid});
+  edge.add(Body{Box{Eigen::Vector3d(0, 0, 5.35), Eigen::Matrix3d::Identity(), {10, 5, 0.05}}, Material::Rigid});
+  s.echo_blend_m = 0.5;
+  double lo = 1e9, hi = 0;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    const LidarScan m = SpinningLidar(s).scan(edge, Eigen::Isometry3d::Identity(), seed);
+    REQUIRE(m.points.size() == 1);
+    lo = std::min(lo, double(m.points[0].norm())), hi = std::max(hi, double(m.points[0].norm()));
+  }
+  CHECK(lo > 5.0 - 1e-4);  // never nearer than the near wall, never farther than the far one
+  CHECK(hi < 5.3 + 1e-3);
+  CHECK(hi - lo > 0.05);  // the share of the footprint on each wall varies with the seeded start
+  s.echo_blend_m = 0;     // no blending: the first surface's range
+  for (std::uint64_t seed = 1; seed <= 5; ++seed)
+    CHECK(SpinningLidar(s).scan(edge, Eigen::Isometry3d::Identity(), seed).points[0].norm() ==
+          doctest::Approx(5.0).epsilon(1e-3));
+}
+
+TEST_CASE("a LiDAR view turned further: the same object seen obliquely, and refused settings") {
+  LidarViewSettings turned;
+  turned.extra_yaw_deg = 60;
+  const LidarView a = lidar_view(ObjectKind::Wall, 4, 0, LidarSettings::vlp16());
+  const LidarView b = lidar_view(ObjectKind::Wall, 4, 0, LidarSettings::vlp16(), turned);
+  CHECK(a.segment != b.segment);
+  CHECK(lidar_view(ObjectKind::Wall, 4, 0, LidarSettings::vlp16(), turned).segment == b.segment);
+  turned.extra_yaw_deg = -1;
+  CHECK_THROWS_AS(lidar_view(ObjectKind::Wall, 4, 0, LidarSettings::vlp16(), turned), feeler::InvalidArgument);
+}

@@ -38,6 +38,9 @@ struct LidarViewSettings {
   std::size_t min_points = 20;
   double lateral_max_m = 1.0;    ///< object offset to either side of the heading
   double sector_margin_deg = 5;  ///< the scanned sector is the object's angular extent plus this on each side
+  /// A further turn about the vertical, drawn per view in [-this, this] degrees on top of the kind's own jitter:
+  /// road and park LiDAR sees walls, fences and hedges along the way obliquely, not face on. 0: none drawn.
+  double extra_yaw_deg = 0;
 };
 
 /// The object instance (kind, seed) seen from approach `view` (turned about the vertical within the kind's yaw
@@ -47,12 +50,15 @@ inline LidarView lidar_view(ObjectKind kind, std::uint64_t seed, std::uint64_t v
                             const LidarViewSettings& s = {}) {
   FEELER_CHECK(0 < s.min_range_m && s.min_range_m <= s.max_range_m && s.lateral_max_m >= 0 && s.sector_margin_deg >= 0,
                "sim::LidarViewSettings", "need 0 < min_range_m <= max_range_m and non-negative margins");
+  FEELER_CHECK(std::isfinite(s.extra_yaw_deg) && s.extra_yaw_deg >= 0 && s.extra_yaw_deg <= 180,
+               "sim::LidarViewSettings", "extra_yaw_deg must be in [0, 180]");
   detail::Rng rng =
       detail::Rng::derived(seed ^ (view_seed * 0xA24BAED4963EE407ull), 2000 + static_cast<std::uint64_t>(kind));
   double range = rng.uniform(s.min_range_m, s.max_range_m);
   const double lateral = rng.uniform(-s.lateral_max_m, s.lateral_max_m);
   const double jitter = detail::yaw_jitter_rad(kind);
-  const double yaw = rng.uniform(-jitter, jitter);
+  double yaw = rng.uniform(-jitter, jitter);
+  if (s.extra_yaw_deg > 0) yaw += rng.uniform(-s.extra_yaw_deg, s.extra_yaw_deg) * 3.14159265358979323846 / 180;
   const SimObject at_origin = make_object(kind, seed, {0, 0, yaw});
   const Aabb box = at_origin.bounds();
   // The drawn range, then 12 others across the interval, nearest to it first.
