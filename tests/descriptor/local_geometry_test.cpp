@@ -218,9 +218,10 @@ TEST_CASE("porosity, facing and thickness of known shapes") {
   for (const char* name : {"front_roughness", "front_step", "front_step_share", "facing", "thickness"})
     for (float v : block(upright, name)) CHECK(v == doctest::Approx(0.0).scale(1e-5));
   // Leaning back by 30 degrees: the normal's verticality is sin 30; the tilt is atan of the ridge-shrunk depth
-  // slope, tan 30 x var / (var + 0.02^2) with var the variance of 61 heights 1 cm apart; still one layer.
+  // slope, tan 30 x var / (var + 0.02^2) with var the variance of 61 heights 1 cm apart (on every point, not on
+  // voxel centroids, so the heights are exactly those); still one layer.
   const double lean = std::numbers::pi / 6, var = 0.01 * 0.01 * (61.0 * 61.0 - 1) / 12;
-  const auto leaning = lg.compute(wall(lean)).values;
+  const auto leaning = LocalGeometry({.porosity_leaf_fraction = 0}).compute(wall(lean)).values;
   const auto facing = block(leaning, "facing");
   CHECK(facing[0] == doctest::Approx(0.5).epsilon(1e-4));
   CHECK(facing[1] ==
@@ -298,7 +299,8 @@ TEST_CASE("the local-geometry layout names its blocks and settings") {
   CHECK_THROWS_AS(LocalGeometry({.radii_m = {}}), InvalidArgument);
   CHECK_THROWS_AS(LocalGeometry({.min_neighbors = 2}), InvalidArgument);
   CHECK_THROWS_AS(LocalGeometry({.height_bands_m = {0.5f, 0.1f}}), InvalidArgument);
-  CHECK_THROWS_AS(LocalGeometry({.porosity_leaf_m = -0.01f}), InvalidArgument);
+  CHECK_THROWS_AS(LocalGeometry({.porosity_leaf_fraction = -0.01f}), InvalidArgument);
+  CHECK_THROWS_AS(LocalGeometry({.porosity_leaf_fraction = 1.5f}), InvalidArgument);
   CHECK_THROWS_AS(LocalGeometry({.porosity_radius_m = 0}), InvalidArgument);
   CHECK_THROWS_AS(LocalGeometry({.porosity_step_m = std::numeric_limits<float>::quiet_NaN()}), InvalidArgument);
   CHECK_THROWS_AS(LocalGeometry({.porosity_step_m = -1}), InvalidArgument);

@@ -55,14 +55,15 @@ class LocalGeometry {
     /// tree reads the same to a Kinect that sees a metre of it and a LiDAR that sees all of it.
     float window_height_m = 1.0f;
     float window_half_width_m = 0.75f;
-    /// Porosity in the front view (front_view.hpp), on voxel centroids `porosity_leaf_m` wide (a dense camera
-    /// comes down to a LiDAR's density and cost; a LiDAR a few metres away keeps nearly every point): each
-    /// point's roughness and step among the points within `porosity_radius_m` across and in height; the median
-    /// and 90th percentile of both, and the share of steps above `porosity_step_m`. (No share of rough points:
-    /// a disc this wide covers most of a small object, so every point's roughness is nearly one number and a
-    /// share above a threshold flips between 0 and 1 from one approach to the next.)
-    float porosity_leaf_m = 0.03f;
-    float porosity_radius_m = 0.3f;
+    /// Porosity in the front view (front_view.hpp), on voxel centroids porosity_radius_m x porosity_leaf_fraction
+    /// wide (2.5 cm by default: a dense camera comes down to a LiDAR's density, and a neighbourhood holds about 110
+    /// cells whatever the radius, so the cost does not grow with it; 0: every point): each point's roughness and
+    /// step among the points within `porosity_radius_m` across and in height; the median and 90th percentile of
+    /// both, and the share of steps above `porosity_step_m`. (No share of rough points: a disc this wide covers
+    /// most of a small object, so every point's roughness is nearly one number and a share above a threshold
+    /// flips between 0 and 1 from one approach to the next.)
+    float porosity_radius_m = 0.15f;
+    float porosity_leaf_fraction = 1.0f / 6.0f;
     float porosity_step_m = 0.1f;
     /// The ridge of every depth-plane fit, local and global (DepthPlaneSums): slopes are fitted as if the points
     /// also spread this much in every direction, so one scan line does not fit a steep plane.
@@ -119,8 +120,9 @@ class LocalGeometry {
     for (float v : {s.porosity_radius_m, s.porosity_step_m})
       FEELER_CHECK(std::isfinite(v) && v > 0 && v < 100, where,
                    "porosity_radius_m and porosity_step_m must be in (0, 100)");
-    FEELER_CHECK(std::isfinite(s.porosity_leaf_m) && s.porosity_leaf_m >= 0 && s.porosity_leaf_m < 100, where,
-                 "porosity_leaf_m must be in [0, 100) (0: every point)");
+    FEELER_CHECK(
+        std::isfinite(s.porosity_leaf_fraction) && s.porosity_leaf_fraction >= 0 && s.porosity_leaf_fraction <= 1,
+        where, "porosity_leaf_fraction must be in [0, 1] (0: every point)");
     FEELER_CHECK(std::isfinite(s.plane_min_spread_m) && s.plane_min_spread_m >= 0 && s.plane_min_spread_m < 100, where,
                  "plane_min_spread_m must be in [0, 100)");
     layout_ = make_layout();
@@ -324,7 +326,8 @@ class LocalGeometry {
 
     // Porosity in the front view: roughness and step of every voxel centroid (front_view.hpp).
     std::vector<ViewPoint> front;
-    for (const auto& p : downsampled(points, s_.porosity_leaf_m)) front.push_back(view_point(p));
+    for (const auto& p : downsampled(points, s_.porosity_radius_m * s_.porosity_leaf_fraction))
+      front.push_back(view_point(p));
     FrontView fv = front_view(front, s_.porosity_radius_m, s_.plane_min_spread_m);
     std::size_t steps = 0;
     for (double x : fv.step) steps += x > s_.porosity_step_m;
@@ -336,15 +339,16 @@ class LocalGeometry {
 
     // Facing: the verticality of the object's normal (the eigenvector of its covariance's smallest eigenvalue) and
     // the tilt of its depth plane, atan(|depth slope per metre up|) / (pi / 2): 0 for a wall, 1 for a top seen from
-    // above. Thickness: the median and 90th percentile of |depth - that plane| over the points.
+    // above. Thickness: the median and 90th percentile of |depth - that plane|. The plane is fitted to the same
+    // voxel centroids, so a dense camera's many points weigh no more than a LiDAR's few.
     *out++ = static_cast<float>(std::min(1.0, std::abs(eig.eigenvectors().col(0).y())));
-    DepthPlaneSums global(view_point(points.front()));
-    for (const auto& p : points) global.add(view_point(p));
+    DepthPlaneSums global(front.front());
+    for (const ViewPoint& p : front) global.add(p);
     const DepthPlaneSums::Fit plane = global.fit(s_.plane_min_spread_m);
     *out++ = static_cast<float>(std::atan(std::abs(plane.slope_height)) / (0.5 * std::numbers::pi));
     std::vector<double> off;
-    off.reserve(points.size());
-    for (const auto& p : points) off.push_back(std::abs(plane.residual(view_point(p))));
+    off.reserve(front.size());
+    for (const ViewPoint& p : front) off.push_back(std::abs(plane.residual(p)));
     *out++ = quantile(off, 0.5);
     *out++ = quantile(off, 0.9);
   }
@@ -371,7 +375,7 @@ class LocalGeometry {
                   static_cast<double>(s_.rough_m), static_cast<double>(s_.window_height_m),
                   static_cast<double>(s_.window_half_width_m));
     l.version += buf;
-    std::snprintf(buf, sizeof buf, ":porosity%.9g,%.9g,%.9g:plane%.9g", static_cast<double>(s_.porosity_leaf_m),
+    std::snprintf(buf, sizeof buf, ":porosity%.9g,%.9g,%.9g:plane%.9g", static_cast<double>(s_.porosity_leaf_fraction),
                   static_cast<double>(s_.porosity_radius_m), static_cast<double>(s_.porosity_step_m),
                   static_cast<double>(s_.plane_min_spread_m));
     l.version += buf;
