@@ -23,6 +23,7 @@ struct Table1Row {
   Label label = Label::Unknown;
   Label truth = Label::Unknown;
   bool correct = false;
+  bool full_plan_correct = false;  // the full plan's probe (the label data set 1 holds in Fig. 9 and Fig. 10)
 };
 using Table1Seed = std::vector<Table1Row>;  ///< data set 1's objects, (a)-(i)
 
@@ -30,7 +31,7 @@ inline Table1Seed table1_seed(SeedContext& c) {
   Table1Seed rows;
   for (const Encounter& e : c.data.set1) {
     Table1Row r;
-    const Plan<float> plan = c.agent.planner.plan(e.object, c.T(), c.agent.ground(), 0.0f);
+    const Plan<float> plan = c.agent.planner().plan(e.object, c.T(), c.agent.ground(), 0.0f);
     std::vector<JointTarget> high;
     double reach = 0;
     for (const auto& t : plan.targets) {
@@ -41,12 +42,13 @@ inline Table1Seed table1_seed(SeedContext& c) {
       sim::SimAntenna antenna(e.scene.world, e.scene.T_world_camera);
       JointTarget approach = high.front();
       approach.extension_m = reach;
-      const ProbeResult p = c.agent.executor.execute(antenna, std::span<const JointTarget>(high), approach);
+      const ProbeResult p = c.agent.executor().execute(antenna, std::span<const JointTarget>(high), approach);
       r.moves = antenna.moves();
       r.label = p.label.value_or(Label::Unknown);
     }
     r.truth = e.truth();
     r.correct = r.label == r.truth;
+    r.full_plan_correct = c.data.set1_probed[rows.size()] == r.truth;
     rows.push_back(r);
   }
   return rows;
@@ -55,19 +57,21 @@ inline Table1Seed table1_seed(SeedContext& c) {
 inline void report_table1(Report& rep, const std::vector<Table1Seed>& runs) {
   std::printf(
       "\nTable I. Probe points per score band at confidence 0 (paper / ours, mean +- sd over %zu seeds);\n"
-      "         probing only the points > 0.7 classifies right in how many seeds?\n",
+      "         probing only the points > 0.7 classifies right in how many seeds? (and the full plan, down to 0.5)\n",
       runs.size());
   std::printf("  %-20s %-8s %-15s %-15s %-15s %s\n", "object", "", "[0.9, 1.0]", "[0.7, 0.9)", "[0.5, 0.7)",
-              "> 0.7 right");
+              "> 0.7 right    full plan right");
   std::vector<Json> rows;
   for (std::size_t i = 0; i < 9; ++i) {
     Stats bands[3];
     for (int b = 0; b < 3; ++b) bands[b] = over_seeds(runs, [&](const Table1Seed& r) { return r[i].bands[b]; });
     const Stats right = over_seeds(runs, [&](const Table1Seed& r) { return r[i].correct; });
     const Stats moves = over_seeds(runs, [&](const Table1Seed& r) { return r[i].moves; });
+    const Stats full = over_seeds(runs, [&](const Table1Seed& r) { return r[i].full_plan_correct; });
     std::printf("  %-20s", object_name(i).c_str());
     for (int b = 0; b < 3; ++b) std::printf(" %2d / %4.1f +- %-4.1f", kPaperTable1[b][i], bands[b].mean, bands[b].sd);
-    std::printf("  yes / %.0f of %zu\n", right.mean * double(right.n), right.n);
+    std::printf("  yes / %.0f of %zu   %.0f of %zu\n", right.mean * double(right.n), right.n,
+                full.mean * double(full.n), full.n);
     rows.push_back(
         Json::Object()
             .add("object", Json::string(object_name(i)))
@@ -79,6 +83,7 @@ inline void report_table1(Report& rep, const std::vector<Table1Seed>& runs) {
                                              Json::integer(kPaperTable1[2][i])}))
             .add("moves_above_0.7", stats_json(moves, 2))
             .add("seeds_right_above_0.7", Json::integer(std::lround(right.mean * double(right.n))))
+            .add("seeds_right_full_plan", Json::integer(std::lround(full.mean * double(full.n))))
             .json(4));
   }
   rep.results.add("table1", Json::array(rows));
