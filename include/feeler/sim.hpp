@@ -10,6 +10,7 @@
 #include "feeler/sim/mission_rig.hpp"
 #include "feeler/sim/object_kind.hpp"
 #include "feeler/sim/objects.hpp"
+#include "feeler/sim/places.hpp"
 #include "feeler/sim/ray.hpp"
 #include "feeler/sim/robot.hpp"
 #include "feeler/sim/scene.hpp"

@@ -154,7 +154,9 @@ void bind_sim(py::module_& parent) {
                                   "Pole",
                                   "Trunk",
                                   "Hedge",
-                                  "GrassPatch"};
+                                  "GrassPatch",
+                                  "FoliageEdge",
+                                  "FoliageOverTrunk"};
     static_assert(std::size(names) == sim::kAllObjectKinds.size());
     kinds.value(names[static_cast<std::size_t>(k)], k);
   }

@@ -32,6 +32,10 @@ enum class ObjectKind : unsigned char {
   Trunk,       ///< a tree trunk with its lowest branches (rigid)
   Hedge,       ///< a trimmed hedge of leaves and thin twigs (bendable)
   GrassPatch,  ///< tall grass over a couple of square metres (bendable)
+  // A tree's edge, whose label depends on the place (sim/places.hpp): the same low foliage, either alone (the
+  // trunk stands clear of the path: the robot brushes through) or with the trunk just behind it.
+  FoliageEdge,       ///< low foliage at a tree's edge, the trunk out of the way (bendable)
+  FoliageOverTrunk,  ///< the same foliage with the rigid trunk 0.2-0.35 m behind its front
 };
 
 inline constexpr std::array<ObjectKind, 9> kDataSet1 = {
@@ -45,7 +49,7 @@ inline constexpr std::array<ObjectKind, 3> kChangeDetection = {ObjectKind::Shrub
 inline constexpr std::array<ObjectKind, 6> kExtraKinds = {ObjectKind::Fence, ObjectKind::CarBody,
                                                           ObjectKind::Pole,  ObjectKind::Trunk,
                                                           ObjectKind::Hedge, ObjectKind::GrassPatch};
-inline constexpr std::array<ObjectKind, 20> kAllObjectKinds = {ObjectKind::Wall,
+inline constexpr std::array<ObjectKind, 22> kAllObjectKinds = {ObjectKind::Wall,
                                                                ObjectKind::Rock,
                                                                ObjectKind::BigPlant,
                                                                ObjectKind::Shrub,
@@ -64,7 +68,9 @@ inline constexpr std::array<ObjectKind, 20> kAllObjectKinds = {ObjectKind::Wall,
                                                                ObjectKind::Pole,
                                                                ObjectKind::Trunk,
                                                                ObjectKind::Hedge,
-                                                               ObjectKind::GrassPatch};
+                                                               ObjectKind::GrassPatch,
+                                                               ObjectKind::FoliageEdge,
+                                                               ObjectKind::FoliageOverTrunk};
 
 inline const char* to_string(ObjectKind k) {
   switch (k) {
@@ -108,6 +114,10 @@ inline const char* to_string(ObjectKind k) {
       return "hedge";
     case ObjectKind::GrassPatch:
       return "grass patch";
+    case ObjectKind::FoliageEdge:
+      return "foliage at a tree's edge";
+    case ObjectKind::FoliageOverTrunk:
+      return "foliage over a trunk";
   }
   return "unknown";
 }
@@ -125,6 +135,7 @@ inline constexpr bool is_traversable(ObjectKind k) {
     case ObjectKind::Twigs:
     case ObjectKind::Hedge:
     case ObjectKind::GrassPatch:
+    case ObjectKind::FoliageEdge:
       return true;
     default:
       return false;

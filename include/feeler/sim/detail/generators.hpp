@@ -253,6 +253,30 @@ inline void make_hedge(Builder& b) {
   }
 }
 
+/// Low foliage at a tree's edge: drooping twigs from the ground and leaves, denser at the front than a shrub and
+/// looser than a hedge. With `trunk`, the tree's rigid trunk stands 0.2-0.35 m behind the foliage's front, in the
+/// robot's path, and its lowest limb reaches into the foliage; seen from the front it is mostly hidden.
+inline void make_tree_edge(Builder& b, bool trunk) {
+  const double width = b.u(1.0, 1.6), height = b.u(0.7, 1.1), depth = b.u(0.3, 0.5);
+  const int twigs = b.rng.integer(10, 16);
+  for (int i = 0; i < twigs; ++i) {
+    const double radius = b.u(0.005, 0.01), length = height * b.u(0.6, 1.0);
+    b.stem(b.on_ground(-width / 2, width / 2, 0.05, depth), b.tilted(0.1, 0.6), length, radius);
+  }
+  const int leaves = b.rng.integer(120, 150);
+  for (int i = 0; i < leaves; ++i) {
+    const double front = std::pow(b.u(0, 1), 1.5);
+    const double leaf_w = b.u(0.05, 0.09), leaf_l = b.u(0.08, 0.14), h = b.u(0.05, height),
+                 x = b.u(-width / 2, width / 2);
+    b.leaf(at(x, h, front * depth), leaf_l, leaf_w, 0.006);
+  }
+  if (!trunk) return;
+  const double r = b.u(0.12, 0.2), behind = b.u(0.2, 0.35);
+  const Eigen::Vector3d foot = at(b.u(-0.08, 0.08), 0, behind + r);
+  const Eigen::Vector3d top = b.stem(foot, b.tilted(0, 0.05), b.u(1.5, 2.2), r, Material::Rigid);
+  b.stem(foot + (top - foot) * b.u(0.35, 0.5), b.tilted(1.0, 1.3), b.u(0.5, 0.8), r * 0.3, Material::Rigid);
+}
+
 inline void make_grass_patch(Builder& b) {
   const double w = b.u(1.0, 2.0), d = b.u(0.8, 1.6), height = b.u(0.15, 0.45);
   const int blades = b.rng.integer(150, 200);
@@ -307,6 +331,10 @@ inline void generate(ObjectKind kind, Builder& b) {
       return make_hedge(b);
     case ObjectKind::GrassPatch:
       return make_grass_patch(b);
+    case ObjectKind::FoliageEdge:
+      return make_tree_edge(b, false);
+    case ObjectKind::FoliageOverTrunk:
+      return make_tree_edge(b, true);
   }
 }
 
@@ -319,6 +347,8 @@ inline double yaw_jitter_rad(ObjectKind kind) {
     case ObjectKind::Fence:
     case ObjectKind::CarBody:
     case ObjectKind::Hedge:
+    case ObjectKind::FoliageEdge:
+    case ObjectKind::FoliageOverTrunk:
       return 0.3;
     case ObjectKind::VerticalLogs:
       return 0.5;
