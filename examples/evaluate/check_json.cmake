@@ -52,7 +52,8 @@ if(NOT rc EQUAL 0)
 endif()
 file(READ ${OUT}/like_real.json json)
 foreach(path "nested_leave_one_out_balanced" "nested_leave_one_site_out_balanced" "chosen_on_every_site"
-             "per_site;sim-livox;chosen" "variants;v1-weights;leave_one_out_balanced")
+             "per_site;sim-livox;chosen" "variants;v1-weights;leave_one_out_balanced"
+             "per_site_chosen_on_every_site;sim-kitti;leave_one_site_out_balanced")
   string(JSON value ERROR_VARIABLE err GET "${json}" choose_by_site ${path})
   if(err)
     message(FATAL_ERROR "like_real.json: choose_by_site.${path}: ${err}")

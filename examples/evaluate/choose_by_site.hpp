@@ -205,6 +205,21 @@ inline Json choose_by_site(const SegmentData& data, const std::vector<std::uint6
       "chosen on every site: %s (LOO bal %.3f, site held out %.3f), %s\n",
       loo, held, variants[overall].name.c_str(), scores[overall].loo_balanced, scores[overall].by_site_balanced,
       is_default ? "the library's default" : "NOT the library's default on this data");
+  // The figures by site of the variant chosen on every site (the default, when the line above says so).
+  std::printf("%-20s %-24s %8s %9s\n", "site", "with that choice", "LOO bal", "site bal");
+  Json::Object by_site;
+  for (std::size_t s = 0; s < sites; ++s) {
+    std::vector<bool> keep(n);
+    for (std::size_t i = 0; i < n; ++i) keep[i] = site[i] == s;
+    const double site_loo = detail::balanced(data.labels, scores[overall].loo, keep),
+                 site_held = detail::balanced(data.labels, scores[overall].by_site, keep);
+    std::printf("%-20.20s %-24s %8.3f %9.3f\n", site_names[s].c_str(), variants[overall].name.c_str(), site_loo,
+                site_held);
+    by_site.add(site_names[s], Json::Object()
+                                   .add("leave_one_out_balanced", Json::number(site_loo))
+                                   .add("leave_one_site_out_balanced", Json::number(site_held))
+                                   .json(6));
+  }
   return Json::Object()
       .add("k", Json::integer(static_cast<long long>(k)))
       .add("variants", table.json(4))
@@ -213,6 +228,7 @@ inline Json choose_by_site(const SegmentData& data, const std::vector<std::uint6
       .add("nested_leave_one_site_out_balanced", Json::number(held))
       .add("chosen_on_every_site", Json::string(variants[overall].name))
       .add("chosen_is_the_default", Json::boolean(is_default))
+      .add("per_site_chosen_on_every_site", by_site.json(4))
       .json(2);
 }
 
