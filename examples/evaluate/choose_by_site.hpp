@@ -4,8 +4,8 @@
 // two balanced accuracies there: leave one segment out, and leave one of those sites out (a robot meets new
 // objects and new places). The held-out site's segments are then scored with it: by leave-one-out over every
 // other segment, and with a memory of the other sites only. No site's labels shape the choice it is scored
-// with. The library's default is the candidate the same criterion picks on every site. docs/decisions.md
-// "Descriptors for real views" has the figures.
+// with. The library's default is the candidate the same criterion picks on every site. docs/descriptors.md
+// has the figures.
 #pragma once
 
 #include <cstdio>

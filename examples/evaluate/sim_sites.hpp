@@ -1,7 +1,7 @@
 // Simulated LiDAR segments cut as the real development segments are cut (../shared/data/real-lidar's
 // make_segments.py: a 1 m wide, 1 m deep, 0.7 m tall box along the sensor's ray, written as if the object stood
 // 0.3-1.0 m ahead), from three simulated sites that mirror that set's three: its sensors as fitted presets, its
-// ranges per label and its mix of kinds. feeler_sim_segments --like-real writes them; docs/decisions.md "The
+// ranges per label and its mix of kinds. feeler_sim_segments --like-real writes them; docs/descriptors.md "The
 // simulator as a proxy" compares them with the real ones.
 #pragma once
 

@@ -2,7 +2,8 @@
 // several radii, the object's extent and shape, its height profile above the ground, how deep its points
 // spread behind its front and step between neighbours (vegetation is porous; walls, rocks and car bodies are
 // one layer), and which way its surface faces.
-// docs/decisions.md "Descriptors for real views" says how the defaults were chosen.
+// docs/decisions.md "Descriptors for real views" and docs/descriptors.md (on real LiDAR segments) say how the
+// defaults were chosen.
 #pragma once
 
 #include <algorithm>
@@ -72,7 +73,7 @@ class LocalGeometry {
     /// The first seven were chosen on simulated development data: the extent and the local shape at the
     /// smallest radius carry most; the larger radii add a little. Porosity and orientation, and the porosity
     /// radius, were chosen among fixed candidates on real LiDAR segments by leaving one site out
-    /// (docs/decisions.md "Descriptors for real views"; `feeler_evaluate --choose-by-site`).
+    /// (docs/descriptors.md; `feeler_evaluate --choose-by-site`).
     struct Weights {
       std::vector<float> radii{1.0f, 0.25f};  ///< the five feature histograms of each radius (the last repeats)
       float sparse = 0.5f;                    ///< the sparse shares of all radii

@@ -103,7 +103,7 @@ struct LidarSettings {
     return s;
   }
 
-  /// Sensors as the real labelled development segments saw them (docs/decisions.md "The simulator as a
+  /// Sensors as the real labelled development segments saw them (docs/descriptors.md "The simulator as a
   /// proxy": mounting, beam footprint and noise from the data sheets and that set's per-segment statistics,
   /// never from accuracy). Each beam has a footprint of four edge rays. The HDL-64E on the KITTI car: 1.73 m
   /// up, 2 mrad divergence.
