@@ -107,7 +107,9 @@ TEST_CASE("a place's encounters are seeded, follow its frequencies and share no 
     instances[e.kind].insert(e.object_seed);
     CHECK(e.traversable == feeler::sim::is_traversable(e.kind));
   }
-  for (const auto& [kind, weight] : orchard.kinds) {
+  for (const auto& entry : orchard.kinds) {
+    const ObjectKind kind = entry.first;  // not a structured binding: clang 14 cannot capture one (CAPTURE)
+    const double weight = entry.second;
     CAPTURE(std::string(to_string(kind)));
     const double p = weight / total, n = static_cast<double>(a.size());
     CHECK(std::abs(count[kind] - n * p) < 4 * std::sqrt(n * p * (1 - p)));
