@@ -115,9 +115,9 @@ inline const char* to_string(ObjectKind k) {
     case ObjectKind::GrassPatch:
       return "grass patch";
     case ObjectKind::FoliageEdge:
-      return "foliage at a tree's edge";
+      return "tree edge foliage";
     case ObjectKind::FoliageOverTrunk:
-      return "foliage over a trunk";
+      return "tree edge over a trunk";
   }
   return "unknown";
 }
