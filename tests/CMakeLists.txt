@@ -21,7 +21,7 @@ if(FEELER_NANOFLANN_INCLUDE_DIR)
   file(STRINGS ${FEELER_NANOFLANN_INCLUDE_DIR}/nanoflann.hpp _nf REGEX "^#define NANOFLANN_VERSION 0x")
   string(REGEX MATCH "0x[0-9A-Fa-f]+" _nf_version "${_nf}")
   # test_nanoflann: only the sources that build a kd-tree, so a check against another release is quick.
-  feeler_add_doctest(test_nanoflann cloud/neighbor_count_test.cpp memory/index_conformance.cpp memory/journal.cpp
+  feeler_add_doctest(test_nanoflann cloud/neighbor_count_test.cpp memory/index_conformance.cpp persistence/journal.cpp
                      memory/spread.cpp planner/scoring.cpp)
   foreach(_t test_memory test_cloud test_nanoflann)
     target_compile_definitions(${_t} PRIVATE FEELER_EXPECTED_NANOFLANN_VERSION=${_nf_version})
@@ -47,10 +47,3 @@ if(FEELER_PYTHON3)
   set_tests_properties(folder_rules.cycle PROPERTIES PASS_REGULAR_EXPRESSION "form a cycle: cloud -> memory -> cloud")
 endif()
 feeler_add_compile_fail_tests()
-
-# Not yet one translation unit: these files still define helpers of the same name at namespace scope.
-foreach(_t test_memory test_memory_tool)
-  if(TARGET ${_t})
-    set_target_properties(${_t} PROPERTIES UNITY_BUILD OFF)
-  endif()
-endforeach()
