@@ -36,3 +36,28 @@ execute_process(COMMAND ${EVALUATE} --segments ${OUT}/bad.csv RESULT_VARIABLE rc
 if(rc EQUAL 0 OR NOT err MATCHES "line 2")
   message(FATAL_ERROR "a bad label was not refused with its line: ${rc} ${err}")
 endif()
+# Segments cut like the real development set, three simulated sites: their statistics, and the choice by site.
+execute_process(COMMAND ${SIM} --out ${OUT}/like_real --like-real --instances 1 RESULT_VARIABLE rc OUTPUT_QUIET)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "feeler_sim_segments --like-real failed (${rc})")
+endif()
+execute_process(COMMAND ${STATS} --segments ${OUT}/like_real/segments.csv RESULT_VARIABLE rc OUTPUT_VARIABLE stats)
+if(NOT rc EQUAL 0 OR NOT stats MATCHES "sim-kitti" OR NOT stats MATCHES "sim-nuscenes")
+  message(FATAL_ERROR "feeler_segment_stats failed (${rc}): ${stats}")
+endif()
+execute_process(COMMAND ${EVALUATE} --segments ${OUT}/like_real/segments.csv --descriptor local_geometry --choose-by-site
+                        --json ${OUT}/like_real.json RESULT_VARIABLE rc OUTPUT_QUIET)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "feeler_evaluate --choose-by-site failed (${rc})")
+endif()
+file(READ ${OUT}/like_real.json json)
+foreach(path "nested_leave_one_out_balanced" "nested_leave_one_site_out_balanced" "chosen_on_every_site"
+             "per_site;sim-livox;chosen" "variants;v1-weights;leave_one_out_balanced"
+             "per_site_chosen_on_every_site;sim-kitti;leave_one_site_out_balanced")
+  string(JSON value ERROR_VARIABLE err GET "${json}" choose_by_site ${path})
+  if(err)
+    message(FATAL_ERROR "like_real.json: choose_by_site.${path}: ${err}")
+  endif()
+endforeach()
+string(JSON nested GET "${json}" choose_by_site nested_leave_one_site_out_balanced)
+message(STATUS "simulated sites: nested leave-one-site-out balanced accuracy ${nested}")
