@@ -8,5 +8,5 @@ if(FEELER_BUILD_TESTS)
   add_test(NAME example.evaluate
            COMMAND ${CMAKE_COMMAND} -DSIM=$<TARGET_FILE:feeler_sim_segments> -DEVALUATE=$<TARGET_FILE:feeler_evaluate>
                    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/run -P ${CMAKE_CURRENT_SOURCE_DIR}/check_json.cmake)
-  feeler_add_doctest(test_evaluate test_segments.cpp)
+  feeler_add_doctest(test_evaluate test_segments.cpp test_online.cpp)
 endif()

@@ -1,4 +1,5 @@
-// The segment list feeler_evaluate reads: a CSV with header path,label[,group], one labelled object a row.
+// The segment list feeler_evaluate reads: a CSV with header path,label[,group][,environment], one labelled object
+// a row.
 #pragma once
 
 #include <filesystem>
@@ -16,12 +17,16 @@ struct Segment {
   std::string path;  ///< resolved: absolute, or relative to the CSV's folder
   feeler::Label label = feeler::Label::NotTraversable;
   std::string group;  ///< empty when the CSV has no group column
+  /// The place the segment was seen in (the online protocol's unit); the group when the CSV has no environment
+  /// column, empty when it has neither.
+  std::string environment;
   std::size_t line = 0;
 };
 
 struct SegmentList {
   std::vector<Segment> segments;
   bool has_groups = false;
+  bool has_environments = false;  ///< an environment column (else environments fall back to groups)
 };
 
 /// Parses `csv_path`. Fields are comma separated, optionally double-quoted ("a, b" and "" inside quotes);
@@ -57,7 +62,7 @@ inline SegmentList read_segment_list(const std::string& csv_path) {
   SegmentList out;
   std::string text;
   std::size_t line = 0;
-  int path_col = -1, label_col = -1, group_col = -1;
+  int path_col = -1, label_col = -1, group_col = -1, environment_col = -1;
   std::size_t columns = 0;
   while (std::getline(in, text)) {
     ++line;
@@ -71,11 +76,14 @@ inline SegmentList read_segment_list(const std::string& csv_path) {
           label_col = static_cast<int>(i);
         else if (f[i] == "group")
           group_col = static_cast<int>(i);
+        else if (f[i] == "environment")
+          environment_col = static_cast<int>(i);
       }
       if (path_col < 0 || label_col < 0)
-        fail(line, "the header must name the columns path and label (and optionally group)");
+        fail(line, "the header must name the columns path and label (and optionally group and environment)");
       columns = f.size();
       out.has_groups = group_col >= 0;
+      out.has_environments = environment_col >= 0;
       continue;
     }
     if (f.size() != columns)
@@ -95,6 +103,13 @@ inline SegmentList read_segment_list(const std::string& csv_path) {
     if (group_col >= 0) {
       s.group = f[static_cast<std::size_t>(group_col)];
       if (s.group.empty()) fail(line, "empty group (leave the column out altogether for no groups)");
+    }
+    if (environment_col >= 0) {
+      s.environment = f[static_cast<std::size_t>(environment_col)];
+      if (s.environment.empty())
+        fail(line, "empty environment (leave the column out altogether: environments are then the groups)");
+    } else {
+      s.environment = s.group;
     }
     out.segments.push_back(std::move(s));
   }

@@ -48,3 +48,17 @@ TEST_CASE("bad segment lists name the line") {
   fails_at("path,label\n\"a.xyz,traversable\n", "line 2");
   fails_at("path,label\n", "no segments");
 }
+
+TEST_CASE("environments: their own column, else the group") {
+  const auto with = feeler_examples::read_segment_list(
+      write("path,label,group,environment\na.xyz,traversable,g1,orchard\nb.xyz,not_traversable,g2,road\n"));
+  CHECK(with.has_environments);
+  CHECK(with.segments[0].environment == "orchard");
+  CHECK(with.segments[1].environment == "road");
+  const auto groups = feeler_examples::read_segment_list(write("path,label,group\na.xyz,traversable,g1\n"));
+  CHECK_FALSE(groups.has_environments);
+  CHECK(groups.segments[0].environment == "g1");
+  CHECK(feeler_examples::read_segment_list(write("path,label\na.xyz,traversable\n")).segments[0].environment.empty());
+  CHECK_THROWS_WITH_AS(feeler_examples::read_segment_list(write("path,label,environment\na.xyz,traversable,\n")),
+                       doctest::Contains("line 2"), std::runtime_error);
+}
