@@ -1,4 +1,5 @@
-# "Write your own" examples: a descriptor and a memory index of your own, each checked end to end.
+# "Write your own" examples: a descriptor, a memory index and a reliability model of your own, each checked end
+# to end.
 add_executable(feeler_custom_descriptor custom_descriptor.cpp)
 feeler_project_target(feeler_custom_descriptor)
 if(FEELER_BUILD_TESTS)
@@ -10,4 +11,10 @@ feeler_project_target(feeler_custom_index)
 if(FEELER_BUILD_TESTS)
   add_test(NAME example.custom_index COMMAND feeler_custom_index)
   set_tests_properties(example.custom_index PROPERTIES PASS_REGULAR_EXPRESSION "200 of 200 recalls")
+endif()
+add_executable(feeler_custom_reliability custom_reliability.cpp)
+feeler_project_target(feeler_custom_reliability)
+if(FEELER_BUILD_TESTS)
+  add_test(NAME example.custom_reliability COMMAND feeler_custom_reliability)
+  set_tests_properties(example.custom_reliability PROPERTIES PASS_REGULAR_EXPRESSION "vineyard: [0-9] from memory")
 endif()
