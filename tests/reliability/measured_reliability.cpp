@@ -336,3 +336,29 @@ TEST_CASE("bad settings are refused, naming the field") {
   never.alarm_threshold = INFINITY;
   CHECK_NOTHROW(MeasuredReliability{never});
 }
+
+TEST_CASE("evidence no probe could give is refused; a recall without a vote is never trusted") {
+  MeasuredReliability m;
+  const auto bad = [&](auto change) {
+    feeler::Evidence e = evidence(kA, Label::NotTraversable, Label::NotTraversable, 1);
+    change(e);
+    CHECK_THROWS_AS(m.observe(e), feeler::InvalidArgument);
+  };
+  bad([](feeler::Evidence& e) { e.outcome = Label::Unknown; });
+  bad([](feeler::Evidence& e) { e.predicted = static_cast<Label>(7); });
+  bad([](feeler::Evidence& e) { e.confidence = NAN; });
+  bad([](feeler::Evidence& e) { e.confidence = 1.5f; });
+  bad([](feeler::Evidence& e) { e.novelty = NAN; });
+  bad([](feeler::Evidence& e) { e.novelty = -1; });
+  bad([](feeler::Evidence& e) { e.source = static_cast<feeler::EvidenceSource>(9); });
+  CHECK(m.evidence(kA) == 0);
+  CHECK(m.epochs(kA) == 0);
+  feeler::RecordId id = 1;
+  feed(m, kA, 200, 200, id);
+  CHECK(m.judge(kA, recall_near(id - 1)).reliable);
+  feeler::Recall nan_confidence = recall_near(id - 1);
+  nan_confidence.confidence = NAN;  // lands in the lowest band, which has no evidence
+  CHECK_FALSE(m.judge(kA, nan_confidence).reliable);
+  CHECK_FALSE(m.judge(kA, recall_near(id - 1, static_cast<Label>(7))).reliable);
+  CHECK_FALSE(m.judge(kA, recall_near(id - 1, Label::Unknown)).reliable);
+}

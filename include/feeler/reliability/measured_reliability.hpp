@@ -64,8 +64,8 @@ class MeasuredReliability {
     ReliabilityVerdict v;
     const Pool* pool = current(context);
     v.context_novelty = pool ? context_novelty(*pool, r) : std::numeric_limits<float>::infinity();
-    if (r.label == Label::Unknown) {
-      v.reason = "the memory is empty";
+    if (r.label != Label::Traversable && r.label != Label::NotTraversable) {
+      v.reason = "the memory has no vote";
       return v;
     }
     const std::size_t cell = cell_of(r.label, r.confidence);
@@ -89,7 +89,18 @@ class MeasuredReliability {
     return v;
   }
 
+  /// Throws InvalidArgument for evidence no probe could give (a label outside the enum, an Unknown outcome, a
+  /// confidence outside [0, 1], a NaN or negative novelty, a source outside the enum), the model unchanged.
   void observe(const Evidence& e) {
+    const char* where = "MeasuredReliability::observe";
+    const auto label = [](Label l) { return l == Label::Traversable || l == Label::NotTraversable; };
+    FEELER_CHECK(label(e.predicted) || e.predicted == Label::Unknown, where, "predicted must be a label or Unknown");
+    FEELER_CHECK(label(e.outcome), where, "outcome must be Traversable or NotTraversable");
+    FEELER_CHECK(e.confidence >= 0 && e.confidence <= 1, where, "confidence must be in [0, 1]");
+    FEELER_CHECK(e.novelty >= 0, where, "novelty must be >= 0 (+inf: nothing to compare with)");
+    FEELER_CHECK(e.source == EvidenceSource::Probe || e.source == EvidenceSource::Exploration ||
+                     e.source == EvidenceSource::Stuck,
+                 where, "source must be Probe, Exploration or Stuck");
     const std::size_t epochs_before = pools_.size();
     count(e);
     // the counts of one label changed (a stuck correction: of the probe's label); a new epoch changes all
@@ -186,7 +197,9 @@ class MeasuredReliability {
   std::size_t bands() const { return settings_.confidence_edges.size() + 1; }
   std::size_t cell_of(Label l, float confidence) const {
     const auto& e = settings_.confidence_edges;
-    const std::size_t b = static_cast<std::size_t>(std::upper_bound(e.begin(), e.end(), confidence) - e.begin());
+    const std::size_t b = !(confidence >= 0)  // NaN: the lowest band, never the top one
+                              ? 0
+                              : static_cast<std::size_t>(std::upper_bound(e.begin(), e.end(), confidence) - e.begin());
     return (l == Label::Traversable ? bands() : 0) + b;
   }
   std::string band(std::size_t cell) const {
