@@ -16,7 +16,7 @@
 namespace field_trial {
 
 inline Plan<float> shrub_plan_seed(const SeedContext& c) {
-  return c.agent.planner.plan(c.data.set1[3].object, c.T(), c.agent.ground(), 0.0f);
+  return c.agent.planner().plan(c.data.set1[3].object, c.T(), c.agent.ground(), 0.0f);
 }
 
 /// The data range of a plan's points in the front view (antenna frame, height upward).

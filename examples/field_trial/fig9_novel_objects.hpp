@@ -36,8 +36,8 @@ inline Fig9Seed fig9_seed(const SeedContext& c) {
   PaperAgent learner = make_agent(c.T(), kNeverSkip, kAlpha);
   Agent<> robot = make_robot_agent(c.T());
   for (const Encounter& e : c.data.set1) {
-    learner.memory.add(e.descriptor, e.truth(), 0, Source::External);
-    robot.memory.add(robot.describe(e.object), e.truth(), 0, Source::External);
+    learner.learn(e.descriptor, e.truth(), 0, Source::External);
+    robot.learn(robot.describe(e.object), e.truth(), 0, Source::External);
   }
   std::vector<double> xa, ya, xb, yb;
   for (std::size_t i = 0; i < c.data.set2.size(); ++i) {

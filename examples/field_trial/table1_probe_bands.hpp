@@ -30,7 +30,7 @@ inline Table1Seed table1_seed(SeedContext& c) {
   Table1Seed rows;
   for (const Encounter& e : c.data.set1) {
     Table1Row r;
-    const Plan<float> plan = c.agent.planner.plan(e.object, c.T(), c.agent.ground(), 0.0f);
+    const Plan<float> plan = c.agent.planner().plan(e.object, c.T(), c.agent.ground(), 0.0f);
     std::vector<JointTarget> high;
     double reach = 0;
     for (const auto& t : plan.targets) {
@@ -41,7 +41,7 @@ inline Table1Seed table1_seed(SeedContext& c) {
       sim::SimAntenna antenna(e.scene.world, e.scene.T_world_camera);
       JointTarget approach = high.front();
       approach.extension_m = reach;
-      const ProbeResult p = c.agent.executor.execute(antenna, std::span<const JointTarget>(high), approach);
+      const ProbeResult p = c.agent.executor().execute(antenna, std::span<const JointTarget>(high), approach);
       r.moves = antenna.moves();
       r.label = p.label.value_or(Label::Unknown);
     }

@@ -70,7 +70,7 @@ inline Table3Row traverse(const SeedContext& c, const Table3Case& tc, std::uint6
     }
     // No progress: nothing moved, so nothing is evaluated; the difference is recorded for the table.
     row.stuck = true;
-    row.stuck_differences.push_back(std::abs(agent.gist(frame).value - agent.gate.reference()));
+    row.stuck_differences.push_back(std::abs(agent.gist(frame).value - agent.gate().reference()));
     if (++attempts_stuck == 3) break;
   }
   if (row.stuck) row.relabelled = agent.stuck(double(kTable3MaxEvaluations)).changed();
