@@ -353,7 +353,7 @@ struct UnusedDriver {
   feeler::MoveResult move_to(const feeler::JointTarget&) { return feeler::MoveResult::fault("not probing here"); }
 };
 
-using WholeFrameAgent = feeler::Agent<feeler::LineHistogram<>, feeler::PaperMemory<>>;
+using WholeFrameAgent = feeler::FixedThresholdAgent<feeler::LineHistogram<>, feeler::PaperMemory<>>;
 
 /// The paper's agent (line histogram, weighted L1, 1 - d) over 10,000 records, trusting every recall:
 /// assess is the frame, the descriptor, the recall and the gist, without a probe.

@@ -33,7 +33,7 @@ inline LoopSeed loop_seed(const SeedContext& c) {
     const std::uint64_t seed = c.seed_base + tc.offset;
     const sim::Scene scene = sim::make_scene(tc.kind, seed, tc.backdrop);
     sim::MissionRig rig(scene.world, c.camera, {}, seed * 37 + 5);
-    Agent<> agent = make_robot_agent(c.T());
+    RobotAgent agent = make_robot_agent(c.T());
     MissionRunner<StepClock> runner({.goal_m = kLoopGoal_m});
     out[i] = runner.run(agent, rig.base(), rig.camera(), rig.antenna());
   }

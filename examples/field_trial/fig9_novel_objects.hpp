@@ -37,7 +37,7 @@ inline Fig9Point fig9_point(const Met& m, const Encounter& e) {
 /// objects in turn, each memory starting with data set 1 as the robot's first probes labelled it.
 inline Fig9Seed fig9_seed(const SeedContext& c) {
   Fig9Seed f;
-  Agent<> robot = make_robot_agent(c.T());
+  RobotAgent robot = make_robot_agent(c.T());
   for (std::size_t i = 0; i < c.data.set1.size(); ++i)
     if (c.data.set1_probed[i] != Label::Unknown)
       robot.learn(robot.describe(c.data.set1[i].object), c.data.set1_probed[i], 0, Source::Probe);

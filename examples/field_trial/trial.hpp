@@ -15,8 +15,12 @@ namespace field_trial {
 
 using namespace feeler;
 
-/// The paper's agent: line histogram, weighted L1 with similarity 1 - d, so its rows compare with the paper's.
-using PaperAgent = Agent<LineHistogram<>, PaperMemory<>>;
+/// The paper's agent: line histogram, weighted L1 with similarity 1 - d and the fixed skip threshold, so its rows
+/// compare with the paper's.
+using PaperAgent = FixedThresholdAgent<LineHistogram<>, PaperMemory<>>;
+/// The robot's own agent of the paper's experiments (Fig. 3's loop, Fig. 9): the recommended descriptor and the
+/// calibrated memory, acting by the fixed threshold as when these experiments were set up.
+using RobotAgent = FixedThresholdAgent<>;
 
 /// The simulated robot's settings with the antenna mount its own calibration estimated (calibration_trial.hpp).
 inline AgentSettings calibrated_settings(const Isometry3<float>& T_antenna_camera,
@@ -34,9 +38,9 @@ inline PaperAgent make_agent(const Isometry3<float>& T_antenna_camera, float ski
 }
 
 /// The robot's own agent: the recommended descriptor, the calibrated memory, the thresholds derived for them.
-inline Agent<> make_robot_agent(const Isometry3<float>& T_antenna_camera) {
-  return Agent<>(calibrated_settings(T_antenna_camera), LocalGeometry(), Memory<>(LocalGeometry().layout()),
-                 sim::haptic_planner());
+inline RobotAgent make_robot_agent(const Isometry3<float>& T_antenna_camera) {
+  return RobotAgent(calibrated_settings(T_antenna_camera), LocalGeometry(), Memory<>(LocalGeometry().layout()),
+                    sim::haptic_planner());
 }
 
 /// The mission runner's clock in the demo: the event count, so results.json does not depend on the machine.

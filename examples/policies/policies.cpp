@@ -41,13 +41,14 @@ int main() {
   // The library's defaults: local geometry, scaled L1, similarity relative to the memory's spread, brute force.
   run("default (local geometry, scaled L1)",
       Agent<>(sim::agent_settings(), geometry, Memory<>(layout), sim::haptic_planner()));
-  // The paper's descriptor and memory (line histogram, weighted L1, 1 - d) with the paper's thresholds.
+  // The paper's descriptor and memory (line histogram, weighted L1, 1 - d) with the paper's thresholds, acting by
+  // the fixed skip threshold (FixedThreshold) instead of the reliability the default agent measures.
   AgentSettings paper = sim::agent_settings(0.9f);
   paper.max_novelty = std::numeric_limits<float>::infinity();
   const LineHistogram<> histogram;
   run("paper (line histogram, 1 - d)",
-      Agent<LineHistogram<>, PaperMemory<>>(paper, histogram, PaperMemory<>(histogram.layout()),
-                                            sim::haptic_planner(0.8f)));
+      FixedThresholdAgent<LineHistogram<>, PaperMemory<>>(paper, histogram, PaperMemory<>(histogram.layout()),
+                                                          sim::haptic_planner(0.8f)));
   // Another metric: one template argument.
   run("L2 metric",
       Agent<LocalGeometry, Memory<L2>>(sim::agent_settings(), geometry, Memory<L2>(layout), sim::haptic_planner()));

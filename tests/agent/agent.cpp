@@ -21,9 +21,9 @@ namespace {
 constexpr float kPaperSkip = 0.9f;
 constexpr float kPaperAlpha = 0.8f;
 
-// The paper's agent (line histogram, weighted L1, similarity 1 - d): the workflow tests check the paper's
-// behaviour with the paper's confidence map.
-using PaperAgent = Agent<LineHistogram<>, PaperMemory<>>;
+// The paper's agent (line histogram, weighted L1, similarity 1 - d, the fixed skip threshold): the workflow
+// tests check the paper's behaviour with the paper's confidence map.
+using PaperAgent = FixedThresholdAgent<LineHistogram<>, PaperMemory<>>;
 PaperAgent make_agent(float skip = kPaperSkip) {
   const LineHistogram<> histogram;
   return PaperAgent(sim::agent_settings(skip), histogram, PaperMemory<>(histogram.layout()),
@@ -338,9 +338,9 @@ static_assert(AgentMemory<FailingMemory>);
 TEST_CASE("a probe whose record cannot be stored keeps its label and says nothing was learned") {
   const auto camera = small_camera();
   const LineHistogram<> histogram;
-  Agent<LineHistogram<>, FailingMemory> agent(sim::agent_settings(kPaperSkip), histogram,
-                                              FailingMemory{Memory<>(histogram.layout())},
-                                              sim::haptic_planner(kPaperAlpha));
+  FixedThresholdAgent<LineHistogram<>, FailingMemory> agent(sim::agent_settings(kPaperSkip), histogram,
+                                                            FailingMemory{Memory<>(histogram.layout())},
+                                                            sim::haptic_planner(kPaperAlpha));
   const sim::Scene scene = sim::make_scene(sim::ObjectKind::Rock, 3);
   sim::SimAntenna antenna(scene.world, scene.T_world_camera);
   const auto d = agent.assess(camera.render(scene.world, scene.T_world_camera, 3), antenna, 0);
@@ -357,8 +357,8 @@ TEST_CASE("a novel object is probed whatever its vote") {
   AgentSettings s = sim::agent_settings(0.0f);  // skip on any confidence...
   s.max_novelty = 3.0f;                         // ...unless the object is unlike what the memory holds
   // Three records are enough to measure a spread here (the default waits for eight).
-  Agent<LineHistogram<>> agent(s, histogram, Memory<>({.layout = histogram.layout(), .min_fit_records = 3}),
-                               sim::haptic_planner(kPaperAlpha));
+  FixedThresholdAgent<LineHistogram<>> agent(
+      s, histogram, Memory<>({.layout = histogram.layout(), .min_fit_records = 3}), sim::haptic_planner(kPaperAlpha));
   for (std::uint64_t seed : {1u, 2u, 3u}) {  // three rocks
     const sim::Scene rock = sim::make_scene(sim::ObjectKind::Rock, seed);
     sim::SimAntenna antenna(rock.world, rock.T_world_camera);
@@ -379,10 +379,12 @@ TEST_CASE("a novel object is probed whatever its vote") {
   if (familiar.recall.novelty <= s.max_novelty) CHECK(familiar.action == Action::FromMemory);
 }
 
-TEST_CASE("the robot's default agent learns from an empty memory: fewer targets, and right when it skips") {
-  // The recommended descriptor and the calibrated memory, with the defaults derived for them.
+TEST_CASE("the calibrated memory with the fixed threshold learns from empty: fewer targets, right when it skips") {
+  // The recommended descriptor and the calibrated memory, with the thresholds derived for them (the default
+  // agent measures its reliability instead: tests/agent/reliability.cpp).
   const auto camera = small_camera();
-  Agent<> agent(sim::agent_settings(), LocalGeometry(), Memory<>(LocalGeometry().layout()), sim::haptic_planner());
+  FixedThresholdAgent<> agent(sim::agent_settings(), LocalGeometry(), Memory<>(LocalGeometry().layout()),
+                              sim::haptic_planner());
   std::vector<sim::ObjectKind> kinds(sim::kDataSet1.begin(), sim::kDataSet1.end());
   for (auto k : sim::kExtraKinds) kinds.push_back(k);
   constexpr int kRounds = 6;

@@ -23,6 +23,7 @@ AgentSettings settings(bool estimate_ground, float skip) {
   AgentSettings s = sim::agent_settings(skip);
   s.estimate_ground = estimate_ground;
   s.max_novelty = INFINITY;  // judge every object from memory: the test is about the descriptor's input
+  // (the fixed threshold: 2 never skips, 0 always does)
   return s;
 }
 
@@ -34,8 +35,8 @@ struct Learned {
 // Probes every kind of data set 1 on flat ground for three seeds: 27 records with the antenna's labels.
 std::vector<Learned> learned_on_flat_ground(const sim::DepthCamera& camera) {
   std::vector<Learned> out;
-  Agent<> agent(settings(false, 2.0f), RecommendedDescriptor{}, Memory<>(RecommendedDescriptor{}.layout()),
-                sim::haptic_planner());
+  FixedThresholdAgent<> agent(settings(false, 2.0f), RecommendedDescriptor{},
+                              Memory<>(RecommendedDescriptor{}.layout()), sim::haptic_planner());
   for (std::uint64_t seed = 1; seed <= 3; ++seed)
     for (sim::ObjectKind kind : sim::kDataSet1) {
       const sim::Scene scene = sim::make_scene(kind, seed);
@@ -58,7 +59,8 @@ double right_from_memory(const std::vector<Learned>& memory, const sim::DepthCam
   int right = 0, total = 0;
   for (std::uint64_t seed = 11; seed <= 12; ++seed)
     for (sim::ObjectKind kind : sim::kDataSet1) {
-      Agent<> judge(settings(estimate_ground, 0.0f), RecommendedDescriptor{}, memory_of(memory), sim::haptic_planner());
+      FixedThresholdAgent<> judge(settings(estimate_ground, 0.0f), RecommendedDescriptor{}, memory_of(memory),
+                                  sim::haptic_planner());
       sim::SceneSettings ss;
       ss.ground_slope_rad = slope * kDeg;
       ss.camera_pitch_rad = pitch * kDeg;

@@ -2,7 +2,7 @@
 #include "slots.hpp"
 int main() {
   using namespace slots;
-  Agent<TinyDescriptor, Memory<>, NoProbePlanner, RefuseExecutor, NeverGate> agent;
+  Agent<TinyDescriptor, Memory<>, NoProbePlanner, RefuseExecutor, NeverGate, TrustNothing> agent;
   StillDriver driver;
   const Cloud<float> frame;
   // The slots are read through const accessors.

@@ -1,11 +1,13 @@
-// expect: ReliabilityModel && [with R = Forgetful]
+// expect: ReliabilityModel && [with Reliability = Forgetful]
 // expect-clang: 'Forgetful' does not satisfy 'ReliabilityModel'
 // A reliability model must learn from the robot's probes: one without observe(evidence) is refused.
-#include "feeler/reliability/acting_rule.hpp"
+#include "slots.hpp"
 struct Forgetful {
   feeler::ReliabilityVerdict judge(const feeler::ContextKey&, const feeler::Recall&) const { return {}; }
 };
 int main() {
-  const Forgetful model;
-  return static_cast<int>(feeler::ask_reliability(model, feeler::ContextKey{}, feeler::Recall{}, 0.5).act());
+  feeler::Agent<slots::TinyDescriptor, feeler::Memory<>, slots::NoProbePlanner, slots::RefuseExecutor, slots::NeverGate,
+                Forgetful>
+      agent;
+  return static_cast<int>(agent.settings().reach_m);
 }

@@ -31,6 +31,11 @@ struct NeverGate {  // a TraversalGate that never opens
   double reference() const { return 0; }
 };
 
+struct TrustNothing {  // a ReliabilityModel that never lets memory act
+  ReliabilityVerdict judge(const ContextKey&, const Recall&) const { return {}; }
+  void observe(const Evidence&) {}
+};
+
 struct StillDriver {  // an AntennaDriver
   MoveResult move_to(const JointTarget&) { return MoveResult::reached(); }
 };

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <concepts>
+#include <cstdint>
 #include <exception>
 #include <limits>
 #include <optional>
@@ -31,20 +32,28 @@
 #include "feeler/gist/gist_meter.hpp"
 #include "feeler/memory/memory.hpp"
 #include "feeler/planner/haptic_planner.hpp"
+#include "feeler/reliability/acting_rule.hpp"
+#include "feeler/reliability/fixed_threshold.hpp"
+#include "feeler/reliability/measured_reliability.hpp"
 
 namespace feeler {
 
 struct AgentSettings {
-  /// Paper II.A: "when confidence rises to a certain level the interaction is skipped altogether";
-  /// the level is not in the paper. For the memory's calibrated confidence (exponential similarity, width 8
-  /// spreads), recalls at 0.8 or more were right 99.9% of the time in simulation (docs/decisions.md). Ours, as is
-  /// 0.9 for the paper's 1 - d in the agent tests; the demo's paper agents never skip. > 1 never skips.
+  /// The paper's acting rule, read when the agent's reliability slot is FixedThreshold and the agent builds it
+  /// (the default slot, MeasuredReliability, has its own settings). Paper II.A: "when confidence rises to a certain
+  /// level the interaction is skipped altogether"; the level is not in the paper. For the memory's calibrated
+  /// confidence (exponential similarity, width 8 spreads), recalls at 0.8 or more were right 99.9% of the time in
+  /// simulation (docs/decisions.md). Ours, as is 0.9 for the paper's 1 - d in the agent tests; the demo's paper
+  /// agents never skip. > 1 never skips.
   float skip_confidence = 0.8f;
   /// A recall whose nearest record is farther than this many spreads (Recall::novelty) is of a novel object:
   /// it is probed whatever its vote. In simulation 99% of objects of kinds the memory knew recalled within 3.2
   /// spreads and the median object seen by another sensor at 5.9 (docs/decisions.md). Not in the paper (its
   /// similarity 1 - d has no spread); infinity never calls an object novel.
   float max_novelty = 3.0f;
+  /// Seed of the exploration draw (reliability/acting_rule.hpp), with the time passed to assess and the object's
+  /// descriptor: the same encounter at the same time draws alike, also after a restart.
+  std::uint64_t exploration_seed = 1;
   /// p_A = T_antenna_camera * p_C (calibration, paper II.B).
   Isometry3<float> T_antenna_camera = Isometry3<float>::Identity();
   float reach_m = 1.0f;  ///< crop radius around the joint; paper II: the antenna stretches to 1 m
@@ -63,10 +72,12 @@ struct AgentSettings {
 /// The slots and their contracts (agent/slots.hpp): `DescriptorT` a Descriptor (LineHistogram, LocalGeometry,
 /// Concatenation, yours); `MemoryT` an AgentMemory (Memory, PersistentMemory) whose layout is the descriptor's;
 /// `Planner` a ProbePlanner (HapticPlanner); `Executor` a ProbeExecutor for the driver passed to `assess`
-/// (PlanExecutor); `Gate` a TraversalGate (GistGate). The antenna driver is a call argument: it is hardware
-/// (or a simulated world) the caller owns.
+/// (PlanExecutor); `Gate` a TraversalGate (GistGate); `Reliability` a ReliabilityModel (MeasuredReliability, the
+/// default; FixedThreshold, the paper's rule; reliability/reliability_model.hpp). The antenna driver is a call
+/// argument: it is hardware (or a simulated world) the caller owns.
 template <Descriptor DescriptorT = RecommendedDescriptor, AgentMemory MemoryT = Memory<>,
-          ProbePlanner Planner = HapticPlanner<float>, class Executor = PlanExecutor<>, TraversalGate Gate = GistGate>
+          ProbePlanner Planner = HapticPlanner<float>, class Executor = PlanExecutor<>, TraversalGate Gate = GistGate,
+          ReliabilityModel Reliability = MeasuredReliability>
 class Agent {
  public:
   using Settings = AgentSettings;
@@ -79,12 +90,16 @@ class Agent {
                  DescriptorT d = DescriptorT{}) requires std::constructible_from<MemoryT, const DescriptorLayout&>
       : Agent(s, d, MemoryT(d.layout())) {}
   /// Throws InvalidArgument when the memory's layout is not the descriptor's (a memory of other descriptors).
-  Agent(const Settings& s, DescriptorT d, MemoryT m, Planner p = Planner{}, Executor e = Executor{}, Gate g = Gate{})
+  /// Without a reliability model the agent builds one: FixedThreshold from the settings' skip_confidence and
+  /// max_novelty, any other with its default settings.
+  Agent(const Settings& s, DescriptorT d, MemoryT m, Planner p = Planner{}, Executor e = Executor{}, Gate g = Gate{},
+        std::optional<Reliability> r = std::nullopt)
       : descriptor_(std::move(d)),
         memory_(std::move(m)),
         planner_(std::move(p)),
         executor_(std::move(e)),
         gate_(std::move(g)),
+        reliability_(r ? std::move(*r) : built_reliability(validated(s))),
         settings_(validated(s)),
         voxels_({.leaf_size_m = s.leaf_size_m}),
         frame_voxels_({.leaf_size_m = s.leaf_size_m}),
@@ -108,6 +123,14 @@ class Agent {
   const Planner& planner() const { return planner_; }
   const Executor& executor() const { return executor_; }
   const Gate& gate() const { return gate_; }
+  const Reliability& reliability() const { return reliability_; }
+
+  /// The robot is now in `place` (a site, a field, a room; set by the user): the context whose evidence the
+  /// reliability model weighs, with the robot's origin. Records learned elsewhere stay in memory and vote;
+  /// what changes is how far their votes are trusted here. A move the user does not declare is detected by
+  /// the default model from a fall in reliability.
+  void enter_context(std::string place) { context_.place = std::move(place); }
+  const ContextKey& context() const { return context_; }
   /// The crop of the last frame looked at (its ground the estimate's, with estimate_ground).
   const ReachAboveGround<float>& region() const { return region_; }
   /// The ground of the last frame looked at, in the camera frame.
@@ -212,6 +235,7 @@ class Agent {
 
   /// The robot got stuck in the object of the last assessment: it is not traversable. Its record
   /// is corrected in place; an encounter decided from memory had none, so one is added.
+  /// It is also evidence against the decision that led there, given to the reliability model.
   StuckReport stuck(double time_s = 0) {
     StuckReport r;
     if (!current_.assessed) return r;
@@ -223,6 +247,10 @@ class Agent {
           memory_.add(std::span<const float>(current_.descriptor), Label::NotTraversable, time_s, Source::Stuck).id;
       r.added = current_.record;
     }
+    Evidence e = evidence_of(current_.rule, current_.recall, Label::NotTraversable, current_.record);
+    e.source = EvidenceSource::Stuck;
+    reliability_.observe(e);
+    r.evidence = std::move(e);
     return r;
   }
 
@@ -233,6 +261,8 @@ class Agent {
     std::vector<float> descriptor;
     std::optional<RecordId> record;
     bool assessed = false;
+    Recall recall{};  // what memory said, for the evidence of a later stuck event
+    ReliabilityDecision rule{};
   };
 
   /// Fig. 3 from the object of the last look: recall, probe if unsure, learn.
@@ -266,28 +296,39 @@ class Agent {
 
     d.recall = memory_.recall(std::span<const float>(d.descriptor));
     d.times.recall_s = lap();
-    current_ = Encounter{d.descriptor, std::nullopt, true};
     const bool known = d.recall.label != Label::Unknown;
-    const bool novel = known && !(d.recall.novelty <= settings_.max_novelty);
-    if (known && !novel && d.recall.confidence >= settings_.skip_confidence) {
+    // Before acting from memory (docs/decisions.md "Reliability"): the scene check of the object against the
+    // agent's geometry comes first, then novelty against this context, the reliability model's verdict for
+    // this label here and the exploration draw (ask_reliability).
+    d.reliability = ask_reliability(reliability_, context_, d.recall,
+                                    exploration_draw(settings_.exploration_seed, time_s, d.descriptor));
+    current_ = Encounter{d.descriptor, std::nullopt, true, d.recall, d.reliability};
+    if (d.reliability.act()) {
       d.action = Action::FromMemory;
       d.label = d.recall.label;
-      d.reason = "recall confidence " + std::to_string(d.recall.confidence) + " >= skip_confidence";
+      d.reason = d.reliability.verdict.reason;
       return finish(d, t0);
     }
 
     // One geometry: a planner that takes the ground gets the agent's (fixed or estimated) rather than its own.
-    if constexpr (planner_takes_ground_v<Planner>)
-      d.plan =
-          planner_.plan(object.centroids, settings_.T_antenna_camera, region_.ground, clamp01(d.recall.confidence));
-    else
-      d.plan = planner_.plan(object.centroids, settings_.T_antenna_camera, clamp01(d.recall.confidence));
+    const auto plan = [&](float confidence) {
+      if constexpr (planner_takes_ground_v<Planner>)
+        return planner_.plan(object.centroids, settings_.T_antenna_camera, region_.ground, confidence);
+      else
+        return planner_.plan(object.centroids, settings_.T_antenna_camera, confidence);
+    };
+    const float confidence = clamp01(d.reliability.probe_confidence());
+    const bool may_skip = known && d.reliability.verdict.act_when_nothing_to_probe;
+    d.plan = plan(confidence);
+    if (d.plan->empty() && !may_skip && confidence > 0) d.plan = plan(0.0f);  // memory is not trusted: probe in full
     d.times.plan_s = lap();
     if (d.plan->empty()) {
-      d.action = known ? Action::FromMemory : Action::Undecided;
-      d.label = d.recall.label;
+      d.action = may_skip ? Action::FromMemory : Action::Undecided;
+      d.label = may_skip ? d.recall.label : Label::Unknown;
       d.reason = "the plan kept no target above the cutoff " + std::to_string(d.plan->cutoff) +
-                 (known ? ": act on memory" : " and the memory is empty");
+                 (may_skip ? ": act on memory"
+                  : known  ? ": nothing to probe"
+                           : " and the memory is empty");
       return finish(d, t0);
     }
 
@@ -301,7 +342,9 @@ class Agent {
     d.action = Action::Probed;
     d.label = *d.probe->label;
     d.reason = std::string("probed: ") + to_string(d.probe->outcome);
-    if (novel) d.reason += " (novel object: nearest record " + std::to_string(d.recall.novelty) + " spreads away)";
+    if (d.reliability.check != MemoryCheck::Empty && !d.reliability.verdict.reason.empty())
+      d.reason += std::string(" (") + (d.reliability.check == MemoryCheck::Explored ? "explored: " : "") +
+                  d.reliability.verdict.reason + ")";
     try {  // the probe's label stands even when the memory cannot store it (a full disk, say)
       d.learned = memory_.add(std::span<const float>(d.descriptor), d.label, time_s, Source::Probe).id;
       current_.record = d.learned;
@@ -309,6 +352,9 @@ class Agent {
       d.learn_error = e.what();
       d.reason += "; nothing learned: " + d.learn_error;
     }
+    // every probe also tests what memory would have said
+    d.evidence = evidence_of(d.reliability, d.recall, d.label, d.learned);
+    reliability_.observe(*d.evidence);
     d.times.learn_s = lap();
     return finish(d, t0);
   }
@@ -332,6 +378,13 @@ class Agent {
 
   static float clamp01(float c) { return c < 0 ? 0.0f : c > 1 ? 1.0f : c; }
 
+  static Reliability built_reliability(const Settings& s) {
+    if constexpr (std::same_as<Reliability, FixedThreshold>)
+      return FixedThreshold({.skip_confidence = s.skip_confidence, .max_novelty = s.max_novelty});
+    else
+      return Reliability{};
+  }
+
   static DecisionType finish(DecisionType& d, Clock::time_point t0) {
     d.times.total_s = std::chrono::duration<double>(Clock::now() - t0).count();
     return std::move(d);
@@ -342,6 +395,8 @@ class Agent {
   Planner planner_;
   Executor executor_;
   Gate gate_;
+  Reliability reliability_;
+  ContextKey context_{};
   Settings settings_;
   VoxelGrid<float> voxels_;          // perceive(): the object alone
   FrameVoxels<float> frame_voxels_;  // look(): the object and the gist in one read
@@ -353,5 +408,11 @@ class Agent {
   Cloud<float> ground_points_;  // the object in the ground frame, reused between frames
   std::vector<float> values_;   // its descriptor
 };
+
+/// An agent that acts by the paper's fixed threshold (FixedThreshold, built from AgentSettings::skip_confidence
+/// and max_novelty) instead of the reliability it measures: FixedThresholdAgent<LineHistogram<>, PaperMemory<>>
+/// is the paper's agent.
+template <Descriptor DescriptorT = RecommendedDescriptor, AgentMemory MemoryT = Memory<>>
+using FixedThresholdAgent = Agent<DescriptorT, MemoryT, HapticPlanner<float>, PlanExecutor<>, GistGate, FixedThreshold>;
 
 }  // namespace feeler

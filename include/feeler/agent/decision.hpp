@@ -15,14 +15,17 @@
 #include "feeler/memory/recall.hpp"
 #include "feeler/memory/record.hpp"
 #include "feeler/planner/plan.hpp"
+#include "feeler/reliability/acting_rule.hpp"
+#include "feeler/reliability/evidence.hpp"
 
 namespace feeler {
 
 enum class Action {
   NoObject,    ///< too few voxels in reach: nothing to assess
-  FromMemory,  ///< recall confident enough (or the plan kept no target): act on memory, no probe
+  FromMemory,  ///< memory trusted (Decision::reliability says why; or the plan kept no target): act on it, no probe
   Probed,      ///< probed, and the memory learned the outcome
-  Undecided,   ///< the probe gave no label (Fault, Timeout, nothing to probe) and memory had none to offer
+  Undecided,   ///< the probe gave no label (Fault, Timeout, nothing to probe) and memory had none to offer (or
+               ///< none trusted here)
 };
 
 inline const char* to_string(Action a) {
@@ -63,11 +66,15 @@ struct Decision {
   Gist gist;  ///< of the whole frame, read in the same pass: begin_traversal(gist) takes it
   std::optional<GroundEstimate<float>> ground;  ///< the frame's ground, when the agent estimates it
   std::vector<float> descriptor;
-  Recall recall;                     ///< neighbours, their votes and the confidence
+  Recall recall;  ///< neighbours, their votes and the confidence
+  /// The checks before acting from memory (reliability/acting_rule.hpp): which one decided, and why. Set
+  /// whenever there was an object to recall for.
+  ReliabilityDecision reliability;
   std::optional<Plan<S>> plan;       ///< when the agent planned
   std::optional<ProbeResult> probe;  ///< when it executed the plan: outcome and trace
   std::optional<RecordId> learned;   ///< the record added from the probe
   std::string learn_error;           ///< why the memory could not store the probe's label (then no `learned`)
+  std::optional<Evidence> evidence;  ///< what the probe told the reliability model: memory's prediction against it
   StageTimes times;
 
   std::size_t probes() const { return probe ? probe->trace.size() : 0; }  ///< antenna moves made
@@ -85,6 +92,7 @@ struct TraverseStep {
 struct StuckReport {
   std::optional<RecordId> relabelled;  ///< the encounter's own record, corrected in place
   std::optional<RecordId> added;       ///< the encounter had no record (acted on memory): one is added
+  std::optional<Evidence> evidence{};  ///< against the decision that led there, given to the reliability model
   bool changed() const { return relabelled || added; }
 };
 

@@ -54,6 +54,11 @@ struct ReliabilityDecision {
   EvidenceSource source() const {
     return check == MemoryCheck::Explored ? EvidenceSource::Exploration : EvidenceSource::Probe;
   }
+  /// The confidence the planner's cutoff uses when this recall is probed: 0 (every target above the floor) for
+  /// an exploration probe, which must check the decision memory would have taken, and for an empty memory.
+  float probe_confidence() const {
+    return check == MemoryCheck::Explored || check == MemoryCheck::Empty ? 0.0f : verdict.probe_confidence;
+  }
 };
 
 /// A uniform draw in [0, 1) from a seed, the caller's time and the object's descriptor: the same encounter
@@ -92,7 +97,10 @@ ReliabilityDecision ask_reliability(const R& model, const ContextKey& context, c
   } else {
     d.check = MemoryCheck::Trusted;
   }
-  d.reason = std::string(to_string(d.check)) + ": " + d.verdict.reason;
+  d.reason = std::string(to_string(d.check)) + ": " +
+             (d.verdict.reason.empty() ? "estimate " + std::to_string(d.verdict.estimate) + " against target " +
+                                             std::to_string(d.verdict.target)
+                                       : d.verdict.reason);
   if (d.check == MemoryCheck::Explored)
     d.reason += "; probed anyway (exploration draw " + std::to_string(draw) + " < share " +
                 std::to_string(d.verdict.exploration_share) + ")";

@@ -32,14 +32,16 @@ class FixedThreshold {
     ReliabilityVerdict v;
     v.context_novelty = r.novelty;
     v.estimate = r.confidence;
+    v.probe_confidence = r.confidence;   // the paper's cutoff: alpha times the recall's confidence...
+    v.act_when_nothing_to_probe = true;  // ...and a probe cut to nothing acts on memory
     v.target = settings_.skip_confidence;
     v.novel = r.label != Label::Unknown && !(r.novelty <= settings_.max_novelty);
     v.reliable = r.label != Label::Unknown && r.confidence >= settings_.skip_confidence;
+    // the agent's reasons as they always read (the demo's traces quote them)
     if (v.novel)
       v.reason = "novel object: nearest record " + std::to_string(r.novelty) + " spreads away";
-    else
-      v.reason = "recall confidence " + std::to_string(r.confidence) + (v.reliable ? " >= " : " < ") +
-                 "skip_confidence " + std::to_string(settings_.skip_confidence);
+    else if (v.reliable)
+      v.reason = "recall confidence " + std::to_string(r.confidence) + " >= skip_confidence";
     return v;
   }
 

@@ -76,6 +76,10 @@ class MeasuredReliability {
     v.novel = !(v.context_novelty <= settings_.max_context_novelty);
     v.reliable = v.estimate >= v.target;
     v.exploration_share = exploration(pool);
+    // probes shorten with the trust earned here, never with more than the recall claims; nothing is earned
+    // for a recall novel here
+    v.probe_confidence =
+        v.novel ? 0.0f : std::clamp(std::min(r.confidence, static_cast<float>(v.estimate)), 0.0f, 1.0f);
     if (v.novel) {
       v.reason = "nearest record of this context " + (std::isfinite(v.context_novelty)
                                                           ? std::to_string(v.context_novelty) + " spreads away"
@@ -205,7 +209,11 @@ class MeasuredReliability {
   std::string band(std::size_t cell) const {
     const auto& e = settings_.confidence_edges;
     const std::size_t b = cell % bands();
-    return "[" + std::to_string(b == 0 ? 0.0f : e[b - 1]) + ", " + (b == e.size() ? "1]" : std::to_string(e[b]) + ")");
+    std::string out("[");  // appended piece by piece: GCC 12 warns falsely (-Wrestrict) on "[" + std::string
+    out += std::to_string(b == 0 ? 0.0f : e[b - 1]);
+    out += ", ";
+    out += b == e.size() ? std::string("1]") : std::to_string(e[b]) + ")";
+    return out;
   }
   double target(Label l) const {
     return l == Label::Traversable ? settings_.target_traversable : settings_.target_not_traversable;

@@ -26,10 +26,17 @@ struct ReliabilityVerdict {
   double target = 1;  ///< what `estimate` must reach for this label
   /// Check 4: the share, in [0, 1], of would-be memory decisions to probe anyway, so that they stay checked.
   double exploration_share = 0;
+  /// The confidence the planner's cutoff uses when this recall is probed (paper II.F: probes shorten as memory
+  /// earns trust), in [0, 1].
+  float probe_confidence = 0;
+  /// When the probe planned with probe_confidence keeps no target (its cutoff above every point), whether memory
+  /// acts, as the paper's probe that shortened to nothing; else the agent plans again in full, and with nothing
+  /// to probe even then the decision is Undecided.
+  bool act_when_nothing_to_probe = false;
   /// Distance to the nearest record of this context over the memory's spread (+inf when none is near).
   float context_novelty = std::numeric_limits<float>::infinity();
   std::size_t evidence = 0;  ///< observations of this context behind the estimate
-  std::string reason;        ///< one sentence for the operator
+  std::string reason;        ///< one sentence for the operator (may be empty: the estimate against the target says it)
 };
 
 /// The reliability slot:
