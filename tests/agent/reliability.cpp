@@ -5,6 +5,9 @@
 #include <doctest/doctest.h>
 
 #include <cstdint>
+#include <span>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "feeler/agent.hpp"
@@ -171,4 +174,74 @@ TEST_CASE("the exploration draw has its seed in the settings; the same run decid
   };
   CHECK(run(1) == run(1));
   CHECK(run(1) != run(2));
+}
+
+namespace {
+/// A memory that journals evidence into a log the test keeps (as PersistentMemory journals it into its file).
+struct JournalledMemory {
+  Memory<> memory;
+  std::vector<Evidence>* log;
+  bool refuse = false;
+
+  const DescriptorLayout& layout() const { return memory.layout(); }
+  Recall recall(std::span<const float> d) const { return memory.recall(d); }
+  AddResult add(std::span<const float> d, Label l, double t, Source s) { return memory.add(d, l, t, s); }
+  void relabel(RecordId id, Label l, double t, Source s) { memory.relabel(id, l, t, s); }
+  const std::string& origin() const {
+    static const std::string robot = "rover";
+    return robot;
+  }
+  Evidence add_evidence(Evidence e, double) {
+    if (refuse) throw std::runtime_error("disk full");
+    if (e.context.origin.empty()) e.context.origin = origin();
+    log->push_back(e);
+    return e;
+  }
+  template <class Sink>
+  void replay_evidence(Sink&& sink) const {
+    for (const Evidence& e : *log) sink(e);
+  }
+};
+static_assert(AgentMemory<JournalledMemory> && EvidenceJournal<JournalledMemory> && HasOrigin<JournalledMemory>);
+static_assert(!EvidenceJournal<Memory<>> && !HasOrigin<Memory<>>);
+}  // namespace
+
+TEST_CASE("a memory that journals evidence gets every probe's, and an agent built on it starts from it") {
+  std::vector<Evidence> log;
+  using JournalAgent = Agent<RecommendedDescriptor, JournalledMemory>;
+  JournalAgent agent(sim::agent_settings(), RecommendedDescriptor{},
+                     JournalledMemory{Memory<>(RecommendedDescriptor{}.layout()), &log}, sim::haptic_planner());
+  CHECK(agent.context() == ContextKey{"rover", ""});  // the memory's robot
+  agent.enter_context("yard");
+  std::vector<Evidence> given;
+  for (const Seen& e : walk(agent, 20, 900))
+    if (e.decision.evidence) {
+      CHECK(e.decision.evidence_error.empty());
+      given.push_back(*e.decision.evidence);
+    }
+  REQUIRE(given.size() >= 10);
+  CHECK(log == given);  // journalled as given, the origin the memory's
+  CHECK(log.front().context == ContextKey{"rover", "yard"});
+  // Built again on that journal, the model holds the same evidence as the first agent's.
+  JournalAgent again(sim::agent_settings(), RecommendedDescriptor{},
+                     JournalledMemory{Memory<>(RecommendedDescriptor{}.layout()), &log}, sim::haptic_planner());
+  CHECK(again.reliability().evidence(ContextKey{"rover", "yard"}) == agent.reliability().evidence(agent.context()));
+  CHECK(again.reliability().evidence(ContextKey{"rover", "yard"}) > 0);
+}
+
+TEST_CASE("evidence the journal refuses is still given to the model, and the decision says why it was not kept") {
+  std::vector<Evidence> log;
+  Agent<RecommendedDescriptor, JournalledMemory> agent(
+      sim::agent_settings(), RecommendedDescriptor{},
+      JournalledMemory{Memory<>(RecommendedDescriptor{}.layout()), &log, true}, sim::haptic_planner());
+  std::size_t probed_with_vote = 0;
+  for (const Seen& e : walk(agent, 12, 900)) {
+    if (!e.decision.evidence) continue;
+    CHECK(e.decision.evidence_error == "disk full");
+    CHECK(e.decision.learned.has_value());  // the record itself was stored
+    probed_with_vote += e.decision.recall.label != Label::Unknown;
+  }
+  CHECK(log.empty());
+  CHECK(probed_with_vote > 0);
+  CHECK(agent.reliability().evidence(agent.context()) == probed_with_vote);
 }

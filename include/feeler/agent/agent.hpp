@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "feeler/agent/decision.hpp"
+#include "feeler/agent/evidence_journal.hpp"
 #include "feeler/agent/ground_estimator.hpp"
 #include "feeler/agent/object_region.hpp"
 #include "feeler/agent/slots.hpp"
@@ -91,7 +92,9 @@ class Agent {
       : Agent(s, d, MemoryT(d.layout())) {}
   /// Throws InvalidArgument when the memory's layout is not the descriptor's (a memory of other descriptors).
   /// Without a reliability model the agent builds one: FixedThreshold from the settings' skip_confidence and
-  /// max_novelty, any other with its default settings.
+  /// max_novelty, any other with its default settings. A memory that journals evidence (EvidenceJournal,
+  /// PersistentMemory) gives the model every evidence it holds, in order, here: a model passed in should start
+  /// empty, and an agent built again on the same journal decides as the one before it would have.
   Agent(const Settings& s, DescriptorT d, MemoryT m, Planner p = Planner{}, Executor e = Executor{}, Gate g = Gate{},
         std::optional<Reliability> r = std::nullopt)
       : descriptor_(std::move(d)),
@@ -112,6 +115,9 @@ class Agent {
     const Point3<float> joint_C = s.T_antenna_camera.inverse() * Point3<float>::Zero();
     region_ = {{joint_C, s.reach_m}, GroundPlane<float>::level(s.ground_y_m), s.ground_clearance_m};
     values_.resize(dl.dimension);
+    if constexpr (HasOrigin<MemoryT>) context_.origin = memory_.origin();
+    if constexpr (EvidenceJournal<MemoryT>)
+      memory_.replay_evidence([this](const Evidence& e) { reliability_.observe(e); });
   }
 
   const Settings& settings() const { return settings_; }
@@ -128,7 +134,8 @@ class Agent {
   /// The robot is now in `place` (a site, a field, a room; set by the user): the context whose evidence the
   /// reliability model weighs, with the robot's origin. Records learned elsewhere stay in memory and vote;
   /// what changes is how far their votes are trusted here. A move the user does not declare is detected by
-  /// the default model from a fall in reliability.
+  /// the default model from a fall in reliability. The origin is the memory's robot when the memory names one
+  /// (HasOrigin: PersistentMemory's journal origin), else empty.
   void enter_context(std::string place) { context_.place = std::move(place); }
   const ContextKey& context() const { return context_; }
   /// The crop of the last frame looked at (its ground the estimate's, with estimate_ground).
@@ -249,8 +256,7 @@ class Agent {
     }
     Evidence e = evidence_of(current_.rule, current_.recall, Label::NotTraversable, current_.record);
     e.source = EvidenceSource::Stuck;
-    reliability_.observe(e);
-    r.evidence = std::move(e);
+    r.evidence = give(std::move(e), time_s, r.evidence_error);
     return r;
   }
 
@@ -353,8 +359,7 @@ class Agent {
       d.reason += "; nothing learned: " + d.learn_error;
     }
     // every probe also tests what memory would have said
-    d.evidence = evidence_of(d.reliability, d.recall, d.label, d.learned);
-    reliability_.observe(*d.evidence);
+    d.evidence = give(evidence_of(d.reliability, d.recall, d.label, d.learned), time_s, d.evidence_error);
     d.times.learn_s = lap();
     return finish(d, t0);
   }
@@ -377,6 +382,21 @@ class Agent {
   }
 
   static float clamp01(float c) { return c < 0 ? 0.0f : c > 1 ? 1.0f : c; }
+
+  /// Journals `e` where the memory keeps evidence (the journal fills its origin and clock reading; a restart
+  /// replays it into the model), then gives it to the model. A journal that refuses it (a full disk, say) loses
+  /// only the record of it: the model still learns from it, and `error` says why it was not kept.
+  Evidence give(Evidence e, double time_s, std::string& error) {
+    if constexpr (EvidenceJournal<MemoryT>) {
+      try {
+        e = memory_.add_evidence(e, time_s);
+      } catch (const std::exception& x) {
+        error = x.what();
+      }
+    }
+    reliability_.observe(e);
+    return e;
+  }
 
   static Reliability built_reliability(const Settings& s) {
     if constexpr (std::same_as<Reliability, FixedThreshold>)

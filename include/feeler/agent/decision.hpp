@@ -75,6 +75,7 @@ struct Decision {
   std::optional<RecordId> learned;   ///< the record added from the probe
   std::string learn_error;           ///< why the memory could not store the probe's label (then no `learned`)
   std::optional<Evidence> evidence;  ///< what the probe told the reliability model: memory's prediction against it
+  std::string evidence_error;        ///< why the memory could not journal that evidence (the model still has it)
   StageTimes times;
 
   std::size_t probes() const { return probe ? probe->trace.size() : 0; }  ///< antenna moves made
@@ -93,6 +94,7 @@ struct StuckReport {
   std::optional<RecordId> relabelled;  ///< the encounter's own record, corrected in place
   std::optional<RecordId> added;       ///< the encounter had no record (acted on memory): one is added
   std::optional<Evidence> evidence{};  ///< against the decision that led there, given to the reliability model
+  std::string evidence_error{};        ///< why the memory could not journal that evidence (it was still given)
   bool changed() const { return relabelled || added; }
 };
 
