@@ -12,11 +12,11 @@
 #include "feeler/cloud/filter.hpp"
 #include "feeler/core/label.hpp"
 #include "feeler/gist/gist_meter.hpp"
+#include "feeler/memory/evidence.hpp"
 #include "feeler/memory/recall.hpp"
 #include "feeler/memory/record.hpp"
 #include "feeler/planner/plan.hpp"
 #include "feeler/reliability/acting_rule.hpp"
-#include "feeler/reliability/evidence.hpp"
 
 namespace feeler {
 

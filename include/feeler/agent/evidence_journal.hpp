@@ -6,7 +6,7 @@
 #include <concepts>
 #include <string>
 
-#include "feeler/reliability/evidence.hpp"
+#include "feeler/memory/evidence.hpp"
 
 namespace feeler {
 

@@ -9,8 +9,8 @@
 #include <span>
 #include <string>
 
+#include "feeler/memory/evidence.hpp"
 #include "feeler/memory/recall.hpp"
-#include "feeler/reliability/evidence.hpp"
 #include "feeler/reliability/reliability_model.hpp"
 
 namespace feeler {

@@ -17,9 +17,9 @@
 #include <vector>
 
 #include "feeler/core/check.hpp"
+#include "feeler/memory/evidence.hpp"
 #include "feeler/memory/recall.hpp"
 #include "feeler/reliability/beta.hpp"
-#include "feeler/reliability/evidence.hpp"
 #include "feeler/reliability/reliability_model.hpp"
 
 namespace feeler {
@@ -102,9 +102,7 @@ class MeasuredReliability {
     FEELER_CHECK(label(e.outcome), where, "outcome must be Traversable or NotTraversable");
     FEELER_CHECK(e.confidence >= 0 && e.confidence <= 1, where, "confidence must be in [0, 1]");
     FEELER_CHECK(e.novelty >= 0, where, "novelty must be >= 0 (+inf: nothing to compare with)");
-    FEELER_CHECK(e.source == EvidenceSource::Probe || e.source == EvidenceSource::Exploration ||
-                     e.source == EvidenceSource::Stuck,
-                 where, "source must be Probe, Exploration or Stuck");
+    FEELER_CHECK(is_valid(e.source), where, "source must be Probe, Exploration or Stuck");
     const std::size_t epochs_before = pools_.size();
     count(e);
     // the counts of one label changed (a stuck correction: of the probe's label); a new epoch changes all

@@ -8,8 +8,8 @@
 #include <limits>
 #include <string>
 
+#include "feeler/memory/evidence.hpp"
 #include "feeler/memory/recall.hpp"
-#include "feeler/reliability/evidence.hpp"
 
 namespace feeler {
 

@@ -1,6 +1,6 @@
-// What a probe showed about the memory's prediction (paper II.D-G: the robot probes when memory is unsure,
-// and every probe also tests what memory would have said): the evidence a reliability model learns from.
-// Pure data, the fields docs/decisions.md "Reliability" lists; kept in memory by the model.
+// What a probe showed about the memory's prediction, for a reliability model (paper II.D-G: the robot probes
+// when memory is unsure; docs/journal.md "Evidence"). Pure data: a PersistentMemory journals it
+// (persistence/persistent_memory.hpp), a reliability model reads it back.
 #pragma once
 
 #include <compare>
@@ -9,12 +9,13 @@
 #include <string>
 
 #include "feeler/core/label.hpp"
+#include "feeler/memory/event_time.hpp"
 #include "feeler/memory/record.hpp"
 
 namespace feeler {
 
-/// Names a context, where evidence holds: the robot whose journal it is, plus a place key the user sets (a
-/// site, a field, a room; empty for one context per robot).
+/// Names a context: the robot whose journal it is, plus a place key the user sets (a site, a field, a room;
+/// empty for one context per robot).
 struct ContextKey {
   std::string origin{};
   std::string place{};
@@ -33,6 +34,10 @@ enum class EvidenceSource : unsigned char {
   Stuck = 2,        ///< the robot got stuck on what memory (or a probe) called traversable
 };
 
+constexpr bool is_valid(EvidenceSource s) {
+  return s == EvidenceSource::Probe || s == EvidenceSource::Exploration || s == EvidenceSource::Stuck;
+}
+
 inline const char* to_string(EvidenceSource s) {
   switch (s) {
     case EvidenceSource::Probe:
@@ -45,7 +50,7 @@ inline const char* to_string(EvidenceSource s) {
   return "invalid";
 }
 
-/// One probe (or one stuck event) against what memory predicted before it.
+/// One probe against what memory predicted before it.
 struct Evidence {
   std::optional<RecordId> record{};  ///< the record the probe added, if it added one
   ContextKey context{};
@@ -55,6 +60,7 @@ struct Evidence {
   bool would_act_from_memory = false;     ///< whether the acting rule would have trusted memory without the probe
   Label outcome = Label::NotTraversable;  ///< what the probe (or getting stuck) showed
   EvidenceSource source = EvidenceSource::Probe;
+  EventTime time{};  ///< when, on the journal's hybrid logical clock
 
   friend bool operator==(const Evidence&, const Evidence&) = default;
 };
