@@ -11,5 +11,5 @@ if(FEELER_BUILD_TESTS)
            COMMAND ${CMAKE_COMMAND} -DSIM=$<TARGET_FILE:feeler_sim_segments> -DEVALUATE=$<TARGET_FILE:feeler_evaluate>
                    -DSTATS=$<TARGET_FILE:feeler_segment_stats>
                    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/run -P ${CMAKE_CURRENT_SOURCE_DIR}/check_json.cmake)
-  feeler_add_doctest(test_evaluate test_segments.cpp test_choose_by_site.cpp)
+  feeler_add_doctest(test_evaluate test_segments.cpp test_choose_by_site.cpp test_online.cpp)
 endif()

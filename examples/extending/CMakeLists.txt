@@ -1,5 +1,6 @@
-# "Write your own" examples: a descriptor and a memory index of your own, each checked end to end, and both
-# through the library's installed conformance suites (feeler/testing/), as a user's own doctest binary would.
+# "Write your own" examples: a descriptor, a memory index and a reliability model of your own, each checked end
+# to end, the descriptor and the index through the library's installed conformance suites (feeler/testing/), as
+# a user's own doctest binary would.
 add_executable(feeler_custom_descriptor custom_descriptor.cpp)
 feeler_project_target(feeler_custom_descriptor)
 if(FEELER_BUILD_TESTS)
@@ -15,4 +16,10 @@ if(FEELER_BUILD_TESTS)
   target_link_libraries(feeler_extending_conformance PRIVATE doctest::doctest)
   feeler_project_target(feeler_extending_conformance)
   add_test(NAME example.extending_conformance COMMAND feeler_extending_conformance)
+endif()
+add_executable(feeler_custom_reliability custom_reliability.cpp)
+feeler_project_target(feeler_custom_reliability)
+if(FEELER_BUILD_TESTS)
+  add_test(NAME example.custom_reliability COMMAND feeler_custom_reliability)
+  set_tests_properties(example.custom_reliability PROPERTIES PASS_REGULAR_EXPRESSION "vineyard: [0-9] from memory")
 endif()
