@@ -21,7 +21,10 @@ Cloud<S> random_bush(std::size_t n, std::uint64_t seed) {
   Cloud<S> out;
   for (std::size_t i = 0; i < n; ++i) {
     const double h = 0.4 * uniform(g, 0, 1) * uniform(g, 0, 1);  // more points low
-    out.emplace_back(S(uniform(g, -0.25, 0.25)), S(0.3 - h), S(uniform(g, 0.45, 0.75)));
+    // z before x, the order g++ evaluated the arguments in: one bush under both compilers.
+    const double z = uniform(g, 0.45, 0.75);
+    const double x = uniform(g, -0.25, 0.25);
+    out.emplace_back(S(x), S(0.3 - h), S(z));
   }
   return out;
 }
