@@ -9,3 +9,6 @@
 #include "feeler/agent/object_region.hpp"
 #include "feeler/agent/robot_base.hpp"
 #include "feeler/agent/stuck_detector.hpp"
+// The frames they take: any PointCloud (cloud/traits.hpp), and raw sensor buffers through StridedView.
+#include "feeler/cloud/strided_view.hpp"
+#include "feeler/cloud/traits.hpp"

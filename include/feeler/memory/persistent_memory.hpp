@@ -92,6 +92,7 @@ class PersistentMemory {
   }
 
   const MemoryType& memory() const { return memory_; }
+  const DescriptorLayout& layout() const { return memory_.layout(); }  ///< an AgentMemory: the Agent checks it
   const JournalLoad& load_report() const { return load_; }
   const std::string& path() const { return path_; }
   const std::string& origin() const { return format_.origin; }
