@@ -5,12 +5,12 @@ set_property(CACHE FEELER_WITH_PYTHON PROPERTY STRINGS ON OFF AUTO)
 option(FEELER_PYTHON_PIP_TEST "Also test `pip install ./examples/python` in a venv (compiles the module again)" OFF)
 
 if(FEELER_WITH_PYTHON STREQUAL "OFF")
-  message(STATUS "feeler: Python bindings: OFF")
+  feeler_optional_part("Python bindings" "OFF (FEELER_WITH_PYTHON=OFF)")
   return()
 endif()
 if(FEELER_SANITIZE)
   # A sanitized extension needs the sanitizer runtime preloaded into python: not worth the surprise.
-  message(STATUS "feeler: Python bindings: skipped under FEELER_SANITIZE")
+  feeler_optional_part("Python bindings" "OFF (not built under FEELER_SANITIZE)")
   return()
 endif()
 
@@ -26,30 +26,34 @@ if(NOT Python3_EXECUTABLE)
     endif()
   endforeach()
 endif()
+feeler_quiet_begin()
 find_package(Python3 QUIET COMPONENTS Interpreter Development.Module NumPy)
 if(Python3_FOUND)
   find_package(pybind11 2.6 CONFIG QUIET)
 endif()
+feeler_quiet_end()
 if(NOT Python3_FOUND OR NOT pybind11_FOUND)
   set(_feeler_missing "Python 3 with Development.Module and NumPy (python3-dev python3-numpy): ${Python3_FOUND}, "
                       "pybind11 (pybind11-dev): ${pybind11_FOUND}")
   if(FEELER_WITH_PYTHON STREQUAL "ON")
     message(FATAL_ERROR "feeler: FEELER_WITH_PYTHON=ON but ${_feeler_missing}")
   endif()
-  message(STATUS "feeler: Python bindings: skipped (${_feeler_missing})")
+  feeler_optional_part("Python bindings" "OFF (${_feeler_missing})")
   return()
 endif()
-message(STATUS "feeler: Python bindings: ON (${Python3_EXECUTABLE}, pybind11 ${pybind11_VERSION})")
 
 # One translation unit per component, so they compile in parallel and a change rebuilds one.
 set(FEELER_PYTHON_SOURCES src/module.cpp src/cloud.cpp src/descriptor.cpp src/memory.cpp src/planner.cpp src/sim.cpp)
+feeler_quiet_begin()  # pybind11's compiler checks
 pybind11_add_module(feeler_python MODULE NO_EXTRAS ${FEELER_PYTHON_SOURCES})
 feeler_project_target(feeler_python)
 set_target_properties(feeler_python PROPERTIES OUTPUT_NAME feeler
                                                LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/module)
 # -O2 and no LTO (NO_EXTRAS): the bindings are thin, their compile time is not.
 target_compile_options(feeler_python PRIVATE $<$<CONFIG:Release>:-O2>)
+feeler_quiet_end()
 
+set(_feeler_python_tests "")
 # The golden outputs the Python tests compare with, written by the library itself.
 add_executable(feeler_python_golden golden/write_golden.cpp)
 feeler_project_target(feeler_python_golden)
@@ -59,7 +63,7 @@ if(FEELER_BUILD_TESTS)
   execute_process(COMMAND ${Python3_EXECUTABLE} -c "import pytest" RESULT_VARIABLE _feeler_pytest_rc
                   OUTPUT_QUIET ERROR_QUIET)
   if(NOT _feeler_pytest_rc EQUAL 0)
-    message(STATUS "feeler: Python tests skipped: pytest missing for ${Python3_EXECUTABLE} (python3-pytest)")
+    set(_feeler_python_tests ", tests skipped: no pytest for it (python3-pytest)")
   else()
     add_test(NAME python_bindings
              COMMAND ${CMAKE_COMMAND} -DPYTHON=${Python3_EXECUTABLE}
@@ -83,3 +87,4 @@ if(FEELER_BUILD_TESTS)
                    ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/teach.py --out ${CMAKE_CURRENT_BINARY_DIR}/teach)
   set_tests_properties(python_teach PROPERTIES TIMEOUT 120)
 endif()
+feeler_optional_part("Python bindings" "ON (${Python3_EXECUTABLE}, pybind11 ${pybind11_VERSION}${_feeler_python_tests})")

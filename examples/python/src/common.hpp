@@ -31,11 +31,27 @@ void bind_sim(py::module_& m);
 /// The rules a cloud argument must follow to be read in place: a 2-D numpy array of float32 or float64 (native
 /// byte order), at least 3 columns (x, y, z first; a LiDAR's (N, 4) works), the columns of a row adjacent
 /// (stride of one item) and rows a positive stride apart. Anything else is refused: nothing is copied silently.
+inline std::string shape_of(const py::array& a) {
+  return py::str(py::tuple(py::cast(std::vector<py::ssize_t>(a.shape(), a.shape() + a.ndim()))));
+}
+
+/// What was passed, for an error message: "an array of dtype float64 and shape (3, 100)", or "a list".
+inline std::string described(const py::handle& obj) {
+  if (!py::isinstance<py::array>(obj)) return "a " + std::string(py::str(py::type::of(obj).attr("__name__")));
+  const auto a = py::reinterpret_borrow<py::array>(obj);
+  return "an array of dtype " + std::string(py::str(a.dtype())) + " and shape " + shape_of(a);
+}
+
+/// (3, N) with N > 3 reads as 3 points of N values each: almost always N points stored as rows of x, y and z
+/// (a transposed cloud). Refused, so no all-zero descriptor of "3 points" comes back; three points are too few
+/// for any object anyway. A real 3-point cloud with extra columns passes as points[:, :3].
 inline void check_cloud_layout(const py::array& a, const char* what) {
   const std::string name = what;
   if (a.ndim() != 2 || a.shape(1) < 3)
-    value_error(name + ": expected an (N, 3) or (N, >=3) array of points, got an array of shape " +
-                std::string(py::str(py::tuple(py::cast(std::vector<py::ssize_t>(a.shape(), a.shape() + a.ndim()))))));
+    value_error(name + ": expected an (N, 3) or (N, >=3) array of points, got an array of shape " + shape_of(a));
+  if (a.shape(0) == 3 && a.shape(1) > 3)
+    value_error(name + ": an array of shape " + shape_of(a) + " looks transposed (x, y and z as rows of " +
+                std::to_string(a.shape(1)) + " points); pass points.T, with one point per row");
   if (a.shape(0) == 0) return;  // numpy gives an empty array any strides: nothing will be read
   if (a.strides(1) != a.itemsize())
     value_error(name + ": the x, y, z of a row must be adjacent in memory (column stride " +
@@ -50,14 +66,12 @@ inline void check_cloud_layout(const py::array& a, const char* what) {
 template <class F>
 decltype(auto) with_cloud(const py::handle& obj, const char* what, F&& f) {
   if (!py::isinstance<py::array>(obj))
-    value_error(std::string(what) + ": expected a numpy array of points, got " +
-                std::string(py::str(py::type::of(obj).attr("__name__"))));
+    value_error(std::string(what) + ": expected a numpy array of points, got " + described(obj));
   const auto a = py::reinterpret_borrow<py::array>(obj);
   const bool is_f32 = py::isinstance<py::array_t<float>>(obj);
   const bool is_f64 = py::isinstance<py::array_t<double>>(obj);
   if (!is_f32 && !is_f64)
-    value_error(std::string(what) + ": points must be float32 or float64 (native byte order), got dtype " +
-                std::string(py::str(a.dtype())));
+    value_error(std::string(what) + ": points must be float32 or float64 (native byte order), got " + described(obj));
   check_cloud_layout(a, what);
   const auto n = static_cast<std::size_t>(a.shape(0));
   // A single row's stride is whatever numpy chose (it is never used to step): take the packed one if smaller.
@@ -85,9 +99,10 @@ decltype(auto) with_float_cloud(const py::handle& obj, const char* what, F&& f) 
 
 /// A 1-D float32 descriptor read in place (its length is checked by the library).
 inline std::span<const float> float_vector(const py::handle& obj, const char* what) {
-  if (!py::isinstance<py::array_t<float>>(obj)) value_error(std::string(what) + ": expected a 1-D float32 numpy array");
+  if (!py::isinstance<py::array_t<float>>(obj) || py::reinterpret_borrow<py::array>(obj).ndim() != 1)
+    value_error(std::string(what) + ": expected a 1-D float32 numpy array, got " + described(obj) +
+                (py::isinstance<py::array_t<double>>(obj) ? "; pass values.astype(np.float32)" : ""));
   const auto a = py::reinterpret_borrow<py::array>(obj);
-  if (a.ndim() != 1) value_error(std::string(what) + ": expected a 1-D array, got " + std::to_string(a.ndim()) + "-D");
   if (a.shape(0) > 1 && a.strides(0) != a.itemsize())
     value_error(std::string(what) + ": the values must be contiguous; pass np.ascontiguousarray(values)");
   return {static_cast<const float*>(a.data()), static_cast<std::size_t>(a.shape(0))};
@@ -97,10 +112,11 @@ inline std::span<const float> float_vector(const py::handle& obj, const char* wh
 inline std::span<const float> float_rows(const py::handle& obj, std::size_t dimension, const char* what,
                                          std::size_t& rows) {
   if (!py::isinstance<py::array_t<float>>(obj))
-    value_error(std::string(what) + ": expected a 2-D float32 numpy array, one descriptor per row");
+    value_error(std::string(what) + ": expected a 2-D float32 numpy array, one descriptor per row, got " +
+                described(obj));
   const auto a = py::reinterpret_borrow<py::array>(obj);
   if (a.ndim() != 2 || static_cast<std::size_t>(a.shape(1)) != dimension)
-    value_error(std::string(what) + ": expected shape (M, " + std::to_string(dimension) + ")");
+    value_error(std::string(what) + ": expected shape (M, " + std::to_string(dimension) + "), got " + shape_of(a));
   if (!(a.flags() & py::array::c_style)) value_error(std::string(what) + ": pass np.ascontiguousarray(descriptors)");
   rows = static_cast<std::size_t>(a.shape(0));
   return {static_cast<const float*>(a.data()), rows * dimension};
@@ -151,7 +167,8 @@ py::array_t<S> point_array(const Point3<S>& p) {
 template <class S>
 Point3<S> to_point(const py::handle& obj, const char* what) {
   const auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(obj);
-  if (!a || a.ndim() != 1 || a.shape(0) != 3) value_error(std::string(what) + ": expected 3 numbers");
+  if (!a || a.ndim() != 1 || a.shape(0) != 3)
+    value_error(std::string(what) + ": expected 3 numbers, got " + std::string(py::str(py::repr(obj))));
   return Point3<S>(static_cast<S>(a.at(0)), static_cast<S>(a.at(1)), static_cast<S>(a.at(2)));
 }
 

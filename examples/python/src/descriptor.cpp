@@ -32,14 +32,43 @@ GridResult grid_result(const R& r, std::size_t columns) {
           to_numpy(std::vector<std::uint32_t>(r.bins.begin(), r.bins.end()), columns), r.counts, r.window};
 }
 
+/// The fewest finite points a descriptor describes: fewer give a vector that says nothing of the object (the line
+/// histogram of no point, or local geometry whose every neighbourhood is too small: histograms of zeros), so the
+/// bindings refuse them with a ValueError rather than return it.
+template <class D>
+std::size_t min_points(const D&) {
+  return 1;
+}
+inline std::size_t min_points(const LocalGeometry& g) { return g.settings().min_neighbors; }
+inline std::size_t min_points(const LineHistogramAndGeometry& c) { return min_points(std::get<1>(c.parts())); }
+
+template <class View>
+std::size_t finite_points(const View& v) {
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < v.size(); ++i) n += v[i].allFinite();
+  return n;
+}
+
+template <class D, class View>
+void check_enough_points(const D& d, const View& v, const std::string& what) {
+  const std::size_t n = finite_points(v), need = min_points(d);
+  if (n < need)
+    value_error(what + " has " + std::to_string(n) + " finite points, fewer than the " + std::to_string(need) +
+                " this descriptor describes (min_points): too small to be an object");
+}
+
 /// describe and describe_many, the same for every descriptor; the GIL is released while it computes.
 template <class D, class... Extra>
 void descriptor_methods(py::class_<D, Extra...>& c) {
   c.def_property_readonly("layout", &D::layout, "name, version, dimension and blocks (what the memory reads)")
+      .def_property_readonly(
+          "min_points", [](const D& d) { return min_points(d); },
+          "describe and describe_many refuse a cloud of fewer finite points (ValueError)")
       .def(
           "describe",
           [](const D& d, const py::handle& points) {
             return with_cloud(points, "describe", [&](const auto& view) {
+              check_enough_points(d, view, "describe: the cloud");
               std::vector<float> out(d.layout().dimension);
               {
                 py::gil_scoped_release release;
@@ -48,13 +77,18 @@ void descriptor_methods(py::class_<D, Extra...>& c) {
               return to_numpy(std::move(out));
             });
           },
-          py::arg("points"), "The descriptor of an object's points (levelled ground frame), float32 (dimension,)")
+          py::arg("points"),
+          "The descriptor of an object's points (levelled ground frame), float32 (dimension,); ValueError for fewer "
+          "than min_points finite points")
       .def(
           "describe_many",
           [](const D& d, const py::sequence& clouds) {
             std::vector<AnyView> views;  // `clouds` keeps every buffer alive while the GIL is released
             for (const py::handle& c : clouds)
-              views.push_back(with_cloud(c, "describe_many", [](const auto& v) { return AnyView(v); }));
+              views.push_back(with_cloud(c, "describe_many", [&](const auto& v) {
+                check_enough_points(d, v, "describe_many: cloud " + std::to_string(views.size()));
+                return AnyView(v);
+              }));
             const std::size_t dim = d.layout().dimension;
             std::vector<float> out(views.size() * dim);
             {

@@ -234,7 +234,13 @@ void bind_memory(py::module_& m) {
       .def_property_readonly("descriptor", [](const Record& r) { return to_numpy(std::vector<float>(r.descriptor)); })
       .def_readonly("label", &Record::label)
       .def_readonly("provenance", &Record::provenance);
-  py::class_<AddResult>(m, "AddResult").def_readonly("id", &AddResult::id).def_readonly("evicted", &AddResult::evicted);
+  py::class_<AddResult>(m, "AddResult")
+      .def_readonly("id", &AddResult::id)
+      .def_readonly("evicted", &AddResult::evicted)
+      .def("__repr__", [](const AddResult& r) {
+        return "AddResult(id=" + std::to_string(r.id) +
+               ", evicted=" + (r.evicted ? std::to_string(*r.evicted) : std::string("None")) + ")";
+      });
 
   py::class_<Prediction>(m, "Prediction", "One held-out record and what the memory without its group made of it")
       .def_readonly("id", &Prediction::id)

@@ -87,8 +87,9 @@ def test_descriptor_settings_are_validated():
         feeler.DynamicLineHistogram(0, 14)
 
 
-def test_empty_objects_give_zeros_not_nan():
+def test_empty_objects_are_refused_by_describe_and_compute_gives_zeros_not_nan():
     empty = np.zeros((0, 3), np.float32)
-    for d in (feeler.LineHistogram(), feeler.LocalGeometry()):
-        v = d.describe(empty)
-        assert np.all(v == 0)
+    with pytest.raises(ValueError, match="has 0 finite points"):
+        feeler.LineHistogram().describe(empty)
+    assert np.all(feeler.LineHistogram().compute(empty).descriptor == 0)
+    assert np.all(feeler.LocalGeometry().compute(empty).values == 0)

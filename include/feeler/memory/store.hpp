@@ -34,9 +34,10 @@ inline void check_descriptor(std::span<const float> d, std::size_t dim, const ch
 
 /// A label a record can hold (Unknown and values outside the enum are refused).
 inline void check_record_label(Label l, const char* where) {
-  FEELER_CHECK(
-      is_record_label(l), where,
-      "a record's label must be Traversable or NotTraversable, got " + std::to_string(static_cast<unsigned>(l)));
+  FEELER_CHECK(is_record_label(l), where,
+               "a record's label must be Traversable or NotTraversable, got " +
+                   (l == Label::Unknown ? std::string("Unknown (what a recall without evidence says; never stored)")
+                                        : "the value " + std::to_string(static_cast<unsigned>(l))));
 }
 inline void check_source(Source s, const char* where) {
   FEELER_CHECK(is_valid(s), where,
