@@ -18,16 +18,21 @@ endforeach()
 # The side-by-side suite also times Faiss's flat indices when Faiss is found (Debian's libfaiss-dev, a static
 # library whose CMake config needs OpenMP first).
 if(TARGET bench_side_by_side_pcl)
+  feeler_quiet_begin()
   find_package(OpenMP QUIET)
   if(OpenMP_CXX_FOUND)
     find_package(faiss CONFIG QUIET)
   endif()
+  feeler_quiet_end()
   if(faiss_FOUND)
     target_link_libraries(bench_side_by_side_pcl PRIVATE faiss OpenMP::OpenMP_CXX)
     target_compile_definitions(bench_side_by_side_pcl PRIVATE FEELER_HAVE_FAISS=1)
+    feeler_optional_part("Faiss rows of bench_side_by_side_pcl" "ON")
   else()
-    message(STATUS "feeler: Faiss not found: bench_side_by_side_pcl runs without its Faiss rows")
+    feeler_optional_part("Faiss rows of bench_side_by_side_pcl" "OFF (Faiss not found; Debian: libfaiss-dev)")
   endif()
+else()
+  feeler_optional_part("Faiss rows of bench_side_by_side_pcl" "OFF (not searched: no PCL adapter)")
 endif()
 
 # CI runs the side-by-side suite in its quick mode: every output check in full, short timings.

@@ -59,7 +59,7 @@ function(feeler_add_header_tests)
   add_custom_target(feeler_header_selfcontained ALL DEPENDS ${_stamps})
   list(LENGTH _stamps _n)
   get_filename_component(_name ${_cxx} NAME)
-  message(STATUS "feeler: ${_n} header checks with ${_name}")
+  feeler_optional_part("header checks" "ON (${_n} headers, each compiled alone with ${_name})")
 endfunction()
 
 # Each tests/compile_fail/*.cpp must fail to compile and name the concept in the diagnostic

@@ -32,6 +32,12 @@ if(FEELER_HEADER_TESTS)
   feeler_add_header_tests()
 endif()
 
+# Configure looks only for what is enabled, and says so in one line per optional part (a configure of its own, no
+# compile: a few seconds).
+add_test(NAME configure_output
+         COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR} -DBINARY=${CMAKE_CURRENT_BINARY_DIR}/configure_output
+                 -DGENERATOR=${CMAKE_GENERATOR} -P ${CMAKE_CURRENT_SOURCE_DIR}/configure_output.cmake)
+
 # The folder rules of docs/decisions.md ("Folders") hold for every include under include/feeler; the checker
 # fails on the planted tree in folder_rules/planted/ with exactly the violations it lists, and refuses a table
 # whose edges form a cycle. Python's standard library only: a second or so, no compile.

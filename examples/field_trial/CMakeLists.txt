@@ -23,7 +23,7 @@ if(FEELER_BUILD_TESTS)
   target_include_directories(test_field_trial_svg PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
   # Every text of every figure inside its canvas, rendered by rsvg-convert (skipped when it is not installed).
-  find_package(Python3 COMPONENTS Interpreter)
+  find_package(Python3 COMPONENTS Interpreter QUIET)
   if(Python3_Interpreter_FOUND)
     add_test(NAME demo_figures_text_inside
              COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/check_text_inside.py
