@@ -71,6 +71,13 @@ if(FEELER_BUILD_TESTS)
                      -DMODULE_DIR=$<TARGET_FILE_DIR:feeler_python>
                      -DTESTS=${CMAKE_CURRENT_SOURCE_DIR}/tests -P ${CMAKE_CURRENT_SOURCE_DIR}/run_tests.cmake)
     set_tests_properties(python_bindings PROPERTIES TIMEOUT 120)
+    # pip install from a venv that cannot see pybind11 and numpy: refused before compiling, naming both remedies
+    # (a few seconds, no network; the install that compiles is python_pip_install below).
+    add_test(NAME python_pip_refusal
+             COMMAND ${CMAKE_COMMAND} -DPYTHON=${Python3_EXECUTABLE} -DPACKAGE=${CMAKE_CURRENT_SOURCE_DIR}
+                     -DVENV=${CMAKE_CURRENT_BINARY_DIR}/venv-without-packages
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/run_pip_refusal.cmake)
+    set_tests_properties(python_pip_refusal PROPERTIES TIMEOUT 120)
     if(FEELER_PYTHON_PIP_TEST)
       add_test(NAME python_pip_install
                COMMAND ${CMAKE_COMMAND} -DPYTHON=${Python3_EXECUTABLE}

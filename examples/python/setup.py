@@ -2,12 +2,40 @@
 
 Debian 12 (PEP 668): python3 -m venv --system-site-packages VENV && VENV/bin/pip install --no-build-isolation .
 """
+import importlib.util
 import os
 import shutil
 import subprocess
+import sys
 
-from pybind11.setup_helpers import ParallelCompile, Pybind11Extension, build_ext
-from setuptools import setup
+
+def require_build_modules():
+    """pybind11 (to build) and numpy (to run) must be importable by the Python pip runs this with. With
+    --no-build-isolation that is the venv's own: a venv of Debian's python3 made with --system-site-packages sees
+    Debian's python3-pybind11 and python3-numpy; a venv of another interpreter (pyenv, conda, a python.org build)
+    does not, whatever apt installed. Say so before anything is compiled, naming both ways out."""
+    missing = [name for name in ("pybind11", "numpy") if importlib.util.find_spec(name) is None]
+    if not missing:
+        return
+    venv = sys.prefix if sys.prefix != sys.base_prefix else "VENV"
+    sys.exit(
+        "feeler: cannot build: " + " and ".join(missing) + (" is" if len(missing) == 1 else " are") +
+        " not importable by " + sys.executable + " (Python " + sys.version.split()[0] + ", base " + sys.base_prefix +
+        "). Either\n"
+        "  1. create the venv from Debian's python3, which sees Debian's packages:\n"
+        "       sudo apt-get install python3-dev python3-numpy python3-pybind11 pybind11-dev python3-setuptools "
+        "python3-venv\n"
+        "       /usr/bin/python3 -m venv --system-site-packages VENV\n"
+        "       VENV/bin/pip install --no-build-isolation ./examples/python\n"
+        "  2. or install pybind11 and numpy into this venv (needs the network or a wheel cache):\n"
+        "       " + venv + "/bin/pip install pybind11 numpy\n"
+        "     and run the same pip install --no-build-isolation again.")
+
+
+require_build_modules()
+
+from pybind11.setup_helpers import ParallelCompile, Pybind11Extension, build_ext  # noqa: E402
+from setuptools import setup  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 INCLUDE = os.path.normpath(os.path.join(HERE, "..", "..", "include"))
