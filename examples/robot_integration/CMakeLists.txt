@@ -8,5 +8,5 @@ target_compile_definitions(feeler_robot_integration PRIVATE ROBOT_FRAME="${_feel
 if(FEELER_BUILD_TESTS)
   add_test(NAME example.robot_integration COMMAND feeler_robot_integration)
   set_tests_properties(example.robot_integration PROPERTIES
-    PASS_REGULAR_EXPRESSION "decision: [a-z ]+, [a-z ]+ \\(.*mission: [a-z ]+ after [0-9]+ steps" SKIP_RETURN_CODE 77)
+    PASS_REGULAR_EXPRESSION "decision: [a-z ]+, [a-z ]+ \\(.*scene unverified: ground not seen.*mission: [a-z ]+ after [0-9]+ steps" SKIP_RETURN_CODE 77)
 endif()

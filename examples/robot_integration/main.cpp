@@ -32,6 +32,9 @@ void print(const feeler::Decision<float>& d) {
   std::printf("decision: %s, %s (%s)\n", to_string(d.action), to_string(d.label), d.reason.c_str());
   std::printf("  %zu object voxels from %zu points in reach, nearest %.2f m ahead, %zu antenna moves, %.1f ms\n",
               d.voxels, d.frame.kept, double(d.nearest_m), d.probes(), d.times.total_s * 1e3);
+  // Does the frame fit the geometry in AgentSettings? When not, the agent never acts from memory.
+  std::printf("  scene %s: ground %s%s%s\n", d.scene.verified ? "verified" : "unverified", to_string(d.scene.ground),
+              d.scene.reason.empty() ? "" : "; ", d.scene.reason.c_str());
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include "feeler/agent/mission.hpp"
 #include "feeler/agent/object_region.hpp"
 #include "feeler/agent/robot_base.hpp"
+#include "feeler/agent/scene_check.hpp"
 #include "feeler/agent/stuck_detector.hpp"
 // The frames they take: any PointCloud (cloud/traits.hpp), and raw sensor buffers through StridedView.
 #include "feeler/cloud/strided_view.hpp"

@@ -65,8 +65,14 @@ double right_from_memory(const std::vector<Learned>& memory, const sim::DepthCam
       const sim::Scene scene = sim::make_scene(kind, seed, sim::Backdrop::Open, ss);
       sim::SimAntenna antenna(scene.world, scene.T_world_camera);
       const Decision<float> d = judge.assess(camera.render(scene.world, scene.T_world_camera, seed), antenna);
-      CHECK(d.action != Action::Probed);  // from memory only
-      right += d.label == (sim::is_traversable(kind) ? Label::Traversable : Label::NotTraversable);
+      // From memory only where the scene check verified the ground; where it did not (the fixed level ground on a
+      // slope or under a pitched camera), never: the agent probed. Either way, score what memory recalled.
+      if (d.scene.verified)
+        CHECK(d.action != Action::Probed);
+      else
+        CHECK((d.action == Action::Probed || d.action == Action::Undecided));
+      if (!estimate_ground && (slope > 0 || pitch > 0)) CHECK_FALSE(d.scene.verified);
+      right += d.recall.label == (sim::is_traversable(kind) ? Label::Traversable : Label::NotTraversable);
       ++total;
     }
   return double(right) / total;

@@ -16,6 +16,7 @@
 #include "feeler/agent/decision.hpp"
 #include "feeler/agent/ground_estimator.hpp"
 #include "feeler/agent/object_region.hpp"
+#include "feeler/agent/scene_check.hpp"
 #include "feeler/agent/slots.hpp"
 #include "feeler/antenna/driver.hpp"
 #include "feeler/antenna/executor.hpp"
@@ -58,6 +59,9 @@ struct AgentSettings {
   GroundEstimatorSettings ground_estimator = {};
   float leaf_size_m = 0.01f;           ///< paper II.C: 1 cm voxels
   std::size_t min_object_voxels = 20;  ///< fewer: no object; not in the paper
+  /// Does the frame fit this geometry (agent/scene_check.hpp)? On a scene that does not, the agent never acts
+  /// from memory: it probes (or is undecided). Not in the paper.
+  SceneCheckSettings scene_check = {};
 };
 
 /// The slots and their contracts (agent/slots.hpp): `DescriptorT` a Descriptor (LineHistogram, LocalGeometry,
@@ -88,7 +92,8 @@ class Agent {
         settings_(validated(s)),
         voxels_({.leaf_size_m = s.leaf_size_m}),
         frame_voxels_({.leaf_size_m = s.leaf_size_m}),
-        ground_(GroundPlane<float>::level(s.ground_y_m), s.ground_estimator) {
+        ground_(GroundPlane<float>::level(s.ground_y_m), s.ground_estimator),
+        scene_checker_(s.scene_check) {
     const DescriptorLayout& dl = descriptor_.layout();
     const DescriptorLayout& ml = memory_.layout();
     FEELER_CHECK(dl.dimension == ml.dimension && dl.id() == ml.id(), "Agent",
@@ -135,6 +140,7 @@ class Agent {
       region_.ground = ground_estimate_->plane;
     }
     frame_voxels_.measure_into(frame_C, region_, seen_);
+    scene_ = scene_checker_.check(frame_C, region_, seen_.object.centroids, ground_estimate_);
     return seen_;
   }
 
@@ -253,6 +259,7 @@ class Agent {
     d.voxels = object.centroids.size();
     d.gist = gist_of(seen_.frame);
     d.ground = ground_estimate_;
+    d.scene = scene_;
     d.times.perceive_s = lap();
     if (d.voxels < settings_.min_object_voxels) {
       d.reason = std::to_string(d.voxels) + " voxels in reach, fewer than min_object_voxels";
@@ -269,7 +276,9 @@ class Agent {
     current_ = Encounter{d.descriptor, std::nullopt, true};
     const bool known = d.recall.label != Label::Unknown;
     const bool novel = known && !(d.recall.novelty <= settings_.max_novelty);
-    if (known && !novel && d.recall.confidence >= settings_.skip_confidence) {
+    // The checks before acting from memory, in order; the first that fails decides. 1: the scene check.
+    const bool scene_fits = d.scene.verified;
+    if (scene_fits && known && !novel && d.recall.confidence >= settings_.skip_confidence) {
       d.action = Action::FromMemory;
       d.label = d.recall.label;
       d.reason = "recall confidence " + std::to_string(d.recall.confidence) + " >= skip_confidence";
@@ -284,10 +293,13 @@ class Agent {
       d.plan = planner_.plan(object.centroids, settings_.T_antenna_camera, clamp01(d.recall.confidence));
     d.times.plan_s = lap();
     if (d.plan->empty()) {
-      d.action = known ? Action::FromMemory : Action::Undecided;
-      d.label = d.recall.label;
+      const bool from_memory = known && scene_fits;
+      d.action = from_memory ? Action::FromMemory : Action::Undecided;
+      d.label = from_memory ? d.recall.label : Label::Unknown;
       d.reason = "the plan kept no target above the cutoff " + std::to_string(d.plan->cutoff) +
-                 (known ? ": act on memory" : " and the memory is empty");
+                 (from_memory ? ": act on memory"
+                  : known     ? " and the scene is unverified: " + d.scene.reason
+                              : " and the memory is empty");
       return finish(d, t0);
     }
 
@@ -301,6 +313,7 @@ class Agent {
     d.action = Action::Probed;
     d.label = *d.probe->label;
     d.reason = std::string("probed: ") + to_string(d.probe->outcome);
+    if (!scene_fits) d.reason += " (scene unverified: " + d.scene.reason + ")";
     if (novel) d.reason += " (novel object: nearest record " + std::to_string(d.recall.novelty) + " spreads away)";
     try {  // the probe's label stands even when the memory cannot store it (a full disk, say)
       d.learned = memory_.add(std::span<const float>(d.descriptor), d.label, time_s, Source::Probe).id;
@@ -349,6 +362,8 @@ class Agent {
   ReachAboveGround<float> region_;
   GroundEstimator<float> ground_;                         // with estimate_ground
   std::optional<GroundEstimate<float>> ground_estimate_;  // of the last look, with estimate_ground
+  SceneChecker<float> scene_checker_;
+  SceneCheck scene_;  // of the last look
   Encounter current_;
   Cloud<float> ground_points_;  // the object in the ground frame, reused between frames
   std::vector<float> values_;   // its descriptor

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "feeler/agent/ground_estimator.hpp"
+#include "feeler/agent/scene_check.hpp"
 #include "feeler/antenna/probe_result.hpp"
 #include "feeler/cloud/filter.hpp"
 #include "feeler/core/label.hpp"
@@ -62,6 +63,9 @@ struct Decision {
   float nearest_m = 0;
   Gist gist;  ///< of the whole frame, read in the same pass: begin_traversal(gist) takes it
   std::optional<GroundEstimate<float>> ground;  ///< the frame's ground, when the agent estimates it
+  /// Does the frame fit the agent's geometry (agent/scene_check.hpp)? When not (`reason` says why), the agent
+  /// never acted from memory. Filled for every decision, NoObject too (a caller may stop on it).
+  SceneCheck scene;
   std::vector<float> descriptor;
   Recall recall;                     ///< neighbours, their votes and the confidence
   std::optional<Plan<S>> plan;       ///< when the agent planned
