@@ -148,11 +148,36 @@ TEST_CASE("scene check: the agent never acts from memory on an unverified scene,
   pitched.camera_pitch_rad = 10 * kDegree;
   const sim::Scene tilted = sim::make_scene(sim::ObjectKind::Shrub, 5, sim::Backdrop::Open, pitched);
   sim::SimAntenna antenna(tilted.world, tilted.T_world_camera);
-  const Decision<float> d = agent.assess(sim::DepthCamera().render(tilted.world, tilted.T_world_camera, 5), antenna);
+  const Cloud<float> frame = sim::DepthCamera().render(tilted.world, tilted.T_world_camera, 5);
+  const Decision<float> d = agent.assess(frame, antenna);
   CHECK_FALSE(d.scene.verified);
   CHECK(d.recall.label != Label::Unknown);  // memory had an answer ...
   CHECK(d.action != Action::FromMemory);    // ... and the agent did not act on it
   CHECK(d.reason.find("scene unverified: the fixed ground is not seen") != std::string::npos);
+}
+
+TEST_CASE("scene check: on an unverified scene memory's confidence does not shorten the probe") {
+  // The real table-top frame assessed twice: the second recall finds the first probe's record with full
+  // confidence. Planned with it, the cutoff would be 1 and the plan empty (undecided); planned as with no recall,
+  // the cutoff is the score floor and the agent probes again.
+  const std::string path = std::string(FEELER_SHARED_DIR) + "/data/rgbd/kinect_grabber_frame.pcd";
+  if (!std::filesystem::exists(path)) {
+    MESSAGE("skipped: " << path << " not found");
+    return;
+  }
+  const Cloud<float> frame = io::read_pcd(path).points;
+  Agent<> agent(sim::agent_settings(), RecommendedDescriptor{}, Memory<>(RecommendedDescriptor{}.layout()),
+                sim::haptic_planner());
+  struct Soft {  // nothing firm: every move reached
+    MoveResult move_to(const JointTarget&) { return MoveResult::reached(); }
+  } rod;
+  REQUIRE(agent.assess(frame, rod).learned.has_value());
+  const Decision<float> again = agent.assess(frame, rod);
+  CHECK_FALSE(again.scene.verified);
+  CHECK(again.recall.confidence > 0.9f);
+  CHECK(again.action == Action::Probed);
+  REQUIRE(again.plan.has_value());
+  CHECK(again.plan->cutoff == doctest::Approx(sim::planner_settings().score_floor));
 }
 
 TEST_CASE("scene check: settings are validated, and disabled it verifies every scene") {

@@ -286,11 +286,12 @@ class Agent {
     }
 
     // One geometry: a planner that takes the ground gets the agent's (fixed or estimated) rather than its own.
+    // On an unverified scene memory's confidence does not shorten the probe either: the full plan.
+    const float confidence = scene_fits ? clamp01(d.recall.confidence) : 0.0f;
     if constexpr (planner_takes_ground_v<Planner>)
-      d.plan =
-          planner_.plan(object.centroids, settings_.T_antenna_camera, region_.ground, clamp01(d.recall.confidence));
+      d.plan = planner_.plan(object.centroids, settings_.T_antenna_camera, region_.ground, confidence);
     else
-      d.plan = planner_.plan(object.centroids, settings_.T_antenna_camera, clamp01(d.recall.confidence));
+      d.plan = planner_.plan(object.centroids, settings_.T_antenna_camera, confidence);
     d.times.plan_s = lap();
     if (d.plan->empty()) {
       const bool from_memory = known && scene_fits;
