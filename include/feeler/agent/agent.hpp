@@ -18,6 +18,7 @@
 #include "feeler/agent/evidence_journal.hpp"
 #include "feeler/agent/ground_estimator.hpp"
 #include "feeler/agent/object_region.hpp"
+#include "feeler/agent/scene_check.hpp"
 #include "feeler/agent/slots.hpp"
 #include "feeler/antenna/driver.hpp"
 #include "feeler/antenna/executor.hpp"
@@ -68,6 +69,9 @@ struct AgentSettings {
   GroundEstimatorSettings ground_estimator = {};
   float leaf_size_m = 0.01f;           ///< paper II.C: 1 cm voxels
   std::size_t min_object_voxels = 20;  ///< fewer: no object; not in the paper
+  /// Does the frame fit this geometry (agent/scene_check.hpp)? On a scene that does not, the agent never acts
+  /// from memory: it probes (or is undecided). Not in the paper.
+  SceneCheckSettings scene_check = {};
 };
 
 /// The slots and their contracts (agent/slots.hpp): `DescriptorT` a Descriptor (LineHistogram, LocalGeometry,
@@ -106,7 +110,8 @@ class Agent {
         settings_(validated(s)),
         voxels_({.leaf_size_m = s.leaf_size_m}),
         frame_voxels_({.leaf_size_m = s.leaf_size_m}),
-        ground_(GroundPlane<float>::level(s.ground_y_m), s.ground_estimator) {
+        ground_(GroundPlane<float>::level(s.ground_y_m), s.ground_estimator),
+        scene_checker_(s.scene_check) {
     const DescriptorLayout& dl = descriptor_.layout();
     const DescriptorLayout& ml = memory_.layout();
     FEELER_CHECK(dl.dimension == ml.dimension && dl.id() == ml.id(), "Agent",
@@ -165,6 +170,7 @@ class Agent {
       region_.ground = ground_estimate_->plane;
     }
     frame_voxels_.measure_into(frame_C, region_, seen_);
+    scene_ = scene_checker_.check(frame_C, region_, seen_.object.centroids, ground_estimate_);
     return seen_;
   }
 
@@ -289,6 +295,7 @@ class Agent {
     d.voxels = object.centroids.size();
     d.gist = gist_of(seen_.frame);
     d.ground = ground_estimate_;
+    d.scene = scene_;
     d.times.perceive_s = lap();
     if (d.voxels < settings_.min_object_voxels) {
       d.reason = std::to_string(d.voxels) + " voxels in reach, fewer than min_object_voxels";
@@ -303,13 +310,14 @@ class Agent {
     d.recall = memory_.recall(std::span<const float>(d.descriptor));
     d.times.recall_s = lap();
     const bool known = d.recall.label != Label::Unknown;
-    // Before acting from memory (docs/decisions.md "Reliability"): the scene check of the object against the
-    // agent's geometry comes first, then novelty against this context, the reliability model's verdict for
-    // this label here and the exploration draw (ask_reliability).
+    // The checks before acting from memory, in order; the first that fails decides (docs/decisions.md
+    // "Reliability"): the scene check (Decision::scene), then novelty against this context, the reliability
+    // model's verdict for this label here and the exploration draw (ask_reliability, Decision::reliability).
+    const bool scene_fits = d.scene.verified;
     d.reliability = ask_reliability(reliability_, context_, d.recall,
                                     exploration_draw(settings_.exploration_seed, time_s, d.descriptor));
     current_ = Encounter{d.descriptor, std::nullopt, true, d.recall, d.reliability};
-    if (d.reliability.act()) {
+    if (scene_fits && d.reliability.act()) {
       d.action = Action::FromMemory;
       d.label = d.recall.label;
       d.reason = d.reliability.verdict.reason;
@@ -323,8 +331,9 @@ class Agent {
       else
         return planner_.plan(object.centroids, settings_.T_antenna_camera, confidence);
     };
-    const float confidence = clamp01(d.reliability.probe_confidence());
-    const bool may_skip = known && d.reliability.verdict.act_when_nothing_to_probe;
+    // On an unverified scene memory's confidence does not shorten the probe either: the full plan.
+    const float confidence = scene_fits ? clamp01(d.reliability.probe_confidence()) : 0.0f;
+    const bool may_skip = known && scene_fits && d.reliability.verdict.act_when_nothing_to_probe;
     d.plan = plan(confidence);
     if (d.plan->empty() && !may_skip && confidence > 0) d.plan = plan(0.0f);  // memory is not trusted: probe in full
     d.times.plan_s = lap();
@@ -332,9 +341,10 @@ class Agent {
       d.action = may_skip ? Action::FromMemory : Action::Undecided;
       d.label = may_skip ? d.recall.label : Label::Unknown;
       d.reason = "the plan kept no target above the cutoff " + std::to_string(d.plan->cutoff) +
-                 (may_skip ? ": act on memory"
-                  : known  ? ": nothing to probe"
-                           : " and the memory is empty");
+                 (may_skip               ? std::string(": act on memory")
+                  : known && !scene_fits ? " and the scene is unverified: " + d.scene.reason
+                  : known                ? std::string(": nothing to probe")
+                                         : std::string(" and the memory is empty"));
       return finish(d, t0);
     }
 
@@ -348,6 +358,7 @@ class Agent {
     d.action = Action::Probed;
     d.label = *d.probe->label;
     d.reason = std::string("probed: ") + to_string(d.probe->outcome);
+    if (!scene_fits) d.reason += " (scene unverified: " + d.scene.reason + ")";
     if (d.reliability.check != MemoryCheck::Empty && !d.reliability.verdict.reason.empty())
       d.reason += std::string(" (") + (d.reliability.check == MemoryCheck::Explored ? "explored: " : "") +
                   d.reliability.verdict.reason + ")";
@@ -424,6 +435,8 @@ class Agent {
   ReachAboveGround<float> region_;
   GroundEstimator<float> ground_;                         // with estimate_ground
   std::optional<GroundEstimate<float>> ground_estimate_;  // of the last look, with estimate_ground
+  SceneChecker<float> scene_checker_;
+  SceneCheck scene_;  // of the last look
   Encounter current_;
   Cloud<float> ground_points_;  // the object in the ground frame, reused between frames
   std::vector<float> values_;   // its descriptor
