@@ -31,11 +31,15 @@ struct Sizes {
   bool calibration_noise_study = true;
   /// A 320 x 240 camera with the same field of view: a quarter of the pixels to render and read.
   bool half_vga = false;
+  /// Moved to a new place: encounters in place A (the garden), then in place B (the orchard).
+  int place_a_encounters = 100;
+  int place_b_encounters = 60;
 };
 
 inline Sizes sizes_for(const Options& o) {
   Sizes s;
-  if (o.quick) s = {2, 2, 6, 2, 1, 1, false, true};  // CI (twice, once under the sanitizers): the path, not the numbers
+  if (o.quick)
+    s = {2, 2, 6, 2, 1, 1, false, true, 8, 8};  // CI (twice, once under the sanitizers): the path, not the numbers
   if (o.seeds > 0) s.seeds = o.seeds;
   s.study_replicates = std::min(s.study_replicates, s.seeds);  // the first seeds' tasks run them
   return s;

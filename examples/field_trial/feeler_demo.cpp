@@ -1,9 +1,10 @@
 // feeler_demo: the paper's field trial (section III) in simulation. Runs Table I, Fig. 7, Fig. 9,
 // Table II, Fig. 10 and Table III over several seeds (each seed draws new object instances, approach
 // angles and sensor noise), prints each as mean +- standard deviation beside the paper's numbers, and
-// writes results.json and SVG figures. Usage: feeler_demo [--out DIR] [--seed N] [--seeds M] [--jobs J] [--quick]
-// One header per experiment: each draws its per-seed results from the seed's shared SeedContext and reports
-// them over the seeds. Everything is one translation unit, so the simulator and the agent compile once.
+// writes results.json and SVG figures; then, not in the paper, a robot moved to a new place. Usage: feeler_demo [--out
+// DIR] [--seed N] [--seeds M] [--jobs J] [--quick] One header per experiment: each draws its per-seed results from the
+// seed's shared SeedContext and reports them over the seeds. Everything is one translation unit, so the simulator and
+// the agent compile once.
 #include <algorithm>
 #include <chrono>
 #include <cstdint>
@@ -23,6 +24,7 @@
 #include "fig4_fig5_shrub_plan.hpp"
 #include "fig7_leave_one_out.hpp"
 #include "fig9_novel_objects.hpp"
+#include "moved_to_new_place.hpp"
 #include "report.hpp"
 #include "seed_context.hpp"
 #include "table1_probe_bands.hpp"
@@ -47,6 +49,7 @@ struct SeedRun {
   LoopSeed loop;  ///< the Fig. 3 loop on Table III's objects
   DescriptorSeed descriptors;
   Plan<float> shrub_plan;  ///< Fig. 4 and Fig. 5: data set 1's shrub (d) at confidence 0
+  MovedSeed moved;         ///< moved to a new place (ours): a garden, then an orchard
 };
 
 SeedRun run_seed(const sim::DepthCamera& camera, const Sizes& sizes, std::uint64_t first_seed, int index) {
@@ -63,6 +66,7 @@ SeedRun run_seed(const sim::DepthCamera& camera, const Sizes& sizes, std::uint64
   r.loop = loop_seed(c);
   r.descriptors = descriptors_seed(c, first_seed, index < sizes.study_replicates ? index : -1);
   r.shrub_plan = shrub_plan_seed(c);
+  r.moved = moved_seed(c);
   return r;
 }
 
@@ -170,6 +174,7 @@ int main(int argc, char** argv) {
   report_table3(rep, column(runs, &SeedRun::table3));
   report_loop(rep, column(runs, &SeedRun::loop));
   report_descriptors(rep, column(runs, &SeedRun::descriptors));
+  report_moved(rep, column(runs, &SeedRun::moved));
   write_plan_figures(rep, runs.front().shrub_plan);
   std::ofstream(opt.out + "/results.json") << results.json().text() << "\n";
   std::printf("\nwrote results.json");
