@@ -35,7 +35,7 @@ if(FEELER_BUILD_TESTS)
              COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/check_results_text_test.py)
   endif()
 
-  # The default run itself (about 110 s of CPU on two threads), against the committed results.json. Not under the
+  # The default run itself (about 150 s of CPU on two threads), against the committed results.json. Not under the
   # sanitizers (an hour there); the plain pass runs it.
   if(NOT FEELER_SANITIZE)
     add_test(NAME demo_default_run_matches_committed
