@@ -1,8 +1,8 @@
 // feeler_evaluate: how well every built-in descriptor tells traversable from not traversable on your own
 // labelled segments, by leave-one-out and (with groups) leave-one-group-out, k nearest neighbours.
 //
-//   feeler_evaluate --segments LIST.csv [--k K] [--json OUT] [--descriptor NAME]... [--ground-y M] [--online]
-//                   [--choose-by-site]
+//   feeler_evaluate --segments LIST.csv [--k K] [--json OUT] [--descriptor NAME]... [--ground-y M]
+//                   [--choose-by-site] [--online]
 //
 // LIST.csv: header path,label[,group]; a row per segment; path absolute or relative to the CSV's folder; label
 // traversable or not_traversable. A segment is the object's points only (ground removed), .xyz or .pcd, in the
@@ -40,16 +40,16 @@ struct Options {
   std::size_t k = 5;
   float ground_y_m = 0.3f;
   std::vector<std::string> descriptors;
-  bool online = false;
   bool choose_by_site = false;
+  bool online = false;
 };
 
 const char* kUsage =
-    "usage: feeler_evaluate --segments LIST.csv [--k K] [--json OUT] [--descriptor NAME]... [--ground-y M] "
-    "[--online]\n"
-    "                       [--choose-by-site]\n"
+    "usage: feeler_evaluate --segments LIST.csv [--k K] [--json OUT] [--descriptor NAME]... [--ground-y M]\n"
+    "                       [--choose-by-site] [--online]\n"
     "  descriptors: line_histogram, local_geometry, line_histogram+local_geometry (default: all)\n"
-    "  --choose-by-site: choose among the local-geometry variants by leaving one site (environment) out\n";
+    "  --choose-by-site: choose among the local-geometry variants by leaving one site (environment) out\n"
+    "  --online: the prequential protocol, each place's segments in ten seeded orders\n";
 
 bool parse(int argc, char** argv, Options& o) {
   for (int i = 1; i < argc; ++i) {
@@ -224,8 +224,8 @@ int main(int argc, char** argv) {
         .add("ground_y_m", Json::number(opt.ground_y_m, 3))
         .add("confusion_order", Json::string("rows truth, columns predicted: not_traversable, traversable"))
         .add("descriptors", descriptors.json(2));
-    if (opt.online) out.add("online", online.json(2));
     if (opt.choose_by_site) out.add("choose_by_site", feeler_examples::choose_by_site(data, sites, site_names, opt.k));
+    if (opt.online) out.add("online", online.json(2));
     if (!opt.json.empty()) {
       std::ofstream f(opt.json);
       f << out.json().text() << "\n";
