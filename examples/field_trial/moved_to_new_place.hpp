@@ -164,7 +164,7 @@ inline void write_moved_svg(Report& rep, const std::vector<const RuleSummary*>& 
   for (const RuleSummary* r : rules)
     for (double v : r->cumulative_probes) top = std::max(top, v);
   SvgPlot p("Moved from a garden to an orchard", "encounter in the orchard", "cumulative count, mean over the seeds");
-  p.range(0, double(n) + 1, 0, top);
+  p.range(0, double(n), 0, top);
   for (std::size_t k = 0; k < rules.size(); ++k) {
     std::vector<std::pair<double, double>> probes, wrong;
     for (std::size_t i = 0; i < n; ++i)
