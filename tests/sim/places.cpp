@@ -170,3 +170,19 @@ TEST_CASE("bad places are refused") {
   std::get<DepthCamera::Settings>(p.sensor).width_px = 0;
   CHECK_THROWS_AS(validate(p), InvalidArgument);
 }
+
+TEST_CASE("a tree's edge is the same object whichever compiler built it") {
+  // A digest of the bodies' bounds for seeds 0-3, recorded with g++ 12. Its draws were once function arguments,
+  // whose order is unspecified: clang 14 built other twigs and another trunk (-301.9 and -233.3).
+  const auto digest = [](ObjectKind kind) {
+    double h = 0;
+    for (std::uint64_t seed = 0; seed < 4; ++seed)
+      for (const auto& b : make_object(kind, seed).bodies) {
+        const auto box = feeler::sim::bounds(b.shape);
+        h = h * 1.000001 + box.min.x() * 3 + box.max.y() * 7 + box.max.z() * 11 + box.min.z();
+      }
+    return h;
+  };
+  CHECK(digest(ObjectKind::FoliageEdge) == doctest::Approx(-275.318205616).epsilon(1e-9));
+  CHECK(digest(ObjectKind::FoliageOverTrunk) == doctest::Approx(-238.118836767).epsilon(1e-9));
+}

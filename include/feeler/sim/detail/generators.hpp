@@ -261,7 +261,10 @@ inline void make_tree_edge(Builder& b, bool trunk) {
   const int twigs = b.rng.integer(10, 16);
   for (int i = 0; i < twigs; ++i) {
     const double radius = b.u(0.005, 0.01), length = height * b.u(0.6, 1.0);
-    b.stem(b.on_ground(-width / 2, width / 2, 0.05, depth), b.tilted(0.1, 0.6), length, radius);
+    // named draws, in g++'s order of the arguments they were, so g++ and clang build the same twig
+    const Eigen::Vector3d direction = b.tilted(0.1, 0.6);
+    const Eigen::Vector3d base = b.on_ground(-width / 2, width / 2, 0.05, depth);
+    b.stem(base, direction, length, radius);
   }
   const int leaves = b.rng.integer(120, 150);
   for (int i = 0; i < leaves; ++i) {
@@ -273,8 +276,13 @@ inline void make_tree_edge(Builder& b, bool trunk) {
   if (!trunk) return;
   const double r = b.u(0.12, 0.2), behind = b.u(0.2, 0.35);
   const Eigen::Vector3d foot = at(b.u(-0.08, 0.08), 0, behind + r);
-  const Eigen::Vector3d top = b.stem(foot, b.tilted(0, 0.05), b.u(1.5, 2.2), r, Material::Rigid);
-  b.stem(foot + (top - foot) * b.u(0.35, 0.5), b.tilted(1.0, 1.3), b.u(0.5, 0.8), r * 0.3, Material::Rigid);
+  const double trunk_length = b.u(1.5, 2.2);
+  const Eigen::Vector3d trunk_direction = b.tilted(0, 0.05);
+  const Eigen::Vector3d top = b.stem(foot, trunk_direction, trunk_length, r, Material::Rigid);
+  const double limb_length = b.u(0.5, 0.8);
+  const Eigen::Vector3d limb_direction = b.tilted(1.0, 1.3);
+  const double limb_at = b.u(0.35, 0.5);
+  b.stem(foot + (top - foot) * limb_at, limb_direction, limb_length, r * 0.3, Material::Rigid);
 }
 
 inline void make_grass_patch(Builder& b) {
