@@ -361,6 +361,9 @@ WholeFrameAgent whole_frame_agent() {
   feeler::AgentSettings s;
   s.skip_confidence = 0;
   s.max_novelty = std::numeric_limits<float>::infinity();
+  // The real frames are table tops, which the scene check rightly refuses to act on from memory (no ground where
+  // the settings put it); the stage compared here is the path from memory, so the check is off.
+  s.scene_check.enabled = false;
   const feeler::LineHistogram<> histogram;
   feeler::PaperMemory<> memory(histogram.layout());
   const Records& r = records(10000);
