@@ -43,7 +43,8 @@ if(NOT Python3_FOUND OR NOT pybind11_FOUND)
 endif()
 
 # One translation unit per component, so they compile in parallel and a change rebuilds one.
-set(FEELER_PYTHON_SOURCES src/module.cpp src/cloud.cpp src/descriptor.cpp src/memory.cpp src/planner.cpp src/sim.cpp)
+set(FEELER_PYTHON_SOURCES src/module.cpp src/cloud.cpp src/descriptor.cpp src/memory.cpp src/planner.cpp src/sim.cpp
+                           src/agent.cpp src/merge.cpp)
 feeler_quiet_begin()  # pybind11's compiler checks
 pybind11_add_module(feeler_python MODULE NO_EXTRAS ${FEELER_PYTHON_SOURCES})
 feeler_project_target(feeler_python)
@@ -93,5 +94,11 @@ if(FEELER_BUILD_TESTS)
            COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=$<TARGET_FILE_DIR:feeler_python>
                    ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/teach.py --out ${CMAKE_CURRENT_BINARY_DIR}/teach)
   set_tests_properties(python_teach PROPERTIES TIMEOUT 120)
+  # The whole loop from Python on the simulated robot (draws only with matplotlib).
+  add_test(NAME python_simulated_robot
+           COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=$<TARGET_FILE_DIR:feeler_python>
+                   ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/simulated_robot.py
+                   --out ${CMAKE_CURRENT_BINARY_DIR}/simulated_robot)
+  set_tests_properties(python_simulated_robot PROPERTIES TIMEOUT 120)
 endif()
 feeler_optional_part("Python bindings" "ON (${Python3_EXECUTABLE}, pybind11 ${pybind11_VERSION}${_feeler_python_tests})")

@@ -66,7 +66,7 @@ if not os.path.isfile(os.path.join(INCLUDE, "feeler", "feeler.hpp")):
 
 # One translation unit per component, compiled in parallel (NPY_NUM_BUILD_JOBS overrides the job count).
 ParallelCompile("NPY_NUM_BUILD_JOBS", default=os.cpu_count() or 1).install()
-SOURCES = ["module", "cloud", "descriptor", "memory", "planner", "sim"]
+SOURCES = ["module", "cloud", "descriptor", "memory", "planner", "sim", "agent", "merge"]
 extension = Pybind11Extension(
     "feeler",
     [os.path.join("src", name + ".cpp") for name in SOURCES],

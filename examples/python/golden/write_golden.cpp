@@ -1,10 +1,13 @@
 // Writes the golden outputs the Python tests compare the bindings with: seeded input clouds and what the library
-// makes of them (descriptors, recalls, a plan, a simulated frame's gist and object). Usage: write_golden OUT.json
+// makes of them (descriptors, recalls, a plan, a simulated frame's gist and object, whole simulated missions). Usage:
+// write_golden OUT.json
 #include <cmath>
 #include <cstdio>
 #include <string>
 #include <vector>
 
+#include <feeler/agent/agent.hpp>
+#include <feeler/agent/mission.hpp>
 #include <feeler/cloud/filter.hpp>
 #include <feeler/cloud/transform.hpp>
 #include <feeler/cloud/voxel_grid.hpp>
@@ -16,6 +19,7 @@
 #include <feeler/planner/haptic_planner.hpp>
 #include <feeler/sim/agent_setup.hpp>
 #include <feeler/sim/depth_camera.hpp>
+#include <feeler/sim/mission_rig.hpp>
 #include <feeler/sim/scene.hpp>
 
 namespace {
@@ -75,6 +79,12 @@ Cloud<float> seeded_object(int kind, std::uint64_t seed) {
   }
   return c;
 }
+
+/// The mission runner's clock in the golden missions: one second per reading (the Python test's clock too).
+struct StepClock {
+  double t = 0;
+  double now_s() { return t += 1; }
+};
 
 }  // namespace
 
@@ -194,6 +204,62 @@ int main(int argc, char** argv) {
     j.close('}');
   }
   j.close(']');
+
+  // Whole missions of the simulated robot, one agent through them in order (the later ones recall the earlier):
+  // what the Python loop, with the same seeds and a clock of one second per reading, must repeat.
+  j.key("missions");
+  j.open('{');
+  const feeler::sim::DepthCamera small(
+      {.width_px = 320, .height_px = 240, .fx_px = 262.5, .fy_px = 262.5, .cx_px = 159.5, .cy_px = 119.5});
+  j.key("camera"), j.numbers(std::vector<double>{320, 240, 262.5, 262.5, 159.5, 119.5});
+  j.key("goal_m"), j.number(2.0);
+  j.key("runs");
+  j.open('[');
+  const feeler::RecommendedDescriptor descriptor;
+  feeler::Agent<> agent(feeler::sim::agent_settings(), descriptor, feeler::Memory<>(descriptor.layout()),
+                        feeler::sim::haptic_planner());
+  feeler::MissionRunner<StepClock> runner({.goal_m = 2.0});
+  using K = feeler::sim::ObjectKind;
+  using B = feeler::sim::Backdrop;
+  const struct {
+    K kind;
+    std::uint64_t seed;
+    B backdrop;
+  } runs[] = {{K::ShrubPatch, 1, B::Open},
+              {K::Rock, 3, B::Open},
+              {K::ShrubPatch, 3, B::Wall},
+              {K::FlimsyCanes, 2, B::Open},
+              {K::ShrubPatch, 2, B::Open}};
+  for (const auto& run : runs) {
+    const auto scene = feeler::sim::make_scene(run.kind, run.seed, run.backdrop);
+    feeler::sim::MissionRig rig(scene.world, small, {}, run.seed);
+    const feeler::MissionReport r = runner.run(agent, rig.base(), rig.camera(), rig.antenna());
+    j.open('{');
+    j.key("kind"), j.number(static_cast<double>(run.kind), "%.0f");
+    j.key("seed"), j.number(double(run.seed), "%.0f");
+    j.key("backdrop"), j.number(static_cast<double>(run.backdrop), "%.0f");
+    j.key("outcome"), j.number(static_cast<double>(r.outcome), "%.0f");
+    j.key("steps"), j.number(double(r.steps), "%.0f");
+    j.key("assessments"), j.number(double(r.assessments), "%.0f");
+    j.key("probe_moves"), j.number(double(r.probe_moves), "%.0f");
+    j.key("measured_m"), j.number(r.measured_m);
+    std::vector<double> kinds, actions, labels, moves, measured, differences;
+    for (const feeler::MissionEvent& e : r.trace) {
+      kinds.push_back(double(e.kind)), actions.push_back(double(e.action)), labels.push_back(double(e.label));
+      moves.push_back(double(e.probe_moves)), measured.push_back(e.measured_m);
+      differences.push_back(e.traverse.difference);
+    }
+    j.key("event_kinds"), j.numbers(kinds, "%.0f");
+    j.key("actions"), j.numbers(actions, "%.0f");
+    j.key("labels"), j.numbers(labels, "%.0f");
+    j.key("event_probe_moves"), j.numbers(moves, "%.0f");
+    j.key("event_measured_m"), j.numbers(measured, "%.17g");
+    j.key("gist_differences"), j.numbers(differences, "%.17g");
+    j.close('}');
+  }
+  j.close(']');
+  j.key("memory_size"), j.number(double(agent.memory().size()), "%.0f");
+  j.close('}');
   j.close('}');
   std::fprintf(f, "\n");
   return std::fclose(f) == 0 ? 0 : 1;

@@ -25,6 +25,8 @@ void bind_descriptor(py::module_& m);
 void bind_memory(py::module_& m);
 void bind_planner(py::module_& m);
 void bind_sim(py::module_& m);
+void bind_merge(py::module_& m);  // after bind_memory: the kd-tree memory and MemoryMerge
+void bind_agent(py::module_& m);  // after bind_sim: it adds the simulated robot to feeler.sim
 
 [[noreturn]] inline void value_error(const std::string& what) { throw py::value_error(what); }
 

@@ -1,5 +1,5 @@
 // The `feeler` Python module: labels, counts, errors and the zero-copy probe here; each component's classes in
-// its own translation unit (cloud, descriptor, memory, planner and gist, sim).
+// its own translation unit (cloud, descriptor, memory, planner and gist, sim, agent, merge).
 #include <Python.h>
 
 #include <feeler/cloud/detail/region_scan.hpp>
@@ -87,6 +87,8 @@ PYBIND11_MODULE(feeler, m) {
   feeler::python::bind_cloud(m);
   feeler::python::bind_descriptor(m);
   feeler::python::bind_memory(m);
+  feeler::python::bind_merge(m);
   feeler::python::bind_planner(m);
   feeler::python::bind_sim(m);
+  feeler::python::bind_agent(m);
 }

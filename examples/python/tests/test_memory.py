@@ -60,6 +60,7 @@ def build(kind, layout, descriptors, labels):
     "kind, descriptor, key",
     [
         (feeler.Memory, feeler.LocalGeometry, "recall_memory"),
+        (feeler.KdTreeMemory, feeler.LocalGeometry, "recall_memory"),  # the same records through the kd-tree
         (feeler.PaperMemory, feeler.LineHistogram, "recall_paper_memory"),
     ],
 )
