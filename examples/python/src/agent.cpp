@@ -48,15 +48,13 @@ Isometry3<float> isometry4(const py::handle& obj, const char* what) {
 /// RuntimeError instead of deadlocking.
 class PyAgent {
  public:
-  template <class A>
-  explicit PyAgent(A&& a) : agent_(std::forward<A>(a)) {}
+  explicit PyAgent(MemoryAgent&& a) : agent_(std::move(a)) {}
+  explicit PyAgent(JournalAgent&& a) : agent_(std::move(a)), persistent_(true) {}
 
   /// f(agent) with the GIL released and the agent's lock held.
   template <class F>
   auto run(const char* what, F&& f) {
-    if (owner_.load() == std::this_thread::get_id())
-      throw std::runtime_error(std::string("Agent.") + what +
-                               ": called from inside the agent's own call (a driver, base or camera callback)");
+    not_inside(what);
     py::gil_scoped_release release;
     std::lock_guard lock(mutex_);
     owner_.store(std::this_thread::get_id());
@@ -64,17 +62,44 @@ class PyAgent {
       std::atomic<std::thread::id>& o;
       ~Reset() { o.store(std::thread::id{}); }
     } reset{owner_};
-    return std::visit([&](auto& a) { return f(a); }, agent_);
+    return std::visit([&](auto& a) { return f(a); }, open_one(what));
   }
   /// f(agent) with the GIL held (quick reads and calls that make Python objects).
   template <class F>
-  auto peek(F&& f) const {
-    return std::visit([&](const auto& a) { return f(a); }, agent_);
+  auto peek(const char* what, F&& f) {
+    not_inside(what);
+    py::gil_scoped_release release;
+    std::lock_guard lock(mutex_);
+    const auto& agent = open_one(what);
+    py::gil_scoped_acquire gil;
+    return std::visit([&](const auto& a) { return f(a); }, agent);
   }
-  bool persistent() const { return std::holds_alternative<JournalAgent>(agent_); }
+  bool persistent() const { return persistent_; }
+  /// Drops the agent after the call in flight; a journal is synced and closed (its writer lock released).
+  void close() {
+    not_inside("close");
+    py::gil_scoped_release release;
+    std::lock_guard lock(mutex_);
+    agent_.reset();
+  }
+  bool closed() {
+    py::gil_scoped_release release;
+    std::lock_guard lock(mutex_);
+    return !agent_;
+  }
 
  private:
-  std::variant<MemoryAgent, JournalAgent> agent_;
+  void not_inside(const char* what) const {
+    if (owner_.load() == std::this_thread::get_id())
+      throw std::runtime_error(std::string("Agent.") + what +
+                               ": called from inside the agent's own call (a driver, base, camera or clock callback)");
+  }
+  std::variant<MemoryAgent, JournalAgent>& open_one(const char* what) {
+    if (!agent_) throw py::value_error(std::string("Agent.") + what + ": the agent is closed");
+    return *agent_;
+  }
+  std::optional<std::variant<MemoryAgent, JournalAgent>> agent_;
+  bool persistent_ = false;
   std::mutex mutex_;
   std::atomic<std::thread::id> owner_{};
 };
@@ -326,10 +351,16 @@ void bind_agent_class(py::module_& m) {
           "memory_size",
           [](PyAgent& self) { return self.run("memory_size", [](auto& a) { return a.memory().size(); }); })
       .def_property_readonly("persistent", &PyAgent::persistent, "Whether the memory is kept in a journal")
-      .def_property_readonly("settings",
-                             [](const PyAgent& self) { return self.peek([](const auto& a) { return a.settings(); }); })
-      .def_property_readonly("gate_reference", [](const PyAgent& self) {
-        return self.peek([](const auto& a) { return a.gate().reference(); });
+      .def("close", &PyAgent::close,
+           "Drops the agent after the call in flight (a journal is synced and closed); later calls raise ValueError")
+      .def_property_readonly("closed", &PyAgent::closed)
+      .def(
+          "__enter__", [](PyAgent& self) -> PyAgent& { return self; }, py::return_value_policy::reference)
+      .def("__exit__", [](PyAgent& self, const py::args&) { self.close(); })
+      .def_property_readonly(
+          "settings", [](PyAgent& self) { return self.peek("settings", [](const auto& a) { return a.settings(); }); })
+      .def_property_readonly("gate_reference", [](PyAgent& self) {
+        return self.peek("gate_reference", [](const auto& a) { return a.gate().reference(); });
       });
 }
 

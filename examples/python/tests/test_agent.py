@@ -1,6 +1,5 @@
 """The whole loop from Python: the default Agent and the MissionRunner with Python antenna, base, camera and clock,
 against the C++ loop on the same seeds (golden "missions"); Python exceptions carried back unchanged; MemoryMerge."""
-import gc
 import itertools
 import threading
 
@@ -206,7 +205,8 @@ def test_a_callback_calling_its_own_agent_raises_instead_of_deadlocking():
 
 
 def test_two_threads_take_turns_on_one_agent():
-    """The GIL is released in the agent's C++ work: another thread's call waits for the agent, not the GIL."""
+    """The second thread waits for the agent's lock without the GIL, so the first one's move_to (which needs the
+    GIL) runs: were the GIL kept while waiting, this would deadlock (the join's timeout then fails the test)."""
     scene, frame = first_frame()
     agent = sim_agent()
     results, errors = [], []
@@ -239,16 +239,19 @@ def test_two_threads_take_turns_on_one_agent():
 def test_a_journal_agent_keeps_what_it_learned(tmp_path):
     scene, frame = first_frame()
     path = str(tmp_path / "robot.journal")
-    agent = sim_agent(journal=path, origin="robot-a")
-    assert agent.persistent
-    d = agent.assess(frame, Antenna(sim.MissionRig(scene, sim.DepthCamera(), 1).antenna))
-    assert d.action == feeler.Action.Probed and d.learned is not None
-    del agent
-    gc.collect()
-    again = sim_agent(journal=path, origin="robot-a")
+    with sim_agent(journal=path, origin="robot-a") as agent:
+        assert agent.persistent
+        d = agent.assess(frame, Antenna(sim.MissionRig(scene, sim.DepthCamera(), 1).antenna))
+        assert d.action == feeler.Action.Probed and d.learned is not None
+    assert agent.closed
+    with pytest.raises(ValueError, match="Agent.assess: the agent is closed"):
+        agent.assess(frame, RaisingAntenna())
+    again = sim_agent(journal=path, origin="robot-a")  # the journal's writer lock was released by close()
     assert again.memory_size == 1
     r = again.recall(d.descriptor)
     assert r.label == d.label and r.neighbors[0].distance == 0
+    again.close()
+    assert not sim_agent().persistent
 
 
 def test_memory_merge_joins_two_robots_journals(tmp_path):
