@@ -16,6 +16,13 @@ foreach(_dir IN LISTS _feeler_test_dirs)
   endif()
 endforeach()
 
+# test_cloud runs most of its cases over every point-cloud model, float and double: its compile time is the
+# optimiser's on those instantiations (-O3: 133 CPU-s, -O1: 81, g++ 12). The code under test is the same
+# header code, at -O3 in every other binary and in the demo.
+if(TARGET test_cloud AND CMAKE_BUILD_TYPE STREQUAL "Release")
+  target_compile_options(test_cloud PRIVATE -O1)
+endif()
+
 # With FEELER_NANOFLANN_INCLUDE_DIR the kd-tree tests check that they really compiled against that copy.
 if(FEELER_NANOFLANN_INCLUDE_DIR)
   file(STRINGS ${FEELER_NANOFLANN_INCLUDE_DIR}/nanoflann.hpp _nf REGEX "^#define NANOFLANN_VERSION 0x")

@@ -36,12 +36,15 @@ if(FEELER_BUILD_TESTS)
   endif()
 
   # The default run itself (about 150 s of CPU on two threads), against the committed results.json. Not under the
-  # sanitizers (an hour there); the plain pass runs it.
-  if(NOT FEELER_SANITIZE)
+  # sanitizers (an hour there); the plain pass runs it. scripts/test leaves it to --default-run (CI passes it).
+  if(FEELER_DEMO_DEFAULT_RUN AND NOT FEELER_SANITIZE)
     add_test(NAME demo_default_run_matches_committed
              COMMAND ${CMAKE_COMMAND} -DDEMO=$<TARGET_FILE:feeler_demo> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/default_run
                      -DCOMMITTED=${PROJECT_SOURCE_DIR}/docs/results/results.json -P
                      ${CMAKE_CURRENT_SOURCE_DIR}/default_run_matches.cmake)
     set_tests_properties(demo_default_run_matches_committed PROPERTIES COST 2000 PROCESSORS 2)
+    feeler_optional_part("demo default run" "ON (10 seeds against docs/results/results.json)")
+  elseif(NOT FEELER_SANITIZE)
+    feeler_optional_part("demo default run" "OFF (FEELER_DEMO_DEFAULT_RUN=OFF: scripts/test --default-run turns it on)")
   endif()
 endif()
