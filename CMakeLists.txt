@@ -17,6 +17,7 @@ option(FEELER_BUILD_BENCH "Build the Google Benchmark programs" ${FEELER_TOP_LEV
 option(FEELER_INSTALL "Generate the install target" ${FEELER_TOP_LEVEL})
 option(FEELER_HEADER_TESTS "Compile every public header on its own (with FEELER_BUILD_TESTS)" ON)
 option(FEELER_SANITIZE "Build the project's own targets with address+undefined sanitizers" OFF)
+option(FEELER_SANITIZE_THREAD "Build the project's own targets with the thread sanitizer (not with FEELER_SANITIZE)" OFF)
 option(FEELER_FUZZ "Build only the libFuzzer targets in tests/fuzz (clang)" OFF)
 set(FEELER_WITH_PCL AUTO CACHE STRING "Build the PCL adapter, parity tests and comparison benchmark (ON, OFF, AUTO)")
 set_property(CACHE FEELER_WITH_PCL PROPERTY STRINGS ON OFF AUTO)
@@ -34,7 +35,7 @@ target_compile_features(feeler INTERFACE cxx_std_20)
 target_include_directories(feeler INTERFACE
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(feeler INTERFACE Eigen3::Eigen nanoflann::nanoflann)
+target_link_libraries(feeler INTERFACE Eigen3::Eigen nanoflann::nanoflann Threads::Threads)  # Threads: core/execution.hpp
 if(FEELER_NANOFLANN_INCLUDE_DIR)
   message(STATUS "feeler: nanoflann.hpp from ${FEELER_NANOFLANN_INCLUDE_DIR}")
   target_include_directories(feeler BEFORE INTERFACE $<BUILD_INTERFACE:${FEELER_NANOFLANN_INCLUDE_DIR}>)

@@ -1,6 +1,7 @@
 # Dependency lookup: everything comes from Debian packages that ship CMake config files.
 include(GNUInstallDirs)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Threads REQUIRED)  # std::thread in core/execution.hpp
 find_package(nanoflann 1.4 REQUIRED)  # 1.4 (Debian 12) to 1.12 (tested), through include/feeler/core/nanoflann.hpp
 # Another nanoflann.hpp (e.g. ../shared/vendor/nanoflann-1.12.1), searched before the system one: how CI checks
 # that feeler builds against the release users on newer distributions, vcpkg or conda get.

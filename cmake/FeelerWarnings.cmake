@@ -13,4 +13,8 @@ function(feeler_project_target target)
     # into an integer is exactly what bad clouds bring.
     target_link_options(${target} PRIVATE -fsanitize=address,undefined,float-cast-overflow)
   endif()
+  if(FEELER_SANITIZE_THREAD)  # the threads of core/execution.hpp: tests/parallel (docs/decisions.md "Two cores")
+    target_compile_options(${target} PRIVATE -fsanitize=thread -fno-omit-frame-pointer)
+    target_link_options(${target} PRIVATE -fsanitize=thread)
+  endif()
 endfunction()
