@@ -26,6 +26,7 @@
 #include "feeler/cloud/transform.hpp"
 #include "feeler/cloud/voxel_grid.hpp"
 #include "feeler/core/check.hpp"
+#include "feeler/core/execution.hpp"
 #include "feeler/descriptor/descriptor.hpp"
 #include "feeler/descriptor/descriptor_layout.hpp"
 #include "feeler/descriptor/recommended.hpp"
@@ -72,6 +73,10 @@ struct AgentSettings {
   /// Does the frame fit this geometry (agent/scene_check.hpp)? On a scene that does not, the agent never acts
   /// from memory: it probes (or is undecided). Not in the paper.
   SceneCheckSettings scene_check = {};
+  /// The threads of the frame pass, the descriptor and the planner (core/execution.hpp): the caller's and
+  /// count - 1 started for each parallel loop. Decisions are the same, bit for bit, for every count; 1 (the
+  /// default) runs everything in the caller's thread. Not in the paper.
+  Threads execution = {1};
 };
 
 /// The slots and their contracts (agent/slots.hpp): `DescriptorT` a Descriptor (LineHistogram, LocalGeometry,
@@ -165,11 +170,16 @@ class Agent {
   /// the result stays for reassess().
   template <FloatCloud C>
   const FrameVoxelsResult<float>& look(const C& frame_C) {
+    return look(frame_C, settings_.execution);
+  }
+  /// The same with the frame pass run by `exec` instead of settings().execution.
+  template <FloatCloud C, ExecutionPolicy E>
+  const FrameVoxelsResult<float>& look(const C& frame_C, const E& exec) {
     if (settings_.estimate_ground) {
       ground_estimate_ = ground_.estimate(frame_C);
       region_.ground = ground_estimate_->plane;
     }
-    frame_voxels_.measure_into(frame_C, region_, seen_);
+    frame_voxels_.measure_into(frame_C, region_, seen_, exec);
     scene_ = scene_checker_.check(frame_C, region_, seen_.object.centroids, ground_estimate_);
     return seen_;
   }
@@ -178,16 +188,22 @@ class Agent {
   /// stamps the record the probe adds.
   template <FloatCloud C, AntennaDriver D>
   DecisionType assess(const C& frame_C, D& driver, double time_s = 0) requires ProbeExecutor<Executor, D> {
+    return assess(frame_C, driver, time_s, settings_.execution);
+  }
+  /// The same with the frame pass, the descriptor and the planner run by `exec` (core/execution.hpp) instead
+  /// of settings().execution: the same decision, bit for bit.
+  template <FloatCloud C, AntennaDriver D, ExecutionPolicy E>
+  DecisionType assess(const C& frame_C, D& driver, double time_s, const E& exec) requires ProbeExecutor<Executor, D> {
     const auto t0 = Clock::now();
-    look(frame_C);
-    return decide(driver, time_s, t0);
+    look(frame_C, exec);
+    return decide(driver, time_s, t0, exec);
   }
 
   /// Assess the object of the last frame looked at (traverse_step's, when its gate opened) without
   /// reading the frame again. Nothing looked at yet: a NoObject decision.
   template <AntennaDriver D>
   DecisionType reassess(D& driver, double time_s = 0) requires ProbeExecutor<Executor, D> {
-    return decide(driver, time_s, Clock::now());
+    return decide(driver, time_s, Clock::now(), settings_.execution);
   }
 
   /// The descriptor of an object's points `object_C` (camera frame), computed in the levelled ground frame the
@@ -195,6 +211,11 @@ class Agent {
   /// shift by ground_y_m; over an estimated one, the turn that levels the plane and then the shift.
   template <PointCloud C>
   std::span<const float> describe(const C& object_C) {
+    return describe(object_C, settings_.execution);
+  }
+  /// The same with the descriptor run by `exec` when it takes a policy (DescribesWithPolicy).
+  template <PointCloud C, ExecutionPolicy E>
+  std::span<const float> describe(const C& object_C, const E& exec) {
     ground_points_.resize(feeler::size(object_C));
     const GroundPlane<float>& g = region_.ground;
     const Point3<float> shift(0, g.offset_m, 0);
@@ -206,7 +227,10 @@ class Agent {
       for (std::size_t i = 0; i < ground_points_.size(); ++i)
         ground_points_[i] = R * Point3<float>(feeler::point(object_C, i).template cast<float>()) - shift;
     }
-    descriptor_.describe(ground_points_, std::span<float>(values_));
+    if constexpr (DescribesWithPolicy<DescriptorT, E>)
+      descriptor_.describe(ground_points_, std::span<float>(values_), exec);
+    else
+      descriptor_.describe(ground_points_, std::span<float>(values_));
     return values_;
   }
 
@@ -278,8 +302,8 @@ class Agent {
   };
 
   /// Fig. 3 from the object of the last look: recall, probe if unsure, learn.
-  template <AntennaDriver D>
-  DecisionType decide(D& driver, double time_s, Clock::time_point t0) {
+  template <AntennaDriver D, ExecutionPolicy E>
+  DecisionType decide(D& driver, double time_s, Clock::time_point t0, const E& exec) {
     DecisionType d;
     auto mark = t0;
     auto lap = [&mark]() {
@@ -303,7 +327,7 @@ class Agent {
     }
     d.nearest_m = nearest_ahead(object.centroids, region_.ground);
 
-    describe(object.centroids);
+    describe(object.centroids, exec);
     d.descriptor.assign(values_.begin(), values_.end());
     d.times.describe_s = lap();
 
@@ -326,7 +350,9 @@ class Agent {
 
     // One geometry: a planner that takes the ground gets the agent's (fixed or estimated) rather than its own.
     const auto plan = [&](float confidence) {
-      if constexpr (planner_takes_ground_v<Planner>)
+      if constexpr (planner_takes_ground_v<Planner> && PlansAboveGroundWithPolicy<Planner, E>)
+        return planner_.plan(object.centroids, settings_.T_antenna_camera, region_.ground, confidence, exec);
+      else if constexpr (planner_takes_ground_v<Planner>)
         return planner_.plan(object.centroids, settings_.T_antenna_camera, region_.ground, confidence);
       else
         return planner_.plan(object.centroids, settings_.T_antenna_camera, confidence);
@@ -389,6 +415,7 @@ class Agent {
                  "ground_y_m must be finite and ground_clearance_m finite and >= 0");
     FEELER_CHECK(std::isfinite(s.leaf_size_m) && s.leaf_size_m > 0, where, "leaf_size_m must be finite and > 0");
     FEELER_CHECK(s.min_object_voxels >= 1, where, "min_object_voxels must be >= 1");
+    FEELER_CHECK(s.execution.count >= 1 && s.execution.count <= 1024, where, "execution.count must be in [1, 1024]");
     return s;
   }
 

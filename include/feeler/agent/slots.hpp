@@ -12,6 +12,7 @@
 #include "feeler/cloud/region.hpp"
 #include "feeler/cloud/traits.hpp"
 #include "feeler/cloud/transform.hpp"
+#include "feeler/core/execution.hpp"
 #include "feeler/descriptor/descriptor_layout.hpp"
 #include "feeler/gist/gist_meter.hpp"
 #include "feeler/memory/agent_memory.hpp"
@@ -66,6 +67,22 @@ concept ProbePlanner = (detail::DeclaresGround<P> && detail::PlansAboveGround<P>
 /// Whether the agent hands planner P its ground (P declares takes_ground = true).
 template <ProbePlanner P>
 inline constexpr bool planner_takes_ground_v = detail::DeclaresGround<P>;
+
+/// A descriptor or a planner that offers an overload with an execution policy (core/execution.hpp) as its last
+/// argument is given the agent's (AgentSettings::execution, or the one passed to assess): LocalGeometry and
+/// HapticPlanner do. One without runs in the caller's thread. Either way its results must not depend on the
+/// policy: the agent's decisions are the same for every thread count.
+template <class D, class E>
+concept DescribesWithPolicy = ExecutionPolicy<E> &&
+    requires(const D& d, const Cloud<float>& points_G, std::span<float> out, const E& exec) {
+  d.describe(points_G, out, exec);
+};
+template <class P, class E>
+concept PlansAboveGroundWithPolicy = ExecutionPolicy<E> &&
+    requires(const P& p, const Cloud<float>& object_C, const Isometry3<float>& T, const GroundPlane<float>& ground_C,
+             float c, const E& exec) {
+  { p.plan(object_C, T, ground_C, c, exec) } -> std::same_as<Plan<float>>;
+};
 
 /// The executor slot, for antenna drivers of type D: `e.execute(driver, plan)` -> ProbeResult, whose label is
 /// set only when the probe says traversable or not (a Fault or a timeout is never a label). PlanExecutor is one.

@@ -18,6 +18,7 @@
 #include "feeler/cloud/voxel_grid.hpp"
 #include "feeler/cloud/voxel_key.hpp"
 #include "feeler/core/check.hpp"
+#include "feeler/core/execution.hpp"
 
 namespace feeler {
 
@@ -51,10 +52,21 @@ class FrameVoxels {
     return out;
   }
 
-  /// As measure, writing into `out` so its buffers are reused too.
-  template <PointCloud C, class R>
+  /// Points per chunk of the parallel gist pass: a multiple of the block, so every chunk's blocks are the
+  /// blocks of the one-thread pass.
+  static constexpr std::size_t kPointsPerChunk = 16384;
+
+  /// As measure, writing into `out` so its buffers are reused too. With more than one worker in `exec`
+  /// (core/execution.hpp), the gist's pass runs in chunks, each worker marking its own voxel bits (a set: their
+  /// union is the frame's, whatever the order) and noting the object blocks per chunk; the object's centroid
+  /// sums then run in the caller over the blocks in frame order, as with one thread. Same results, bit for bit.
+  template <PointCloud C, class R, ExecutionPolicy E = Sequential>
   requires std::same_as<scalar_t<C>, S> && Region<R, S>
-  void measure_into(const C& frame, const R& region, FrameVoxelsResult<S>& out) {
+  void measure_into(const C& frame, const R& region, FrameVoxelsResult<S>& out, const E& exec = {}) {
+    if constexpr (BlockCloud<C>) {
+      if (exec.workers() > 1 && feeler::size(frame) > kPointsPerChunk)
+        return measure_in_chunks(frame, region, out, exec);
+    }
     bits_.clear();
     sums_.clear();
     std::size_t voxels = 0, frame_out_of_range = 0, object_out_of_range = 0;
@@ -118,11 +130,81 @@ class FrameVoxels {
     unsigned lanes;     ///< its lanes inside the region
   };
 
+  template <class C, class R, class E>
+  void measure_in_chunks(const C& frame, const R& region, FrameVoxelsResult<S>& out, const E& exec) {
+    static_assert(kPointsPerChunk % 4 == 0);
+    const std::size_t n = feeler::size(frame), workers = exec.workers();
+    const std::size_t chunks = n / kPointsPerChunk + (n % kPointsPerChunk != 0);
+    struct Worker {
+      detail::RegionScan<Everywhere, S> finite;
+      detail::RegionScan<R, S> inside;
+      std::size_t voxels = 0, out_of_range = 0;
+    };
+    std::vector<Worker> work;
+    work.reserve(workers);
+    for (std::size_t w = 0; w < workers; ++w)
+      work.push_back({detail::RegionScan<Everywhere, S>(Everywhere{}), detail::RegionScan<R, S>(region)});
+    worker_bits_.resize(workers - 1);
+    bits_.clear();
+    for (auto& b : worker_bits_) b.clear();
+    chunk_blocks_.resize(std::max(chunk_blocks_.size(), chunks));
+    const float inverse_leaf = inverse_leaf_;
+    exec.for_each_chunk(n, kPointsPerChunk, [&](std::size_t begin, std::size_t end, std::size_t w) {
+      Worker& k = work[w];
+      detail::VoxelBits& bits = w == 0 ? bits_ : worker_bits_[w - 1];
+      std::vector<ObjectBlock>& blocks = chunk_blocks_[begin / kPointsPerChunk];
+      blocks.clear();
+      for_each_block_from(frame, begin, [&](std::size_t i0, const PointBlock& b, unsigned lanes) FEELER_ALWAYS_INLINE {
+        if (i0 >= end) return false;
+        const unsigned in = k.inside.inside(b, lanes);
+        const unsigned m = k.finite.inside(b, lanes);
+        if (!m) return true;
+        const detail::BlockKeys keys(b, inverse_leaf);
+        if (m & ~keys.valid) [[unlikely]]
+          k.out_of_range += static_cast<std::size_t>(std::popcount(m & ~keys.valid));
+        if (in) blocks.push_back({i0, in});
+        k.voxels += bits.mark_block(keys, m & keys.valid);
+        return true;
+      });
+    });
+    std::size_t voxels = work[0].voxels, frame_out_of_range = 0, object_out_of_range = 0;
+    for (auto& b : worker_bits_) voxels += bits_.merge(b);
+    for (std::size_t w = 1; w < workers; ++w) {
+      work[0].finite.merge(work[w].finite);
+      work[0].inside.merge(work[w].inside);
+    }
+    for (const Worker& k : work) frame_out_of_range += k.out_of_range;
+
+    sums_.clear();
+    auto* const recent = sums_.entries();
+    const auto* const base = reinterpret_cast<const unsigned char*>(cloud_traits_t<C>::data(frame));
+    const std::size_t stride = cloud_traits_t<C>::stride_bytes(frame);
+    for (std::size_t c = 0; c < chunks; ++c) {
+      for (const ObjectBlock& o : chunk_blocks_[c]) {
+        const detail::BlockKeys keys(load_block(frame, o.start), inverse_leaf);
+        if (o.lanes & ~keys.valid) [[unlikely]]
+          object_out_of_range += static_cast<std::size_t>(std::popcount(o.lanes & ~keys.valid));
+        if (const unsigned kept = o.lanes & keys.valid)
+          sums_.add_block(recent, base + o.start * stride, stride, keys, kept);
+      }
+    }
+    out.frame.voxels = voxels;
+    out.frame.counts = work[0].finite.counts(frame);
+    out.frame.counts.kept -= frame_out_of_range;
+    out.frame.out_of_range = frame_out_of_range;
+    sums_.finish(out.object.centroids, out.object.points_per_voxel);
+    out.object.counts = work[0].inside.counts(frame);
+    out.object.counts.kept -= object_out_of_range;
+    out.object.out_of_range = object_out_of_range;
+  }
+
   Settings settings_;
   S inverse_leaf_;
   detail::VoxelBits bits_;
   detail::CentroidSums<S> sums_;
-  std::vector<ObjectBlock> object_blocks_;  // the blocks with object lanes, reused frame to frame
+  std::vector<ObjectBlock> object_blocks_;              // the blocks with object lanes, reused frame to frame
+  std::vector<detail::VoxelBits> worker_bits_;          // the parallel pass's workers after the first
+  std::vector<std::vector<ObjectBlock>> chunk_blocks_;  // its object blocks, per chunk
 };
 
 }  // namespace feeler

@@ -10,6 +10,7 @@
 #include "feeler/cloud/detail/grid_radius_counts.hpp"
 #include "feeler/cloud/filter.hpp"
 #include "feeler/cloud/kdtree.hpp"
+#include "feeler/core/execution.hpp"
 
 namespace feeler {
 
@@ -70,9 +71,10 @@ NeighborCounts radius_neighbor_counts_kdtree(const C& cloud, scalar_t<C> radius_
 }
 
 /// counts[i] for every point (see NeighborCounts), by the cell grid; the kd-tree takes over only
-/// when coordinates are so large that a cell index would leave 32 bits.
-template <PointCloud C>
-NeighborCounts radius_neighbor_counts(const C& cloud, scalar_t<C> radius_m) {
+/// when coordinates are so large that a cell index would leave 32 bits. `exec` runs the grid's cells
+/// (core/execution.hpp): the counts are the same for every policy.
+template <PointCloud C, ExecutionPolicy E = Sequential>
+NeighborCounts radius_neighbor_counts(const C& cloud, scalar_t<C> radius_m, const E& exec = {}) {
   using S = scalar_t<C>;
   FEELER_CHECK(std::isfinite(radius_m) && radius_m > 0, "radius_neighbor_counts", "radius_m must be finite and > 0");
   NeighborCounts out;
@@ -82,7 +84,7 @@ NeighborCounts radius_neighbor_counts(const C& cloud, scalar_t<C> radius_m) {
   Cloud<S> compact;  // the grid sorts points by cell anyway; a compact finite copy costs little more
   compact.reserve(finite_points.indices.size());
   for (std::uint32_t i : finite_points.indices) compact.push_back(feeler::point(cloud, i));
-  auto grid = detail::grid_radius_counts(compact, radius_m);
+  auto grid = detail::grid_radius_counts(compact, radius_m, exec);
   if (!grid) return radius_neighbor_counts_kdtree(cloud, radius_m);
   for (std::size_t k = 0; k < compact.size(); ++k) {
     out.counts[finite_points.indices[k]] = (*grid)[k];

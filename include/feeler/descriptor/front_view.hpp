@@ -15,6 +15,7 @@
 #include "feeler/cloud/radius_grid.hpp"
 #include "feeler/cloud/traits.hpp"
 #include "feeler/core/check.hpp"
+#include "feeler/core/execution.hpp"
 
 namespace feeler {
 
@@ -82,8 +83,11 @@ struct FrontView {
   std::vector<double> step;
 };
 
-inline FrontView front_view(const std::vector<ViewPoint>& points, double radius_m, double min_spread_m,
-                            std::size_t min_points = 3) {
+/// `exec` runs the points in chunks (core/execution.hpp), each point's values to its own slot: the lists are
+/// the same for every policy.
+template <ExecutionPolicy E = Sequential>
+FrontView front_view(const std::vector<ViewPoint>& points, double radius_m, double min_spread_m,
+                     std::size_t min_points = 3, const E& exec = {}) {
   FEELER_CHECK(std::isfinite(radius_m) && radius_m > 0, "front_view", "radius_m must be finite and > 0");
   FEELER_CHECK(std::isfinite(min_spread_m) && min_spread_m >= 0, "front_view", "min_spread_m must be >= 0");
   FrontView out;
@@ -95,19 +99,27 @@ inline FrontView front_view(const std::vector<ViewPoint>& points, double radius_
     flat.emplace_back(static_cast<float>(p.across - points[0].across), static_cast<float>(p.height - points[0].height),
                       0.0f);
   const RadiusGrid<float> grid(flat, static_cast<float>(radius_m));
+  constexpr double kNone = std::numeric_limits<double>::quiet_NaN();  // neither value is ever NaN
+  std::vector<double> roughness(points.size()), step(points.size());
+  exec.for_each_chunk(points.size(), 64, [&](std::size_t b, std::size_t e, std::size_t) {
+    for (std::size_t i = b; i < e; ++i) {
+      DepthPlaneSums sums(points[i]);
+      float best = std::numeric_limits<float>::infinity();
+      std::uint32_t nearest = std::numeric_limits<std::uint32_t>::max();
+      grid.for_each_within(flat[i], [&](std::uint32_t j, float d2) {
+        sums.add(points[j]);
+        if (j != i && (d2 < best || (d2 == best && j < nearest))) best = d2, nearest = j;
+      });
+      roughness[i] = sums.count() >= min_points ? sums.fit(min_spread_m).rms_residual : kNone;
+      step[i] = nearest != std::numeric_limits<std::uint32_t>::max() ? std::abs(points[nearest].depth - points[i].depth)
+                                                                     : kNone;
+    }
+  });
   out.roughness.reserve(points.size());
   out.step.reserve(points.size());
   for (std::size_t i = 0; i < points.size(); ++i) {
-    DepthPlaneSums sums(points[i]);
-    float best = std::numeric_limits<float>::infinity();
-    std::uint32_t nearest = std::numeric_limits<std::uint32_t>::max();
-    grid.for_each_within(flat[i], [&](std::uint32_t j, float d2) {
-      sums.add(points[j]);
-      if (j != i && (d2 < best || (d2 == best && j < nearest))) best = d2, nearest = j;
-    });
-    if (sums.count() >= min_points) out.roughness.push_back(sums.fit(min_spread_m).rms_residual);
-    if (nearest != std::numeric_limits<std::uint32_t>::max())
-      out.step.push_back(std::abs(points[nearest].depth - points[i].depth));
+    if (!std::isnan(roughness[i])) out.roughness.push_back(roughness[i]);
+    if (!std::isnan(step[i])) out.step.push_back(step[i]);
   }
   return out;
 }

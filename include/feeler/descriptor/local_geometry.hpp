@@ -11,6 +11,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
+#include <limits>
 #include <numbers>
 #include <span>
 #include <string>
@@ -22,6 +23,7 @@
 #include "feeler/cloud/traits.hpp"
 #include "feeler/cloud/voxel_grid.hpp"
 #include "feeler/core/check.hpp"
+#include "feeler/core/execution.hpp"
 #include "feeler/descriptor/descriptor.hpp"
 #include "feeler/descriptor/descriptor_layout.hpp"
 #include "feeler/descriptor/detail/binning.hpp"
@@ -132,10 +134,11 @@ class LocalGeometry {
   const Settings& settings() const { return s_; }
   const DescriptorLayout& layout() const { return layout_; }
 
-  template <PointCloud C>
-  void describe(const C& cloud, std::span<float> out) const {
+  /// `exec` runs the neighbourhoods (core/execution.hpp): the values are the same for every policy.
+  template <PointCloud C, ExecutionPolicy E = Sequential>
+  void describe(const C& cloud, std::span<float> out, const E& exec = {}) const {
     detail::check_output(out, layout_.dimension, "LocalGeometry::describe");
-    const Result r = compute(cloud);
+    const Result r = compute(cloud, exec);
     std::copy(r.values.begin(), r.values.end(), out.begin());
   }
 
@@ -143,9 +146,13 @@ class LocalGeometry {
   /// extents and squares would give values no memory takes (above 1e15).
   static constexpr double kMaxCoordinateM = 1e6;
 
+  /// Neighbourhoods per chunk of exec's loop: each query's feature bins and each point's roughness go to its
+  /// own slot, and the histograms and lists are made from the slots in order afterwards.
+  static constexpr std::size_t kQueriesPerChunk = 64;
+
   /// No finite point: all zeros. Points in the levelled ground frame (Descriptor concept).
-  template <PointCloud C>
-  Result compute(const C& cloud) const {
+  template <PointCloud C, ExecutionPolicy E = Sequential>
+  Result compute(const C& cloud, const E& exec = {}) const {
     Result r;
     r.values.assign(layout_.dimension, 0.0f);
     Cloud<float> points;
@@ -170,19 +177,28 @@ class LocalGeometry {
     for (float radius : s_.radii_m) {
       Cloud<float> queries = downsampled(points, radius * s_.leaf_fraction);
       const RadiusGrid<float> grid(queries, radius);
+      constexpr std::uint8_t kSparse = 0xFF;  // histogram_bins <= 64
+      std::vector<std::uint8_t> bins(5 * queries.size());
+      exec.for_each_chunk(queries.size(), kQueriesPerChunk, [&](std::size_t b, std::size_t e, std::size_t) {
+        for (std::size_t i = b; i < e; ++i) {
+          const Point3<float>& q = queries[i];
+          NeighborhoodSums sums(q.cast<double>());
+          grid.for_each_within(q, [&](std::uint32_t j, float) { sums.add(queries[j].cast<double>()); });
+          const LocalShape shape = sums.shape(s_.min_neighbors);
+          const float f[5] = {shape.linearity, shape.surfaceness, shape.scatter, shape.normal_verticality,
+                              shape.principal_verticality};
+          for (std::size_t k = 0; k < 5; ++k)
+            bins[5 * i + k] = shape.valid ? static_cast<std::uint8_t>(bin(f[k])) : kSparse;
+        }
+      });
       std::size_t sparse = 0;
       std::vector<float> hist(5 * s_.histogram_bins, 0.0f);
-      for (const auto& q : queries) {
-        NeighborhoodSums sums(q.cast<double>());
-        grid.for_each_within(q, [&](std::uint32_t j, float) { sums.add(queries[j].cast<double>()); });
-        const LocalShape shape = sums.shape(s_.min_neighbors);
-        if (!shape.valid) {
+      for (std::size_t i = 0; i < queries.size(); ++i) {
+        if (bins[5 * i] == kSparse) {
           ++sparse;
           continue;
         }
-        const float f[5] = {shape.linearity, shape.surfaceness, shape.scatter, shape.normal_verticality,
-                            shape.principal_verticality};
-        for (std::size_t k = 0; k < 5; ++k) ++hist[k * s_.histogram_bins + bin(f[k])];
+        for (std::size_t k = 0; k < 5; ++k) ++hist[k * s_.histogram_bins + bins[5 * i + k]];
       }
       const std::size_t described = queries.size() - sparse;
       for (std::size_t k = 0; k < hist.size(); ++k) out[k] = described ? hist[k] / static_cast<float>(described) : 0.0f;
@@ -193,7 +209,7 @@ class LocalGeometry {
       if (radius * s_.leaf_fraction == profile_leaf && profile_voxels.empty()) profile_voxels = std::move(queries);
     }
     if (profile_voxels.empty()) profile_voxels = downsampled(points, profile_leaf);
-    write_global(points, profile_voxels, out);
+    write_global(points, profile_voxels, out, exec);
     return r;
   }
 
@@ -255,7 +271,8 @@ class LocalGeometry {
 
   // extent (3), shape ratios (2), height profile (bands), depth spread (3), front roughness (2), front step (2),
   // front step share (1), facing (2), thickness (2).
-  void write_global(const Cloud<float>& points, const Cloud<float>& voxels, float* out) const {
+  template <class E>
+  void write_global(const Cloud<float>& points, const Cloud<float>& voxels, float* out, const E& exec) const {
     Eigen::Vector3d mean = Eigen::Vector3d::Zero();
     for (const auto& p : points) mean += p.cast<double>();
     mean /= static_cast<double>(points.size());
@@ -304,21 +321,27 @@ class LocalGeometry {
     flat.reserve(fine.size());
     for (const auto& p : fine) flat.push_back(Point3<float>(static_cast<float>(across(p)), -p.y() * squash, 0));
     const RadiusGrid<float> lateral(flat, s_.roughness_window_m);
+    std::vector<double> point_roughness(fine.size());  // NaN: fewer than 3 neighbours, not counted
+    exec.for_each_chunk(fine.size(), kQueriesPerChunk, [&](std::size_t b, std::size_t e, std::size_t) {
+      for (std::size_t i = b; i < e; ++i) {
+        double s0 = 0, su = 0, suu = 0, sd = 0, sud = 0, sdd = 0;
+        const double d0 = along(fine[i]);
+        lateral.for_each_within(flat[i], [&](std::uint32_t j, float) {
+          const double u = flat[j].x() - flat[i].x(), d = along(fine[j]) - d0;
+          s0 += 1, su += u, suu += u * u, sd += d, sud += u * d, sdd += d * d;
+        });
+        point_roughness[i] = std::numeric_limits<double>::quiet_NaN();
+        if (s0 < 3) continue;
+        // Residual of the least-squares line d = a + b u: var(d) - cov(u, d)^2 / var(u), per point.
+        const double vu = suu / s0 - (su / s0) * (su / s0), vd = sdd / s0 - (sd / s0) * (sd / s0);
+        const double cud = sud / s0 - (su / s0) * (sd / s0);
+        const double residual = vu > 1e-12 ? vd - cud * cud / vu : vd;
+        point_roughness[i] = std::sqrt(std::max(0.0, residual));
+      }
+    });
     std::vector<double> roughness;
-    for (std::size_t i = 0; i < fine.size(); ++i) {
-      double s0 = 0, su = 0, suu = 0, sd = 0, sud = 0, sdd = 0;
-      const double d0 = along(fine[i]);
-      lateral.for_each_within(flat[i], [&](std::uint32_t j, float) {
-        const double u = flat[j].x() - flat[i].x(), d = along(fine[j]) - d0;
-        s0 += 1, su += u, suu += u * u, sd += d, sud += u * d, sdd += d * d;
-      });
-      if (s0 < 3) continue;
-      // Residual of the least-squares line d = a + b u: var(d) - cov(u, d)^2 / var(u), per point.
-      const double vu = suu / s0 - (su / s0) * (su / s0), vd = sdd / s0 - (sd / s0) * (sd / s0);
-      const double cud = sud / s0 - (su / s0) * (sd / s0);
-      const double residual = vu > 1e-12 ? vd - cud * cud / vu : vd;
-      roughness.push_back(std::sqrt(std::max(0.0, residual)));
-    }
+    for (double v : point_roughness)
+      if (!std::isnan(v)) roughness.push_back(v);
     std::size_t rough = 0;
     for (double v : roughness) rough += v > s_.rough_m;
     *out++ = quantile(roughness, 0.5);
@@ -329,7 +352,7 @@ class LocalGeometry {
     std::vector<ViewPoint> front;
     for (const auto& p : downsampled(points, s_.porosity_radius_m * s_.porosity_leaf_fraction))
       front.push_back(view_point(p));
-    FrontView fv = front_view(front, s_.porosity_radius_m, s_.plane_min_spread_m);
+    FrontView fv = front_view(front, s_.porosity_radius_m, s_.plane_min_spread_m, 3, exec);
     std::size_t steps = 0;
     for (double x : fv.step) steps += x > s_.porosity_step_m;
     *out++ = quantile(fv.roughness, 0.5);

@@ -12,6 +12,7 @@
 #include "feeler/antenna/kinematics.hpp"
 #include "feeler/cloud/region.hpp"
 #include "feeler/cloud/transform.hpp"
+#include "feeler/core/execution.hpp"
 #include "feeler/planner/detail/best_first.hpp"
 #include "feeler/planner/detail/spacing_grid.hpp"
 #include "feeler/planner/ordering.hpp"
@@ -50,9 +51,11 @@ class HapticPlanner {
   requires std::same_as<scalar_t<C>, S> Plan<S> plan(const C& object_A, S confidence)
   const { return plan(object_A, level_ground_A(settings_), confidence); }
 
-  /// The same with the heights taken above `ground_A`, the ground plane in A (the agent's, per frame).
-  template <PointCloud C>
-  requires std::same_as<scalar_t<C>, S> Plan<S> plan(const C& object_A, const GroundPlane<S>& ground_A, S confidence)
+  /// The same with the heights taken above `ground_A`, the ground plane in A (the agent's, per frame). `exec`
+  /// runs the scoring's neighbour counts (core/execution.hpp): the plan is the same for every policy.
+  template <PointCloud C, ExecutionPolicy E = Sequential>
+  requires std::same_as<scalar_t<C>, S> Plan<S> plan(const C& object_A, const GroundPlane<S>& ground_A, S confidence,
+                                                     const E& exec = {})
   const {
     FEELER_CHECK(ground_A.up.allFinite() && std::isfinite(ground_A.offset_m), "HapticPlanner::plan",
                  "the ground plane must be finite");
@@ -75,7 +78,7 @@ class HapticPlanner {
     });
     if (points.empty()) return out;
 
-    const PointScores<S> scores = score_points(points, settings_, ground_A);
+    const PointScores<S> scores = score_points(points, settings_, ground_A, exec);
     out.centroid_A = scores.centroid_A;
 
     // Every point best first, once: the candidates are the prefix at or above the cutoff, and the cut
@@ -152,15 +155,15 @@ class HapticPlanner {
 
   /// The same with the heights taken above `ground_C`, the ground plane in C: the agent's camera geometry, so
   /// that planner and agent share one ground (joint_height_m is then not used).
-  template <PointCloud C>
+  template <PointCloud C, ExecutionPolicy E = Sequential>
   requires std::same_as<scalar_t<C>, S> Plan<S> plan(const C& object_C, const Isometry3<S>& T_antenna_camera,
-                                                     const GroundPlane<S>& ground_C, S confidence)
+                                                     const GroundPlane<S>& ground_C, S confidence, const E& exec = {})
   const {
     FEELER_CHECK(T_antenna_camera.matrix().allFinite(), "HapticPlanner::plan",
                  "T_antenna_camera has non-finite entries");
     Cloud<S> object_A(feeler::size(object_C));
     for (std::size_t i = 0; i < object_A.size(); ++i) object_A[i] = T_antenna_camera * feeler::point(object_C, i);
-    return plan(object_A, ground_in(T_antenna_camera, ground_C), confidence);
+    return plan(object_A, ground_in(T_antenna_camera, ground_C), confidence, exec);
   }
 
   /// `ground_C` in A: heights are frame-free, so up_A = R up_C and offset_A = offset_C - up_A . t.

@@ -8,6 +8,7 @@
 
 #include "feeler/cloud/neighbor_count.hpp"
 #include "feeler/cloud/region.hpp"
+#include "feeler/core/execution.hpp"
 #include "feeler/planner/settings.hpp"
 
 namespace feeler {
@@ -27,9 +28,11 @@ struct PointScores {
 };
 
 /// Scores `points` (in A, all finite with |coordinates| <= kMaxPlannerCoordinateM; see crop), their heights
-/// above `ground_A` (the ground plane in A). Empty input gives empty scores.
-template <class S>
-PointScores<S> score_points(const Cloud<S>& points, const PlannerSettings<S>& s, const GroundPlane<S>& ground_A) {
+/// above `ground_A` (the ground plane in A). Empty input gives empty scores. `exec` runs the neighbour counts
+/// (core/execution.hpp): the scores are the same for every policy.
+template <class S, ExecutionPolicy E = Sequential>
+PointScores<S> score_points(const Cloud<S>& points, const PlannerSettings<S>& s, const GroundPlane<S>& ground_A,
+                            const E& exec = {}) {
   validate(s);
   PointScores<S> out;
   const std::size_t n = points.size();
@@ -52,7 +55,7 @@ PointScores<S> score_points(const Cloud<S>& points, const PlannerSettings<S>& s,
     out.max_centroid_distance_m = std::max(out.max_centroid_distance_m, out.centroid[i]);
   }
 
-  out.neighbors = radius_neighbor_counts(points, s.neighbor_radius_m).counts;
+  out.neighbors = radius_neighbor_counts(points, s.neighbor_radius_m, exec).counts;
   out.max_neighbors = *std::max_element(out.neighbors.begin(), out.neighbors.end());
 
   const S inv_h = out.max_height_m > 0 ? S(1) / out.max_height_m : S(0);

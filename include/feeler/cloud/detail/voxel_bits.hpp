@@ -4,6 +4,7 @@
 #pragma once
 
 #include <algorithm>
+#include <bit>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -59,6 +60,26 @@ class VoxelBits {
       return fresh;
     }
     for (; m; m &= m - 1) fresh += mark(k.key(lowest_lane(m)));
+    return fresh;
+  }
+
+  /// Marks every voxel `other` marked; returns how many were new here. Bits are a set: the result does not
+  /// depend on the order of the marks or the merges (the frame pass's workers merge into one).
+  std::size_t merge(const VoxelBits& other) {
+    std::size_t fresh = 0;
+    const std::vector<VoxelKey>& keys = other.bricks_.keys();
+    for (std::size_t i = 0; i < keys.size(); ++i) {
+      const auto [index, inserted] = bricks_.insert(keys[i]);
+      if (inserted && index == masks_.size()) masks_.push_back({});
+      Brick& b = masks_[index];
+      for (std::size_t w = 0; w < 8; ++w) {
+        fresh += static_cast<std::size_t>(std::popcount(other.masks_[i].words[w] & ~b.words[w]));
+        b.words[w] |= other.masks_[i].words[w];
+      }
+    }
+    recent_.reset();  // masks_ may have moved
+    last_ = no_brick();
+    last_mask_ = nullptr;
     return fresh;
   }
 
