@@ -5,6 +5,7 @@
 // to one thread's before timing (tests/parallel checks them bit for bit).
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -73,7 +74,15 @@ void assess(benchmark::State& state, bool from_memory) {
     state.SkipWithError("the threaded assessment differs from one thread's");
     return;
   }
-  for (auto _ : state) benchmark::DoNotOptimize(agent.assess(frame(), driver).label);
+  double perceive_s = 0, describe_s = 0, plan_s = 0;  // the stages' shares (Decision::times), per assessment
+  for (auto _ : state) {
+    const auto d = agent.assess(frame(), driver);
+    perceive_s += d.times.perceive_s, describe_s += d.times.describe_s, plan_s += d.times.plan_s;
+  }
+  const double per = 1e3 / static_cast<double>(std::max<benchmark::IterationCount>(1, state.iterations()));
+  state.counters["perceive_ms"] = perceive_s * per;
+  state.counters["describe_ms"] = describe_s * per;
+  state.counters["plan_ms"] = plan_s * per;
   state.counters["threads"] = static_cast<double>(threads);
   state.counters["voxels"] = static_cast<double>(got.voxels);
   state.counters["targets"] = got.plan ? static_cast<double>(got.plan->targets.size()) : 0.0;
