@@ -320,6 +320,26 @@ TEST_CASE("frame pass: gist and object voxels are the same with two and three th
     REQUIRE(frame.size() > 2 * FrameVoxels<float>::kPointsPerChunk);
     check_same_frame_pass(frame, region);
   }
+  {  // A PCL-like buffer (x, y, z, pad: 16-byte records) read through a strided view: the other block loads.
+    const sim::Scene scene = sim::make_scene(sim::ObjectKind::Rock, 33);
+    Cloud<float> frame = camera.render(scene.world, scene.T_world_camera, 34);
+    for (const Cloud<float> copy = frame; frame.size() < 3 * FrameVoxels<float>::kPointsPerChunk + 1;)
+      frame.insert(frame.end(), copy.begin(), copy.end());  // (not from frame itself: insert may reallocate)
+    std::vector<float> records;
+    for (const auto& p : frame) records.insert(records.end(), {p.x(), p.y(), p.z(), 0.0f});
+    const StridedView<float> view(records.data(), frame.size(), 4 * sizeof(float));
+    FrameVoxels<float> voxels;
+    const FrameVoxelsResult<float> one = voxels.measure(frame, region);
+    const Recording r{Threads{3}};
+    FrameVoxelsResult<float> many;
+    voxels.measure_into(view, region, many, r);
+    CHECK(many.frame.voxels == one.frame.voxels);
+    CHECK(same_counts(many.frame.counts, one.frame.counts));
+    CHECK(same_points(many.object.centroids, one.object.centroids));
+    CHECK(many.object.points_per_voxel == one.object.points_per_voxel);
+    CHECK(same_counts(many.object.counts, one.object.counts));
+    CHECK(r.threads_seen() == 3);
+  }
   for (const char* name : {"kinect_milk_cartoon.pcd", "kinect_grabber_frame.pcd"}) {
     const auto frame = kinect_frame(name);
     if (!frame) continue;
