@@ -118,18 +118,24 @@ std::unique_ptr<PyAgent> make_agent(const AgentSettings& s, const HapticPlanner<
       JournalAgent(s, descriptor, PersistentMemory<>::open(*journal, ps), planner, PlanExecutor<>{}, gate));
 }
 
+/// Settings from keyword arguments: the defaults, then each named field set through its Python property, so an
+/// unknown name is refused in words and a value of the wrong type as pybind11 refuses it.
+template <class SettingsT>
+SettingsT from_kwargs(const py::kwargs& kw) {
+  py::object self = py::cast(SettingsT{});
+  for (const auto& [key, value] : kw) {
+    if (!py::hasattr(self, key))
+      value_error(std::string(py::str(py::type::handle_of(self).attr("__name__"))) + ": no setting '" +
+                  std::string(py::str(key)) + "'");
+    self.attr(key) = value;
+  }
+  return self.cast<SettingsT>();
+}
+
 void bind_settings(py::module_& m) {
   py::class_<AgentSettings>(m, "AgentSettings",
                             "The agent's geometry and acting rule (C++ AgentSettings; keyword arguments set fields)")
-      .def(py::init([](const py::kwargs& kw) {
-        AgentSettings s;
-        py::object self = py::cast(s);
-        for (const auto& [key, value] : kw) {
-          if (!py::hasattr(self, key)) value_error("AgentSettings: no setting '" + std::string(py::str(key)) + "'");
-          self.attr(key) = value;
-        }
-        return self.cast<AgentSettings>();
-      }))
+      .def(py::init(&from_kwargs<AgentSettings>))
       .def_readwrite("skip_confidence", &AgentSettings::skip_confidence)
       .def_readwrite("max_novelty", &AgentSettings::max_novelty)
       .def_readwrite("exploration_seed", &AgentSettings::exploration_seed)
@@ -145,15 +151,7 @@ void bind_settings(py::module_& m) {
           "p_A = T_antenna_camera p_C (4 x 4)");
 
   py::class_<MissionSettings>(m, "MissionSettings", "The mission runner's steps and limits (keyword arguments)")
-      .def(py::init([](const py::kwargs& kw) {
-        MissionSettings s;
-        py::object self = py::cast(s);
-        for (const auto& [key, value] : kw) {
-          if (!py::hasattr(self, key)) value_error("MissionSettings: no setting '" + std::string(py::str(key)) + "'");
-          self.attr(key) = value;
-        }
-        return self.cast<MissionSettings>();
-      }))
+      .def(py::init(&from_kwargs<MissionSettings>))
       .def_readwrite("step_m", &MissionSettings::step_m)
       .def_readwrite("goal_m", &MissionSettings::goal_m)
       .def_readwrite("max_steps", &MissionSettings::max_steps)

@@ -282,3 +282,16 @@ def test_memory_merge_joins_two_robots_journals(tmp_path):
     assert len(again) == 6
     with pytest.raises(ValueError, match="on_conflict must be"):
         feeler.MemoryMerge("newest")
+
+
+def test_settings_take_their_fields_by_name_and_refuse_unknown_ones():
+    s = feeler.AgentSettings(reach_m=0.8, estimate_ground=True)
+    assert s.reach_m == pytest.approx(0.8) and s.estimate_ground
+    assert feeler.AgentSettings().reach_m == pytest.approx(1.0)  # the C++ default
+    assert feeler.MissionSettings(goal_m=2.0).goal_m == 2.0
+    with pytest.raises(ValueError, match="AgentSettings: no setting 'reach'"):
+        feeler.AgentSettings(reach=0.8)
+    with pytest.raises(ValueError, match="MissionSettings: no setting 'goal'"):
+        feeler.MissionSettings(goal=2.0)
+    with pytest.raises(TypeError):
+        feeler.AgentSettings(reach_m="far")
