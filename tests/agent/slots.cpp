@@ -126,3 +126,83 @@ TEST_CASE("the agent's slots are read-only from outside: a filled memory goes in
   CHECK_THROWS_AS(agent.learn(std::vector<float>{7.0f, 1.0f}, Label::NotTraversable, 2.0), InvalidArgument);
   CHECK(agent.memory().size() == 3);
 }
+
+namespace {
+
+struct PolicyCalls {
+  int descriptor_with = 0, descriptor_without = 0, planner_with = 0, planner_without = 0;
+  std::size_t workers = 0;  // of the last policy a slot was given
+};
+
+// Both describe overloads; `Declared` is what it says about takes_execution.
+template <bool Declared>
+struct PolicyCount {
+  static constexpr bool takes_execution = Declared;
+  DescriptorLayout layout_ = DescriptorLayout::plain(1);
+  PolicyCalls* calls = nullptr;
+  const DescriptorLayout& layout() const { return layout_; }
+  template <PointCloud C>
+  void describe(const C& cloud, std::span<float> out) const {
+    ++calls->descriptor_without;
+    out[0] = static_cast<float>(feeler::size(cloud));
+  }
+  template <PointCloud C, ExecutionPolicy E>
+  void describe(const C& cloud, std::span<float> out, const E& exec) const {
+    ++calls->descriptor_with;
+    calls->workers = exec.workers();
+    out[0] = static_cast<float>(feeler::size(cloud));
+  }
+};
+
+// A planner without ground, with and without a policy; `Declared` as above.
+template <bool Declared>
+struct PolicyPlanner {
+  static constexpr bool takes_execution = Declared;
+  PolicyCalls* calls = nullptr;
+  Plan<float> plan(const Cloud<float>&, const Isometry3<float>&, float) const {
+    ++calls->planner_without;
+    return {};
+  }
+  template <ExecutionPolicy E>
+  Plan<float> plan(const Cloud<float>&, const Isometry3<float>&, float, const E& exec) const {
+    ++calls->planner_with;
+    calls->workers = exec.workers();
+    return {};
+  }
+};
+
+template <bool Declared>
+PolicyCalls assess_with_policy(std::size_t threads) {
+  PolicyCalls calls;
+  AgentSettings s;
+  s.execution = Threads{threads};
+  Agent<PolicyCount<Declared>, Memory<>, PolicyPlanner<Declared>> agent(
+      s, PolicyCount<Declared>{DescriptorLayout::plain(1), &calls}, Memory<>(DescriptorLayout::plain(1)),
+      PolicyPlanner<Declared>{&calls});
+  StillDriver driver;
+  CHECK(agent.assess(patch_frame(), driver).plan.has_value());
+  return calls;
+}
+
+}  // namespace
+
+TEST_CASE("the agent hands its execution policy to a slot exactly when the slot declares takes_execution") {
+  static_assert(descriptor_takes_execution_v<LocalGeometry> && planner_takes_execution_v<HapticPlanner<float>>);
+  static_assert(descriptor_takes_execution_v<PolicyCount<true>> && !descriptor_takes_execution_v<PolicyCount<false>>);
+  static_assert(!descriptor_takes_execution_v<Count> && !planner_takes_execution_v<LevelPlanner>);
+  static_assert(planner_takes_execution_v<PolicyPlanner<true>> && !planner_takes_execution_v<PolicyPlanner<false>>);
+
+  const PolicyCalls declared = assess_with_policy<true>(3);
+  CHECK(declared.descriptor_with == 1);
+  CHECK(declared.descriptor_without == 0);
+  CHECK(declared.planner_with == 1);  // the overload without ground, since the planner does not take it
+  CHECK(declared.planner_without == 0);
+  CHECK(declared.workers == 3);  // AgentSettings::execution
+
+  // Declared false: the agent ignores the policy overloads it could call.
+  const PolicyCalls declined = assess_with_policy<false>(3);
+  CHECK(declined.descriptor_with == 0);
+  CHECK(declined.descriptor_without == 1);
+  CHECK(declined.planner_with == 0);
+  CHECK(declined.planner_without == 1);
+}

@@ -146,6 +146,11 @@ void bind_settings(py::module_& m) {
       .def_readwrite("leaf_size_m", &AgentSettings::leaf_size_m)
       .def_readwrite("min_object_voxels", &AgentSettings::min_object_voxels)
       .def_property(
+          "threads", [](const AgentSettings& s) { return s.execution.count; },
+          [](AgentSettings& s, std::size_t n) { s.execution = Threads{n}; },
+          "threads for the frame pass, the descriptor and the planner (C++ AgentSettings::execution; the "
+          "decisions are the same for every count)")
+      .def_property(
           "T_antenna_camera", [](const AgentSettings& s) { return matrix4(s.T_antenna_camera.matrix()); },
           [](AgentSettings& s, const py::handle& T) { s.T_antenna_camera = isometry4(T, "T_antenna_camera"); },
           "p_A = T_antenna_camera p_C (4 x 4)");

@@ -55,14 +55,18 @@ def small_camera(golden):
     return sim.DepthCamera(width_px=int(w), height_px=int(h), fx_px=fx, fy_px=fy, cx_px=cx, cy_px=cy)
 
 
-def sim_agent(**kw):
-    return feeler.Agent(sim.agent_settings(), planner=sim.haptic_planner(), **kw)
+def sim_agent(threads=1, **kw):
+    settings = sim.agent_settings()
+    settings.threads = threads
+    return feeler.Agent(settings, planner=sim.haptic_planner(), **kw)
 
 
-def test_missions_equal_the_cpp_loop_on_the_same_seeds(golden):
+# Two threads run the frame pass, the descriptor and the planner in parallel: the missions stay the same.
+@pytest.mark.parametrize("threads", [1, 2])
+def test_missions_equal_the_cpp_loop_on_the_same_seeds(golden, threads):
     g = golden["missions"]
     camera = small_camera(golden)
-    agent = sim_agent()
+    agent = sim_agent(threads)
     runner = feeler.MissionRunner(feeler.MissionSettings(goal_m=g["goal_m"]), clock=step_clock())
     outcomes = set()
     for expected in g["runs"]:
@@ -295,3 +299,6 @@ def test_settings_take_their_fields_by_name_and_refuse_unknown_ones():
         feeler.MissionSettings(goal=2.0)
     with pytest.raises(TypeError):
         feeler.AgentSettings(reach_m="far")
+    assert feeler.AgentSettings().threads == 1 and feeler.AgentSettings(threads=2).threads == 2
+    with pytest.raises(ValueError, match="execution"):
+        feeler.Agent(feeler.AgentSettings(threads=0))

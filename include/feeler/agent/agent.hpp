@@ -213,7 +213,7 @@ class Agent {
   std::span<const float> describe(const C& object_C) {
     return describe(object_C, settings_.execution);
   }
-  /// The same with the descriptor run by `exec` when it takes a policy (DescribesWithPolicy).
+  /// The same with the descriptor run by `exec` when it declares takes_execution (descriptor/descriptor.hpp).
   template <PointCloud C, ExecutionPolicy E>
   std::span<const float> describe(const C& object_C, const E& exec) {
     ground_points_.resize(feeler::size(object_C));
@@ -227,7 +227,7 @@ class Agent {
       for (std::size_t i = 0; i < ground_points_.size(); ++i)
         ground_points_[i] = R * Point3<float>(feeler::point(object_C, i).template cast<float>()) - shift;
     }
-    if constexpr (DescribesWithPolicy<DescriptorT, E>)
+    if constexpr (descriptor_takes_execution_v<DescriptorT>)
       descriptor_.describe(ground_points_, std::span<float>(values_), exec);
     else
       descriptor_.describe(ground_points_, std::span<float>(values_));
@@ -350,10 +350,13 @@ class Agent {
 
     // One geometry: a planner that takes the ground gets the agent's (fixed or estimated) rather than its own.
     const auto plan = [&](float confidence) {
-      if constexpr (planner_takes_ground_v<Planner> && PlansAboveGroundWithPolicy<Planner, E>)
+      constexpr bool ground = planner_takes_ground_v<Planner>, policy = planner_takes_execution_v<Planner>;
+      if constexpr (ground && policy)
         return planner_.plan(object.centroids, settings_.T_antenna_camera, region_.ground, confidence, exec);
-      else if constexpr (planner_takes_ground_v<Planner>)
+      else if constexpr (ground)
         return planner_.plan(object.centroids, settings_.T_antenna_camera, region_.ground, confidence);
+      else if constexpr (policy)
+        return planner_.plan(object.centroids, settings_.T_antenna_camera, confidence, exec);
       else
         return planner_.plan(object.centroids, settings_.T_antenna_camera, confidence);
     };

@@ -48,6 +48,27 @@ template <class P>
 concept DeclaresGround = TakesGroundIsBoolConstant<P> && std::bool_constant<P::takes_ground>::value;
 template <class P>
 concept DeclaresNoGround = TakesGroundIsBoolConstant<P> && !std::bool_constant<P::takes_ground>::value;
+
+template <class P, class E>
+concept PlansWithoutGroundWith = requires(const P& p, const Cloud<float>& object_C, const Isometry3<float>& T, float c,
+                                          const E& exec) {
+  { p.plan(object_C, T, c, exec) } -> std::same_as<Plan<float>>;
+};
+template <class P, class E>
+concept PlansAboveGroundWith = requires(const P& p, const Cloud<float>& object_C, const Isometry3<float>& T,
+                                        const GroundPlane<float>& ground_C, float c, const E& exec) {
+  { p.plan(object_C, T, ground_C, c, exec) } -> std::same_as<Plan<float>>;
+};
+/// takes_execution (core/execution.hpp) declared true: the overload the agent calls, with the ground or
+/// without as takes_ground says, and a policy last, exists for Sequential and Threads. Undeclared: none exists.
+template <class P>
+concept PlannerDeclaresItsExecution = (DeclaresExecution<P> && DeclaresGround<P> &&
+                                       PlansAboveGroundWith<P, Sequential> && PlansAboveGroundWith<P, Threads>) ||
+                                      (DeclaresExecution<P> && !DeclaresGround<P> &&
+                                       PlansWithoutGroundWith<P, Sequential> && PlansWithoutGroundWith<P, Threads>) ||
+                                      DeclaresNoExecution<P> ||
+                                      (DeclaresNothingAboutExecution<P> && !PlansAboveGroundWith<P, Sequential> &&
+                                       !PlansWithoutGroundWith<P, Sequential>);
 }  // namespace detail
 
 /// The planner slot: `p.plan(object_C, T_antenna_camera, confidence)` -> Plan<float>, the object's points in the
@@ -58,31 +79,22 @@ concept DeclaresNoGround = TakesGroundIsBoolConstant<P> && !std::bool_constant<P
 /// overload with its fixed or estimated ground, the other never. Declared, the overload must match (a typo fails
 /// here, never falls back), and `takes_ground` must be a bool constant. A planner with a matching ground
 /// overload that declares nothing is refused too: say `takes_ground = false` to have the agent ignore it.
+/// A planner that runs its loops under the agent's execution policy declares `takes_execution = true` in the
+/// same way (core/execution.hpp) and offers that overload with a policy as its last argument, for Sequential
+/// and Threads; its plans must be the same for every policy. HapticPlanner does.
 template <class P>
-concept ProbePlanner = (detail::DeclaresGround<P> && detail::PlansAboveGround<P>) ||
-                       (detail::DeclaresNoGround<P> && detail::PlansWithoutGround<P>) ||
-                       (!detail::DeclaresTakesGround<P> && detail::PlansWithoutGround<P> &&
-                        !detail::PlansAboveGround<P>);
+concept ProbePlanner = ((detail::DeclaresGround<P> && detail::PlansAboveGround<P>) ||
+                        (detail::DeclaresNoGround<P> && detail::PlansWithoutGround<P>) ||
+                        (!detail::DeclaresTakesGround<P> && detail::PlansWithoutGround<P> &&
+                         !detail::PlansAboveGround<P>)) &&
+                       detail::PlannerDeclaresItsExecution<P>;
 
 /// Whether the agent hands planner P its ground (P declares takes_ground = true).
 template <ProbePlanner P>
 inline constexpr bool planner_takes_ground_v = detail::DeclaresGround<P>;
-
-/// A descriptor or a planner that offers an overload with an execution policy (core/execution.hpp) as its last
-/// argument is given the agent's (AgentSettings::execution, or the one passed to assess): LocalGeometry and
-/// HapticPlanner do. One without runs in the caller's thread. Either way its results must not depend on the
-/// policy: the agent's decisions are the same for every thread count.
-template <class D, class E>
-concept DescribesWithPolicy = ExecutionPolicy<E> &&
-    requires(const D& d, const Cloud<float>& points_G, std::span<float> out, const E& exec) {
-  d.describe(points_G, out, exec);
-};
-template <class P, class E>
-concept PlansAboveGroundWithPolicy = ExecutionPolicy<E> &&
-    requires(const P& p, const Cloud<float>& object_C, const Isometry3<float>& T, const GroundPlane<float>& ground_C,
-             float c, const E& exec) {
-  { p.plan(object_C, T, ground_C, c, exec) } -> std::same_as<Plan<float>>;
-};
+/// Whether the agent hands planner P its execution policy (P declares takes_execution = true).
+template <ProbePlanner P>
+inline constexpr bool planner_takes_execution_v = DeclaresExecution<P>;
 
 /// The executor slot, for antenna drivers of type D: `e.execute(driver, plan)` -> ProbeResult, whose label is
 /// set only when the probe says traversable or not (a Fault or a timeout is never a label). PlanExecutor is one.

@@ -10,6 +10,7 @@
 #include <exception>
 #include <mutex>
 #include <thread>
+#include <type_traits>
 #include <vector>
 
 #include "feeler/core/check.hpp"
@@ -92,5 +93,29 @@ concept ExecutionPolicy = requires(const P& p, std::size_t n, void (*f)(std::siz
 };
 
 static_assert(ExecutionPolicy<Sequential> && ExecutionPolicy<Threads>);
+
+namespace detail {
+/// A member named takes_execution of any kind (a constant, a function): declared, so it must be right.
+template <class T>
+concept DeclaresTakesExecution = requires {
+  &T::takes_execution;
+};
+template <class T>
+concept TakesExecutionIsBoolConstant = requires {
+  requires std::same_as<decltype(T::takes_execution), const bool>;
+  typename std::bool_constant<T::takes_execution>;
+};
+}  // namespace detail
+
+/// How a slot (a descriptor, a planner) says that it takes a policy as the last argument of its call:
+/// `static constexpr bool takes_execution = true;`. The slot's concept then checks that the overload exists
+/// for Sequential and Threads, so a typo fails to compile instead of running on one thread unnoticed;
+/// `false` has the caller ignore such an overload. Declaring nothing means no policy overload.
+template <class T>
+concept DeclaresExecution = detail::TakesExecutionIsBoolConstant<T> && std::bool_constant<T::takes_execution>::value;
+template <class T>
+concept DeclaresNoExecution = detail::TakesExecutionIsBoolConstant<T> && !std::bool_constant<T::takes_execution>::value;
+template <class T>
+concept DeclaresNothingAboutExecution = !detail::DeclaresTakesExecution<T>;
 
 }  // namespace feeler

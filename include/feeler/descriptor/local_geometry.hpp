@@ -34,6 +34,8 @@ namespace feeler {
 
 class LocalGeometry {
  public:
+  /// describe takes the agent's execution policy (descriptor/descriptor.hpp, Descriptor).
+  static constexpr bool takes_execution = true;
   struct Settings {
     /// Neighbourhood radii of the eigenvalue features (not in the paper: several radii beat one, Weinmann et al.
     /// 2015; the larger one still holds neighbours across the rings of a LiDAR at 10-20 m).

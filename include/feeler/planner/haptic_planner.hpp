@@ -27,6 +27,8 @@ class HapticPlanner {
   using Settings = PlannerSettings<S>;
   /// The agent hands it its ground (agent/slots.hpp, ProbePlanner): heights above the plane it crops above.
   static constexpr bool takes_ground = true;
+  /// That overload takes the agent's execution policy last (core/execution.hpp, ProbePlanner).
+  static constexpr bool takes_execution = true;
 
   HapticPlanner() : HapticPlanner(Settings{}) {}
   explicit HapticPlanner(const Settings& settings, const AntennaKinematics& kinematics = AntennaKinematics{})
