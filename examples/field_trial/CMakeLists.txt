@@ -38,12 +38,26 @@ if(FEELER_BUILD_TESTS)
   # The default run itself (about 150 s of CPU on two threads), against the committed results.json. Not under the
   # sanitizers (an hour there); the plain pass runs it. scripts/test leaves it to --default-run (CI passes it).
   if(FEELER_DEMO_DEFAULT_RUN AND NOT FEELER_SANITIZE)
+    # The committed run comes from a target without FMA. With FMA (-march=x86-64-v3, -march=native) Eigen's
+    # products fuse through intrinsics (pmadd), which -ffp-contract=off does not reach, and the run differs.
+    include(CheckCXXSourceCompiles)
+    unset(FEELER_TARGET_WITHOUT_FMA CACHE)  # the flags may have changed since the last configure
+    set(CMAKE_REQUIRED_QUIET ON)
+    set(_no_fma_source "#ifdef __FMA__\n#error FMA\n#endif\nint main() { return 0; }")
+    check_cxx_source_compiles("${_no_fma_source}" FEELER_TARGET_WITHOUT_FMA)
+    unset(CMAKE_REQUIRED_QUIET)
+    set(_fma_note "")
+    set(_fma_part "")
+    if(NOT FEELER_TARGET_WITHOUT_FMA)
+      set(_fma_note "this target has FMA, which Eigen uses whatever -ffp-contract says: add -mno-fma to compare")
+      set(_fma_part "; ${_fma_note}")
+    endif()
     add_test(NAME demo_default_run_matches_committed
              COMMAND ${CMAKE_COMMAND} -DDEMO=$<TARGET_FILE:feeler_demo> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/default_run
-                     -DCOMMITTED=${PROJECT_SOURCE_DIR}/docs/results/results.json -P
+                     -DCOMMITTED=${PROJECT_SOURCE_DIR}/docs/results/results.json "-DNOTE=${_fma_note}" -P
                      ${CMAKE_CURRENT_SOURCE_DIR}/default_run_matches.cmake)
     set_tests_properties(demo_default_run_matches_committed PROPERTIES COST 2000 PROCESSORS 2)
-    feeler_optional_part("demo default run" "ON (10 seeds against docs/results/results.json)")
+    feeler_optional_part("demo default run" "ON (10 seeds against docs/results/results.json${_fma_part})")
   elseif(NOT FEELER_SANITIZE)
     feeler_optional_part("demo default run" "OFF (FEELER_DEMO_DEFAULT_RUN=OFF: scripts/test --default-run turns it on)")
   endif()

@@ -6,6 +6,9 @@ if(NOT rc EQUAL 0)
 endif()
 execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files ${OUT}/results.json ${COMMITTED} RESULT_VARIABLE diff)
 if(NOT diff EQUAL 0)
+  if(NOTE)  # why this build cannot match, when CMake knows
+    message(FATAL_ERROR "the default run's results.json (${OUT}/results.json) differs from ${COMMITTED}: ${NOTE}")
+  endif()
   message(FATAL_ERROR "the default run's results.json (${OUT}/results.json) differs from ${COMMITTED}: if the change "
                       "is meant, run scripts/results and update the numbers the docs quote (check_results_text.py "
                       "lists them)")
