@@ -117,6 +117,51 @@ struct PclFrontEnd {
   }
 };
 
+/// The same without removeNaN: CropBox and VoxelGrid skip non-finite points of a cloud that is not dense
+/// themselves, so a PCL user may leave the copy out. The fastest composite, and the ratio's reference.
+struct PclFrontEndLean {
+  pcl::CropBox<pcl::PointXYZ> box;
+  pcl::VoxelGrid<pcl::PointXYZ> grid;
+  CloudXyz::Ptr boxed{new CloudXyz}, ball{new CloudXyz};
+  CloudXyz voxels;
+  PclFrontEndLean() {
+    box.setMin(Eigen::Vector4f(-kReach, -kReach, -kReach, 1));
+    box.setMax(Eigen::Vector4f(kReach, kReach, kReach, 1));
+    grid.setLeafSize(kLeaf, kLeaf, kLeaf);
+  }
+  const CloudXyz& run(const CloudXyz::Ptr& frame) {
+    box.setInputCloud(frame);
+    box.filter(*boxed);
+    ball->clear();
+    for (const auto& p : boxed->points)
+      if (p.x * p.x + p.y * p.y + p.z * p.z <= kReach * kReach) ball->push_back(p);
+    grid.setInputCloud(ball);
+    grid.filter(voxels);
+    return voxels;
+  }
+};
+
+/// A box crop alone (no sphere): CropBox + VoxelGrid, PCL's shortest front end; feeler crops with Box.
+struct PclFrontEndBox {
+  pcl::CropBox<pcl::PointXYZ> box;
+  pcl::VoxelGrid<pcl::PointXYZ> grid;
+  CloudXyz::Ptr boxed{new CloudXyz};
+  CloudXyz voxels;
+  PclFrontEndBox() {
+    box.setMin(Eigen::Vector4f(-kReach, -kReach, -kReach, 1));
+    box.setMax(Eigen::Vector4f(kReach, kReach, kReach, 1));
+    grid.setLeafSize(kLeaf, kLeaf, kLeaf);
+  }
+  const CloudXyz& run(const CloudXyz::Ptr& frame) {
+    box.setInputCloud(frame);
+    box.filter(*boxed);
+    grid.setInputCloud(boxed);
+    grid.filter(voxels);
+    return voxels;
+  }
+};
+const feeler::Box<float> kReachBox{feeler::Point3<float>::Constant(-kReach), feeler::Point3<float>::Constant(kReach)};
+
 /// removeNaN + VoxelGrid over the whole frame: PCL's way to count the gist's voxels.
 struct PclGist {
   pcl::VoxelGrid<pcl::PointXYZ> grid;
@@ -127,6 +172,18 @@ struct PclGist {
   std::size_t run(const CloudXyz::Ptr& frame) {
     pcl::removeNaNFromPointCloud(*frame, *finite, kept);
     grid.setInputCloud(finite);
+    grid.filter(voxels);
+    return voxels.size();
+  }
+};
+
+/// VoxelGrid straight on the frame (it skips the non-finite points itself).
+struct PclGistLean {
+  pcl::VoxelGrid<pcl::PointXYZ> grid;
+  CloudXyz voxels;
+  PclGistLean() { grid.setLeafSize(kLeaf, kLeaf, kLeaf); }
+  std::size_t run(const CloudXyz::Ptr& frame) {
+    grid.setInputCloud(frame);
     grid.filter(voxels);
     return voxels.size();
   }
@@ -449,11 +506,26 @@ void check_outputs() {
               std::to_string(ours.counts.kept) + " points, PCL " + std::to_string(pcl_voxels) + " of " +
               std::to_string(pcl_front.ball->size()));
 
+    PclFrontEndLean pcl_lean;
+    const std::size_t lean_voxels = pcl_lean.run(f.cloud).size();
+    check(lean_voxels == pcl_voxels && pcl_lean.ball->size() == pcl_front.ball->size(),
+          "front_end:" + f.name + ": PCL without removeNaN: " + std::to_string(lean_voxels) + " voxels of " +
+              std::to_string(pcl_lean.ball->size()) + " points");
+
+    PclFrontEndBox pcl_box;
+    const std::size_t box_voxels = pcl_box.run(f.cloud).size();
+    const auto ours_box = grid.downsample(*f.cloud, kReachBox);
+    check(ours_box.centroids.size() == box_voxels && ours_box.counts.kept == pcl_box.boxed->size(),
+          "front_end_box:" + f.name + ": " + std::to_string(ours_box.centroids.size()) + " voxels of " +
+              std::to_string(ours_box.counts.kept) + " points, PCL " + std::to_string(box_voxels) + " of " +
+              std::to_string(pcl_box.boxed->size()));
+
     PclGist pcl_gist;
     const std::size_t pcl_count = pcl_gist.run(f.cloud);
     const feeler::Gist g = feeler::GistMeter<float>().measure(*f.cloud);
     check(g.voxel_count == pcl_count && g.point_count == pcl_gist.finite->size(),
           "gist:" + f.name + ": " + std::to_string(g.voxel_count) + " voxels, PCL " + std::to_string(pcl_count));
+    check(PclGistLean().run(f.cloud) == pcl_count, "gist:" + f.name + ": PCL without removeNaN agrees");
 
     const Cloud<float> object = object_of(f);
     const auto counts = feeler::radius_neighbor_counts(object, 0.05f);
@@ -579,12 +651,29 @@ void register_all() {
       PclFrontEnd pcl;
       for (auto _ : s) benchmark::DoNotOptimize(pcl.run(frame).size());
     });
+    reg("front_end:" + f.name + "/pcl_lean", [frame](benchmark::State& s) {
+      PclFrontEndLean pcl;
+      for (auto _ : s) benchmark::DoNotOptimize(pcl.run(frame).size());
+    });
+    reg("front_end_box:" + f.name + "/feeler", [frame](benchmark::State& s) {
+      feeler::VoxelGrid<float> grid({.leaf_size_m = kLeaf});
+      feeler::VoxelResult<float> out;
+      for (auto _ : s) grid.downsample_into(*frame, kReachBox, out);
+    });
+    reg("front_end_box:" + f.name + "/pcl", [frame](benchmark::State& s) {
+      PclFrontEndBox pcl;
+      for (auto _ : s) benchmark::DoNotOptimize(pcl.run(frame).size());
+    });
     reg("gist:" + f.name + "/feeler", [frame](benchmark::State& s) {
       feeler::GistMeter<float> meter;
       for (auto _ : s) benchmark::DoNotOptimize(meter.measure(*frame).voxel_count);
     });
     reg("gist:" + f.name + "/pcl", [frame](benchmark::State& s) {
       PclGist pcl;
+      for (auto _ : s) benchmark::DoNotOptimize(pcl.run(frame));
+    });
+    reg("gist:" + f.name + "/pcl_lean", [frame](benchmark::State& s) {
+      PclGistLean pcl;
       for (auto _ : s) benchmark::DoNotOptimize(pcl.run(frame));
     });
     const auto object = std::make_shared<Cloud<float>>(object_of(f));
