@@ -2,7 +2,8 @@
 // core/execution.hpp), on a real 640x480 Kinect frame when ../shared holds it, else on the synthetic
 // frame: once planned (the recall is never trusted), once from memory (every recall is trusted). The
 // default descriptor (local geometry) over a memory of 1,000 seeded records. Outputs are checked equal
-// to one thread's before timing (tests/parallel checks them bit for bit).
+// to one thread's before timing (tests/parallel checks them bit for bit). The _pool cases pass a ThreadPool
+// (core/thread_pool.hpp), whose threads wait between loops, instead of starting them in each.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -15,6 +16,7 @@
 
 #include <feeler/agent.hpp>
 #include <feeler/core/random.hpp>
+#include <feeler/core/thread_pool.hpp>
 #include <feeler/io/pcd.hpp>
 
 #include "kinect_frame.hpp"
@@ -62,13 +64,16 @@ feeler::FixedThresholdAgent<> make_agent(bool from_memory, std::size_t threads) 
   return feeler::FixedThresholdAgent<>(s, d, std::move(memory));
 }
 
-void assess(benchmark::State& state, bool from_memory) {
+/// `pooled`: through a ThreadPool of that many workers (core/thread_pool.hpp) instead of AgentSettings::execution.
+void assess(benchmark::State& state, bool from_memory, bool pooled = false) {
   const auto threads = static_cast<std::size_t>(state.range(0));
   FaultingDriver driver;
   auto one = make_agent(from_memory, 1);
-  auto agent = make_agent(from_memory, threads);
+  auto agent = make_agent(from_memory, pooled ? 1 : threads);
+  const feeler::ThreadPool pool(threads);
+  auto run = [&] { return pooled ? agent.assess(frame(), driver, 0.0, pool) : agent.assess(frame(), driver); };
   const auto want = one.assess(frame(), driver);
-  const auto got = agent.assess(frame(), driver);
+  const auto got = run();
   if (got.descriptor != want.descriptor || got.voxels != want.voxels || got.plan.has_value() != !from_memory ||
       (got.plan && got.plan->targets.size() != want.plan->targets.size())) {
     state.SkipWithError("the threaded assessment differs from one thread's");
@@ -76,7 +81,7 @@ void assess(benchmark::State& state, bool from_memory) {
   }
   double perceive_s = 0, describe_s = 0, plan_s = 0;  // the stages' shares (Decision::times), per assessment
   for (auto _ : state) {
-    const auto d = agent.assess(frame(), driver);
+    const auto d = run();
     perceive_s += d.times.perceive_s, describe_s += d.times.describe_s, plan_s += d.times.plan_s;
   }
   const double per = 1e3 / static_cast<double>(std::max<benchmark::IterationCount>(1, state.iterations()));
@@ -92,6 +97,10 @@ void BM_assess_planned(benchmark::State& state) { assess(state, false); }
 void BM_assess_from_memory(benchmark::State& state) { assess(state, true); }
 BENCHMARK(BM_assess_planned)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_assess_from_memory)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+void BM_assess_planned_pool(benchmark::State& state) { assess(state, false, true); }
+void BM_assess_from_memory_pool(benchmark::State& state) { assess(state, true, true); }
+BENCHMARK(BM_assess_planned_pool)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_assess_from_memory_pool)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 

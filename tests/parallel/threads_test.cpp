@@ -2,6 +2,7 @@
 // planner and the whole assessment with two and three threads against one, bit for bit. Every parallel run goes
 // through a recording policy that checks the chunks really ran on more than one thread.
 #include <algorithm>
+#include <atomic>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
@@ -19,6 +20,7 @@
 #include "feeler/cloud.hpp"
 #include "feeler/core/execution.hpp"
 #include "feeler/core/random.hpp"
+#include "feeler/core/thread_pool.hpp"
 #include "feeler/descriptor.hpp"
 #include "feeler/io/pcd.hpp"
 #include "feeler/planner.hpp"
@@ -30,7 +32,8 @@ using namespace feeler;
 
 namespace {
 
-/// Threads{count}, recording the threads that ran chunks, so a test knows its loop was really shared.
+/// Threads{count}, or a ThreadPool when `pool` is set, recording the threads that ran chunks, so a test knows its
+/// loop was really shared.
 struct Recording {
   struct Seen {
     std::mutex mutex;
@@ -39,18 +42,24 @@ struct Recording {
   };
   Threads threads;
   std::shared_ptr<Seen> seen = std::make_shared<Seen>();
+  const ThreadPool* pool = nullptr;
 
-  std::size_t workers() const { return threads.workers(); }
+  static Recording through(const ThreadPool& p) { return {Threads{1}, std::make_shared<Seen>(), &p}; }
+  std::size_t workers() const { return pool ? pool->workers() : threads.workers(); }
   template <class F>
   void for_each_chunk(std::size_t n, std::size_t chunk, F&& f) const {
-    threads.for_each_chunk(n, chunk, [&](std::size_t b, std::size_t e, std::size_t w) {
+    auto recorded = [&](std::size_t b, std::size_t e, std::size_t w) {
       {
         const std::lock_guard lock(seen->mutex);
         seen->threads.insert(std::this_thread::get_id());
         ++seen->chunks;
       }
       f(b, e, w);
-    });
+    };
+    if (pool)
+      pool->for_each_chunk(n, chunk, recorded);
+    else
+      threads.for_each_chunk(n, chunk, recorded);
   }
   std::size_t threads_seen() const {
     const std::lock_guard lock(seen->mutex);
@@ -193,6 +202,65 @@ TEST_CASE("Threads runs chunk k on worker k % count, each worker on its own thre
   single.for_each_chunk(10, 10, [](std::size_t, std::size_t, std::size_t) {});
   CHECK(one.threads_seen() == 1);
   CHECK(single.threads_seen() == 1);
+}
+
+TEST_CASE("ThreadPool: Threads' chunks and workers, on threads that live as long as the pool, and rethrows") {
+  CHECK_THROWS_AS(ThreadPool{0}, InvalidArgument);
+  CHECK_THROWS_AS(ThreadPool{1025}, InvalidArgument);
+  ThreadPool pool(3);
+  CHECK(pool.workers() == 3);
+  std::set<std::thread::id> workers_seen[3];
+  for (int call = 0; call < 200; ++call) {  // many loops on the same threads, with the chunk count varying
+    const std::size_t n = std::size_t(call % 13), chunk = 1 + std::size_t(call % 4);
+    std::mutex m;
+    std::vector<std::pair<std::size_t, std::size_t>> seen, threads_seen;
+    std::vector<std::size_t> worker_of;
+    pool.for_each_chunk(n, chunk, [&](std::size_t b, std::size_t e, std::size_t w) {
+      const std::lock_guard lock(m);
+      seen.emplace_back(b, e);
+      worker_of.resize(std::max(worker_of.size(), b / chunk + 1));
+      worker_of[b / chunk] = w;
+      workers_seen[w].insert(std::this_thread::get_id());
+    });
+    Threads{3}.for_each_chunk(n, chunk, [&](std::size_t b, std::size_t e, std::size_t) {
+      const std::lock_guard lock(m);
+      threads_seen.emplace_back(b, e);
+    });
+    std::sort(seen.begin(), seen.end());
+    std::sort(threads_seen.begin(), threads_seen.end());
+    CAPTURE(call);
+    CHECK(seen == threads_seen);  // each chunk once, Threads' boundaries
+    const std::size_t chunks = seen.size(), used = std::min<std::size_t>(3, chunks);
+    for (std::size_t k = 0; k < worker_of.size(); ++k) CHECK(worker_of[k] == k % used);
+  }
+  for (const auto& ids : workers_seen) CHECK(ids.size() == 1);  // worker w is always the same thread
+  CHECK(*workers_seen[0].begin() == std::this_thread::get_id());
+  CHECK(*workers_seen[1].begin() != *workers_seen[2].begin());
+
+  for (std::size_t thrower : {0u, 1u, 2u}) {  // from the caller's chunks and from the pool's
+    CAPTURE(thrower);
+    CHECK_THROWS_WITH_AS(pool.for_each_chunk(30, 1,
+                                             [&](std::size_t b, std::size_t, std::size_t w) {
+                                               if (w == thrower && b >= 9) throw std::runtime_error("chunk");
+                                             }),
+                         "chunk", std::runtime_error);
+    std::atomic<int> ran = 0;  // and the pool still works
+    pool.for_each_chunk(30, 1, [&](std::size_t, std::size_t, std::size_t) { ++ran; });
+    CHECK(ran == 30);
+  }
+  // Loops from two threads at once take turns; each runs all its chunks.
+  std::atomic<int> a = 0, b = 0;
+  std::thread other([&] {
+    for (int i = 0; i < 50; ++i) pool.for_each_chunk(20, 1, [&](std::size_t, std::size_t, std::size_t) { ++a; });
+  });
+  for (int i = 0; i < 50; ++i) pool.for_each_chunk(20, 1, [&](std::size_t, std::size_t, std::size_t) { ++b; });
+  other.join();
+  CHECK(a == 1000);
+  CHECK(b == 1000);
+  ThreadPool single(1);  // one worker: the caller alone
+  const Recording r = Recording::through(single);
+  r.for_each_chunk(100, 10, [](std::size_t, std::size_t, std::size_t) {});
+  CHECK(r.threads_seen() == 1);
 }
 
 TEST_CASE("neighbour counts and planner scores: two and three threads give one thread's, bit for bit") {
@@ -416,6 +484,14 @@ TEST_CASE("Agent::assess: the same decisions with two and three threads as with 
       check_same_decision(many[i], one[i]);
     }
     CHECK(r.threads_seen() == threads);
+    const ThreadPool pool(threads);
+    const Recording p = Recording::through(pool);
+    const auto pooled = run(p, 1);
+    for (std::size_t i = 0; i < one.size(); ++i) {
+      CAPTURE(i);
+      check_same_decision(pooled[i], one[i]);
+    }
+    CHECK(p.threads_seen() == threads);
   }
   // Through the settings, with the three-argument assess.
   AgentSettings s = sim::agent_settings();
@@ -461,6 +537,11 @@ TEST_CASE("Agent::assess on a real Kinect frame: planned and from memory, the sa
       const Recording r{Threads{threads}};
       check_same_decision(fresh.assess(*frame, driver, 0.0, r), one);
       CHECK(r.threads_seen() == threads);
+      const ThreadPool pool(threads);
+      const Recording p = Recording::through(pool);
+      auto pooled = make(trusting);
+      check_same_decision(pooled.assess(*frame, driver, 0.0, p), one);
+      CHECK(p.threads_seen() == threads);
     }
   }
 }
