@@ -2,7 +2,9 @@
 // expect-clang: 'ThreadsOnly' does not satisfy 'Descriptor'
 // A descriptor that declares takes_execution must describe under every policy the agent may pass: one whose
 // overload takes Threads alone (not Sequential, the default) is refused.
-#include "slots.hpp"
+#include <span>
+
+#include "feeler/descriptor/descriptor.hpp"
 struct ThreadsOnly {
   static constexpr bool takes_execution = true;
   feeler::DescriptorLayout layout_ = feeler::DescriptorLayout::plain(1);

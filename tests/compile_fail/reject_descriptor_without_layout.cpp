@@ -1,7 +1,9 @@
 // expect: Descriptor && [with D = Unlaid]
 // expect-clang: 'Unlaid' does not satisfy 'Descriptor'
 // A descriptor must state its layout (dimension and blocks): without it no memory can hold its values.
-#include "slots.hpp"
+#include <span>
+
+#include "feeler/descriptor/descriptor.hpp"
 struct Unlaid {
   template <feeler::PointCloud C>
   void describe(const C&, std::span<float> out) const {
