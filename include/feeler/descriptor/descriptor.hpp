@@ -14,6 +14,19 @@
 
 namespace feeler {
 
+namespace detail {
+template <class D, class E>
+concept DescribesWith = requires(const D& d, const Cloud<float>& cf, const Cloud<double>& cd, std::span<float> out,
+                                 const E& exec) {
+  d.describe(cf, out, exec);
+  d.describe(cd, out, exec);
+};
+template <class D>
+concept DescriptorDeclaresItsExecution =
+    (DeclaresExecution<D> && DescribesWith<D, Sequential> && DescribesWith<D, Threads>) || DeclaresNoExecution<D> ||
+    (DeclaresNothingAboutExecution<D> && !DescribesWith<D, Sequential>);
+}  // namespace detail
+
 /// A Descriptor turns an object's points into a fixed number of finite floats:
 ///   - `d.layout()` states its name, version, dimension and named blocks (descriptor/descriptor_layout.hpp);
 ///   - `d.describe(cloud, out)` writes layout().dimension finite values into `out` for any PointCloud
@@ -30,26 +43,13 @@ namespace feeler {
 /// const calls must be safe from several threads at once. LineHistogram, LocalGeometry and Concatenation
 /// are the models; examples/extending/silhouette_profile.hpp writes one, and
 /// feeler/testing/descriptor_conformance.hpp checks any descriptor against all of this in a doctest.
-namespace detail {
-template <class D, class E>
-concept DescribesWith = requires(const D& d, const Cloud<float>& cf, const Cloud<double>& cd, std::span<float> out,
-                                 const E& exec) {
-  d.describe(cf, out, exec);
-  d.describe(cd, out, exec);
-};
-template <class D>
-concept DescriptorDeclaresItsExecution =
-    (DeclaresExecution<D> && DescribesWith<D, Sequential> && DescribesWith<D, Threads>) || DeclaresNoExecution<D> ||
-    (DeclaresNothingAboutExecution<D> && !DescribesWith<D, Sequential>);
-}  // namespace detail
-
 template <class D>
 concept Descriptor = requires(const D& d, const Cloud<float>& cf, const Cloud<double>& cd, std::span<float> out) {
   { d.layout() } -> std::convertible_to<const DescriptorLayout&>;
   d.describe(cf, out);
   d.describe(cd, out);
-}
-&&detail::DescriptorDeclaresItsExecution<D>;
+  requires detail::DescriptorDeclaresItsExecution<D>;
+};
 
 /// Whether descriptor D is run under the caller's policy (D declares takes_execution = true).
 template <Descriptor D>
