@@ -92,49 +92,28 @@ const std::vector<Frame>& frames() {
 // ---- the PCL side of each cloud stage ----------------------------------------------------------------
 
 /// removeNaN + CropBox (the reach's bounding box) + the reach's sphere by hand (PCL has no sphere
-/// crop) + VoxelGrid: what a PCL user wires for the front end.
+/// crop) + VoxelGrid: what a PCL user wires for the front end. `remove_nan = false` leaves the copy out:
+/// CropBox and VoxelGrid skip the non-finite points of a cloud that is not dense themselves (the fastest
+/// composite, the `pcl_lean` rows).
 struct PclFrontEnd {
   pcl::CropBox<pcl::PointXYZ> box;
   pcl::VoxelGrid<pcl::PointXYZ> grid;
   CloudXyz::Ptr finite{new CloudXyz}, boxed{new CloudXyz}, ball{new CloudXyz};
   CloudXyz voxels;
   pcl::Indices kept;
-  explicit PclFrontEnd(float max_y = kReach) {
+  bool remove_nan = true;
+  explicit PclFrontEnd(float max_y = kReach, bool remove_nan_first = true) : remove_nan(remove_nan_first) {
     box.setMin(Eigen::Vector4f(-kReach, -kReach, -kReach, 1));
     box.setMax(Eigen::Vector4f(kReach, max_y, kReach, 1));
     grid.setLeafSize(kLeaf, kLeaf, kLeaf);
   }
   const CloudXyz& run(const CloudXyz::Ptr& frame, float min_up_y = std::numeric_limits<float>::infinity()) {
-    pcl::removeNaNFromPointCloud(*frame, *finite, kept);
-    box.setInputCloud(finite);
+    if (remove_nan) pcl::removeNaNFromPointCloud(*frame, *finite, kept);
+    box.setInputCloud(remove_nan ? finite : frame);
     box.filter(*boxed);
     ball->clear();
     for (const auto& p : boxed->points)  // the sphere, and the ground cut y < min_up_y (agent row)
       if (p.x * p.x + p.y * p.y + p.z * p.z <= kReach * kReach && p.y < min_up_y) ball->push_back(p);
-    grid.setInputCloud(ball);
-    grid.filter(voxels);
-    return voxels;
-  }
-};
-
-/// The same without removeNaN: CropBox and VoxelGrid skip non-finite points of a cloud that is not dense
-/// themselves, so a PCL user may leave the copy out. The fastest composite, and the ratio's reference.
-struct PclFrontEndLean {
-  pcl::CropBox<pcl::PointXYZ> box;
-  pcl::VoxelGrid<pcl::PointXYZ> grid;
-  CloudXyz::Ptr boxed{new CloudXyz}, ball{new CloudXyz};
-  CloudXyz voxels;
-  PclFrontEndLean() {
-    box.setMin(Eigen::Vector4f(-kReach, -kReach, -kReach, 1));
-    box.setMax(Eigen::Vector4f(kReach, kReach, kReach, 1));
-    grid.setLeafSize(kLeaf, kLeaf, kLeaf);
-  }
-  const CloudXyz& run(const CloudXyz::Ptr& frame) {
-    box.setInputCloud(frame);
-    box.filter(*boxed);
-    ball->clear();
-    for (const auto& p : boxed->points)
-      if (p.x * p.x + p.y * p.y + p.z * p.z <= kReach * kReach) ball->push_back(p);
     grid.setInputCloud(ball);
     grid.filter(voxels);
     return voxels;
@@ -506,7 +485,7 @@ void check_outputs() {
               std::to_string(ours.counts.kept) + " points, PCL " + std::to_string(pcl_voxels) + " of " +
               std::to_string(pcl_front.ball->size()));
 
-    PclFrontEndLean pcl_lean;
+    PclFrontEnd pcl_lean(kReach, false);
     const std::size_t lean_voxels = pcl_lean.run(f.cloud).size();
     check(lean_voxels == pcl_voxels && pcl_lean.ball->size() == pcl_front.ball->size(),
           "front_end:" + f.name + ": PCL without removeNaN: " + std::to_string(lean_voxels) + " voxels of " +
@@ -652,7 +631,7 @@ void register_all() {
       for (auto _ : s) benchmark::DoNotOptimize(pcl.run(frame).size());
     });
     reg("front_end:" + f.name + "/pcl_lean", [frame](benchmark::State& s) {
-      PclFrontEndLean pcl;
+      PclFrontEnd pcl(kReach, false);
       for (auto _ : s) benchmark::DoNotOptimize(pcl.run(frame).size());
     });
     reg("front_end_box:" + f.name + "/feeler", [frame](benchmark::State& s) {
