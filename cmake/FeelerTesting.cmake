@@ -13,7 +13,8 @@ function(feeler_add_doctest name)
   get_filename_component(_shared ${PROJECT_SOURCE_DIR}/../shared ABSOLUTE)
   target_compile_definitions(${name} PRIVATE FEELER_SHARED_DIR="${_shared}")
   if(FEELER_SANITIZE)
-    target_compile_definitions(${name} PRIVATE FEELER_TEST_EACH_MODEL_ONCE)  # tests/support/cloud_fixtures.hpp
+    target_compile_definitions(${name} PRIVATE FEELER_TEST_EACH_MODEL_ONCE  # tests/support/cloud_fixtures.hpp
+                                                 FEELER_TEST_SANITIZER_PASS)   # tests/agent/scene_check.cpp
   endif()
   add_test(NAME ${name} COMMAND ${name})
 endfunction()

@@ -50,14 +50,22 @@ pybind11_add_module(feeler_python MODULE NO_EXTRAS ${FEELER_PYTHON_SOURCES})
 feeler_project_target(feeler_python)
 set_target_properties(feeler_python PROPERTIES OUTPUT_NAME feeler
                                                LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/module)
-# -O2 and no LTO (NO_EXTRAS): the bindings are thin, their compile time is not.
-target_compile_options(feeler_python PRIVATE $<$<CONFIG:Release>:-O2>)
+# -O2 and no LTO (NO_EXTRAS): the bindings are thin, their compile time is not. A checking build (scripts/test)
+# takes -O1: its tests check what the module returns, not how fast (agent.cpp: 38 -> 31 s).
+if(FEELER_CHECK_BUILD)
+  target_compile_options(feeler_python PRIVATE $<$<CONFIG:Release>:-O1>)
+else()
+  target_compile_options(feeler_python PRIVATE $<$<CONFIG:Release>:-O2>)
+endif()
 feeler_quiet_end()
 
 set(_feeler_python_tests "")
 # The golden outputs the Python tests compare with, written by the library itself.
 add_executable(feeler_python_golden golden/write_golden.cpp)
 feeler_project_target(feeler_python_golden)
+if(FEELER_CHECK_BUILD)
+  target_compile_options(feeler_python_golden PRIVATE -O1)
+endif()
 
 if(FEELER_BUILD_TESTS)
   set(_golden ${CMAKE_CURRENT_BINARY_DIR}/golden.json)

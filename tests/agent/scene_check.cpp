@@ -110,9 +110,14 @@ TEST_CASE("scene check: the demo's flat-ground frames are verified, but for two 
   // Every kind the demo assesses (data sets 1 and 2, Fig. 11), its first ten instances, in the open and before a
   // wall. Walls 1 and 4 stand so near that the camera sees no ground before them: the points on the fixed plane
   // are the bottom row of the image across the wall's foot, a line rather than a surface (docs/decisions.md).
+#ifdef FEELER_TEST_SANITIZER_PASS  // memory errors follow the code path, which every frame shares: seeds 1-4 there
+  constexpr std::uint64_t instances = 4;
+#else
+  constexpr std::uint64_t instances = 10;
+#endif
   int verified = 0, total = 0;
   for (int k = int(sim::ObjectKind::Wall); k <= int(sim::ObjectKind::Twigs); ++k)
-    for (std::uint64_t seed = 1; seed <= 10; ++seed)
+    for (std::uint64_t seed = 1; seed <= instances; ++seed)
       for (sim::Backdrop backdrop : {sim::Backdrop::Open, sim::Backdrop::Wall}) {
         const auto kind = sim::ObjectKind(k);
         const Decision<float> d = assess(render(kind, seed, backdrop));
