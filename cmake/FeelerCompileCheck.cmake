@@ -1,9 +1,33 @@
 # cmake -P script: compile SOURCE with CXX (syntax only) and check the outcome EXPECT:
 # "compiles", or "fails:<text>[ && <text>...]" (must fail and the diagnostic must contain every <text>).
-set(_args -std=c++20 -fsyntax-only)
+# With PRELUDE, SOURCE reads that header precompiled first (it must be what SOURCE includes first); with
+# PRECOMPILE and no SOURCE, the script precompiles that header instead (g++: <header>.gch beside it, which
+# -include finds; clang: <header>.pch). CXX_ID is CMake's compiler id.
+set(_args -std=c++20)
 foreach(_inc IN LISTS INCLUDES)
   list(APPEND _args -I${_inc})
 endforeach()
+if(PRECOMPILE)
+  if(CXX_ID MATCHES "Clang")
+    set(_pch ${PRECOMPILE}.pch)
+  else()
+    set(_pch ${PRECOMPILE}.gch)
+  endif()
+  execute_process(COMMAND ${CXX} ${_args} -x c++-header ${PRECOMPILE} -o ${_pch} RESULT_VARIABLE _rc ERROR_VARIABLE _err)
+  if(NOT _rc EQUAL 0)
+    message(FATAL_ERROR "could not precompile ${PRECOMPILE}:\n${_err}")
+  endif()
+  message(STATUS "precompiled ${PRECOMPILE} into ${_pch}")
+  return()
+endif()
+list(APPEND _args -fsyntax-only)
+if(PRELUDE)
+  if(CXX_ID MATCHES "Clang")
+    list(APPEND _args -include-pch ${PRELUDE}.pch)
+  else()
+    list(APPEND _args -include ${PRELUDE} -Winvalid-pch)  # a stale .gch is said, not silently parsed past
+  endif()
+endif()
 execute_process(COMMAND ${CXX} ${_args} ${SOURCE} RESULT_VARIABLE _rc OUTPUT_VARIABLE _out ERROR_VARIABLE _err)
 if(EXPECT STREQUAL "compiles")
   if(NOT _rc EQUAL 0)

@@ -66,7 +66,18 @@ endfunction()
 # Each tests/compile_fail/*.cpp must fail to compile and name the concept in the diagnostic
 # (PointCloud, or the texts of a first-line "// expect: <text> && <text>" comment);
 # compile_fail/ok_*.cpp are positive controls that must compile (so the harness itself can fail).
+#
+# The cases built on compile_fail/slots.hpp (the agent and a model of every slot) read it precompiled: parsing
+# the agent was about 3 of their 4.5 s under g++. The prelude is what their first include reads anyway, and each
+# case still compiles alone. compile_fail.prelude precompiles it once per build (a ctest fixture).
 function(feeler_add_compile_fail_tests)
+  set(_includes ${PROJECT_SOURCE_DIR}/include$<SEMICOLON>${EIGEN3_INCLUDE_DIR})
+  set(_prelude ${CMAKE_CURRENT_BINARY_DIR}/compile_fail/slots_prelude.hpp)
+  file(CONFIGURE OUTPUT ${_prelude} CONTENT "#include \"${CMAKE_CURRENT_SOURCE_DIR}/compile_fail/slots.hpp\"\n")
+  set(_check -DCXX=${CMAKE_CXX_COMPILER} -DCXX_ID=${CMAKE_CXX_COMPILER_ID} -DINCLUDES=${_includes})
+  add_test(NAME compile_fail.prelude
+    COMMAND ${CMAKE_COMMAND} ${_check} -DPRECOMPILE=${_prelude} -P ${PROJECT_SOURCE_DIR}/cmake/FeelerCompileCheck.cmake)
+  set_tests_properties(compile_fail.prelude PROPERTIES FIXTURES_SETUP compile_fail_prelude)
   file(GLOB _cases CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/compile_fail/*.cpp)
   foreach(_case IN LISTS _cases)
     get_filename_component(_name ${_case} NAME_WE)
@@ -85,10 +96,16 @@ function(feeler_add_compile_fail_tests)
         set(_expect "fails:${CMAKE_MATCH_1}")
       endif()
     endif()
+    file(STRINGS ${_case} _on_slots REGEX "^#include \"slots[.]hpp\"" LIMIT_COUNT 1)
+    set(_with_prelude "")
+    if(_on_slots)
+      set(_with_prelude -DPRELUDE=${_prelude})
+    endif()
     add_test(NAME compile_fail.${_name}
-      COMMAND ${CMAKE_COMMAND}
-        -DCXX=${CMAKE_CXX_COMPILER} -DSOURCE=${_case} -DEXPECT=${_expect}
-        -DINCLUDES=${PROJECT_SOURCE_DIR}/include$<SEMICOLON>${EIGEN3_INCLUDE_DIR}
+      COMMAND ${CMAKE_COMMAND} ${_check} -DSOURCE=${_case} -DEXPECT=${_expect} ${_with_prelude}
         -P ${PROJECT_SOURCE_DIR}/cmake/FeelerCompileCheck.cmake)
+    if(_on_slots)
+      set_tests_properties(compile_fail.${_name} PROPERTIES FIXTURES_REQUIRED compile_fail_prelude)
+    endif()
   endforeach()
 endfunction()
