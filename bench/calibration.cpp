@@ -1,8 +1,8 @@
 // Calibration stages (paper II.B): background build + foreground extraction on a cropped and on a
 // full Kinect-like frame, sphere RANSAC on a tip with 30% outliers, rigid fit on 50 pairs.
-// PCL figures on the same kind of input (issue 5): OctreePointCloudChangeDetector 5.3 ms cropped,
+// PCL figures on the same kind of input: OctreePointCloudChangeDetector 5.3 ms cropped,
 // 74 ms full frame; Eigen::umeyama about 1 us. PCL's SACSegmentation on the same tip cloud runs
-// side by side with feeler in bench_calibration_pcl (issue 13).
+// side by side with feeler in bench_calibration_pcl.
 #include <benchmark/benchmark.h>
 
 #include <array>
@@ -156,11 +156,14 @@ void BM_sphere_ransac_calibrator_tip_settings(benchmark::State& state) {
 }
 BENCHMARK(BM_sphere_ransac_calibrator_tip_settings)->Unit(benchmark::kMicrosecond);
 
-// Where sphere RANSAC's time goes (issue 13), one part at a time on the same tip cloud: a
+// Where sphere RANSAC's time goes, one part at a time on the same tip cloud: a
 // minimal sample's draw and fit, a full inlier count of a good hypothesis, the early-exit count of
 // the wrong hypotheses a run mostly draws, and the least-squares refit on the inliers.
 const feeler::SphereModel<float>& tip_model() {
-  static const feeler::SphereModel<float> m(tip_cloud(), {});
+  // Static settings, not a temporary: g++ 12 at -O1 takes the empty optional's copy for a read of uninitialised
+  // storage (-Wmaybe-uninitialized) and fails the checking build.
+  static const feeler::SphereModelSettings<float> settings{};
+  static const feeler::SphereModel<float> m(tip_cloud(), settings);
   return m;
 }
 

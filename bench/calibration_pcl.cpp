@@ -3,7 +3,7 @@
 // OctreePointCloudChangeDetector at 1 cm, new voxels with at least 3 points; feeler:
 // BackgroundModel at 1 cm, 3 points per voxel, plus its border rule. Both get the same points:
 // the 1 m crop of two Kinect-like frames, and the finite points of the full frames.
-// And the tip's sphere RANSAC (issue 13): PCL's SACSegmentation (SACMODEL_SPHERE, SAC_RANSAC,
+// And the tip's sphere RANSAC: PCL's SACSegmentation (SACMODEL_SPHERE, SAC_RANSAC,
 // coefficients optimised) against feeler's Ransac + SphereModel reading the same
 // pcl::PointCloud<pcl::PointXYZ> in place, with the same threshold, radius limits, confidence and
 // iteration cap.
@@ -91,7 +91,7 @@ void BM_feeler_background_model(benchmark::State& state, const Pair& pair) {
 BENCHMARK_CAPTURE(BM_feeler_background_model, cropped, cropped())->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_feeler_background_model, full_frame, full_frame())->Unit(benchmark::kMicrosecond);
 
-// ---- sphere RANSAC on the tip (issue 13) ----------------------------------------------------
+// ---- sphere RANSAC on the tip -----------------------------------------------------------------
 
 using CloudXyz = pcl::PointCloud<pcl::PointXYZ>;
 

@@ -1,4 +1,4 @@
-// Cost against input size for each stage (issue 13's scaling table, docs/performance.md), with the
+// Cost against input size for each stage (the scaling table of docs/performance.md), with the
 // peak heap each stage's first call needs: frames of 10k to 1.2M points, memories of 1e2 to 1e6
 // records, objects of 100 to 50,000 points. Peak memory comes from a counting operator new in this
 // program: the most bytes live at once during one cold call (the stage's reusable buffers growing to

@@ -1,4 +1,4 @@
-// feeler and its references, stage by stage, on the same inputs in one process (issue 13's table):
+// feeler and its references, stage by stage, on the same inputs in one process:
 // PCL 1.13 for the cloud stages, FLANN's exact kd-tree, Faiss's flat indices and a plain loop for kNN,
 // a streaming read as the memory-bandwidth anchor. Before timing, every pair's outputs are checked
 // (voxel counts, foreground indices, neighbour counts, kNN ids); a mismatch fails the run. Benchmarks
