@@ -20,7 +20,7 @@ option(FEELER_DEMO_DEFAULT_RUN "Test: rerun the demo's default seeds against doc
 option(FEELER_SANITIZE "Build the project's own targets with address+undefined sanitizers" OFF)
 option(FEELER_SANITIZE_THREAD "Build the project's own targets with the thread sanitizer (not with FEELER_SANITIZE)" OFF)
 option(FEELER_FUZZ "Build only the libFuzzer targets in tests/fuzz (clang)" OFF)
-option(FEELER_CHECK_BUILD "A build that checks rather than times (scripts/test): benchmarks and the Python module at -O1" OFF)
+option(FEELER_CHECK_BUILD "A build that checks, not times (scripts/test): benchmarks and Python module at -O1" OFF)
 set(FEELER_WITH_PCL AUTO CACHE STRING "Build the PCL adapter, parity tests and comparison benchmark (ON, OFF, AUTO)")
 set_property(CACHE FEELER_WITH_PCL PROPERTY STRINGS ON OFF AUTO)
 

@@ -69,7 +69,7 @@ endfunction()
 #
 # The cases built on compile_fail/slots.hpp (the agent and a model of every slot) read it precompiled: parsing
 # the agent was about 3 of their 4.5 s under g++. The prelude is what their first include reads anyway, and each
-# case still compiles alone. compile_fail.prelude precompiles it once per build (a ctest fixture).
+# case is still a compiler run of its own. compile_fail.prelude precompiles it once per build (a ctest fixture).
 function(feeler_add_compile_fail_tests)
   set(_includes ${PROJECT_SOURCE_DIR}/include$<SEMICOLON>${EIGEN3_INCLUDE_DIR})
   set(_prelude ${CMAKE_CURRENT_BINARY_DIR}/compile_fail/slots_prelude.hpp)

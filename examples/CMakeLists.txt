@@ -11,8 +11,9 @@ endforeach()
 
 # The examples that CI runs for what they print, not for their speed, compile at -O1 in Release: their time
 # is the optimiser's as much as the parser's (g++ 12: policies 29 -> 20 CPU-s, robot_integration 24 -> 15,
-# custom_descriptor 22 -> 18, the calibration lesson 25 -> 21; the PCL and fleet examples: one frame, a few messages). The demo, the evaluation and memory tools,
-# the Python module and the benchmarks keep the build type's level: their speed is part of what they show.
+# custom_descriptor 22 -> 18, the calibration lesson 25 -> 21; the PCL and fleet examples handle one frame or a
+# few messages). The demo and the evaluation and memory tools keep the build type's level: their speed is part of
+# what they show. So do the Python module and the benchmarks, but for a checking build (FEELER_CHECK_BUILD).
 set(_feeler_examples_at_o1 feeler_quickstart feeler_policies feeler_robot_integration feeler_custom_descriptor
     feeler_custom_index feeler_custom_reliability feeler_extending_conformance feeler_serial_antenna_demo
     test_serial_antenna feeler_pcl_decide feeler_fleet_robot test_fleet)
