@@ -5,9 +5,11 @@
 // VoxelGrid::downsample(frame, region), bit for bit.
 #pragma once
 
+#include <algorithm>
 #include <bit>
 #include <concepts>
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #include "feeler/cloud/detail/centroid_sums.hpp"
@@ -55,10 +57,11 @@ class FrameVoxels {
   /// Points per chunk of the parallel gist pass: a multiple of the block, so every chunk's blocks are the
   /// blocks of the one-thread pass.
   static constexpr std::size_t kPointsPerChunk = 16384;
+  static_assert(kPointsPerChunk % (4 * 512) == 0, "a chunk's object bits fill whole cache lines");
 
   /// As measure, writing into `out` so its buffers are reused too. With more than one worker in `exec`
   /// (core/execution.hpp), the gist's pass runs in chunks, each worker marking its own voxel bits (a set: their
-  /// union is the frame's, whatever the order) and noting the object blocks per chunk; the object's centroid
+  /// union is the frame's, whatever the order) and a bit per object block of its chunk; the object's centroid
   /// sums then run in the caller over the blocks in frame order, as with one thread. Same results, bit for bit.
   template <PointCloud C, class R, ExecutionPolicy E = Sequential>
   requires std::same_as<scalar_t<C>, S> && Region<R, S>
@@ -147,13 +150,13 @@ class FrameVoxels {
     worker_bits_.resize(workers - 1);
     bits_.clear();
     for (auto& b : worker_bits_) b.clear();
-    chunk_blocks_.resize(std::max(chunk_blocks_.size(), chunks));
+    object_lines_.resize(chunks * kLinesPerChunk);
     const float inverse_leaf = inverse_leaf_;
     exec.for_each_chunk(n, kPointsPerChunk, [&](std::size_t begin, std::size_t end, std::size_t w) {
       Worker& k = work[w];
       detail::VoxelBits& bits = w == 0 ? bits_ : worker_bits_[w - 1];
-      std::vector<ObjectBlock>& blocks = chunk_blocks_[begin / kPointsPerChunk];
-      blocks.clear();
+      ObjectLine* const lines = object_lines_.data() + begin / kPointsPerChunk * kLinesPerChunk;
+      std::fill_n(lines, kLinesPerChunk, ObjectLine{});
       for_each_block_from(frame, begin, [&](std::size_t i0, const PointBlock& b, unsigned lanes) FEELER_ALWAYS_INLINE {
         if (i0 >= end) return false;
         const unsigned in = k.inside.inside(b, lanes);
@@ -162,7 +165,10 @@ class FrameVoxels {
         const detail::BlockKeys keys(b, inverse_leaf);
         if (m & ~keys.valid) [[unlikely]]
           k.out_of_range += static_cast<std::size_t>(std::popcount(m & ~keys.valid));
-        if (in) blocks.push_back({i0, in});
+        if (in) {
+          const std::size_t block = (i0 - begin) / 4;
+          lines[block / 512].words[block / 64 % 8] |= std::uint64_t{1} << (block % 64);
+        }
         k.voxels += bits.mark_block(keys, m & keys.valid);
         return true;
       });
@@ -179,13 +185,19 @@ class FrameVoxels {
     auto* const recent = sums_.entries();
     const auto* const base = reinterpret_cast<const unsigned char*>(cloud_traits_t<C>::data(frame));
     const std::size_t stride = cloud_traits_t<C>::stride_bytes(frame);
-    for (std::size_t c = 0; c < chunks; ++c) {
-      for (const ObjectBlock& o : chunk_blocks_[c]) {
-        const detail::BlockKeys keys(load_block(frame, o.start), inverse_leaf);
-        if (o.lanes & ~keys.valid) [[unlikely]]
-          object_out_of_range += static_cast<std::size_t>(std::popcount(o.lanes & ~keys.valid));
-        if (const unsigned kept = o.lanes & keys.valid)
-          sums_.add_block(recent, base + o.start * stride, stride, keys, kept);
+    detail::RegionScan<R, S> again(region);  // the workers' test once more, for the lanes; its counts are theirs
+    for (std::size_t line = 0; line < chunks * kLinesPerChunk; ++line) {
+      for (std::size_t w = 0; w < 8; ++w) {
+        for (std::uint64_t bits = object_lines_[line].words[w]; bits; bits &= bits - 1) {
+          const std::size_t block = 512 * line + 64 * w + static_cast<std::size_t>(std::countr_zero(bits));
+          const std::size_t start = 4 * block;
+          const PointBlock b = load_block(frame, start);
+          const unsigned in = again.inside(b, n - start >= 4 ? 0xFu : (1u << (n - start)) - 1);
+          const detail::BlockKeys keys(b, inverse_leaf);
+          if (in & ~keys.valid) [[unlikely]]
+            object_out_of_range += static_cast<std::size_t>(std::popcount(in & ~keys.valid));
+          if (const unsigned kept = in & keys.valid) sums_.add_block(recent, base + start * stride, stride, keys, kept);
+        }
       }
     }
     out.frame.voxels = voxels;
@@ -202,9 +214,15 @@ class FrameVoxels {
   S inverse_leaf_;
   detail::VoxelBits bits_;
   detail::CentroidSums<S> sums_;
-  std::vector<ObjectBlock> object_blocks_;              // the blocks with object lanes, reused frame to frame
-  std::vector<detail::VoxelBits> worker_bits_;          // the parallel pass's workers after the first
-  std::vector<std::vector<ObjectBlock>> chunk_blocks_;  // its object blocks, per chunk
+  std::vector<ObjectBlock> object_blocks_;      // the blocks with object lanes, reused frame to frame
+  std::vector<detail::VoxelBits> worker_bits_;  // the parallel pass's workers after the first
+  // Which of its blocks hold object lanes, a bit per block. Each chunk's bits fill cache lines of their own, which
+  // only its worker writes: lists that one core fills and another reads back cost more than the pass saved.
+  struct alignas(64) ObjectLine {
+    std::uint64_t words[8] = {};
+  };
+  static constexpr std::size_t kLinesPerChunk = kPointsPerChunk / 4 / 512;
+  std::vector<ObjectLine> object_lines_;
 };
 
 }  // namespace feeler

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <concepts>
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -44,6 +45,9 @@ class HapticPlanner {
   const Settings& settings() const { return settings_; }
   const AntennaKinematics& kinematics() const { return kinematics_; }
 
+  /// Candidates per chunk of the inverse kinematics ahead of the greedy pass (core/execution.hpp).
+  static constexpr std::size_t kCandidatesPerChunk = 512;
+
   /// Plan for an object given in the antenna frame A, with the memory's recall confidence c in
   /// [0, 1] (0: probe everything above the floor). Non-finite points, and finite ones with a
   /// |coordinate| above kMaxPlannerCoordinateM (their arithmetic would overflow), are dropped and
@@ -54,7 +58,8 @@ class HapticPlanner {
   const { return plan(object_A, level_ground_A(settings_), confidence); }
 
   /// The same with the heights taken above `ground_A`, the ground plane in A (the agent's, per frame). `exec`
-  /// runs the scoring's neighbour counts (core/execution.hpp): the plan is the same for every policy.
+  /// runs the scoring's neighbour counts and the candidates' inverse kinematics (core/execution.hpp): the plan
+  /// is the same for every policy.
   template <PointCloud C, ExecutionPolicy E = Sequential>
   requires std::same_as<scalar_t<C>, S> Plan<S> plan(const C& object_A, const GroundPlane<S>& ground_A, S confidence,
                                                      const E& exec = {})
@@ -90,6 +95,16 @@ class HapticPlanner {
     while (below < ranked.size() && scores.total[ranked[below]] >= out.cutoff) ++below;
     out.cut.reserve(points.size());
 
+    // Each candidate's shifted target and its inverse kinematics are its own: computed ahead, run by `exec`.
+    std::vector<Point3<S>> shifted(below);
+    std::vector<IkResult> solved(below);
+    exec.for_each_chunk(below, kCandidatesPerChunk, [&](std::size_t begin, std::size_t end, std::size_t) {
+      for (std::size_t k = begin; k < end; ++k) {
+        shifted[k] = shift_toward(points[ranked[k]], scores.centroid_A, settings_.shift_m);
+        solved[k] = kinematics_.inverse(shifted[k]);
+      }
+    });
+
     // Greedy in score order. Reachability first, so an unreachable point never crowds out a
     // reachable neighbour; then the spacing against the targets accepted so far.
     detail::SpacingGrid<S> spacing(settings_.spacing_m);
@@ -101,8 +116,7 @@ class HapticPlanner {
       auto cut = [&](CutReason reason, Reach reach, std::uint32_t conflict) {
         out.cut.push_back({input_index[j], p, scores.total[j], reason, reach, conflict});
       };
-      const Point3<S> shifted = shift_toward(p, scores.centroid_A, settings_.shift_m);
-      const IkResult ik = kinematics_.inverse(shifted);
+      const IkResult& ik = solved[k];
       if (!ik.ok()) {
         cut(CutReason::Unreachable, ik.reach, kNoIndex);
         continue;
@@ -111,15 +125,15 @@ class HapticPlanner {
         cut(CutReason::TooClose, Reach::Ok, accepted[c].index);
         continue;
       }
-      const bool lands_on_centroid = shifted == scores.centroid_A;
+      const bool lands_on_centroid = shifted[k] == scores.centroid_A;
       if (lands_on_centroid && at_centroid != kNoIndex) {
         cut(CutReason::SameTarget, Reach::Ok, at_centroid);
         continue;
       }
       if (lands_on_centroid) at_centroid = input_index[j];
       spacing.insert(p);
-      accepted.push_back({input_index[j], p, shifted, ik.target, scores.total[j], scores.height[j], scores.centroid[j],
-                          scores.density[j]});
+      accepted.push_back({input_index[j], p, shifted[k], ik.target, scores.total[j], scores.height[j],
+                          scores.centroid[j], scores.density[j]});
     }
     for (std::size_t k = below; k < ranked.size(); ++k) {
       const std::uint32_t j = ranked[k];
