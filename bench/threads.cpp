@@ -3,7 +3,8 @@
 // frame: once planned (the recall is never trusted), once from memory (every recall is trusted). The
 // default descriptor (local geometry) over a memory of 1,000 seeded records. Outputs are checked equal
 // to one thread's before timing (tests/parallel checks them bit for bit). The _pool cases pass a ThreadPool
-// (core/thread_pool.hpp), whose threads wait between loops, instead of starting them in each.
+// (core/thread_pool.hpp), whose threads wait between loops, instead of starting them in each. BM_frame_pass times
+// the frame pass alone.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -15,6 +16,7 @@
 #include <vector>
 
 #include <feeler/agent.hpp>
+#include <feeler/cloud/frame_voxels.hpp>
 #include <feeler/core/random.hpp>
 #include <feeler/core/thread_pool.hpp>
 #include <feeler/io/pcd.hpp>
@@ -101,6 +103,34 @@ void BM_assess_planned_pool(benchmark::State& state) { assess(state, false, true
 void BM_assess_from_memory_pool(benchmark::State& state) { assess(state, true, true); }
 BENCHMARK(BM_assess_planned_pool)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_assess_from_memory_pool)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+/// The frame pass alone (FrameVoxels::measure_into over the agent's region): one thread, or a pool of two. Its
+/// output is checked against one thread's first.
+void BM_frame_pass(benchmark::State& state) {
+  const auto threads = static_cast<std::size_t>(state.range(0));
+  const auto agent = make_agent(true, 1);
+  const feeler::ThreadPool pool(threads);
+  feeler::FrameVoxels<float> voxels;
+  feeler::FrameVoxelsResult<float> one, out;
+  voxels.measure_into(frame(), agent.region(), one);
+  auto run = [&] {
+    if (threads == 1)
+      voxels.measure_into(frame(), agent.region(), out);
+    else
+      voxels.measure_into(frame(), agent.region(), out, pool);
+  };
+  run();
+  if (out.frame.voxels != one.frame.voxels || out.object.centroids != one.object.centroids) {
+    state.SkipWithError("the threaded frame pass differs from one thread's");
+    return;
+  }
+  for (auto _ : state) {
+    run();
+    benchmark::DoNotOptimize(out.frame.voxels);
+  }
+  state.counters["object_voxels"] = static_cast<double>(out.object.centroids.size());
+}
+BENCHMARK(BM_frame_pass)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 
