@@ -57,7 +57,9 @@ class FrameVoxels {
   /// Points per chunk of the parallel gist pass: a multiple of the block, so every chunk's blocks are the
   /// blocks of the one-thread pass.
   static constexpr std::size_t kPointsPerChunk = 16384;
-  static_assert(kPointsPerChunk % (4 * 512) == 0, "a chunk's object bits fill whole cache lines");
+  /// The parallel pass's object bits: a 64-byte line of 64-bit words holds a bit for each of 512 blocks.
+  static constexpr std::size_t kWordsPerLine = 8, kBlocksPerLine = 64 * kWordsPerLine;
+  static_assert(kPointsPerChunk % (4 * kBlocksPerLine) == 0, "a chunk's object bits fill whole cache lines");
 
   /// As measure, writing into `out` so its buffers are reused too. With more than one worker in `exec`
   /// (core/execution.hpp), the gist's pass runs in chunks, each worker marking its own voxel bits (a set: their
@@ -167,7 +169,7 @@ class FrameVoxels {
           k.out_of_range += static_cast<std::size_t>(std::popcount(m & ~keys.valid));
         if (in) {
           const std::size_t block = (i0 - begin) / 4;
-          lines[block / 512].words[block / 64 % 8] |= std::uint64_t{1} << (block % 64);
+          lines[block / kBlocksPerLine].words[block % kBlocksPerLine / 64] |= std::uint64_t{1} << (block % 64);
         }
         k.voxels += bits.mark_block(keys, m & keys.valid);
         return true;
@@ -187,9 +189,9 @@ class FrameVoxels {
     const std::size_t stride = cloud_traits_t<C>::stride_bytes(frame);
     detail::RegionScan<R, S> again(region);  // the workers' test once more, for the lanes; its counts are theirs
     for (std::size_t line = 0; line < chunks * kLinesPerChunk; ++line) {
-      for (std::size_t w = 0; w < 8; ++w) {
+      for (std::size_t w = 0; w < kWordsPerLine; ++w) {
         for (std::uint64_t bits = object_lines_[line].words[w]; bits; bits &= bits - 1) {
-          const std::size_t block = 512 * line + 64 * w + static_cast<std::size_t>(std::countr_zero(bits));
+          const std::size_t block = kBlocksPerLine * line + 64 * w + static_cast<std::size_t>(std::countr_zero(bits));
           const std::size_t start = 4 * block;
           const PointBlock b = load_block(frame, start);
           const unsigned in = again.inside(b, n - start >= 4 ? 0xFu : (1u << (n - start)) - 1);
@@ -219,9 +221,9 @@ class FrameVoxels {
   // Which of its blocks hold object lanes, a bit per block. Each chunk's bits fill cache lines of their own, which
   // only its worker writes: lists that one core fills and another reads back cost more than the pass saved.
   struct alignas(64) ObjectLine {
-    std::uint64_t words[8] = {};
+    std::uint64_t words[kWordsPerLine] = {};
   };
-  static constexpr std::size_t kLinesPerChunk = kPointsPerChunk / 4 / 512;
+  static constexpr std::size_t kLinesPerChunk = kPointsPerChunk / 4 / kBlocksPerLine;
   std::vector<ObjectLine> object_lines_;
 };
 
