@@ -373,6 +373,54 @@ void check_same_frame_pass(const Cloud<float>& frame, const ReachAboveGround<flo
 }
 }  // namespace
 
+namespace {
+/// Two workers, whose chunks run one after the other in the caller's thread: in order, or last chunk first. The
+/// frame pass's workers claim its chunks as they go and one of them adds the object's sums in frame order; with
+/// no second thread, neither may wait for the other.
+struct OneAfterTheOther {
+  bool last_first = false;
+  static constexpr std::size_t workers() { return 2; }
+  template <class F>
+  void for_each_chunk(std::size_t n, std::size_t chunk, F&& f) const {
+    const std::size_t chunks = n / chunk + (n % chunk != 0);
+    for (std::size_t i = 0; i < chunks; ++i) {
+      const std::size_t k = last_first ? chunks - 1 - i : i;
+      f(k * chunk, std::min(n, (k + 1) * chunk), k % 2);
+    }
+  }
+};
+}  // namespace
+
+TEST_CASE("frame pass: the same when a policy runs its workers one after the other, in either order, or pooled") {
+  const ReachAboveGround<float> region{{Point3<float>::Zero(), 1.0f}, GroundPlane<float>::level(0.3f), 0.02f};
+  const sim::Scene scene = sim::make_scene(sim::ObjectKind::Shrub, 35);
+  Cloud<float> frame = test::small_camera().render(scene.world, scene.T_world_camera, 36);
+  for (const Cloud<float> copy = frame; frame.size() < 3 * FrameVoxels<float>::kPointsPerChunk + 1;)
+    frame.insert(frame.end(), copy.begin(), copy.end());
+  FrameVoxels<float> voxels;
+  const FrameVoxelsResult<float> one = voxels.measure(frame, region);
+  REQUIRE(one.object.centroids.size() > 20);
+  const auto check = [&](const FrameVoxelsResult<float>& many) {
+    CHECK(many.frame.voxels == one.frame.voxels);
+    CHECK(same_counts(many.frame.counts, one.frame.counts));
+    CHECK(same_points(many.object.centroids, one.object.centroids));
+    CHECK(many.object.points_per_voxel == one.object.points_per_voxel);
+    CHECK(same_counts(many.object.counts, one.object.counts));
+  };
+  for (bool last_first : {false, true}) {
+    CAPTURE(last_first);
+    FrameVoxelsResult<float> many;
+    voxels.measure_into(frame, region, many, OneAfterTheOther{last_first});
+    check(many);
+  }
+  const ThreadPool pool(2);
+  for (int twice = 0; twice < 2; ++twice) {
+    FrameVoxelsResult<float> many;
+    voxels.measure_into(frame, region, many, pool);
+    check(many);
+  }
+}
+
 TEST_CASE("frame pass: gist and object voxels are the same with two and three threads, on sim and Kinect frames") {
   const ReachAboveGround<float> region{{Point3<float>::Zero(), 1.0f}, GroundPlane<float>::level(0.3f), 0.02f};
   const auto camera = test::small_camera();

@@ -6,10 +6,13 @@
 #pragma once
 
 #include <algorithm>
+#include <atomic>
 #include <bit>
 #include <concepts>
 #include <cstddef>
 #include <cstdint>
+#include <memory>
+#include <thread>
 #include <vector>
 
 #include "feeler/cloud/detail/centroid_sums.hpp"
@@ -62,9 +65,10 @@ class FrameVoxels {
   static_assert(kPointsPerChunk % (4 * kBlocksPerLine) == 0, "a chunk's object bits fill whole cache lines");
 
   /// As measure, writing into `out` so its buffers are reused too. With more than one worker in `exec`
-  /// (core/execution.hpp), the gist's pass runs in chunks, each worker marking its own voxel bits (a set: their
-  /// union is the frame's, whatever the order) and a bit per object block of its chunk; the object's centroid
-  /// sums then run in the caller over the blocks in frame order, as with one thread. Same results, bit for bit.
+  /// (core/execution.hpp), the gist's pass runs in chunks that the workers claim as they go, each marking its
+  /// own voxel bits (a set: their union is the frame's, whatever the order) and a bit per object block of the
+  /// chunk; one worker adds the object's centroid sums over those blocks, chunk after chunk in frame order as
+  /// with one thread, while the others go on with the gist. Same results, bit for bit.
   template <PointCloud C, class R, ExecutionPolicy E = Sequential>
   requires std::same_as<scalar_t<C>, S> && Region<R, S>
   void measure_into(const C& frame, const R& region, FrameVoxelsResult<S>& out, const E& exec = {}) {
@@ -153,11 +157,14 @@ class FrameVoxels {
     bits_.clear();
     for (auto& b : worker_bits_) b.clear();
     object_lines_.resize(chunks * kLinesPerChunk);
+    if (chunks_done_size_ < chunks) chunks_done_ = std::make_unique<std::atomic<bool>[]>(chunks_done_size_ = chunks);
+    for (std::size_t c = 0; c < chunks; ++c) chunks_done_[c].store(false, std::memory_order_relaxed);
+    sums_.clear();
     const float inverse_leaf = inverse_leaf_;
-    exec.for_each_chunk(n, kPointsPerChunk, [&](std::size_t begin, std::size_t end, std::size_t w) {
-      Worker& k = work[w];
-      detail::VoxelBits& bits = w == 0 ? bits_ : worker_bits_[w - 1];
-      ObjectLine* const lines = object_lines_.data() + begin / kPointsPerChunk * kLinesPerChunk;
+
+    const auto gist = [&](std::size_t c, Worker& k, detail::VoxelBits& bits) {
+      const std::size_t begin = c * kPointsPerChunk, end = std::min(n, begin + kPointsPerChunk);
+      ObjectLine* const lines = object_lines_.data() + c * kLinesPerChunk;
       std::fill_n(lines, kLinesPerChunk, ObjectLine{});
       for_each_block_from(frame, begin, [&](std::size_t i0, const PointBlock& b, unsigned lanes) FEELER_ALWAYS_INLINE {
         if (i0 >= end) return false;
@@ -174,34 +181,70 @@ class FrameVoxels {
         k.voxels += bits.mark_block(keys, m & keys.valid);
         return true;
       });
+    };
+    std::size_t object_out_of_range = 0;
+    auto* const recent = sums_.entries();
+    const auto* const base = reinterpret_cast<const unsigned char*>(cloud_traits_t<C>::data(frame));
+    const std::size_t stride = cloud_traits_t<C>::stride_bytes(frame);
+    detail::RegionScan<R, S> again(region);  // the workers' test once more, for the lanes; its counts are theirs
+    const auto sum = [&](std::size_t c) {    // the object's sums over chunk c's flagged blocks, in frame order
+      for (std::size_t line = c * kLinesPerChunk; line < (c + 1) * kLinesPerChunk; ++line) {
+        for (std::size_t w = 0; w < kWordsPerLine; ++w) {
+          for (std::uint64_t bits = object_lines_[line].words[w]; bits; bits &= bits - 1) {
+            const std::size_t block = kBlocksPerLine * line + 64 * w + static_cast<std::size_t>(std::countr_zero(bits));
+            const std::size_t start = 4 * block;
+            const PointBlock b = load_block(frame, start);
+            const unsigned in = again.inside(b, n - start >= 4 ? 0xFu : (1u << (n - start)) - 1);
+            const detail::BlockKeys keys(b, inverse_leaf);
+            if (in & ~keys.valid) [[unlikely]]
+              object_out_of_range += static_cast<std::size_t>(std::popcount(in & ~keys.valid));
+            if (const unsigned kept = in & keys.valid)
+              sums_.add_block(recent, base + start * stride, stride, keys, kept);
+          }
+        }
+      }
+    };
+
+    // One task per worker, each claiming chunks as it goes; the first task also adds the object's sums, chunk
+    // after chunk in frame order, as soon as each chunk's bits are done: the sums overlap the other workers'
+    // gist instead of following it, and go in the one-thread order. It waits only for a chunk another task has
+    // claimed, which that task finishes without waiting, so a policy that runs the tasks one after the other
+    // cannot deadlock. A task that fails stops the others' claims and the sums.
+    std::atomic<std::size_t> next{0};
+    std::atomic<bool> failed{false};
+    exec.for_each_chunk(workers, 1, [&](std::size_t task, std::size_t, std::size_t w) {
+      Worker& k = work[w];
+      detail::VoxelBits& bits = w == 0 ? bits_ : worker_bits_[w - 1];
+      const bool sums = task == 0;  // one task adds the sums, whichever worker runs it
+      std::size_t summed = 0;
+      const auto sum_done = [&] {
+        while (summed < chunks && chunks_done_[summed].load(std::memory_order_acquire)) sum(summed++);
+      };
+      try {
+        while (!failed.load(std::memory_order_relaxed)) {
+          const std::size_t c = next.fetch_add(1, std::memory_order_relaxed);
+          if (c >= chunks) break;
+          gist(c, k, bits);
+          chunks_done_[c].store(true, std::memory_order_release);
+          if (sums) sum_done();
+        }
+        if (sums)
+          while (summed < chunks && !failed.load(std::memory_order_acquire)) {
+            sum_done();
+            if (summed < chunks) std::this_thread::yield();  // a chunk another worker claimed is not done yet
+          }
+      } catch (...) {
+        failed.store(true, std::memory_order_release);
+        throw;
+      }
     });
-    std::size_t voxels = work[0].voxels, frame_out_of_range = 0, object_out_of_range = 0;
+    std::size_t voxels = work[0].voxels, frame_out_of_range = 0;
     for (auto& b : worker_bits_) voxels += bits_.merge(b);
     for (std::size_t w = 1; w < workers; ++w) {
       work[0].finite.merge(work[w].finite);
       work[0].inside.merge(work[w].inside);
     }
     for (const Worker& k : work) frame_out_of_range += k.out_of_range;
-
-    sums_.clear();
-    auto* const recent = sums_.entries();
-    const auto* const base = reinterpret_cast<const unsigned char*>(cloud_traits_t<C>::data(frame));
-    const std::size_t stride = cloud_traits_t<C>::stride_bytes(frame);
-    detail::RegionScan<R, S> again(region);  // the workers' test once more, for the lanes; its counts are theirs
-    for (std::size_t line = 0; line < chunks * kLinesPerChunk; ++line) {
-      for (std::size_t w = 0; w < kWordsPerLine; ++w) {
-        for (std::uint64_t bits = object_lines_[line].words[w]; bits; bits &= bits - 1) {
-          const std::size_t block = kBlocksPerLine * line + 64 * w + static_cast<std::size_t>(std::countr_zero(bits));
-          const std::size_t start = 4 * block;
-          const PointBlock b = load_block(frame, start);
-          const unsigned in = again.inside(b, n - start >= 4 ? 0xFu : (1u << (n - start)) - 1);
-          const detail::BlockKeys keys(b, inverse_leaf);
-          if (in & ~keys.valid) [[unlikely]]
-            object_out_of_range += static_cast<std::size_t>(std::popcount(in & ~keys.valid));
-          if (const unsigned kept = in & keys.valid) sums_.add_block(recent, base + start * stride, stride, keys, kept);
-        }
-      }
-    }
     out.frame.voxels = voxels;
     out.frame.counts = work[0].finite.counts(frame);
     out.frame.counts.kept -= frame_out_of_range;
@@ -225,6 +268,8 @@ class FrameVoxels {
   };
   static constexpr std::size_t kLinesPerChunk = kPointsPerChunk / 4 / kBlocksPerLine;
   std::vector<ObjectLine> object_lines_;
+  std::unique_ptr<std::atomic<bool>[]> chunks_done_;  // per chunk of the parallel pass: its bits are written
+  std::size_t chunks_done_size_ = 0;
 };
 
 }  // namespace feeler
