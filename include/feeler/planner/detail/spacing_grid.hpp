@@ -1,9 +1,12 @@
 // The accepted targets of the greedy spacing (paper II.E: a point "is only considered if away
 // from a 5 cm radius from any other previously selected point"), bucketed in cells of that
-// radius so each test looks at 27 cells instead of every accepted target.
+// radius so each test looks at 27 cells instead of every accepted target. The cells of an object's
+// box sit in a dense array (27 reads a test, no hashing) when the box is small enough; else a table.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "feeler/cloud/cell_grid.hpp"
@@ -17,19 +20,51 @@ class SpacingGrid {
   /// Points must be finite and their cells within 32 bits (the planner checks both first).
   explicit SpacingGrid(S spacing_m) : grid_(spacing_m > 0 ? spacing_m : S(1)), spacing2_(spacing_m * spacing_m) {}
 
+  /// At most this many cells (the box's, plus a layer around it) go in the dense array: 256 KB of heads.
+  static constexpr std::size_t kDenseCells = std::size_t{1} << 16;
+
+  /// Every point given to conflict and insert from now on lies in the box [lo, hi] (the planner's candidates):
+  /// their cells go in a dense array if the box spans at most kDenseCells of them. The answers are the table's:
+  /// the cells are the same, only how they are found differs. Call before the first insert.
+  void bound(const Point3<S>& lo, const Point3<S>& hi) {
+    if (spacing2_ == 0 || !points_.empty()) return;
+    const VoxelKey a = *grid_.cell_of(lo), b = *grid_.cell_of(hi);  // cell_of is monotone in each coordinate
+    constexpr std::int32_t least = std::numeric_limits<std::int32_t>::min();
+    if (a.x == least || a.y == least || a.z == least) return;  // no layer below the box
+    const auto span = [](std::int32_t from, std::int32_t to) { return std::size_t(std::int64_t{to} - from) + 3; };
+    const std::size_t nx = span(a.x, b.x), ny = span(a.y, b.y), nz = span(a.z, b.z);
+    if (nx > kDenseCells || ny > kDenseCells || nz > kDenseCells || nx * ny > kDenseCells || nx * ny * nz > kDenseCells)
+      return;
+    origin_ = CellGrid::offset(a, -1, -1, -1);  // a layer around the box: a neighbour is always inside
+    ny_ = ny, nz_ = nz;
+    dense_.assign(nx * ny * nz, VoxelTable::npos);
+    std::size_t k = 0;
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz)
+          neighbors_[k++] = (std::ptrdiff_t{dx} * std::ptrdiff_t(ny) + dy) * std::ptrdiff_t(nz) + dz;
+  }
+
   /// The id (insertion order) of an accepted point closer than the spacing to p, the earliest
   /// accepted when several are, or npos.
   std::uint32_t conflict(const Point3<S>& p) const {
     if (spacing2_ == 0) return VoxelTable::npos;
     const VoxelKey key = *grid_.cell_of(p);
     std::uint32_t best = VoxelTable::npos;
+    const auto test = [&](std::uint32_t head) {
+      for (std::uint32_t a = head; a != VoxelTable::npos; a = next_[a])
+        if ((points_[a] - p).squaredNorm() < spacing2_ && a < best) best = a;
+    };
+    if (!dense_.empty()) {
+      const auto at = static_cast<std::ptrdiff_t>(dense_index(key));
+      for (const std::ptrdiff_t d : neighbors_) test(dense_[static_cast<std::size_t>(at + d)]);
+      return best;
+    }
     for (int dx = -1; dx <= 1; ++dx)
       for (int dy = -1; dy <= 1; ++dy)
         for (int dz = -1; dz <= 1; ++dz) {
           const std::uint32_t c = table_.find(CellGrid::offset(key, dx, dy, dz));
-          if (c == VoxelTable::npos) continue;
-          for (std::uint32_t a = head_[c]; a != VoxelTable::npos; a = next_[a])
-            if ((points_[a] - p).squaredNorm() < spacing2_ && a < best) best = a;
+          if (c != VoxelTable::npos) test(head_[c]);
         }
     return best;
   }
@@ -40,20 +75,34 @@ class SpacingGrid {
     points_.push_back(p);
     next_.push_back(VoxelTable::npos);
     if (spacing2_ == 0) return id;
-    const auto [c, inserted] = table_.insert(*grid_.cell_of(p));
-    if (inserted) head_.push_back(VoxelTable::npos);
-    next_[id] = head_[c];
-    head_[c] = id;
+    const VoxelKey key = *grid_.cell_of(p);
+    std::uint32_t& head = dense_.empty() ? table_head(key) : dense_[dense_index(key)];
+    next_[id] = head;
+    head = id;
     return id;
   }
 
  private:
+  std::size_t dense_index(const VoxelKey& k) const {
+    const auto at = [](std::int32_t v, std::int32_t from) { return static_cast<std::size_t>(std::int64_t{v} - from); };
+    return (at(k.x, origin_.x) * ny_ + at(k.y, origin_.y)) * nz_ + at(k.z, origin_.z);
+  }
+  std::uint32_t& table_head(const VoxelKey& k) {
+    const auto [c, inserted] = table_.insert(k);
+    if (inserted) head_.push_back(VoxelTable::npos);
+    return head_[c];
+  }
+
   CellGrid grid_;
   S spacing2_;
   VoxelTable table_;
   std::vector<std::uint32_t> head_;  // cell -> most recent accepted id in it
   std::vector<std::uint32_t> next_;  // id -> previous accepted id in its cell
   std::vector<Point3<S>> points_;
+  std::vector<std::uint32_t> dense_;   // after bound(), when small enough: cell -> most recent accepted id in it
+  VoxelKey origin_{};                  // the dense array's first cell
+  std::size_t ny_ = 0, nz_ = 0;        // its extent in y and z
+  std::ptrdiff_t neighbors_[27] = {};  // the 27 cells around a cell, as offsets in it
 };
 
 }  // namespace feeler::detail
