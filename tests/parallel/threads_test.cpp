@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <set>
@@ -376,7 +377,8 @@ void check_same_frame_pass(const Cloud<float>& frame, const ReachAboveGround<flo
 namespace {
 /// Two workers, whose chunks run one after the other in the caller's thread: in order, or last chunk first. The
 /// frame pass's workers claim its chunks as they go and one of them adds the object's sums in frame order; with
-/// no second thread, neither may wait for the other.
+/// no second thread, neither may wait for the other. Every chunk goes to worker 1, which the concept allows (a
+/// worker runs its chunks one after the other): the pass must tell its tasks by the chunk, not by the worker.
 struct OneAfterTheOther {
   bool last_first = false;
   static constexpr std::size_t workers() { return 2; }
@@ -385,8 +387,18 @@ struct OneAfterTheOther {
     const std::size_t chunks = n / chunk + (n % chunk != 0);
     for (std::size_t i = 0; i < chunks; ++i) {
       const std::size_t k = last_first ? chunks - 1 - i : i;
-      f(k * chunk, std::min(n, (k + 1) * chunk), k % 2);
+      f(k * chunk, std::min(n, (k + 1) * chunk), std::size_t{1});
     }
+  }
+};
+
+/// The reach of `check_same_frame_pass`, which throws on a point beyond x = `throw_beyond_m` (a region a user
+/// wrote, failing mid-frame).
+struct ThrowingReach {
+  float throw_beyond_m = std::numeric_limits<float>::infinity();
+  bool contains(const Point3<float>& p) const {
+    if (p.x() > throw_beyond_m) throw std::runtime_error("a region that fails mid-frame");
+    return p.norm() < 1.0f;
   }
 };
 }  // namespace
@@ -418,6 +430,56 @@ TEST_CASE("frame pass: the same when a policy runs its workers one after the oth
     FrameVoxelsResult<float> many;
     voxels.measure_into(frame, region, many, pool);
     check(many);
+  }
+}
+
+TEST_CASE("frame pass: a region that throws mid-frame stops the pass, and the next pass is right") {
+  const sim::Scene scene = sim::make_scene(sim::ObjectKind::Shrub, 37);
+  Cloud<float> frame = test::small_camera().render(scene.world, scene.T_world_camera, 38);
+  for (const Cloud<float> copy = frame; frame.size() < 3 * FrameVoxels<float>::kPointsPerChunk + 1;)
+    frame.insert(frame.end(), copy.begin(), copy.end());
+  Cloud<float> failing = frame;
+  failing[2 * FrameVoxels<float>::kPointsPerChunk + 5] = Point3<float>(50, 0, 0);  // in the third chunk
+  FrameVoxels<float> fresh;
+  const FrameVoxelsResult<float> one = fresh.measure(frame, ThrowingReach{});
+  REQUIRE(one.object.centroids.size() > 20);
+  const ThrowingReach throwing{10.0f};
+  const auto check = [&](const FrameVoxelsResult<float>& again) {
+    CHECK(again.frame.voxels == one.frame.voxels);
+    CHECK(same_points(again.object.centroids, one.object.centroids));
+    CHECK(again.object.points_per_voxel == one.object.points_per_voxel);
+    CHECK(same_counts(again.object.counts, one.object.counts));
+  };
+  {  // in order, one task after the other: the first task sums two chunks, then fails in the third's gist
+    FrameVoxels<float> voxels;
+    FrameVoxelsResult<float> out;
+    CHECK_THROWS_AS(voxels.measure_into(failing, throwing, out, OneAfterTheOther{}), std::runtime_error);
+    voxels.measure_into(frame, throwing, out, OneAfterTheOther{});
+    check(out);
+    voxels.measure_into(frame, throwing, out);  // and on one thread, after the failed pass
+    check(out);
+  }
+  for (std::size_t threads : {2u, 3u}) {
+    CAPTURE(threads);
+    FrameVoxels<float> voxels;
+    FrameVoxelsResult<float> out;
+    CHECK_THROWS_AS(voxels.measure_into(failing, throwing, out, Threads{threads}), std::runtime_error);
+    voxels.measure_into(frame, throwing, out, Threads{threads});
+    check(out);
+  }
+  {  // one thread: the gist stops part-way through the frame
+    FrameVoxels<float> voxels;
+    FrameVoxelsResult<float> out;
+    CHECK_THROWS_AS(voxels.measure_into(failing, throwing, out), std::runtime_error);
+    voxels.measure_into(frame, throwing, out);
+    check(out);
+  }
+  {  // VoxelGrid adds as it scans: its sums stop part-way through the frame
+    VoxelGrid<float> grid;
+    CHECK_THROWS_AS((void)grid.downsample(failing, throwing), std::runtime_error);
+    const VoxelResult<float> again = grid.downsample(frame, throwing);
+    CHECK(same_points(again.centroids, one.object.centroids));
+    CHECK(again.points_per_voxel == one.object.points_per_voxel);
   }
 }
 

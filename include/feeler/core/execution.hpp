@@ -75,12 +75,12 @@ struct Threads {
     std::size_t next = 1;
     try {
       for (; next < used; ++next) started.emplace_back(work, next);
-    } catch (...) {  // no thread to be had: the caller runs the rest of the chunks itself, in order
+    } catch (...) {  // no thread to be had: the caller runs the missing workers' chunks after its own
     }
     work(0);
     for (auto& t : started) t.join();
+    for (std::size_t w = next; w < used; ++w) work(w);  // the workers that could not start (skipped if one failed)
     if (error) std::rethrow_exception(error);
-    for (std::size_t w = next; w < used; ++w) work(w);  // the workers that could not start
   }
 };
 

@@ -46,9 +46,12 @@ class CentroidSums {
   };
   using Recent = RecentVoxels<Sum>;
 
+  /// Also empties the recent-voxel cache if a pass filled it and never finished: finish() empties it, but a pass
+  /// that stopped on an exception leaves partial sums there whose indices belong to the table cleared here.
   void clear() {
     table_.clear();
     sums_.clear();
+    if (filled_) recent_.reset(), filled_ = false;
   }
 
   /// Adds p to voxel `key`. Each point adds into its voxel's entry in the recent-voxel cache (L1); a
@@ -87,6 +90,7 @@ class CentroidSums {
   /// Flushes the cache and writes one centroid and count per voxel, in order of first occupancy.
   void finish(Cloud<S>& centroids, std::vector<std::uint32_t>& points_per_voxel) {
     recent_.drain([&](const typename Recent::Entry& e) { sums_[e.index] += e.payload; });
+    filled_ = false;
     centroids.resize(sums_.size());
     points_per_voxel.resize(sums_.size());
     for (std::size_t v = 0; v < sums_.size(); ++v) {
@@ -104,6 +108,7 @@ class CentroidSums {
   /// A cache miss: the entry's sum moves to its voxel, and the entry takes `key` (found in or
   /// added to the table). Out of line, so the hot loop keeps its registers.
   [[gnu::noinline]] void replace(typename Recent::Entry& e, VoxelKey key) {
+    filled_ = true;  // every entry is filled here first: the hot path needs no flag
     if (e.index != Recent::npos) sums_[e.index] += e.payload;
     const auto [index, inserted] = table_.insert(key);
     if (inserted) sums_.push_back({});
@@ -113,6 +118,7 @@ class CentroidSums {
   VoxelTable table_;
   Recent recent_;
   std::vector<Sum> sums_;
+  bool filled_ = false;  // recent_ may hold entries that finish() has not drained
 };
 
 }  // namespace feeler::detail
