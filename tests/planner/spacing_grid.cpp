@@ -24,8 +24,8 @@ std::uint32_t brute_conflict(const std::vector<Point3<float>>& accepted, const P
 TEST_CASE("SpacingGrid: the dense cells and the table answer as brute force, as the planner's greedy uses them") {
   std::mt19937_64 g(11);
   for (float spacing : {0.05f, 0.013f}) {
-    // A box of about 0.9 x 0.6 x 0.5 m (dense at 5 cm and at 1.3 cm), and points on a lattice, where distances
-    // tie with the spacing exactly.
+    // A box of 18 x 12 x 10 spacings (0.9 x 0.6 x 0.5 m at 5 cm), and points on a lattice, where distances tie
+    // with the spacing exactly.
     for (bool lattice : {false, true}) {
       CAPTURE(spacing);
       CAPTURE(lattice);
@@ -34,13 +34,16 @@ TEST_CASE("SpacingGrid: the dense cells and the table answer as brute force, as 
         if (lattice)
           points.emplace_back(spacing * float(i % 17), spacing * float(i / 17 % 13), spacing * float(i / 221));
         else
-          points.emplace_back(float(feeler::test::uniform(g, -0.4, 0.5)), float(feeler::test::uniform(g, 0.1, 0.7)),
-                              float(feeler::test::uniform(g, 0.3, 0.8)));
+          points.emplace_back(spacing * float(feeler::test::uniform(g, -8, 10)),
+                              spacing * float(feeler::test::uniform(g, 2, 14)),
+                              spacing * float(feeler::test::uniform(g, 6, 16)));
       }
       Point3<float> lo = points[0], hi = lo;
       for (const auto& p : points) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
       feeler::detail::SpacingGrid<float> dense(spacing), table(spacing);
       dense.bound(lo, hi);
+      REQUIRE(dense.dense());
+      REQUIRE(!table.dense());
       std::vector<Point3<float>> accepted;
       std::size_t conflicts = 0;
       for (const auto& p : points) {
@@ -78,6 +81,7 @@ TEST_CASE("SpacingGrid: a point just inside the spacing of an accepted one, in e
   for (const auto& p : accepted) hi = hi.cwiseMax(p + Point3<float>::Constant(spacing));
   feeler::detail::SpacingGrid<float> dense(spacing), table(spacing);
   dense.bound(lo, hi);
+  REQUIRE(dense.dense());
   for (const auto& p : accepted) dense.insert(p), table.insert(p);
   std::size_t probes = 0;
   for (std::uint32_t a = 0; a < accepted.size(); ++a)
@@ -96,12 +100,28 @@ TEST_CASE("SpacingGrid: a point just inside the spacing of an accepted one, in e
   CHECK(probes == 26 * accepted.size());
 }
 
-TEST_CASE("SpacingGrid: a box too large for the dense cells keeps the table") {
+TEST_CASE("SpacingGrid: a box too large for the dense cells, or whose cells leave 32 bits, keeps the table") {
   feeler::detail::SpacingGrid<float> grid(0.05f);
   grid.bound(Point3<float>(-1000, -1000, -1000), Point3<float>(1000, 1000, 1000));  // 40,000^3 cells
+  CHECK(!grid.dense());
   const Point3<float> a(999, -999, 0), b(999.03f, -999, 0), c(0, 0, 0);
   CHECK(grid.conflict(a) == VoxelTable::npos);
   CHECK(grid.insert(a) == 0);
   CHECK(grid.conflict(b) == 0);
   CHECK(grid.conflict(c) == VoxelTable::npos);
+}
+
+TEST_CASE("SpacingGrid: bound() after an insert, or with no spacing, changes nothing") {
+  feeler::detail::SpacingGrid<float> grid(0.05f), none(0.0f);
+  grid.insert(Point3<float>(0, 0, 0));
+  grid.bound(Point3<float>(0, 0, 0), Point3<float>(1, 1, 1));
+  CHECK(!grid.dense());
+  CHECK(grid.conflict(Point3<float>(0.01f, 0, 0)) == 0);
+  none.bound(Point3<float>(0, 0, 0), Point3<float>(1, 1, 1));
+  CHECK(!none.dense());
+  CHECK(none.conflict(Point3<float>(0, 0, 0)) == VoxelTable::npos);
+  // Cells beyond 32 bits (1e6 m at a spacing of 0.1 mm): the table, as the planner's points never get there.
+  feeler::detail::SpacingGrid<float> fine(1e-4f);
+  fine.bound(Point3<float>(0, 0, 0), Point3<float>(1e6f, 0, 0));
+  CHECK(!fine.dense());
 }

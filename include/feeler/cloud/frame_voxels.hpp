@@ -157,7 +157,10 @@ class FrameVoxels {
     bits_.clear();
     for (auto& b : worker_bits_) b.clear();
     object_lines_.resize(chunks * kLinesPerChunk);
-    if (chunks_done_size_ < chunks) chunks_done_ = std::make_unique<std::atomic<bool>[]>(chunks_done_size_ = chunks);
+    if (chunks_done_size_ < chunks) {
+      chunks_done_ = std::make_unique<std::atomic<bool>[]>(chunks);
+      chunks_done_size_ = chunks;  // after the allocation: a failed one leaves the old pair
+    }
     for (std::size_t c = 0; c < chunks; ++c) chunks_done_[c].store(false, std::memory_order_relaxed);
     sums_.clear();
     const float inverse_leaf = inverse_leaf_;
@@ -212,7 +215,7 @@ class FrameVoxels {
     // cannot deadlock. A task that fails stops the others' claims and the sums.
     std::atomic<std::size_t> next{0};
     std::atomic<bool> failed{false};
-    exec.for_each_chunk(workers, 1, [&](std::size_t task, std::size_t, std::size_t w) {
+    exec.for_each_chunk(std::min(workers, chunks), 1, [&](std::size_t task, std::size_t, std::size_t w) {
       Worker& k = work[w];
       detail::VoxelBits& bits = w == 0 ? bits_ : worker_bits_[w - 1];
       const bool sums = task == 0;  // one task adds the sums, whichever worker runs it

@@ -8,6 +8,7 @@
 #include <concepts>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "feeler/antenna/kinematics.hpp"
@@ -108,10 +109,11 @@ class HapticPlanner {
     // Greedy in score order. Reachability first, so an unreachable point never crowds out a
     // reachable neighbour; then the spacing against the targets accepted so far.
     detail::SpacingGrid<S> spacing(settings_.spacing_m);
-    if (below > 0) {  // the candidates' box: its cells found without hashing when it is small (most objects)
-      Point3<S> lo = points[ranked[0]], hi = lo;
-      for (std::size_t k = 1; k < below; ++k) lo = lo.cwiseMin(points[ranked[k]]), hi = hi.cwiseMax(points[ranked[k]]);
-      spacing.bound(lo, hi);
+    {  // the reachable candidates' box (only they reach the spacing): its cells found without hashing when small
+      Point3<S> lo = Point3<S>::Constant(std::numeric_limits<S>::max()), hi = -lo;
+      for (std::size_t k = 0; k < below; ++k)
+        if (solved[k].ok()) lo = lo.cwiseMin(points[ranked[k]]), hi = hi.cwiseMax(points[ranked[k]]);
+      if ((lo.array() <= hi.array()).all()) spacing.bound(lo, hi);
     }
     std::vector<ProbeTarget<S>> accepted;
     std::uint32_t at_centroid = kNoIndex;

@@ -6,7 +6,6 @@
 
 #include <cstddef>
 #include <cstdint>
-#include <limits>
 #include <vector>
 
 #include "feeler/cloud/cell_grid.hpp"
@@ -23,14 +22,15 @@ class SpacingGrid {
   /// At most this many cells (the box's, plus a layer around it) go in the dense array: 256 KB of heads.
   static constexpr std::size_t kDenseCells = std::size_t{1} << 16;
 
-  /// Every point given to conflict and insert from now on lies in the box [lo, hi] (the planner's candidates):
-  /// their cells go in a dense array if the box spans at most kDenseCells of them. The answers are the table's:
-  /// the cells are the same, only how they are found differs. Call before the first insert.
+  /// Every point given to conflict and insert from now on lies in the box [lo, hi] (the planner's reachable
+  /// candidates): their cells go in a dense array if the box spans at most kDenseCells of them, a layer around
+  /// it included. The answers are the table's: the cells are the same, only how they are found differs. Call
+  /// before the first insert; a box whose cells leave 32 bits keeps the table.
   void bound(const Point3<S>& lo, const Point3<S>& hi) {
     if (spacing2_ == 0 || !points_.empty()) return;
-    const VoxelKey a = *grid_.cell_of(lo), b = *grid_.cell_of(hi);  // cell_of is monotone in each coordinate
-    constexpr std::int32_t least = std::numeric_limits<std::int32_t>::min();
-    if (a.x == least || a.y == least || a.z == least) return;  // no layer below the box
+    const auto first = grid_.cell_of(lo), last = grid_.cell_of(hi);  // cell_of is monotone in each coordinate
+    if (!first || !last) return;
+    const VoxelKey a = *first, b = *last;  // voxel_key keeps keys 127 inside int32: a - 1 and b + 1 fit
     const auto span = [](std::int32_t from, std::int32_t to) { return std::size_t(std::int64_t{to} - from) + 3; };
     const std::size_t nx = span(a.x, b.x), ny = span(a.y, b.y), nz = span(a.z, b.z);
     if (nx > kDenseCells || ny > kDenseCells || nz > kDenseCells || nx * ny > kDenseCells || nx * ny * nz > kDenseCells)
@@ -68,6 +68,9 @@ class SpacingGrid {
         }
     return best;
   }
+
+  /// Whether bound() put the cells in the dense array.
+  bool dense() const { return !dense_.empty(); }
 
   /// Accepts p; returns its id.
   std::uint32_t insert(const Point3<S>& p) {
