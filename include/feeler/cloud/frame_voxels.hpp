@@ -67,8 +67,8 @@ class FrameVoxels {
   /// As measure, writing into `out` so its buffers are reused too. With more than one worker in `exec`
   /// (core/execution.hpp), the gist's pass runs in chunks that the workers claim as they go, each marking its
   /// own voxel bits (a set: their union is the frame's, whatever the order) and a bit per object block of the
-  /// chunk; one worker adds the object's centroid sums over those blocks, chunk after chunk in frame order as
-  /// with one thread, while the others go on with the gist. Same results, bit for bit.
+  /// chunk; one task adds the object's centroid sums over those blocks, chunk after chunk in frame order as
+  /// with one thread, while the other workers go on with the gist. Same results, bit for bit.
   template <PointCloud C, class R, ExecutionPolicy E = Sequential>
   requires std::same_as<scalar_t<C>, S> && Region<R, S>
   void measure_into(const C& frame, const R& region, FrameVoxelsResult<S>& out, const E& exec = {}) {
@@ -234,7 +234,7 @@ class FrameVoxels {
         if (sums)
           while (summed < chunks && !failed.load(std::memory_order_acquire)) {
             sum_done();
-            if (summed < chunks) std::this_thread::yield();  // a chunk another worker claimed is not done yet
+            if (summed < chunks) std::this_thread::yield();  // a chunk another task claimed is not done yet
           }
       } catch (...) {
         failed.store(true, std::memory_order_release);
