@@ -7,12 +7,14 @@
 #pragma once
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <span>
 #include <string>
 #include <utility>
@@ -20,6 +22,7 @@
 
 #include <Eigen/Eigenvalues>
 
+#include "feeler/cloud/radius_grid.hpp"
 #include "feeler/cloud/traits.hpp"
 #include "feeler/cloud/voxel_grid.hpp"
 #include "feeler/core/check.hpp"
@@ -157,7 +160,11 @@ class LocalGeometry {
   Result compute(const C& cloud, const E& exec = {}) const {
     Result r;
     r.values.assign(layout_.dimension, 0.0f);
-    Cloud<float> points;
+    // The caller's own buffers, kept from call to call: memory a worker wrote last, which a new vector may well
+    // be, costs a transfer from that worker's cache for every line written (measured: twice the time here).
+    thread_local Cloud<float> points_buffer;
+    Cloud<float>& points = points_buffer;  // a reference, which the tasks below capture (not their own thread's)
+    points.clear();
     points.reserve(feeler::size(cloud));
     for (std::size_t i = 0; i < feeler::size(cloud); ++i) {
       const auto p = feeler::point(cloud, i);
@@ -175,43 +182,79 @@ class LocalGeometry {
     // The height profile counts voxels of the smallest radius's leaf: the same cloud as that radius's queries.
     const float r_min = *std::min_element(s_.radii_m.begin(), s_.radii_m.end());
     const float profile_leaf = r_min * std::max(s_.leaf_fraction, 1.0f / 3.0f);
+    const std::size_t radii = s_.radii_m.size();
+    std::size_t profile_radius = radii;  // the first radius whose queries are the profile's voxels, if any
+    for (std::size_t k = 0; k < radii && profile_radius == radii; ++k)
+      if (s_.radii_m[k] * s_.leaf_fraction == profile_leaf) profile_radius = k;
+
+    // What every part searches or summarises is built first, each piece its own task, side by side: the radii's
+    // queries and grids, the roughness's and the front view's voxels, the object's shape, the profile's voxels.
+    // The pieces are independent and each goes to its own slot, so which worker builds which changes nothing.
+    const View view = view_of(points);
+    std::vector<Cloud<float>> queries(radii);
+    std::vector<std::optional<RadiusGrid<float>>> grids(radii);
+    Roughness fine;
+    std::vector<ViewPoint> front;
+    Shape shape;
+    Facing facing;
     Cloud<float> profile_voxels;
-    for (float radius : s_.radii_m) {
-      Cloud<float> queries = downsampled(points, radius * s_.leaf_fraction);
-      const RadiusGrid<float> grid(queries, radius);
+    const std::size_t tasks = radii + 4;
+    std::atomic<std::size_t> next{0};
+    exec.for_each_chunk(std::min(exec.workers(), tasks), 1, [&](std::size_t, std::size_t, std::size_t) {
+      // Costliest first, claimed as the workers come free.
+      for (std::size_t t; (t = next.fetch_add(1, std::memory_order_relaxed)) < tasks;) {
+        if (t == 0) {
+          shape = shape_of(points, view);
+        } else if (t == 1) {
+          for (const auto& p : downsampled(points, s_.porosity_radius_m * s_.porosity_leaf_fraction))
+            front.push_back(view.front(p));
+          facing = facing_of(front);
+        } else if (t == 2) {
+          fine = roughness_points(points, view);
+        } else if (t == 3) {
+          if (profile_radius == radii) profile_voxels = downsampled(points, profile_leaf);
+        } else {
+          const std::size_t k = t - 4;
+          queries[k] = downsampled(points, s_.radii_m[k] * s_.leaf_fraction);
+          grids[k].emplace(queries[k], s_.radii_m[k]);
+        }
+      }
+    });
+
+    for (std::size_t k = 0; k < radii; ++k) {
+      const Cloud<float>& q = queries[k];
+      const RadiusGrid<float>& grid = *grids[k];
       constexpr std::uint8_t kSparse = 0xFF;  // histogram_bins <= 64
-      std::vector<std::uint8_t> bins(5 * queries.size());
-      exec.for_each_chunk(queries.size(), kQueriesPerChunk, [&](std::size_t b, std::size_t e, std::size_t) {
+      std::vector<std::uint8_t> bins(5 * q.size());
+      exec.for_each_chunk(q.size(), kQueriesPerChunk, [&](std::size_t b, std::size_t e, std::size_t) {
         for (std::size_t i = b; i < e; ++i) {
-          const Point3<float>& q = queries[i];
-          NeighborhoodSums sums(q.cast<double>());
-          grid.for_each_within(q, [&](std::uint32_t j, float) { sums.add(queries[j].cast<double>()); });
-          const LocalShape shape = sums.shape(s_.min_neighbors);
-          const float f[5] = {shape.linearity, shape.surfaceness, shape.scatter, shape.normal_verticality,
-                              shape.principal_verticality};
-          for (std::size_t k = 0; k < 5; ++k)
-            bins[5 * i + k] = shape.valid ? static_cast<std::uint8_t>(bin(f[k])) : kSparse;
+          NeighborhoodSums sums(q[i].cast<double>());
+          grid.for_each_within(q[i], [&](std::uint32_t j, float) { sums.add(q[j].cast<double>()); });
+          const LocalShape local = sums.shape(s_.min_neighbors);
+          const float f[5] = {local.linearity, local.surfaceness, local.scatter, local.normal_verticality,
+                              local.principal_verticality};
+          for (std::size_t m = 0; m < 5; ++m)
+            bins[5 * i + m] = local.valid ? static_cast<std::uint8_t>(bin(f[m])) : kSparse;
         }
       });
       std::size_t sparse = 0;
       std::vector<float> hist(5 * s_.histogram_bins, 0.0f);
-      for (std::size_t i = 0; i < queries.size(); ++i) {
+      for (std::size_t i = 0; i < q.size(); ++i) {
         if (bins[5 * i] == kSparse) {
           ++sparse;
           continue;
         }
-        for (std::size_t k = 0; k < 5; ++k) ++hist[k * s_.histogram_bins + bins[5 * i + k]];
+        for (std::size_t m = 0; m < 5; ++m) ++hist[m * s_.histogram_bins + bins[5 * i + m]];
       }
-      const std::size_t described = queries.size() - sparse;
-      for (std::size_t k = 0; k < hist.size(); ++k) out[k] = described ? hist[k] / static_cast<float>(described) : 0.0f;
+      const std::size_t described = q.size() - sparse;
+      for (std::size_t m = 0; m < hist.size(); ++m) out[m] = described ? hist[m] / static_cast<float>(described) : 0.0f;
       out += hist.size();
-      *out++ = static_cast<float>(sparse) / static_cast<float>(queries.size());
-      r.queries.push_back(queries.size());
+      *out++ = static_cast<float>(sparse) / static_cast<float>(q.size());
+      r.queries.push_back(q.size());
       r.sparse.push_back(sparse);
-      if (radius * s_.leaf_fraction == profile_leaf && profile_voxels.empty()) profile_voxels = std::move(queries);
     }
-    if (profile_voxels.empty()) profile_voxels = downsampled(points, profile_leaf);
-    write_global(points, profile_voxels, out, exec);
+    write_global(view, shape, profile_radius < radii ? queries[profile_radius] : profile_voxels, fine, front, facing,
+                 out, exec);
     return r;
   }
 
@@ -246,6 +289,7 @@ class LocalGeometry {
     Eigen::Vector2d dir{0, 1};  // horizontal unit vector along the view (x, z)
     double across(const Point3<float>& p) const { return dir.y() * p.x() - dir.x() * p.z(); }
     double along(const Point3<float>& p) const { return dir.x() * p.x() + dir.y() * p.z(); }
+    ViewPoint front(const Point3<float>& p) const { return {across(p), -static_cast<double>(p.y()), along(p)}; }
   };
   static View view_of(const Cloud<float>& points) {
     double x = 0, z = 0;
@@ -261,7 +305,8 @@ class LocalGeometry {
   void window(Cloud<float>& points) const {
     if (points.empty()) return;
     const View v = view_of(points);
-    std::vector<double> across;
+    thread_local std::vector<double> across;  // (see compute)
+    across.clear();
     for (const auto& p : points) across.push_back(v.across(p));
     const std::size_t mid = across.size() / 2;
     std::nth_element(across.begin(), across.begin() + static_cast<std::ptrdiff_t>(mid), across.end());
@@ -271,34 +316,74 @@ class LocalGeometry {
     });
   }
 
-  // extent (3), shape ratios (2), height profile (bands), depth spread (3), front roughness (2), front step (2),
-  // front step share (1), facing (2), thickness (2).
-  template <class E>
-  void write_global(const Cloud<float>& points, const Cloud<float>& voxels, float* out, const E& exec) const {
+  // The object's extent along and across the view and in height, its shape ratios and its covariance's axes.
+  struct Shape {
+    double width = 0, depth = 0, top = 0;
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> axes;
+  };
+  static Shape shape_of(const Cloud<float>& points, const View& view) {
     Eigen::Vector3d mean = Eigen::Vector3d::Zero();
     for (const auto& p : points) mean += p.cast<double>();
     mean /= static_cast<double>(points.size());
-    const View view = view_of(points);
-    const auto across = [&](const Point3<float>& p) { return view.across(p); };
-    const auto along = [&](const Point3<float>& p) { return view.along(p); };
-    const auto view_point = [&](const Point3<float>& p) {
-      return ViewPoint{view.across(p), -static_cast<double>(p.y()), view.along(p)};
-    };
     double w0 = 1e300, w1 = -1e300, d0 = 1e300, d1 = -1e300, top = 0;
     Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
     for (const auto& p : points) {
-      w0 = std::min(w0, across(p)), w1 = std::max(w1, across(p));
-      d0 = std::min(d0, along(p)), d1 = std::max(d1, along(p));
+      w0 = std::min(w0, view.across(p)), w1 = std::max(w1, view.across(p));
+      d0 = std::min(d0, view.along(p)), d1 = std::max(d1, view.along(p));
       top = std::max(top, -static_cast<double>(p.y()));
       const Eigen::Vector3d d = p.cast<double>() - mean;
       cov += d * d.transpose();
     }
-    *out++ = static_cast<float>(w1 - w0);
-    *out++ = static_cast<float>(d1 - d0);
-    *out++ = static_cast<float>(top);
-    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
-    eig.computeDirect(cov / static_cast<double>(points.size()));
-    const Eigen::Vector3d l = eig.eigenvalues().cwiseMax(0.0);
+    Shape s{w1 - w0, d1 - d0, top, {}};
+    s.axes.computeDirect(cov / static_cast<double>(points.size()));
+    return s;
+  }
+
+  // The roughness's voxels, and its search: across the view and in height stretched, a round window of the
+  // right aspect (see write_global).
+  struct Roughness {
+    Cloud<float> fine;
+    Cloud<float> flat;  // (across, height stretched, 0)
+    std::optional<RadiusGrid<float>> lateral;
+  };
+  Roughness roughness_points(const Cloud<float>& points, const View& view) const {
+    Roughness r;
+    r.fine = downsampled(points, s_.roughness_leaf_m);
+    const float squash = s_.roughness_window_m / s_.roughness_band_m;
+    r.flat.reserve(r.fine.size());
+    for (const auto& p : r.fine)
+      r.flat.push_back(Point3<float>(static_cast<float>(view.across(p)), -p.y() * squash, 0));
+    r.lateral.emplace(r.flat, s_.roughness_window_m);
+    return r;
+  }
+
+  // The facing's tilt and the thickness (write_global): the depth plane fitted to the front view's voxels.
+  struct Facing {
+    float tilt = 0, thickness_median = 0, thickness_90 = 0;
+  };
+  Facing facing_of(const std::vector<ViewPoint>& front) const {
+    DepthPlaneSums global(front.front());
+    for (const ViewPoint& p : front) global.add(p);
+    const DepthPlaneSums::Fit plane = global.fit(s_.plane_min_spread_m);
+    Facing f;
+    f.tilt = static_cast<float>(std::atan(std::abs(plane.slope_height)) / (0.5 * std::numbers::pi));
+    std::vector<double> off;
+    off.reserve(front.size());
+    for (const ViewPoint& p : front) off.push_back(std::abs(plane.residual(p)));
+    f.thickness_median = quantile(off, 0.5);
+    f.thickness_90 = quantile(off, 0.9);
+    return f;
+  }
+
+  // extent (3), shape ratios (2), height profile (bands), depth spread (3), front roughness (2), front step (2),
+  // front step share (1), facing (2), thickness (2).
+  template <class E>
+  void write_global(const View& view, const Shape& shape, const Cloud<float>& voxels, const Roughness& rough_points,
+                    const std::vector<ViewPoint>& front, const Facing& facing, float* out, const E& exec) const {
+    *out++ = static_cast<float>(shape.width);
+    *out++ = static_cast<float>(shape.depth);
+    *out++ = static_cast<float>(shape.top);
+    const Eigen::Vector3d l = shape.axes.eigenvalues().cwiseMax(0.0);
     *out++ = l(2) > 0 ? static_cast<float>(l(1) / l(2)) : 0.0f;
     *out++ = l(2) > 0 ? static_cast<float>(l(0) / l(2)) : 0.0f;
 
@@ -317,19 +402,16 @@ class LocalGeometry {
     // Neighbours: within roughness_window_m across the view and roughness_band_m in height, whatever their depth;
     // their depths are fitted by a line across the view. (Not a plane in height as well: along one LiDAR scan
     // line a point's height follows its depth, and a plane would explain foliage's depth jumps away.)
-    const Cloud<float> fine = downsampled(points, s_.roughness_leaf_m);
-    const float squash = s_.roughness_window_m / s_.roughness_band_m;
-    Cloud<float> flat;  // (across, height stretched, 0): a round window of the right aspect
-    flat.reserve(fine.size());
-    for (const auto& p : fine) flat.push_back(Point3<float>(static_cast<float>(across(p)), -p.y() * squash, 0));
-    const RadiusGrid<float> lateral(flat, s_.roughness_window_m);
+    const Cloud<float>& fine = rough_points.fine;
+    const Cloud<float>& flat = rough_points.flat;
+    const RadiusGrid<float>& lateral = *rough_points.lateral;
     std::vector<double> point_roughness(fine.size());  // NaN: fewer than 3 neighbours, not counted
     exec.for_each_chunk(fine.size(), kQueriesPerChunk, [&](std::size_t b, std::size_t e, std::size_t) {
       for (std::size_t i = b; i < e; ++i) {
         double s0 = 0, su = 0, suu = 0, sd = 0, sud = 0, sdd = 0;
-        const double d0 = along(fine[i]);
+        const double d0 = view.along(fine[i]);
         lateral.for_each_within(flat[i], [&](std::uint32_t j, float) {
-          const double u = flat[j].x() - flat[i].x(), d = along(fine[j]) - d0;
+          const double u = flat[j].x() - flat[i].x(), d = view.along(fine[j]) - d0;
           s0 += 1, su += u, suu += u * u, sd += d, sud += u * d, sdd += d * d;
         });
         point_roughness[i] = std::numeric_limits<double>::quiet_NaN();
@@ -351,9 +433,6 @@ class LocalGeometry {
     *out++ = share(rough, roughness.size());
 
     // Porosity in the front view: roughness and step of every voxel centroid (front_view.hpp).
-    std::vector<ViewPoint> front;
-    for (const auto& p : downsampled(points, s_.porosity_radius_m * s_.porosity_leaf_fraction))
-      front.push_back(view_point(p));
     FrontView fv = front_view(front, s_.porosity_radius_m, s_.plane_min_spread_m, 3, exec);
     std::size_t steps = 0;
     for (double x : fv.step) steps += x > s_.porosity_step_m;
@@ -367,16 +446,10 @@ class LocalGeometry {
     // the tilt of its depth plane, atan(|depth slope per metre up|) / (pi / 2): 0 for a wall, 1 for a top seen from
     // above. Thickness: the median and 90th percentile of |depth - that plane|. The plane is fitted to the same
     // voxel centroids, so a dense camera's many points weigh no more than a LiDAR's few.
-    *out++ = static_cast<float>(std::min(1.0, std::abs(eig.eigenvectors().col(0).y())));
-    DepthPlaneSums global(front.front());
-    for (const ViewPoint& p : front) global.add(p);
-    const DepthPlaneSums::Fit plane = global.fit(s_.plane_min_spread_m);
-    *out++ = static_cast<float>(std::atan(std::abs(plane.slope_height)) / (0.5 * std::numbers::pi));
-    std::vector<double> off;
-    off.reserve(front.size());
-    for (const ViewPoint& p : front) off.push_back(std::abs(plane.residual(p)));
-    *out++ = quantile(off, 0.5);
-    *out++ = quantile(off, 0.9);
+    *out++ = static_cast<float>(std::min(1.0, std::abs(shape.axes.eigenvectors().col(0).y())));
+    *out++ = facing.tilt;
+    *out++ = facing.thickness_median;
+    *out++ = facing.thickness_90;
   }
 
   // The nearest-rank quantile, k = round(q (n - 1)); reorders v. Empty: 0.
