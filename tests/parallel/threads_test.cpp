@@ -403,6 +403,43 @@ struct ThrowingReach {
 };
 }  // namespace
 
+TEST_CASE("descriptor: the same when a policy runs its workers one after the other, or pooled, for other settings") {
+  // The descriptor builds its clouds and grids as tasks that its workers claim as they come free: whichever
+  // worker takes which, and in whatever order, the values are one thread's. Also with settings where no radius's
+  // queries are the height profile's voxels (leaf_fraction 1/4) and with three radii, one repeated.
+  LocalGeometry::Settings quarter;
+  quarter.leaf_fraction = 0.25f;
+  LocalGeometry::Settings three;
+  three.radii_m = {0.3f, 0.1f, 0.1f};
+  const auto camera = test::small_camera();
+  std::vector<Cloud<float>> objects{test::random_bush<float>(600, 31)};
+  for (auto kind : {sim::ObjectKind::Shrub, sim::ObjectKind::Rock}) {
+    const sim::Scene scene = sim::make_scene(kind, 23);
+    objects.push_back(camera.render(scene.world, scene.T_world_camera, 24));
+  }
+  ThreadPool pool(2);
+  for (const auto& settings : {LocalGeometry::Settings{}, quarter, three}) {
+    const LocalGeometry descriptor(settings);
+    for (std::size_t k = 0; k < objects.size(); ++k) {
+      CAPTURE(k);
+      const LocalGeometry::Result one = descriptor.compute(objects[k]);
+      REQUIRE(one.queries.size() == settings.radii_m.size());
+      for (bool last_first : {false, true}) {
+        const LocalGeometry::Result serial = descriptor.compute(objects[k], OneAfterTheOther{last_first});
+        CHECK(same_bits(serial.values, one.values));
+        CHECK(serial.queries == one.queries);
+      }
+      for (int twice = 0; twice < 2; ++twice) {  // the second call reuses the workers' grids and the buffers
+        const LocalGeometry::Result pooled = descriptor.compute(objects[k], pool);
+        CHECK(same_bits(pooled.values, one.values));
+        CHECK(pooled.sparse == one.sparse);
+      }
+    }
+  }
+  // The settings change the values (so the loop above compares different descriptors, not one thrice).
+  CHECK_FALSE(same_bits(LocalGeometry(quarter).compute(objects[1]).values, LocalGeometry().compute(objects[1]).values));
+}
+
 TEST_CASE("frame pass: the same when a policy runs its workers one after the other, in either order, or pooled") {
   const ReachAboveGround<float> region{{Point3<float>::Zero(), 1.0f}, GroundPlane<float>::level(0.3f), 0.02f};
   const sim::Scene scene = sim::make_scene(sim::ObjectKind::Shrub, 35);
