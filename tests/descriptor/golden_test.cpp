@@ -1,10 +1,12 @@
 // The paper's descriptor does not change by a bit: LineHistogram and DynamicLineHistogram outputs on seeded
 // clouds against a checksum recorded from feeler 0.x (commit d27f793) before the Descriptor concept existed.
+// LocalGeometry's against one recorded at a65497c, before its clouds were built as tasks.
 #include <doctest/doctest.h>
 
 #include <cstring>
 #include <feeler/core/random.hpp>
 #include <feeler/descriptor.hpp>
+#include <feeler/descriptor/local_geometry.hpp>
 #include <feeler/memory/detail/crc32.hpp>
 #include <limits>
 #include <vector>
@@ -53,6 +55,28 @@ TEST_CASE("the line histogram's output is the one recorded before the Descriptor
   }
   CHECK(bytes.size() == 21120);
   CHECK(detail::crc32(bytes.data(), bytes.size()) == 0xd40729b7u);
+}
+
+TEST_CASE("the local-geometry descriptor's output is the one recorded at a65497c, for three settings") {
+  // The default; leaf_fraction 1/4, where no radius's queries are the height profile's voxels; three radii,
+  // one repeated. Recorded with g++ -O2 and -O0 and clang++ -O1 alike.
+  LocalGeometry::Settings quarter;
+  quarter.leaf_fraction = 0.25f;
+  LocalGeometry::Settings three;
+  three.radii_m = {0.3f, 0.1f, 0.1f};
+  std::vector<unsigned char> bytes;
+  for (const auto& settings : {LocalGeometry::Settings{}, quarter, three}) {
+    const LocalGeometry d(settings);
+    for (std::uint64_t s = 1; s <= 12; ++s) {
+      for (float v : d.compute(seeded_cloud(s)).values) {
+        unsigned char b[4];
+        std::memcpy(b, &v, 4);
+        bytes.insert(bytes.end(), b, b + 4);
+      }
+    }
+  }
+  CHECK(bytes.size() == 10224);
+  CHECK(detail::crc32(bytes.data(), bytes.size()) == 0x915e3149u);
 }
 
 TEST_CASE("the line histogram states its layout") {

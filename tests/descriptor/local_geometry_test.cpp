@@ -288,6 +288,27 @@ TEST_CASE("the exact computation and the downsampled one agree on simple shapes"
   }
 }
 
+TEST_CASE("leaves so small that every voxel key overflows give zeros, never a NaN or an empty read") {
+  // The settings take any leaf > 0; at 1e-12 m every voxel of a metre-scale object lies beyond 32-bit keys, so
+  // the queries, the roughness's and the front view's voxels are all empty. (The height profile's leaf is at
+  // least a third of the smallest radius: it still counts voxels.)
+  LocalGeometry::Settings tiny;
+  tiny.leaf_fraction = 1e-12f;
+  tiny.porosity_leaf_fraction = 1e-12f;
+  tiny.roughness_leaf_m = 1e-12f;
+  const LocalGeometry d(tiny);
+  SplitMix64 g(3);
+  const LocalGeometry::Result r = d.compute(blob(g, 300));
+  CHECK(r.points == 300);
+  REQUIRE(r.queries.size() == tiny.radii_m.size());
+  for (std::size_t q : r.queries) CHECK(q == 0);
+  for (float v : r.values) CHECK(std::isfinite(v));
+  const DescriptorLayout& l = d.layout();
+  for (const auto& b : l.blocks)
+    if (b.name != "extent" && b.name != "shape_ratios" && b.name != "height_profile" && b.name != "facing")
+      for (std::size_t i = b.offset; i < b.offset + b.size; ++i) CHECK_MESSAGE(r.values[i] == 0.0f, b.name);
+}
+
 TEST_CASE("the local-geometry layout names its blocks and settings") {
   const LocalGeometry lg;
   const DescriptorLayout& l = lg.layout();

@@ -403,9 +403,30 @@ struct ThrowingReach {
 };
 }  // namespace
 
+namespace {
+/// Runs a descriptor call of its own on the caller's thread before the chunks (as a work-stealing policy may run
+/// other work while it waits).
+struct DescribesFirst {
+  const LocalGeometry* descriptor;
+  const Cloud<float>* other;
+  std::vector<float>* nested_values;
+  bool* nesting;
+  static constexpr std::size_t workers() { return 2; }
+  template <class F>
+  void for_each_chunk(std::size_t n, std::size_t chunk, F&& f) const {
+    if (!*nesting) {  // the same policy type: the nested call is the same instantiation, with the same buffers
+      *nesting = true;
+      *nested_values = descriptor->compute(*other, *this).values;
+    }
+    Sequential{}.for_each_chunk(n, chunk, f);
+  }
+};
+}  // namespace
+
 TEST_CASE("descriptor: the same when a policy runs its workers one after the other, or pooled, for other settings") {
-  // The descriptor builds its clouds and grids as tasks that its workers claim as they come free: whichever
-  // worker takes which, and in whatever order, the values are one thread's. Also with settings where no radius's
+  // The descriptor builds its clouds and grids as tasks that its workers claim as they come free, in a fixed
+  // order: whichever worker takes which, the values are one thread's. A policy that runs its workers one after
+  // the other has the first take them all, without waiting for the second. Also with settings where no radius's
   // queries are the height profile's voxels (leaf_fraction 1/4) and with three radii, one repeated.
   LocalGeometry::Settings quarter;
   quarter.leaf_fraction = 0.25f;
@@ -424,18 +445,27 @@ TEST_CASE("descriptor: the same when a policy runs its workers one after the oth
       CAPTURE(k);
       const LocalGeometry::Result one = descriptor.compute(objects[k]);
       REQUIRE(one.queries.size() == settings.radii_m.size());
-      for (bool last_first : {false, true}) {
-        const LocalGeometry::Result serial = descriptor.compute(objects[k], OneAfterTheOther{last_first});
-        CHECK(same_bits(serial.values, one.values));
-        CHECK(serial.queries == one.queries);
-      }
+      const LocalGeometry::Result serial = descriptor.compute(objects[k], OneAfterTheOther{});
+      CHECK(same_bits(serial.values, one.values));
+      CHECK(serial.queries == one.queries);
+      CHECK(serial.sparse == one.sparse);
       for (int twice = 0; twice < 2; ++twice) {  // the second call reuses the workers' grids and the buffers
         const LocalGeometry::Result pooled = descriptor.compute(objects[k], pool);
         CHECK(same_bits(pooled.values, one.values));
+        CHECK(pooled.queries == one.queries);
         CHECK(pooled.sparse == one.sparse);
       }
     }
   }
+  // A policy that runs other work on the caller's thread before the chunks (as a work-stealing one may): a
+  // descriptor call nested in another's, on the same thread, must leave the outer call's points alone.
+  const LocalGeometry plain;
+  std::vector<float> nested;
+  bool nesting = false;
+  const LocalGeometry::Result outer = plain.compute(objects[1], DescribesFirst{&plain, &objects[2], &nested, &nesting});
+  CHECK(nesting);
+  CHECK(same_bits(outer.values, plain.compute(objects[1]).values));
+  CHECK(same_bits(nested, plain.compute(objects[2]).values));
   // The settings change the values (so the loop above compares different descriptors, not one thrice).
   CHECK_FALSE(same_bits(LocalGeometry(quarter).compute(objects[1]).values, LocalGeometry().compute(objects[1]).values));
 }

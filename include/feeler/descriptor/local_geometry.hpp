@@ -162,8 +162,20 @@ class LocalGeometry {
     r.values.assign(layout_.dimension, 0.0f);
     // The caller's own buffers, kept from call to call: memory a worker wrote last, which a new vector may well
     // be, costs a transfer from that worker's cache for every line written (measured: twice the time here).
+    // A call nested in this one on the same thread (a policy that runs other work while it waits) takes a
+    // vector of its own.
     thread_local Cloud<float> points_buffer;
-    Cloud<float>& points = points_buffer;  // a reference, which the tasks below capture (not their own thread's)
+    thread_local bool buffer_taken = false;
+    Cloud<float> nested;
+    const bool mine = !buffer_taken;
+    Cloud<float>& points = mine ? points_buffer : nested;  // a reference: the tasks capture it, not their thread's
+    buffer_taken = true;
+    const struct Release {
+      bool mine;
+      ~Release() {
+        if (mine) buffer_taken = false;
+      }
+    } release{mine};
     points.clear();
     points.reserve(feeler::size(cloud));
     for (std::size_t i = 0; i < feeler::size(cloud); ++i) {
@@ -200,8 +212,8 @@ class LocalGeometry {
     Cloud<float> profile_voxels;
     const std::size_t tasks = radii + 4;
     std::atomic<std::size_t> next{0};
-    exec.for_each_chunk(std::min(exec.workers(), tasks), 1, [&](std::size_t, std::size_t, std::size_t) {
-      // Costliest first, claimed as the workers come free.
+    const auto run_tasks = [&] {
+      // Roughly costliest first, claimed as the workers come free.
       for (std::size_t t; (t = next.fetch_add(1, std::memory_order_relaxed)) < tasks;) {
         if (t == 0) {
           shape = shape_of(points, view);
@@ -219,7 +231,10 @@ class LocalGeometry {
           grids[k].emplace(queries[k], s_.radii_m[k]);
         }
       }
-    });
+    };
+    const std::size_t workers = std::clamp<std::size_t>(exec.workers(), 1, tasks);
+    exec.for_each_chunk(workers, 1, [&](std::size_t, std::size_t, std::size_t) { run_tasks(); });
+    run_tasks();  // none left unless a policy skipped a chunk: then the caller builds the rest
 
     for (std::size_t k = 0; k < radii; ++k) {
       const Cloud<float>& q = queries[k];
@@ -249,7 +264,7 @@ class LocalGeometry {
       const std::size_t described = q.size() - sparse;
       for (std::size_t m = 0; m < hist.size(); ++m) out[m] = described ? hist[m] / static_cast<float>(described) : 0.0f;
       out += hist.size();
-      *out++ = static_cast<float>(sparse) / static_cast<float>(q.size());
+      *out++ = share(sparse, q.size());  // no queries when every voxel key overflows (a tiny leaf)
       r.queries.push_back(q.size());
       r.sparse.push_back(sparse);
     }
@@ -362,6 +377,7 @@ class LocalGeometry {
     float tilt = 0, thickness_median = 0, thickness_90 = 0;
   };
   Facing facing_of(const std::vector<ViewPoint>& front) const {
+    if (front.empty()) return {};  // every voxel key overflowed (a tiny leaf): nothing to fit
     DepthPlaneSums global(front.front());
     for (const ViewPoint& p : front) global.add(p);
     const DepthPlaneSums::Fit plane = global.fit(s_.plane_min_spread_m);
