@@ -500,6 +500,30 @@ TEST_CASE("frame pass: the same when a policy runs its workers one after the oth
   }
 }
 
+TEST_CASE("planner: the same plan when a policy runs its workers one after the other, in either order, or pooled") {
+  // The greedy pass takes the candidates' inverse kinematics in chunks as the other task computes them, and
+  // computes a chunk itself when nobody has claimed it: in order, it computes them all before the other task
+  // starts; last first, the other task has computed them all before it starts. Neither may wait for the other.
+  const HapticPlanner<float> planner;
+  const Isometry3<float> T = Isometry3<float>::Identity();
+  const GroundPlane<float> ground = GroundPlane<float>::level(0.3f);
+  const ThreadPool pool(2);
+  for (std::size_t n : {300u, 5000u, 20000u}) {
+    const Cloud<float> bush = test::random_bush<float>(n, 5 + n);
+    for (float confidence : {0.0f, 0.5f}) {
+      CAPTURE(n);
+      CAPTURE(confidence);
+      const Plan<float> one = planner.plan(bush, T, ground, confidence);
+      REQUIRE(!one.targets.empty());
+      for (bool last_first : {false, true}) {
+        CAPTURE(last_first);
+        check_same_plan(planner.plan(bush, T, ground, confidence, OneAfterTheOther{last_first}), one);
+      }
+      for (int twice = 0; twice < 2; ++twice) check_same_plan(planner.plan(bush, T, ground, confidence, pool), one);
+    }
+  }
+}
+
 TEST_CASE("frame pass: a region that throws mid-frame stops the pass, and the next pass is right") {
   const sim::Scene scene = sim::make_scene(sim::ObjectKind::Shrub, 37);
   Cloud<float> frame = test::small_camera().render(scene.world, scene.T_world_camera, 38);

@@ -21,7 +21,7 @@ std::uint32_t brute_conflict(const std::vector<Point3<float>>& accepted, const P
 }
 }  // namespace
 
-TEST_CASE("SpacingGrid: the dense cells and the table answer as brute force, as the planner's greedy uses them") {
+TEST_CASE("SpacingGrid: the dense cells, with their cells found ahead or not, and the table answer as brute force") {
   std::mt19937_64 g(11);
   for (float spacing : {0.05f, 0.013f}) {
     // A box of 18 x 12 x 10 spacings (0.9 x 0.6 x 0.5 m at 5 cm), and points on a lattice, where distances tie
@@ -40,8 +40,10 @@ TEST_CASE("SpacingGrid: the dense cells and the table answer as brute force, as 
       }
       Point3<float> lo = points[0], hi = lo;
       for (const auto& p : points) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
-      feeler::detail::SpacingGrid<float> dense(spacing), table(spacing);
+      // `ahead` takes each point's dense cell found first, as the planner's kinematics find it ahead of the greedy.
+      feeler::detail::SpacingGrid<float> dense(spacing), table(spacing), ahead(spacing);
       dense.bound(lo, hi);
+      ahead.bound(lo, hi);
       REQUIRE(dense.dense());
       REQUIRE(!table.dense());
       std::vector<Point3<float>> accepted;
@@ -50,12 +52,15 @@ TEST_CASE("SpacingGrid: the dense cells and the table answer as brute force, as 
         const std::uint32_t want = brute_conflict(accepted, p, spacing);
         REQUIRE(dense.conflict(p) == want);
         REQUIRE(table.conflict(p) == want);
+        const std::size_t cell = ahead.dense_cell(p);
+        REQUIRE(ahead.conflict_in(cell, p) == want);
         if (want != VoxelTable::npos) {
           ++conflicts;
           continue;
         }
         CHECK(dense.insert(p) == accepted.size());
         CHECK(table.insert(p) == accepted.size());
+        CHECK(ahead.insert_in(cell, p) == accepted.size());
         accepted.push_back(p);
       }
       CHECK(conflicts > 0);  // both answers were exercised

@@ -4,11 +4,15 @@
 #pragma once
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <concepts>
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <memory>
+#include <span>
+#include <thread>
 #include <vector>
 
 #include "feeler/antenna/kinematics.hpp"
@@ -96,52 +100,109 @@ class HapticPlanner {
     while (below < ranked.size() && scores.total[ranked[below]] >= out.cutoff) ++below;
     out.cut.reserve(points.size());
 
-    // Each candidate's shifted target and its inverse kinematics are its own: computed ahead, run by `exec`.
-    std::vector<Point3<S>> shifted(below);
-    std::vector<IkResult> solved(below);
-    exec.for_each_chunk(below, kCandidatesPerChunk, [&](std::size_t begin, std::size_t end, std::size_t) {
-      for (std::size_t k = begin; k < end; ++k) {
-        shifted[k] = shift_toward(points[ranked[k]], scores.centroid_A, settings_.shift_m);
-        solved[k] = kinematics_.inverse(shifted[k]);
-      }
-    });
-
     // Greedy in score order. Reachability first, so an unreachable point never crowds out a
     // reachable neighbour; then the spacing against the targets accepted so far.
     detail::SpacingGrid<S> spacing(settings_.spacing_m);
-    {  // the reachable candidates' box (only they reach the spacing): its cells found without hashing when small
+    {  // a box around every reachable candidate (only they reach the spacing): its cells found without hashing
+      // when small. They lie within reach_m of the joint, A's origin: extension_max_m from it once shifted, by at
+      // most shift_m; a spacing more covers the float rounding many times over.
+      const S reach_m = S(kinematics_.settings().extension_max_m) + settings_.shift_m + settings_.spacing_m;
       Point3<S> lo = Point3<S>::Constant(std::numeric_limits<S>::max()), hi = -lo;
-      for (std::size_t k = 0; k < below; ++k)
-        if (solved[k].ok()) lo = lo.cwiseMin(points[ranked[k]]), hi = hi.cwiseMax(points[ranked[k]]);
+      for (std::size_t j = 0; j < points.size(); ++j)
+        if (scores.total[j] >= out.cutoff) lo = lo.cwiseMin(points[j]), hi = hi.cwiseMax(points[j]);
+      lo = lo.cwiseMax(Point3<S>::Constant(-reach_m)), hi = hi.cwiseMin(Point3<S>::Constant(reach_m));
       if ((lo.array() <= hi.array()).all()) spacing.bound(lo, hi);
     }
+    // Each candidate's shifted target and inverse kinematics are its own, computed in chunks that the greedy
+    // pass takes in order as they are done: `exec`'s other workers compute them ahead of it, claiming chunks from
+    // a counter, and the pass claims one itself whenever the chunk it needs is not done. It waits only for a
+    // chunk another task has claimed, which that task finishes without waiting: a policy that runs its tasks one
+    // after the other cannot deadlock, and one thread computes them all in order. Which thread computes a chunk
+    // changes nothing in it.
+    std::vector<Point3<S>> shifted(below);
+    std::vector<IkResult> solved(below);
+    // Each reachable candidate's spacing cell, found ahead too, when the cells are dense (else by the pass).
+    const bool dense = spacing.dense();
+    std::vector<std::uint32_t> cell(dense ? below : 0);  // < kDenseCells
+    const std::size_t chunks = detail::chunk_count(below, kCandidatesPerChunk);
+    const auto done = std::make_unique<std::atomic<bool>[]>(chunks);
+    std::atomic<std::size_t> next{0};
+    std::atomic<bool> failed{false};
+    const auto solve = [&](std::size_t c) {
+      const std::size_t end = std::min(below, (c + 1) * kCandidatesPerChunk);
+      for (std::size_t k = c * kCandidatesPerChunk; k < end; ++k) {
+        shifted[k] = shift_toward(points[ranked[k]], scores.centroid_A, settings_.shift_m);
+        solved[k] = kinematics_.inverse(shifted[k]);
+        if (dense && solved[k].ok()) cell[k] = static_cast<std::uint32_t>(spacing.dense_cell(points[ranked[k]]));
+      }
+      done[c].store(true, std::memory_order_release);
+    };
+    const auto claim = [&] {  // one chunk nobody has claimed, if any is left; false when none is
+      const std::size_t c = next.fetch_add(1, std::memory_order_relaxed);
+      if (c >= chunks) return false;
+      solve(c);
+      return true;
+    };
     std::vector<ProbeTarget<S>> accepted;
-    std::uint32_t at_centroid = kNoIndex;
-    for (std::size_t k = 0; k < below; ++k) {
-      const std::uint32_t j = ranked[k];
-      const Point3<S>& p = points[j];
-      auto cut = [&](CutReason reason, Reach reach, std::uint32_t conflict) {
-        out.cut.push_back({input_index[j], p, scores.total[j], reason, reach, conflict});
-      };
-      const IkResult& ik = solved[k];
-      if (!ik.ok()) {
-        cut(CutReason::Unreachable, ik.reach, kNoIndex);
-        continue;
+    const auto greedy = [&] {
+      // Views held in the pass's own registers: the vectors are shared with the other tasks, and a view of them
+      // need not be read again after every push_back.
+      const std::span<const std::uint32_t> rank(ranked), input(input_index);
+      const std::span<const Point3<S>> at(points), target(shifted);
+      const std::span<const IkResult> ik_of(solved);
+      const std::span<const S> total(scores.total);
+      std::uint32_t at_centroid = kNoIndex;
+      for (std::size_t k = 0; k < below; ++k) {
+        if (k % kCandidatesPerChunk == 0)
+          while (!done[k / kCandidatesPerChunk].load(std::memory_order_acquire)) {
+            if (failed.load(std::memory_order_relaxed)) return;  // the policy rethrows the other task's error
+            if (!claim()) std::this_thread::yield();             // claimed by another task, not done yet
+          }
+        const std::uint32_t j = rank[k];
+        const Point3<S>& p = at[j];
+        auto cut = [&](CutReason reason, Reach reach, std::uint32_t conflict) {
+          out.cut.push_back({input[j], p, total[j], reason, reach, conflict});
+        };
+        const IkResult& ik = ik_of[k];
+        if (!ik.ok()) {
+          cut(CutReason::Unreachable, ik.reach, kNoIndex);
+          continue;
+        }
+        const std::uint32_t c = dense ? spacing.conflict_in(cell[k], p) : spacing.conflict(p);
+        if (c != VoxelTable::npos) {
+          cut(CutReason::TooClose, Reach::Ok, accepted[c].index);
+          continue;
+        }
+        const bool lands_on_centroid = target[k] == scores.centroid_A;
+        if (lands_on_centroid && at_centroid != kNoIndex) {
+          cut(CutReason::SameTarget, Reach::Ok, at_centroid);
+          continue;
+        }
+        if (lands_on_centroid) at_centroid = input[j];
+        if (dense)
+          spacing.insert_in(cell[k], p);
+        else
+          spacing.insert(p);
+        accepted.push_back(
+            {input[j], p, target[k], ik.target, total[j], scores.height[j], scores.centroid[j], scores.density[j]});
       }
-      if (const std::uint32_t c = spacing.conflict(p); c != VoxelTable::npos) {
-        cut(CutReason::TooClose, Reach::Ok, accepted[c].index);
-        continue;
+    };
+    // Task 0 is the greedy pass, the others compute ahead. With one worker every chunk is computed first: the
+    // one-thread loops stay as tight as before.
+    const std::size_t tasks = std::clamp<std::size_t>(static_cast<std::size_t>(exec.workers()), 1, chunks + 1);
+    if (tasks == 1)
+      while (claim()) {
       }
-      const bool lands_on_centroid = shifted[k] == scores.centroid_A;
-      if (lands_on_centroid && at_centroid != kNoIndex) {
-        cut(CutReason::SameTarget, Reach::Ok, at_centroid);
-        continue;
+    exec.for_each_chunk(tasks, 1, [&](std::size_t task, std::size_t, std::size_t) {
+      if (task == 0) return greedy();
+      try {
+        while (!failed.load(std::memory_order_relaxed) && claim()) {
+        }
+      } catch (...) {
+        failed.store(true, std::memory_order_relaxed);
+        throw;
       }
-      if (lands_on_centroid) at_centroid = input_index[j];
-      spacing.insert(p);
-      accepted.push_back({input_index[j], p, shifted[k], ik.target, scores.total[j], scores.height[j],
-                          scores.centroid[j], scores.density[j]});
-    }
+    });
     for (std::size_t k = below; k < ranked.size(); ++k) {
       const std::uint32_t j = ranked[k];
       out.cut.push_back({input_index[j], points[j], scores.total[j], CutReason::BelowCutoff, Reach::Ok, kNoIndex});
