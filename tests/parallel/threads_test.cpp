@@ -13,6 +13,7 @@
 #include <stdexcept>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include <doctest/doctest.h>
@@ -300,24 +301,49 @@ TEST_CASE("neighbour counts and planner scores: two and three threads give one t
   CHECK(wrong == 0);
 }
 
-TEST_CASE("planner: every field of the plan is the same with two and three threads, on the fixtures") {
+namespace {
+/// f(plan, one) on each of the planner's fixtures (seeded bushes of 500, 5,000 and 20,000 points, and one of 20,000
+/// moved 0.4 m ahead, about half beyond reach; confidences 0 and 0.5): plan(exec) plans the fixture with `exec`, one
+/// is its one-thread plan.
+template <class F>
+void for_each_planner_fixture(F&& f) {
   const HapticPlanner<float> planner;
   const Isometry3<float> T = Isometry3<float>::Identity();
   const GroundPlane<float> ground = GroundPlane<float>::level(0.3f);
-  for (std::size_t n : {500u, 5000u, 20000u}) {
-    const Cloud<float> bush = test::random_bush<float>(n, 11 + n);
+  const std::pair<std::size_t, float> fixtures[] = {{500, 0.0f}, {5000, 0.0f}, {20000, 0.0f}, {20000, 0.4f}};
+  for (const auto& fixture : fixtures) {
+    const std::size_t n = fixture.first;  // not a structured binding: clang 14 cannot capture one (CAPTURE)
+    const float ahead_m = fixture.second;
+    Cloud<float> bush = test::random_bush<float>(n, 11 + n);
+    for (auto& p : bush) p.z() += ahead_m;
     for (float confidence : {0.0f, 0.5f}) {
       CAPTURE(n);
+      CAPTURE(ahead_m);
       CAPTURE(confidence);
       const Plan<float> one = planner.plan(bush, T, ground, confidence);
       REQUIRE(!one.targets.empty());
-      for (std::size_t threads : {2u, 3u}) {
-        const Recording r{Threads{threads}};
-        check_same_plan(planner.plan(bush, T, ground, confidence, r), one);
-        CHECK(r.threads_seen() == threads);
+      // The kinematics come in several chunks, and beyond reach some candidates are cut as unreachable.
+      std::size_t candidates = one.targets.size(), unreachable = 0;
+      for (const auto& c : one.cut) {
+        candidates += c.reason != CutReason::BelowCutoff;
+        unreachable += c.reason == CutReason::Unreachable;
       }
+      if (n >= 5000) REQUIRE(candidates > 2 * HapticPlanner<float>::kCandidatesPerChunk);
+      REQUIRE((unreachable > 0) == (ahead_m > 0));
+      f([&](const auto& exec) { return planner.plan(bush, T, ground, confidence, exec); }, one);
     }
   }
+}
+}  // namespace
+
+TEST_CASE("planner: every field of the plan is the same with two and three threads, on the fixtures") {
+  for_each_planner_fixture([](const auto& plan, const Plan<float>& one) {
+    for (std::size_t threads : {2u, 3u}) {
+      const Recording r{Threads{threads}};
+      check_same_plan(plan(r), one);
+      CHECK(r.threads_seen() == threads);
+    }
+  });
 }
 
 TEST_CASE("descriptor: LocalGeometry's values are the same with two and three threads, bit for bit") {
@@ -504,24 +530,14 @@ TEST_CASE("planner: the same plan when a policy runs its workers one after the o
   // The greedy pass takes the candidates' inverse kinematics in chunks as the other task computes them, and
   // computes a chunk itself when nobody has claimed it: in order, it computes them all before the other task
   // starts; last first, the other task has computed them all before it starts. Neither may wait for the other.
-  const HapticPlanner<float> planner;
-  const Isometry3<float> T = Isometry3<float>::Identity();
-  const GroundPlane<float> ground = GroundPlane<float>::level(0.3f);
   const ThreadPool pool(2);
-  for (std::size_t n : {300u, 5000u, 20000u}) {
-    const Cloud<float> bush = test::random_bush<float>(n, 5 + n);
-    for (float confidence : {0.0f, 0.5f}) {
-      CAPTURE(n);
-      CAPTURE(confidence);
-      const Plan<float> one = planner.plan(bush, T, ground, confidence);
-      REQUIRE(!one.targets.empty());
-      for (bool last_first : {false, true}) {
-        CAPTURE(last_first);
-        check_same_plan(planner.plan(bush, T, ground, confidence, OneAfterTheOther{last_first}), one);
-      }
-      for (int twice = 0; twice < 2; ++twice) check_same_plan(planner.plan(bush, T, ground, confidence, pool), one);
+  for_each_planner_fixture([&](const auto& plan, const Plan<float>& one) {
+    for (bool last_first : {false, true}) {
+      CAPTURE(last_first);
+      check_same_plan(plan(OneAfterTheOther{last_first}), one);
     }
-  }
+    for (int twice = 0; twice < 2; ++twice) check_same_plan(plan(pool), one);
+  });
 }
 
 TEST_CASE("frame pass: a region that throws mid-frame stops the pass, and the next pass is right") {

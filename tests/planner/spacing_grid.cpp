@@ -46,13 +46,15 @@ TEST_CASE("SpacingGrid: the dense cells, with their cells found ahead or not, an
       ahead.bound(lo, hi);
       REQUIRE(dense.dense());
       REQUIRE(!table.dense());
+      std::vector<std::size_t> cells;  // every point's cell, found before any is accepted
+      for (const auto& p : points) cells.push_back(ahead.dense_cell(p));
       std::vector<Point3<float>> accepted;
-      std::size_t conflicts = 0;
+      std::size_t conflicts = 0, k = 0;
       for (const auto& p : points) {
         const std::uint32_t want = brute_conflict(accepted, p, spacing);
         REQUIRE(dense.conflict(p) == want);
         REQUIRE(table.conflict(p) == want);
-        const std::size_t cell = ahead.dense_cell(p);
+        const std::size_t cell = cells[k++];
         REQUIRE(ahead.conflict_in(cell, p) == want);
         if (want != VoxelTable::npos) {
           ++conflicts;

@@ -104,9 +104,10 @@ class HapticPlanner {
     // reachable neighbour; then the spacing against the targets accepted so far.
     detail::SpacingGrid<S> spacing(settings_.spacing_m);
     {  // a box around every reachable candidate (only they reach the spacing): its cells found without hashing
-      // when small. They lie within reach_m of the joint, A's origin: extension_max_m from it once shifted, by at
-      // most shift_m; a spacing more covers the float rounding many times over.
-      const S reach_m = S(kinematics_.settings().extension_max_m) + settings_.shift_m + settings_.spacing_m;
+      // when small. They lie within extension_max_m + shift_m of the joint, A's origin (extension_max_m from it
+      // once shifted, by at most shift_m), give or take a few roundings of S: 1e-5 of that covers them.
+      const double bound_m = (kinematics_.settings().extension_max_m + double(settings_.shift_m)) * (1 + 1e-5);
+      const S reach_m = std::nextafter(S(bound_m), std::numeric_limits<S>::max());
       Point3<S> lo = Point3<S>::Constant(std::numeric_limits<S>::max()), hi = -lo;
       for (std::size_t j = 0; j < points.size(); ++j)
         if (scores.total[j] >= out.cutoff) lo = lo.cwiseMin(points[j]), hi = hi.cwiseMax(points[j]);
@@ -187,15 +188,16 @@ class HapticPlanner {
             {input[j], p, target[k], ik.target, total[j], scores.height[j], scores.centroid[j], scores.density[j]});
       }
     };
-    // Task 0 is the greedy pass, the others compute ahead. With one worker every chunk is computed first: the
-    // one-thread loops stay as tight as before.
-    const std::size_t tasks = std::clamp<std::size_t>(static_cast<std::size_t>(exec.workers()), 1, chunks + 1);
+    // Task 0 is the greedy pass, the others compute ahead. With one worker, or one chunk, every chunk is
+    // computed first: the one-thread loops stay as tight as before.
+    const std::size_t tasks =
+        chunks < 2 ? 1 : std::clamp<std::size_t>(static_cast<std::size_t>(exec.workers()), 1, chunks + 1);
     if (tasks == 1)
       while (claim()) {
       }
     exec.for_each_chunk(tasks, 1, [&](std::size_t task, std::size_t, std::size_t) {
-      if (task == 0) return greedy();
-      try {
+      try {  // a task that fails stops the others' claims and the pass
+        if (task == 0) return greedy();
         while (!failed.load(std::memory_order_relaxed) && claim()) {
         }
       } catch (...) {
