@@ -28,6 +28,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "feeler/agent/ground_estimator.hpp"
+#include "feeler/agent/view_cells.hpp"
 #include "feeler/cloud/region.hpp"
 #include "feeler/cloud/traits.hpp"
 #include "feeler/core/check.hpp"
@@ -90,10 +91,7 @@ class SceneChecker {
  public:
   using Settings = SceneCheckSettings;
 
-  explicit SceneChecker(const Settings& s = {})
-      : s_(validated(s)),
-        cells_per_axis_(int(std::ceil(kHalfPi * 2 / s.cell_rad))),
-        cells_(std::size_t(cells_per_axis_) * std::size_t(cells_per_axis_)) {}
+  explicit SceneChecker(const Settings& s = {}) : s_(validated(s)), view_(s_.cell_rad), cells_(view_.size()) {}
   const Settings& settings() const { return s_; }
 
   /// `frame_C` the whole frame, `region` the crop it was read with (its ground the frame's), `object_C` the object's
@@ -116,7 +114,7 @@ class SceneChecker {
       const double h = up.dot(p) + double(g.offset_m);
       if (std::abs(h) <= s_.on_ground_m) on_.push_back(p);
       out.below_ground += h < -s_.below_ground_m;
-      if (const int c = cell(p); c >= 0) cells_[std::size_t(c)] |= 1;
+      if (const int c = view_.cell(p); c >= 0) cells_[std::size_t(c)] |= 1;
     }
     out.on_ground = on_.size();
     measure_ground(up, out);
@@ -130,7 +128,7 @@ class SceneChecker {
     for (std::size_t i = 0; i < feeler::size(object_C); ++i) {
       const Eigen::Vector3d p = feeler::point(object_C, i).template cast<double>();
       if ((p - center).norm() < inner) continue;
-      if (const int c = cell(p); c >= 0) cells_[std::size_t(c)] |= 2;
+      if (const int c = view_.cell(p); c >= 0) cells_[std::size_t(c)] |= 2;
     }
     std::size_t seen = 0, filled = 0;
     for (unsigned char c : cells_) seen += (c & 1) != 0, filled += c == 3;
@@ -143,18 +141,6 @@ class SceneChecker {
   }
 
  private:
-  static constexpr double kHalfPi = 1.5707963267948966;
-
-  /// The view cell of direction p (camera frame, z forward): cells of cell_rad in the angles atan2(x, z) and
-  /// atan2(y, z), which cover the half space ahead; -1 behind the camera.
-  int cell(const Eigen::Vector3d& p) const {
-    if (!(p.z() > 0)) return -1;
-    const auto index = [&](double a) {
-      return std::clamp(int(std::floor((a + kHalfPi) / s_.cell_rad)), 0, cells_per_axis_ - 1);
-    };
-    return index(std::atan2(p.y(), p.z())) * cells_per_axis_ + index(std::atan2(p.x(), p.z()));
-  }
-
   /// The on-plane points' spread across their narrowest in-plane direction and the tilt of their fitted normal.
   void measure_ground(const Eigen::Vector3d& up, SceneCheck& out) const {
     if (on_.size() < 3) return;
@@ -218,7 +204,7 @@ class SceneChecker {
   }
 
   Settings s_;
-  int cells_per_axis_;
+  ViewCells view_;                    // cells of cell_rad in the angles atan2(x, z) and atan2(y, z) ahead
   std::vector<unsigned char> cells_;  // per view cell: 1 the frame has points there, 2 object voxels on the boundary
   std::vector<Eigen::Vector3d> on_;   // the sampled points on the plane, reused between frames
 };
