@@ -89,8 +89,7 @@ TEST_CASE("view cells: worked directions, and none behind the camera") {
   REQUIRE(view.cells_per_axis() == 45);
   // Straight ahead: both angles 0, cell floor((pi/2) / 0.07) = 22 on each axis.
   CHECK(view.cell({0, 0, 1}) == 22 * 45 + 22);
-  // 30 degrees to the right (x), 10 degrees down (y): floor((pi/6 + pi/2) / 0.07) = 29, floor((pi/18 + pi/2) / 0.07)
-  // = 24.
+  // 30 degrees right (x), 10 degrees down (y): floor((pi/6 + pi/2) / 0.07) = 29, floor((pi/18 + pi/2) / 0.07) = 24.
   CHECK(view.cell({std::tan(kPi / 6), std::tan(kPi / 18), 1}) == 24 * 45 + 29);
   // At the edge of the view the angle clamps to the last cell.
   CHECK(view.cell({1e9, -1e9, 1}) == 0 * 45 + 44);

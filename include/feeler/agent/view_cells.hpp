@@ -27,8 +27,10 @@ class ViewCells {
     per_axis_ = int(std::ceil(kHalfPi * 2 / cell_rad));
     // Edge k: the smallest angle the formula puts in cell k or above (it is monotone in the angle), found by
     // bisection over the doubles in their order; its tangent is what a point's u / z is compared with.
-    for (int k = 1; k < per_axis_ && index_of_angle(kHalfPi) >= k; ++k) {
-      std::uint64_t lo = order(-kHalfPi), hi = order(kHalfPi);  // cell(hi) >= k
+    for (int k = 1; k < per_axis_; ++k) {
+      // pi/2 is in cell k or above: its cell is floor(pi / cell_rad), per_axis_ - 1 at least.
+      FEELER_ASSERT(index_of_angle(kHalfPi) >= k);
+      std::uint64_t lo = order(-kHalfPi), hi = order(kHalfPi);
       while (lo < hi) {
         const std::uint64_t mid = lo + (hi - lo) / 2;
         if (index_of_angle(from_order(mid)) >= k)
@@ -39,8 +41,9 @@ class ViewCells {
       edges_.push_back(from_order(lo));
       edge_tan_.push_back(std::tan(edges_.back()));
     }
-    // Near pi/2 a tangent no longer separates angles a few roundings apart: every point goes to atan2 then.
-    exact_only_ = !edge_tan_.empty() && std::max(std::abs(edge_tan_.front()), std::abs(edge_tan_.back())) > 1e6;
+    // Near pi/2 a tangent no longer separates angles a few roundings apart: every point goes to atan2 then. (The
+    // first edge lies cell_rad above -pi/2, its tangent at most about 1 / cell_rad.)
+    exact_only_ = !edge_tan_.empty() && edge_tan_.back() > 1e6;
   }
 
   double cell_rad() const { return cell_rad_; }
@@ -48,7 +51,7 @@ class ViewCells {
   std::size_t size() const { return std::size_t(per_axis_) * std::size_t(per_axis_); }
   /// The cells' edges, ascending: edges()[k - 1] is the smallest angle in cell k or above.
   const std::vector<double>& edges() const { return edges_; }
-  /// Whether every point takes atan2: an edge's tangent exceeds 1e6 (the edge lies within about 1e-6 of +-pi/2),
+  /// Whether every point takes atan2: the last edge's tangent exceeds 1e6 (it lies within about 1e-6 of pi/2),
   /// where tangents no longer decide.
   bool exact_only() const { return exact_only_; }
 
@@ -69,7 +72,7 @@ class ViewCells {
  private:
   static constexpr double kHalfPi = 1.5707963267948966;
   /// u / z within this share of an edge's tangent t: atan2 decides. Farther, the angle is at least about
-  /// 1e-6 t / (1 + t^2) from the edge (1e-12 at t = 1e6), thousands of roundings of atan2 and of the quotient.
+  /// 1e-6 |t| / (1 + t^2) from the edge (1e-12 at t = 1e6), thousands of roundings of atan2 and of the quotient.
   static constexpr double kNearEdge = 1e-6;
 
   int index_of_angle(double a) const {
