@@ -3,6 +3,7 @@
 // planner's radius counts, which are radius_neighbor_counts in neighbor_count.hpp).
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -51,11 +52,22 @@ class RadiusGrid {
   /// same float expression ((dx^2 + dy^2) + dz^2) as radius_neighbor_counts.
   template <class F>
   void for_each_within(const Point3<S>& q, F&& f) const {
+    // Most points of the 27 cells are out, in no order a branch could predict, so the test only fills a list
+    // (without a branch) that the calls then follow.
     const auto visit = [&](std::uint32_t from, std::uint32_t to) {
-      for (std::uint32_t j = from; j < to; ++j) {
-        const S dx = q.x() - sorted_[j].x(), dy = q.y() - sorted_[j].y(), dz = q.z() - sorted_[j].z();
-        const S d2 = (dx * dx + dy * dy) + dz * dz;
-        if (d2 < r2_) f(order_[j], d2);
+      constexpr std::uint32_t kBlock = 64;
+      std::uint32_t in[kBlock];
+      S d2s[kBlock];
+      for (std::uint32_t b = from; b < to; b += std::min(kBlock, to - b)) {
+        const std::uint32_t e = b + std::min(kBlock, to - b);
+        std::uint32_t m = 0;
+        for (std::uint32_t j = b; j < e; ++j) {
+          const S dx = q.x() - sorted_[j].x(), dy = q.y() - sorted_[j].y(), dz = q.z() - sorted_[j].z();
+          const S d2 = (dx * dx + dy * dy) + dz * dz;
+          in[m] = order_[j], d2s[m] = d2;
+          m += d2 < r2_;
+        }
+        for (std::uint32_t t = 0; t < m; ++t) f(in[t], d2s[t]);
       }
     };
     if (scan_all_) return visit(0, static_cast<std::uint32_t>(sorted_.size()));

@@ -12,7 +12,7 @@
 #include <limits>
 #include <vector>
 
-#include "feeler/cloud/radius_grid.hpp"
+#include "feeler/cloud/disc_grid.hpp"
 #include "feeler/cloud/traits.hpp"
 #include "feeler/core/check.hpp"
 #include "feeler/core/execution.hpp"
@@ -98,7 +98,9 @@ FrontView front_view(const std::vector<ViewPoint>& points, double radius_m, doub
   for (const ViewPoint& p : points)
     flat.emplace_back(static_cast<float>(p.across - points[0].across), static_cast<float>(p.height - points[0].height),
                       0.0f);
-  const RadiusGrid<float> grid(flat, static_cast<float>(radius_m));
+  const DiscGrid<float> grid(flat, static_cast<float>(radius_m));
+  std::vector<ViewPoint> in_grid_order(points.size());  // each neighbourhood read one run after another
+  for (std::size_t k = 0; k < points.size(); ++k) in_grid_order[k] = points[grid.index(k)];
   constexpr double kNone = std::numeric_limits<double>::quiet_NaN();  // neither value is ever NaN
   std::vector<double> roughness(points.size()), step(points.size());
   exec.for_each_chunk(points.size(), 64, [&](std::size_t b, std::size_t e, std::size_t) {
@@ -106,8 +108,9 @@ FrontView front_view(const std::vector<ViewPoint>& points, double radius_m, doub
       DepthPlaneSums sums(points[i]);
       float best = std::numeric_limits<float>::infinity();
       std::uint32_t nearest = std::numeric_limits<std::uint32_t>::max();
-      grid.for_each_within(flat[i], [&](std::uint32_t j, float d2) {
-        sums.add(points[j]);
+      grid.for_each_position_within(flat[i], [&](std::size_t k, float d2) {
+        sums.add(in_grid_order[k]);
+        const std::uint32_t j = grid.index(k);
         if (j != i && (d2 < best || (d2 == best && j < nearest))) best = d2, nearest = j;
       });
       roughness[i] = sums.count() >= min_points ? sums.fit(min_spread_m).rms_residual : kNone;

@@ -22,6 +22,7 @@
 
 #include <Eigen/Eigenvalues>
 
+#include "feeler/cloud/disc_grid.hpp"
 #include "feeler/cloud/radius_grid.hpp"
 #include "feeler/cloud/traits.hpp"
 #include "feeler/cloud/voxel_grid.hpp"
@@ -359,7 +360,7 @@ class LocalGeometry {
   struct Roughness {
     Cloud<float> fine;
     Cloud<float> flat;  // (across, height stretched, 0)
-    std::optional<RadiusGrid<float>> lateral;
+    std::optional<DiscGrid<float>> lateral;
   };
   Roughness roughness_points(const Cloud<float>& points, const View& view) const {
     Roughness r;
@@ -420,7 +421,7 @@ class LocalGeometry {
     // line a point's height follows its depth, and a plane would explain foliage's depth jumps away.)
     const Cloud<float>& fine = rough_points.fine;
     const Cloud<float>& flat = rough_points.flat;
-    const RadiusGrid<float>& lateral = *rough_points.lateral;
+    const DiscGrid<float>& lateral = *rough_points.lateral;
     std::vector<double> point_roughness(fine.size());  // NaN: fewer than 3 neighbours, not counted
     exec.for_each_chunk(fine.size(), kQueriesPerChunk, [&](std::size_t b, std::size_t e, std::size_t) {
       for (std::size_t i = b; i < e; ++i) {

@@ -1,0 +1,131 @@
+// DiscGrid against a full scan in x and y: exactly the points within the radius, each with the float distance
+// the scan computes, for an object-sized cloud, points on the cells' edges and at the radius, a wide sparse cloud
+// whose box of cells is too large (the hashed fallback), queries far away or not finite, and an empty cloud.
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <feeler/cloud/disc_grid.hpp>
+#include <feeler/core/random.hpp>
+#include <limits>
+#include <utility>
+#include <vector>
+
+using namespace feeler;
+
+namespace disc_grid_test {
+
+// Every (index, squared distance) the grid reports for q, sorted, against the scan's; z is never read.
+void disc_query(const DiscGrid<float>& grid, const Cloud<float>& pts, float r, const Point3<float>& q) {
+  std::vector<std::pair<std::uint32_t, float>> got, want;
+  grid.for_each_within(q, [&](std::uint32_t j, float d2) { got.emplace_back(j, d2); });
+  for (std::uint32_t j = 0; j < pts.size(); ++j) {
+    const float dx = q.x() - pts[j].x(), dy = q.y() - pts[j].y();
+    const float d2 = dx * dx + dy * dy;
+    if (d2 < r * r) want.emplace_back(j, d2);
+  }
+  std::sort(got.begin(), got.end());
+  REQUIRE(got == want);
+  // The positions, through index(), are the same points.
+  std::vector<std::uint32_t> by_position;
+  grid.for_each_position_within(q, [&](std::size_t k, float) { by_position.push_back(grid.index(k)); });
+  std::sort(by_position.begin(), by_position.end());
+  REQUIRE(by_position.size() == want.size());
+  for (std::size_t i = 0; i < want.size(); ++i) REQUIRE(by_position[i] == want[i].first);
+}
+
+void disc_check(const Cloud<float>& pts, float r, SplitMix64& g, float spread, int queries = 300) {
+  const DiscGrid<float> grid(pts, r);
+  REQUIRE(grid.size() == pts.size());
+  for (int q = 0; q < queries; ++q) {
+    Point3<float> c;
+    if (q % 2 && !pts.empty()) {
+      c = pts[g.below(pts.size())];
+    } else {  // drawn into locals: the order of a call's arguments is unspecified
+      const float z = g.uniformf(), y = g.uniformf(), x = g.uniformf();
+      c = spread * Point3<float>(x, y, z) - Point3<float>(0.1f, 0.1f, 0) * spread;
+    }
+    CAPTURE(q);
+    disc_query(grid, pts, r, c);
+  }
+}
+
+}  // namespace disc_grid_test
+
+using namespace disc_grid_test;
+
+TEST_CASE("DiscGrid finds exactly the points within the radius in x and y") {
+  SplitMix64 g(5);
+  SUBCASE("an object: many points per cell, z ignored") {
+    Cloud<float> object;
+    for (int i = 0; i < 3000; ++i) {
+      const float z = 10 * g.uniformf(), y = g.uniformf(), x = g.uniformf();
+      object.push_back({x, y, z});
+    }
+    for (float r : {0.05f, 0.15f, 0.4f}) disc_check(object, r, g, 1.2f);
+  }
+  SUBCASE("points on the cells' edges and at the radius from each other") {
+    // A lattice of pitch r / 3 from the origin: every point on a cell's corner, and pairs exactly r apart
+    // (3 pitches) or a rounding either side of it.
+    const float r = 0.3f, pitch = r / 3;
+    Cloud<float> lattice;
+    for (int i = 0; i <= 12; ++i)
+      for (int j = 0; j <= 12; ++j) lattice.push_back({pitch * static_cast<float>(i), pitch * static_cast<float>(j), 0});
+    const DiscGrid<float> grid(lattice, r);
+    for (const auto& p : lattice) disc_query(grid, lattice, r, p);
+    for (const auto& p : lattice)
+      for (float d : {std::nextafter(r, 0.0f), r, std::nextafter(r, 1.0f)})
+        disc_query(grid, lattice, r, p + Point3<float>(d, 0, 0));
+  }
+  SUBCASE("a point in a cell's corner, a hair either side of the radius") {
+    // The cells are 0.1 m wide from the origin (the lowest point). A point just inside a cell's corner, and a
+    // query r (1 + delta) from that corner, |delta| <= 2e-3: whether the cell is taken as wholly inside or
+    // wholly outside the disc is decided within that hair.
+    const float r = 0.3f, eps = 1e-6f;
+    for (int trial = 0; trial < 2000; ++trial) {
+      const int c = 1 + static_cast<int>(g.below(8)), d = 1 + static_cast<int>(g.below(8));
+      const bool far_corner = trial % 2;
+      const double theta = g.uniform(0.2, 1.37), delta = g.uniform(-2e-3, 2e-3);
+      const double cx = 0.1 * (c + far_corner), cy = 0.1 * (d + far_corner);
+      const float inset = far_corner ? -eps : eps;
+      const Cloud<float> pts{{0, 0, 0}, {1.2f, 1.2f, 0}, {float(cx) + inset, float(cy) + inset, 0}};
+      // The query below and to the left: the corner is the cell's nearest, or its farthest.
+      const Point3<float> q(float(cx - r * (1 + delta) * std::cos(theta)), float(cy - r * (1 + delta) * std::sin(theta)),
+                            0);
+      const DiscGrid<float> grid(pts, r);
+      CAPTURE(trial);
+      disc_query(grid, pts, r, q);
+    }
+  }
+  SUBCASE("far from the origin") {
+    Cloud<float> far;
+    for (int i = 0; i < 500; ++i) {
+      const float y = g.uniformf(), x = g.uniformf();
+      far.push_back({1000 + 2 * x, -500 + 2 * y, 3});
+    }
+    const DiscGrid<float> grid(far, 0.2f);
+    for (int q = 0; q < 200; ++q) disc_query(grid, far, 0.2f, far[g.below(far.size())]);
+  }
+  SUBCASE("a box of cells too large for the dense grid: the hashed fallback, same neighbours") {
+    Cloud<float> wide;
+    for (int i = 0; i < 300; ++i) {
+      const float y = g.uniformf(), x = g.uniformf();
+      wide.push_back({1000 * x, 1000 * y, 5 * x});
+    }
+    disc_check(wide, 2.0f, g, 1000);
+    disc_check(wide, 60.0f, g, 1000);  // a few cells: the dense grid
+  }
+  SUBCASE("queries far away, not finite; one point; no points") {
+    Cloud<float> one{{0.5f, 0.5f, 0}};
+    const DiscGrid<float> grid(one, 0.1f);
+    constexpr float inf = std::numeric_limits<float>::infinity(), nan = std::numeric_limits<float>::quiet_NaN();
+    for (const Point3<float>& q : {Point3<float>(3e38f, -3e38f, 0), Point3<float>(inf, 0.5f, 0),
+                                   Point3<float>(0.5f, nan, 0), Point3<float>(0.55f, 0.45f, 7)})
+      disc_query(grid, one, 0.1f, q);
+    const DiscGrid<float> empty(Cloud<float>{}, 0.1f);
+    disc_query(empty, Cloud<float>{}, 0.1f, Point3<float>(0, 0, 0));
+  }
+  CHECK_THROWS_AS(DiscGrid<float>(Cloud<float>{{0, 0, 0}}, 0.0f), InvalidArgument);
+  CHECK_THROWS_AS(DiscGrid<float>(Cloud<float>{{std::numeric_limits<float>::quiet_NaN(), 0, 0}}, 0.1f),
+                  InvalidArgument);
+}
