@@ -1,6 +1,7 @@
 // DiscGrid against a full scan in x and y: exactly the points within the radius, each with the float distance
-// the scan computes, for an object-sized cloud, points on the cells' edges and at the radius, a wide sparse cloud
-// whose box of cells is too large (the hashed fallback), queries far away or not finite, and an empty cloud.
+// the scan computes, for an object-sized cloud, sparse points (cells a radius wide), points on the cells' edges
+// and at the radius, a point in a cell's corner a hair either side of the radius, a wide sparse cloud whose box
+// of cells is too large (the hashed fallback), queries far away or not finite, and an empty cloud.
 #include <doctest/doctest.h>
 
 #include <algorithm>
@@ -62,7 +63,21 @@ TEST_CASE("DiscGrid finds exactly the points within the radius in x and y") {
       const float z = 10 * g.uniformf(), y = g.uniformf(), x = g.uniformf();
       object.push_back({x, y, z});
     }
-    for (float r : {0.05f, 0.15f, 0.4f}) disc_check(object, r, g, 1.2f);
+    for (float r : {0.05f, 0.15f, 0.4f}) {
+      REQUIRE(DiscGrid<float>(object, r).cells_per_radius() == 3);
+      disc_check(object, r, g, 1.2f);
+    }
+  }
+  SUBCASE("sparse points: cells a radius wide") {
+    Cloud<float> sparse;
+    for (int i = 0; i < 200; ++i) {
+      const float y = g.uniformf(), x = g.uniformf();
+      sparse.push_back({10 * x, 10 * y, x});
+    }
+    REQUIRE(DiscGrid<float>(sparse, 0.3f).cells_per_radius() == 1);
+    disc_check(sparse, 0.3f, g, 10);
+    REQUIRE(DiscGrid<float>(sparse, 1.5f).cells_per_radius() == 3);
+    disc_check(sparse, 1.5f, g, 10);
   }
   SUBCASE("points on the cells' edges and at the radius from each other") {
     // A lattice of pitch r / 3 from the origin: every point on a cell's corner, and pairs exactly r apart
@@ -70,7 +85,8 @@ TEST_CASE("DiscGrid finds exactly the points within the radius in x and y") {
     const float r = 0.3f, pitch = r / 3;
     Cloud<float> lattice;
     for (int i = 0; i <= 12; ++i)
-      for (int j = 0; j <= 12; ++j) lattice.push_back({pitch * static_cast<float>(i), pitch * static_cast<float>(j), 0});
+      for (int j = 0; j <= 12; ++j)
+        lattice.push_back({pitch * static_cast<float>(i), pitch * static_cast<float>(j), 0});
     const DiscGrid<float> grid(lattice, r);
     for (const auto& p : lattice) disc_query(grid, lattice, r, p);
     for (const auto& p : lattice)
@@ -88,11 +104,13 @@ TEST_CASE("DiscGrid finds exactly the points within the radius in x and y") {
       const double theta = g.uniform(0.2, 1.37), delta = g.uniform(-2e-3, 2e-3);
       const double cx = 0.1 * (c + far_corner), cy = 0.1 * (d + far_corner);
       const float inset = far_corner ? -eps : eps;
-      const Cloud<float> pts{{0, 0, 0}, {1.2f, 1.2f, 0}, {float(cx) + inset, float(cy) + inset, 0}};
+      Cloud<float> pts{{0, 0, 0}, {1.2f, 1.2f, 0}, {float(cx) + inset, float(cy) + inset, 0}};
+      for (int i = 0; i < 100; ++i) pts.push_back({1.25f, 1.25f, 0});  // dense enough for cells a third of r
       // The query below and to the left: the corner is the cell's nearest, or its farthest.
-      const Point3<float> q(float(cx - r * (1 + delta) * std::cos(theta)), float(cy - r * (1 + delta) * std::sin(theta)),
-                            0);
+      const Point3<float> q(float(cx - r * (1 + delta) * std::cos(theta)),
+                            float(cy - r * (1 + delta) * std::sin(theta)), 0);
       const DiscGrid<float> grid(pts, r);
+      REQUIRE(grid.cells_per_radius() == 3);
       CAPTURE(trial);
       disc_query(grid, pts, r, q);
     }
@@ -112,8 +130,10 @@ TEST_CASE("DiscGrid finds exactly the points within the radius in x and y") {
       const float y = g.uniformf(), x = g.uniformf();
       wide.push_back({1000 * x, 1000 * y, 5 * x});
     }
+    REQUIRE(DiscGrid<float>(wide, 2.0f).cells_per_radius() == 0);
     disc_check(wide, 2.0f, g, 1000);
-    disc_check(wide, 60.0f, g, 1000);  // a few cells: the dense grid
+    REQUIRE(DiscGrid<float>(wide, 60.0f).cells_per_radius() == 1);  // a few cells: the dense grid
+    disc_check(wide, 60.0f, g, 1000);
   }
   SUBCASE("queries far away, not finite; one point; no points") {
     Cloud<float> one{{0.5f, 0.5f, 0}};

@@ -2,13 +2,15 @@
 // descriptor's front view and depth spread search across the view and in height, whatever the depth).
 // A dense grid of cells a third of the radius wide, sorted row by row: a query reads, in each of seven rows,
 // one run of cells, and skips the distance test in the cells wholly inside its disc. Against RadiusGrid's
-// 27 radius-wide cells that reads about half the points and tests a third as many.
+// 27 radius-wide cells that reads about half the points and tests a third as many. Sparse points take cells
+// a radius wide: three rows a query.
 #pragma once
 
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <numbers>
 #include <optional>
 #include <vector>
 
@@ -21,8 +23,10 @@ namespace feeler {
 template <std::floating_point S>
 class DiscGrid {
  public:
-  /// Cells are radius / kCellsPerRadius wide.
-  static constexpr int kCellsPerRadius = 3;
+  /// Cells are a third of the radius wide where a disc holds at least kDenseNeighbours points on average (over
+  /// the points' box), so that whole cells inside it skip the test; a radius wide where it holds fewer, so that a
+  /// query reads three rows rather than seven.
+  static constexpr double kDenseNeighbours = 8;
   /// A box of cells more than this many times the points (and 65,536) is not allocated: the search falls back
   /// to RadiusGrid's hashed cells (same neighbours, another order).
   static constexpr std::size_t kMaxCellsPerPoint = 16;
@@ -38,7 +42,9 @@ class DiscGrid {
       if (i == 0) x0 = x1 = x, y0 = y1 = y;
       x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
     }
-    cell_ = static_cast<double>(radius_m) / kCellsPerRadius;
+    const double r = radius_m, disc = std::numbers::pi * r * r;
+    per_radius_ = static_cast<double>(n) * disc / ((x1 - x0 + r) * (y1 - y0 + r) + disc) >= kDenseNeighbours ? 3 : 1;
+    cell_ = r / per_radius_;
     const double w = std::floor((x1 - x0) / cell_) + 1, h = std::floor((y1 - y0) / cell_) + 1;
     const double cap = static_cast<double>(std::max<std::size_t>(65536, kMaxCellsPerPoint * n));
     if (!(w * h <= cap)) {  // (also NaN from an infinite extent)
@@ -109,7 +115,7 @@ class DiscGrid {
     };
     // In cell units. A float d2 is within 3 float roundings of the exact one, so cells a hair (1e-5) inside the
     // disc hold only points within it, and cells a hair outside none.
-    constexpr double R = kCellsPerRadius, outer = R * (1 + 1e-5), inner = R * (1 - 1e-5);
+    const double R = per_radius_, outer = R * (1 + 1e-5), inner = R * (1 - 1e-5);
     const double fx = (static_cast<double>(qx) - x0_) / cell_, fy = (static_cast<double>(qy) - y0_) / cell_;
     const double rows = static_cast<double>(height_), columns = static_cast<double>(width_);
     const std::int64_t row_lo = floor_within(fy - outer, 0, rows), row_hi = floor_within(fy + outer, -1, rows - 1);
@@ -119,7 +125,8 @@ class DiscGrid {
       const double far = std::max(std::abs(fy - bottom), std::abs(fy - top));
       if (near >= outer) continue;
       const double half_out = std::sqrt(outer * outer - near * near);
-      const std::int64_t lo = floor_within(fx - half_out, 0, columns), hi = floor_within(fx + half_out, -1, columns - 1);
+      const std::int64_t lo = floor_within(fx - half_out, 0, columns),
+                         hi = floor_within(fx + half_out, -1, columns - 1);
       if (lo > hi) continue;
       // Whole cells inside: [in_lo, in_hi], each cell [c, c + 1) within fx +- half_in.
       std::int64_t in_lo = hi + 1, in_hi = hi;
@@ -140,6 +147,8 @@ class DiscGrid {
   /// The index into the indexed cloud of the point at position k in the grid's order.
   std::uint32_t index(std::size_t k) const { return order_[k]; }
   std::size_t size() const { return order_.size(); }
+  /// 3 or 1 cells per radius (see kDenseNeighbours); 0 when the hashed fallback searches.
+  int cells_per_radius() const { return fallback_ ? 0 : per_radius_; }
 
  private:
   // floor(v) within [lo, hi], clamped before the cast, so a far query never overflows.
@@ -154,6 +163,7 @@ class DiscGrid {
   }
 
   S r2_;
+  int per_radius_ = 1;
   double cell_ = 1, x0_ = 0, y0_ = 0;
   std::int64_t width_ = 0, height_ = 0;
   std::vector<std::uint32_t> begin_;  // cell (row * width + column)'s points are [begin_[c], begin_[c + 1])
