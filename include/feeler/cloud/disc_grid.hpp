@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <numbers>
 #include <optional>
 #include <vector>
@@ -28,13 +29,15 @@ class DiscGrid {
   /// query reads three rows rather than seven.
   static constexpr double kDenseNeighbours = 8;
   /// A box of cells more than this many times the points (and 65,536) is not allocated: the search falls back
-  /// to RadiusGrid's hashed cells (same neighbours, another order).
+  /// to RadiusGrid's hashed cells (same neighbours, another order). So does a radius whose square is not a normal
+  /// number (beyond about 1.8e19 or below 1e-19 in float), where the cells inside the disc cannot skip the test.
   static constexpr std::size_t kMaxCellsPerPoint = 16;
 
   /// Indexes the x and y of `points`, which must be finite, for queries of radius `radius_m`.
   DiscGrid(const Cloud<S>& points, S radius_m) : r2_(radius_m * radius_m) {
     FEELER_CHECK(std::isfinite(radius_m) && radius_m > 0, "DiscGrid", "radius_m must be finite and > 0");
     const std::size_t n = points.size();
+    FEELER_CHECK(n < std::numeric_limits<std::uint32_t>::max(), "DiscGrid", "at most 2^32 - 2 points");
     double x0 = 0, y0 = 0, x1 = 0, y1 = 0;
     for (std::size_t i = 0; i < n; ++i) {
       const double x = points[i].x(), y = points[i].y();
@@ -46,8 +49,9 @@ class DiscGrid {
     per_radius_ = static_cast<double>(n) * disc / ((x1 - x0 + r) * (y1 - y0 + r) + disc) >= kDenseNeighbours ? 3 : 1;
     cell_ = r / per_radius_;
     const double w = std::floor((x1 - x0) / cell_) + 1, h = std::floor((y1 - y0) / cell_) + 1;
-    const double cap = static_cast<double>(std::max<std::size_t>(65536, kMaxCellsPerPoint * n));
-    if (!(w * h <= cap)) {  // (also NaN from an infinite extent)
+    const double cap = std::min(static_cast<double>(std::max<std::size_t>(65536, kMaxCellsPerPoint * n)),
+                                static_cast<double>(std::numeric_limits<std::uint32_t>::max() - 1));  // cell ids
+    if (!std::isnormal(r2_) || !(w * h <= cap)) {  // (!(<=) also takes the NaN of a zero cell's 0 / 0)
       Cloud<S> flat;
       flat.reserve(n);
       for (const auto& p : points) flat.emplace_back(p.x(), p.y(), S(0));
@@ -113,8 +117,9 @@ class DiscGrid {
         for (std::size_t t = 0; t < m; ++t) f(b + in[t], d2s[t]);
       }
     };
-    // In cell units. A float d2 is within 3 float roundings of the exact one, so cells a hair (1e-5) inside the
-    // disc hold only points within it, and cells a hair outside none.
+    // In cell units. A float d2 and r2_ are within a few float roundings (about 5e-7) of the exact squares, since
+    // neither overflows nor underflows here (r2_ is normal, and an inside cell's d2 is below it), so cells a hair
+    // (1e-5) inside the disc hold only points within it, and cells a hair outside none.
     const double R = per_radius_, outer = R * (1 + 1e-5), inner = R * (1 - 1e-5);
     const double fx = (static_cast<double>(qx) - x0_) / cell_, fy = (static_cast<double>(qy) - y0_) / cell_;
     const double rows = static_cast<double>(height_), columns = static_cast<double>(width_);
