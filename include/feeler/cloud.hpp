@@ -3,6 +3,7 @@
 
 #include "feeler/cloud/background_model.hpp"
 #include "feeler/cloud/cell_grid.hpp"
+#include "feeler/cloud/cell_order.hpp"
 #include "feeler/cloud/disc_grid.hpp"
 #include "feeler/cloud/filter.hpp"
 #include "feeler/cloud/for_each_point.hpp"

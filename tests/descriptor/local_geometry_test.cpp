@@ -273,6 +273,30 @@ TEST_CASE("turning the scene about the sensor's vertical changes nothing; no poi
   for (float v : one.values) CHECK(std::isfinite(v));
 }
 
+TEST_CASE("the points' order changes nothing") {
+  // The descriptor orders the points cell by cell itself (cloud/cell_order.hpp); every sum after that runs in the
+  // voxels' and neighbours' order, so a shuffled or reversed cloud may move a value by a rounding at most.
+  SplitMix64 g(4);
+  Cloud<float> shrub;
+  for (int i = 0; i < 20000; ++i) {
+    const float z = 1.5f + 0.4f * g.uniformf(), y = -0.6f * g.uniformf(), x = -0.4f + 0.8f * g.uniformf();
+    shrub.push_back({x, y, z});
+  }
+  const LocalGeometry lg;
+  const auto a = lg.compute(shrub);
+  for (std::size_t i = shrub.size() - 1; i > 0; --i) std::swap(shrub[i], shrub[g.below(i + 1)]);  // Fisher-Yates
+  const auto shuffled = lg.compute(shrub);
+  std::reverse(shrub.begin(), shrub.end());
+  const auto reversed = lg.compute(shrub);
+  REQUIRE(a.values.size() == shuffled.values.size());
+  for (const auto* b : {&shuffled, &reversed}) {
+    CHECK(b->queries == a.queries);
+    CHECK(b->sparse == a.sparse);
+    for (std::size_t i = 0; i < a.values.size(); ++i)
+      CHECK(b->values[i] == doctest::Approx(a.values[i]).epsilon(1e-6).scale(1e-9));
+  }
+}
+
 TEST_CASE("the exact computation and the downsampled one agree on simple shapes") {
   SplitMix64 g(4);
   const Cloud<double> p = plane(g, 0.0);
