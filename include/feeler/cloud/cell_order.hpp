@@ -18,8 +18,8 @@ namespace feeler {
 
 /// Reorders `points` cell by cell, cells `cell_m` wide from the points' lowest corner (x varying fastest, then y,
 /// then z), stably. Points that are not all finite, or a box of more cells than points, are left as they are:
-/// the order is only an optimisation. `scratch` is the caller's buffer (kept from call to call, it saves the allocation). Returns
-/// whether the points were reordered.
+/// the order is only an optimisation. `scratch` is the caller's buffer (kept from call to call, it saves the
+/// allocation). Returns whether the points were reordered.
 template <std::floating_point S>
 bool order_by_cell(Cloud<S>& points, S cell_m, Cloud<S>& scratch) {
   FEELER_CHECK(std::isfinite(cell_m) && cell_m > 0, "order_by_cell", "cell_m must be finite and > 0");
@@ -33,7 +33,7 @@ bool order_by_cell(Cloud<S>& points, S cell_m, Cloud<S>& scratch) {
   }
   const double inverse = 1.0 / static_cast<double>(cell_m);
   const Point3<double> cells = ((hi - lo) * inverse).array().floor() + 1.0;
-  const double cap = static_cast<double>(n);  // the counts cost no more than the points
+  const double cap = static_cast<double>(n);                      // the counts cost no more than the points
   if (!(cells.x() * cells.y() * cells.z() <= cap)) return false;  // (!(<=): also a NaN from 0 * inf)
   const auto nx = static_cast<std::size_t>(cells.x()), ny = static_cast<std::size_t>(cells.y());
   const auto nz = static_cast<std::size_t>(cells.z());
