@@ -56,6 +56,35 @@ TEST_CASE("order_by_cell leaves what it cannot order as it is") {
     CHECK_FALSE(order_by_cell(with_bad, 0.1f, scratch));
     CHECK(with_bad[2].x() == 0.05f);
   }
+  Cloud<float> empty;
+  CHECK_FALSE(order_by_cell(empty, 0.1f, scratch));
   Cloud<float> pts{{0, 0, 0}, {0.5f, 0, 0}};
   CHECK_THROWS_AS(order_by_cell(pts, 0.0f, scratch), InvalidArgument);
+  CHECK_THROWS_AS(order_by_cell(pts, 0.1f, pts), InvalidArgument);  // scratch is another vector
+}
+
+TEST_CASE("order_by_cell sorts when the box has as many cells as points, not more") {
+  // Cells 0.125 wide and points on multiples of 1/16: every quotient exact.
+  Cloud<float> scratch;
+  Cloud<float> two{{0.1875f, 0, 0}, {0.0625f, 0, 0}};  // 2 cells, 2 points
+  REQUIRE(order_by_cell(two, 0.125f, scratch));
+  CHECK(two == Cloud<float>{{0.0625f, 0, 0}, {0.1875f, 0, 0}});
+  Cloud<float> three_cells{{0.3125f, 0, 0}, {0.0625f, 0, 0}};  // 3 cells, 2 points
+  CHECK_FALSE(order_by_cell(three_cells, 0.125f, scratch));
+  CHECK(three_cells[0].x() == 0.3125f);
+  Cloud<float> same(5, Point3<float>(1, 2, 3));  // one cell
+  REQUIRE(order_by_cell(same, 0.1f, scratch));
+  CHECK(same == Cloud<float>(5, Point3<float>(1, 2, 3)));
+}
+
+TEST_CASE("order_by_cell on double points: cells in z, then y, then x") {
+  // Cells 0.125 wide from (1/16, 1/16, 1/16): a = 1/16 is in cell 0, b = 3/16 in cell 1, c = 0.07 in cell 0.
+  const double a = 0.0625, b = 0.1875, c = 0.07;
+  Cloud<double> pts{{a, a, b}, {b, a, a}, {a, b, a}, {a, a, a}, {b, b, b}, {c, c, c}, {b, b, a}, {a, b, b}};
+  Cloud<double> scratch;
+  REQUIRE(order_by_cell(pts, 0.125, scratch));
+  // Cells (ix, iy, iz) in the order (0,0,0) twice, (1,0,0), (0,1,0), (1,1,0), (0,0,1), (0,1,1), (1,1,1), each
+  // cell's points as they came.
+  const Cloud<double> want{{a, a, a}, {c, c, c}, {b, a, a}, {a, b, a}, {b, b, a}, {a, a, b}, {a, b, b}, {b, b, b}};
+  CHECK(pts == want);
 }

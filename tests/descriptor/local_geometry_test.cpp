@@ -274,8 +274,9 @@ TEST_CASE("turning the scene about the sensor's vertical changes nothing; no poi
 }
 
 TEST_CASE("the points' order changes nothing") {
-  // The descriptor orders the points cell by cell itself (cloud/cell_order.hpp); every sum after that runs in the
-  // voxels' and neighbours' order, so a shuffled or reversed cloud may move a value by a rounding at most.
+  // The descriptor orders the points cell by cell itself (cloud/cell_order.hpp), and its sums run in the voxels'
+  // and neighbours' order: a shuffled or reversed cloud moves them by roundings, which on this cloud leave every
+  // bin and count as it was and every value within 1e-6.
   SplitMix64 g(4);
   Cloud<float> shrub;
   for (int i = 0; i < 20000; ++i) {

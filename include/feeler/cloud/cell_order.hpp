@@ -18,11 +18,12 @@ namespace feeler {
 
 /// Reorders `points` cell by cell, cells `cell_m` wide from the points' lowest corner (x varying fastest, then y,
 /// then z), stably. Points that are not all finite, or a box of more cells than points, are left as they are:
-/// the order is only an optimisation. `scratch` is the caller's buffer (kept from call to call, it saves the
-/// allocation). Returns whether the points were reordered.
+/// the order is only an optimisation. `scratch` is the caller's buffer, another vector than `points` (kept from
+/// call to call, it saves the allocation). Returns whether the points were sorted.
 template <std::floating_point S>
 bool order_by_cell(Cloud<S>& points, S cell_m, Cloud<S>& scratch) {
   FEELER_CHECK(std::isfinite(cell_m) && cell_m > 0, "order_by_cell", "cell_m must be finite and > 0");
+  FEELER_CHECK(&points != &scratch, "order_by_cell", "scratch must be another vector than points");
   const std::size_t n = points.size();
   if (n < 2 || n >= std::numeric_limits<std::uint32_t>::max()) return false;
   Point3<double> lo = points[0].template cast<double>(), hi = lo;

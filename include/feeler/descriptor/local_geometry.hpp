@@ -187,9 +187,10 @@ class LocalGeometry {
     }
     r.points = points.size();
     window(points);
-    // Cell by cell at the coarsest voxel leaf: the voxel grids below remember their last voxels, which points in
-    // random order (a merged scan, a simulator's samples) would miss at almost every point. The values do not
-    // depend on the points' order (measured on the benchmark's shrubs and 396 real segments, bit for bit).
+    // Cell by cell at the coarsest voxel leaf: the voxel grids below keep a small cache of recent voxels, which
+    // points in random order (a merged scan, a simulator's samples) would miss at almost every point. The order
+    // moves sums by roundings only; the values measured the same, bit for bit, on the benchmark's shrubs and 396
+    // real segments (not a guarantee).
     thread_local Cloud<float> order_scratch;
     order_by_cell(points, coarsest_leaf(), order_scratch);
     if (points.empty()) {
@@ -289,11 +290,13 @@ class LocalGeometry {
     return std::min(b, s_.histogram_bins - 1);
   }
 
-  // The widest voxel leaf the descriptor downsamples with (the profile's is one of the radii's leaves or
-  // r_min / 3); the smallest radius itself when every leaf is 0 (every point a neighbourhood).
+  // The widest voxel leaf the descriptor downsamples with: the radii's, the profile's (see compute), the
+  // roughness's and the front view's. A leaf of 0 (every point) is left out; the roughness's is never 0.
   float coarsest_leaf() const {
-    float leaf = std::max(s_.roughness_leaf_m, s_.porosity_radius_m * s_.porosity_leaf_fraction);
-    for (float r : s_.radii_m) leaf = std::max({leaf, r * s_.leaf_fraction, r / 3});
+    const float r_min = *std::min_element(s_.radii_m.begin(), s_.radii_m.end());
+    float leaf = std::max({s_.roughness_leaf_m, s_.porosity_radius_m * s_.porosity_leaf_fraction,
+                           r_min * std::max(s_.leaf_fraction, 1.0f / 3.0f)});
+    for (float r : s_.radii_m) leaf = std::max(leaf, r * s_.leaf_fraction);
     return leaf;
   }
 
