@@ -1,7 +1,7 @@
 // Points reordered cell by cell (cubic cells of a given width, in a dense box over the points), each cell's
-// points in their input order. Voxel grids and neighbour searches that follow remember the last few voxels a
-// point fell in: an object whose points come in random order (a merged scan, a simulator's samples) misses
-// that memory at almost every point, and the same points cell by cell hit it.
+// points in their input order. A voxel grid keeps a small cache of the voxels its last points fell in: an
+// object whose points come in random order (a merged scan, a simulator's samples) misses that cache at almost
+// every point, and the same points cell by cell hit it.
 #pragma once
 
 #include <algorithm>
