@@ -29,6 +29,7 @@
 #include "feeler/cloud/voxel_grid.hpp"
 #include "feeler/core/check.hpp"
 #include "feeler/core/execution.hpp"
+#include "feeler/core/order_statistic.hpp"
 #include "feeler/descriptor/descriptor.hpp"
 #include "feeler/descriptor/descriptor_layout.hpp"
 #include "feeler/descriptor/detail/binning.hpp"
@@ -338,15 +339,15 @@ class LocalGeometry {
   void window(Cloud<float>& points) const {
     if (points.empty()) return;
     const View v = view_of(points);
-    thread_local std::vector<double> across;  // (see compute)
+    thread_local std::vector<double> across, scratch;  // (see compute)
     across.clear();
     for (const auto& p : points) across.push_back(v.across(p));
-    const std::size_t mid = across.size() / 2;
-    std::nth_element(across.begin(), across.begin() + static_cast<std::ptrdiff_t>(mid), across.end());
-    const double centre = across[mid];
-    std::erase_if(points, [&](const Point3<float>& p) {
-      return -p.y() > s_.window_height_m || std::abs(v.across(p) - centre) > s_.window_half_width_m;
-    });
+    const double centre = kth_smallest(across, across.size() / 2, scratch);
+    std::size_t kept = 0;
+    for (std::size_t i = 0; i < points.size(); ++i)
+      if (!(-points[i].y() > s_.window_height_m || std::abs(across[i] - centre) > s_.window_half_width_m))
+        points[kept++] = points[i];
+    points.resize(kept);
   }
 
   // The object's extent along and across the view and in height, its shape ratios and its covariance's axes.
@@ -359,14 +360,20 @@ class LocalGeometry {
     for (const auto& p : points) mean += p.cast<double>();
     mean /= static_cast<double>(points.size());
     double w0 = 1e300, w1 = -1e300, d0 = 1e300, d1 = -1e300, top = 0;
-    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+    // The covariance's six distinct sums as scalars: the same products, added in the same order, as
+    // `cov += d * d.transpose()`, whose shuffles and nine sums took a tenth of the descriptor at 50,000 points.
+    double xx = 0, xy = 0, xz = 0, yy = 0, yz = 0, zz = 0;
     for (const auto& p : points) {
-      w0 = std::min(w0, view.across(p)), w1 = std::max(w1, view.across(p));
-      d0 = std::min(d0, view.along(p)), d1 = std::max(d1, view.along(p));
+      const double across = view.across(p), along = view.along(p);
+      w0 = std::min(w0, across), w1 = std::max(w1, across);
+      d0 = std::min(d0, along), d1 = std::max(d1, along);
       top = std::max(top, -static_cast<double>(p.y()));
-      const Eigen::Vector3d d = p.cast<double>() - mean;
-      cov += d * d.transpose();
+      const double x = static_cast<double>(p.x()) - mean.x(), y = static_cast<double>(p.y()) - mean.y(),
+                   z = static_cast<double>(p.z()) - mean.z();
+      xx += x * x, xy += x * y, xz += x * z, yy += y * y, yz += y * z, zz += z * z;
     }
+    Eigen::Matrix3d cov;
+    cov << xx, xy, xz, xy, yy, yz, xz, yz, zz;
     Shape s{w1 - w0, d1 - d0, top, {}};
     s.axes.computeDirect(cov / static_cast<double>(points.size()));
     return s;
