@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstddef>
 #include <limits>
+#include <span>
 #include <stdexcept>
 #include <vector>
 
@@ -58,10 +59,21 @@ TEST_CASE("kth_smallest on values at the buckets' edges, far outliers, equal val
 
   std::vector<double> outlier(6000, 0.5);
   for (std::size_t i = 0; i < outlier.size(); ++i) outlier[i] += 1e-9 * static_cast<double>(i % 97);
-  outlier.push_back(1e300), outlier.push_back(-1e300);  // the range overflows: no buckets
+  outlier.push_back(1e300), outlier.push_back(-1e300);  // one bucket holds all but two values
   check_all_ranks(outlier);
-  outlier.back() = -1e200;  // one bucket holds all but one value
+  outlier.back() = -1e200;  // all but one
   check_all_ranks(outlier);
+  const double huge = std::numeric_limits<double>::max();
+  outlier.back() = -huge, outlier.push_back(huge);  // the range overflows: no buckets (a scale of 0)
+  check_all_ranks(outlier);
+
+  const double tiny = std::numeric_limits<double>::denorm_min();
+  std::vector<double> narrow(5000);  // a range of subnormal width: no buckets (an infinite scale)
+  for (std::size_t i = 0; i < narrow.size(); ++i) narrow[i] = static_cast<double>(i % 7) * tiny;
+  check_all_ranks(narrow);
+  std::vector<double> just_wide(5000);  // just wide enough for buckets: a scale near the largest double
+  for (std::size_t i = 0; i < just_wide.size(); ++i) just_wide[i] = static_cast<double>(i % 11) * 1e-306;
+  check_all_ranks(just_wide);
 
   check_all_ranks(std::vector<double>(5000, 3.25));  // no range at all
   std::vector<double> zeros(5000);
@@ -80,5 +92,8 @@ TEST_CASE("kth_smallest refuses a rank past the end and values that are not fini
   CHECK_THROWS_AS(feeler::kth_smallest(bad, 10, scratch), std::invalid_argument);
   bad[4000] = std::numeric_limits<double>::infinity();
   CHECK_THROWS_AS(feeler::kth_smallest(bad, 10, scratch), std::invalid_argument);
+  scratch.assign(5000, 1.0);  // values that live in scratch would be overwritten as they are read
+  CHECK_THROWS_AS(feeler::kth_smallest(std::span<const double>(scratch).subspan(100, 50), 3, scratch),
+                  std::invalid_argument);
   CHECK(feeler::kth_smallest(three, 1, scratch) == 2.0);
 }

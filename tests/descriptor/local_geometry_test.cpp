@@ -2,6 +2,7 @@
 // shapes, its sparse bin, extent, depth spread and invariances.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <feeler/core/random.hpp>
 #include <feeler/descriptor/concatenation.hpp>
@@ -196,6 +197,42 @@ TEST_CASE("extent, height and depth spread of known shapes") {
   const auto profile = block(w, "height_profile");
   CHECK(profile[3] > 0.1f);
   CHECK(profile[4] == 0.0f);
+}
+
+TEST_CASE("the window keeps the points within its half-width of the median across position, on many points") {
+  // 12,000 points on a wall 4 m wide, three quarters of them on its left half, rising to the right: the median
+  // is off the wall's centre and the view is turned towards the left, so which points the window keeps shows in
+  // the extent across and in height. The expectation: the window recomputed here with a full std::nth_element.
+  const LocalGeometry lg;
+  const DescriptorLayout& l = lg.layout();
+  Cloud<float> wall;
+  for (int i = 0; i < 9000; ++i) wall.emplace_back(-2.0f + 2.0f * static_cast<float>(i) / 9000.0f, 0.0f, 3.0f);
+  for (int i = 0; i < 3000; ++i) wall.emplace_back(2.0f * static_cast<float>(i) / 3000.0f, 0.0f, 3.0f);
+  for (auto& p : wall) p.y() = -(0.2f + 0.1f * (p.x() + 2.0f));
+  const auto across_of = [](const Cloud<float>& c) {
+    double x = 0, z = 0;
+    for (const auto& p : c) x += p.x(), z += p.z();
+    const double n = std::hypot(x, z), dx = x / n, dz = z / n;
+    std::vector<double> a;
+    for (const auto& p : c) a.push_back(dz * p.x() - dx * p.z());
+    return a;
+  };
+  std::vector<double> across = across_of(wall), sorted = across;
+  const auto mid = static_cast<std::ptrdiff_t>(sorted.size() / 2);
+  std::nth_element(sorted.begin(), sorted.begin() + mid, sorted.end());
+  Cloud<float> kept;
+  for (std::size_t i = 0; i < wall.size(); ++i)
+    if (std::abs(across[i] - sorted[static_cast<std::size_t>(mid)]) <= 0.75) kept.push_back(wall[i]);
+  REQUIRE(kept.size() > 3000);
+  REQUIRE(kept.size() < 9000);
+  const std::vector<double> kept_across = across_of(kept);  // the extent is measured in the kept points' view
+  const auto [lo, hi] = std::minmax_element(kept_across.begin(), kept_across.end());
+  double top = 0;
+  for (const auto& p : kept) top = std::max(top, -static_cast<double>(p.y()));
+  const auto v = lg.compute(wall).values;
+  const std::size_t extent = l.blocks[*l.find("extent")].offset;
+  CHECK(v[extent] == doctest::Approx(*hi - *lo).epsilon(1e-6));
+  CHECK(v[extent + 2] == doctest::Approx(top).epsilon(1e-6));
 }
 
 TEST_CASE("porosity, facing and thickness of known shapes") {

@@ -34,8 +34,8 @@ class DepthPlaneSums {
   explicit DepthPlaneSums(const ViewPoint& reference)
       : ref_(reference), ref_uv_([&](auto i) { return i == 0 ? reference.across : reference.height; }) {}
   // The ten sums go as five pairs of packed doubles (SSE2's, NEON's; plain doubles elsewhere): each lane adds the
-  // same product, in the same order, as ten scalar sums, so the values are theirs bit for bit (the front view at
-  // 50,000 points: 4% less time for the whole descriptor).
+  // same product, in the same order, as ten scalar sums, so the values are theirs bit for bit where no multiply-add
+  // is fused (the front view at 50,000 points: 4% less time for the whole descriptor).
   FEELER_ALWAYS_INLINE void add(const ViewPoint& p) {
     using simd::Double2;
     const Double2 uv = Double2([&](auto i) { return i == 0 ? p.across : p.height; }) - ref_uv_;

@@ -361,7 +361,8 @@ class LocalGeometry {
     mean /= static_cast<double>(points.size());
     double w0 = 1e300, w1 = -1e300, d0 = 1e300, d1 = -1e300, top = 0;
     // The covariance's six distinct sums as scalars: the same products, added in the same order, as
-    // `cov += d * d.transpose()`, whose shuffles and nine sums took a tenth of the descriptor at 50,000 points.
+    // `cov += d * d.transpose()` (so the same bits where no multiply-add is fused), whose shuffles and nine sums
+    // took a tenth of the descriptor at 50,000 points.
     double xx = 0, xy = 0, xz = 0, yy = 0, yz = 0, zz = 0;
     for (const auto& p : points) {
       const double across = view.across(p), along = view.along(p);
