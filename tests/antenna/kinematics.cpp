@@ -1,8 +1,10 @@
 // Inverse and forward kinematics round trips over the workspace, and every limit reported.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <random>
 
 #include "feeler/antenna/kinematics.hpp"
 
@@ -61,4 +63,74 @@ TEST_CASE("targets outside the limits are reported, never clamped") {
   CHECK_FALSE(kin.within_limits({0, NAN, 0.5}));
   CHECK(kin.within_limits({std::numbers::pi / 2, -std::numbers::pi / 2, 1.0}));  // the limits themselves
   CHECK_THROWS_AS(AntennaKinematics({.extension_min_m = 2.0}), InvalidArgument);
+}
+
+TEST_CASE("approximate_atan2 stays within kAngleBound of atan2 in every octant, the sign of a zero kept") {
+  double worst = 0;
+  for (int i = 0; i <= 400000; ++i) {  // every 16 microradians around the circle, at three scales
+    const double angle = -std::numbers::pi + 2 * std::numbers::pi * i / 400000;
+    for (double r : {1e-90, 0.7, 3e40}) {
+      const double y = r * std::sin(angle), x = r * std::cos(angle);
+      worst = std::max(worst, std::abs(AntennaKinematics::approximate_atan2(y, x) - std::atan2(y, x)));
+    }
+  }
+  CHECK(worst < AntennaKinematics::kAngleBound / 10);  // the bound keeps a margin over the fit's error
+  CHECK(worst > 0);                                    // an approximation: the bound is needed
+  for (double y : {0.0, -0.0})
+    for (double x : {0.0, -0.0, 1.0, -1.0}) {
+      CAPTURE(y);
+      CAPTURE(x);
+      const double a = AntennaKinematics::approximate_atan2(y, x), want = std::atan2(y, x);
+      CHECK(a == want);  // exact on the axes, +-0 and +-pi as atan2 gives them
+      CHECK(std::signbit(a) == std::signbit(want));
+    }
+}
+
+TEST_CASE("reach(p) is inverse(p).reach: random points, the limits' own directions and a hair either side") {
+  const double pi = std::numbers::pi;
+  const AntennaKinematics::Settings settings[] = {
+      {},  // the paper's: +-90 degrees
+      {.pan_min_rad = -0.5, .pan_max_rad = 0.3, .tilt_min_rad = -0.2, .tilt_max_rad = 0.6},     // narrow
+      {.pan_min_rad = -pi, .pan_max_rad = pi, .extension_min_m = 0.0, .extension_max_m = 2.0},  // all round
+      {.pan_min_rad = 2.5, .pan_max_rad = pi, .tilt_min_rad = -pi / 2, .tilt_max_rad = -1.0},   // behind, low
+      {.tilt_min_rad = -0.5, .tilt_max_rad = 0.5, .extension_max_m = 1e300},  // squares overflow: too far
+  };
+  std::mt19937_64 g(21);
+  std::uniform_real_distribution<double> u(-1.3, 1.3);
+  for (const auto& s : settings) {
+    const AntennaKinematics kin(s);
+    std::size_t checked = 0, reachable = 0, near_limit = 0;
+    const auto check = [&](const Eigen::Vector3d& p) {
+      const Reach want = kin.inverse(p).reach;
+      CAPTURE(p.transpose());
+      REQUIRE(kin.reach(p) == want);
+      ++checked, reachable += want == Reach::Ok;
+    };
+    for (int i = 0; i < 100000; ++i) check({u(g), u(g), u(g)});
+    for (int i = 0; i < 20000; ++i) {  // float points, as the planner gives them
+      const Eigen::Vector3f p(static_cast<float>(u(g)), static_cast<float>(u(g)), static_cast<float>(u(g)));
+      REQUIRE(kin.reach(p) == kin.inverse(p).reach);
+    }
+    // The four limits' directions, at a hair's breadth either side (inside kAngleBound and beyond it), at
+    // ranges inside and at the extension's limits.
+    for (double pan : {s.pan_min_rad, s.pan_max_rad, 0.0})
+      for (double tilt : {s.tilt_min_rad, s.tilt_max_rad, 0.0})
+        for (double hair : {0.0, 1e-13, -1e-13, 1e-12, -1e-12, 2e-12, -2e-12, 1e-9, -1e-9, 9e-6, -9e-6, 2e-5, -2e-5})
+          for (bool on_pan : {false, true})
+            for (double e : {0.3, s.extension_min_m, s.extension_max_m, 0.999}) {
+              const JointTarget q{on_pan ? pan + hair : pan, on_pan ? tilt : tilt + hair, e};
+              check(AntennaKinematics::forward(q));
+              near_limit += std::abs(hair) < AntennaKinematics::kAngleBound;
+            }
+    // The axes, signed zeros, the poles, tiny and huge coordinates, non-finite ones.
+    for (double a : {0.0, -0.0, 1e-300, -1e-300, 1e-120, 0.5, -0.5, 1e120, -1e200, 1e300})
+      for (double b : {0.0, -0.0, 0.4, -0.4})
+        for (double c : {0.0, -0.0, 0.3, -0.3, 1e-200}) check({a, b, c}), check({b, a, c}), check({c, b, a});
+    check({NAN, 0, 0.5});
+    check({0, INFINITY, 0.5});
+    CAPTURE(checked);
+    CHECK(reachable > 400);
+    CHECK(reachable < checked);
+    CHECK(near_limit > 500);  // the points that take inverse() itself
+  }
 }

@@ -7,7 +7,9 @@
 //   tip = extension * (sin(pan) cos(tilt), -sin(tilt), cos(pan) cos(tilt)).
 #pragma once
 
+#include <algorithm>
 #include <cmath>
+#include <initializer_list>
 #include <numbers>
 #include <optional>
 
@@ -106,6 +108,50 @@ class AntennaKinematics {
     return r;
   }
 
+  /// inverse(p).reach, the same answer for every p, without the joints: for testing many points (the planner's
+  /// candidates), at about a quarter of the cost. The angles are compared with the limits through an arctangent
+  /// polynomial (approximate_atan2) that is within kAngleBound of atan2; only an angle that close to a limit takes
+  /// inverse() itself.
+  template <class Derived>
+  Reach reach(const Eigen::MatrixBase<Derived>& p_in) const {
+    const Eigen::Vector3d p = p_in.template cast<double>();
+    if (!p.allFinite()) return Reach::NonFinite;
+    const double range = p.norm();  // inverse()'s, to the bit
+    constexpr double eps = limit_tolerance;
+    if (range < s_.extension_min_m - eps) return Reach::TooClose;
+    if (range > s_.extension_max_m + eps) return Reach::TooFar;
+    if (!(range >= 1e-100)) return inverse(p).reach;  // the squares below could lose digits to underflow
+    const int pan = p.x() == 0 && p.z() == 0          // inverse()'s horizontal == 0: pan 0
+                        ? surely_within(0.0, s_.pan_min_rad, s_.pan_max_rad, 0.0)
+                        : surely_within(approximate_atan2(p.x(), p.z()), s_.pan_min_rad, s_.pan_max_rad);
+    if (pan == 0) return inverse(p).reach;
+    if (pan < 0) return Reach::PanLimit;
+    // Within a few roundings of inverse()'s hypot. No square overflows: their sum with y's is range^2, finite here.
+    const double horizontal = std::sqrt(p.x() * p.x() + p.z() * p.z());
+    const int tilt = surely_within(approximate_atan2(-p.y(), horizontal), s_.tilt_min_rad, s_.tilt_max_rad);
+    if (tilt == 0) return inverse(p).reach;
+    return tilt > 0 ? Reach::Ok : Reach::TiltLimit;
+  }
+
+  /// How far approximate_atan2 may be from std::atan2: 40 times the polynomial's error, 2.5e-7 over a dense
+  /// sampling of [0, 1], which also covers the roundings of its evaluation (about 1e-15).
+  static constexpr double kAngleBound = 1e-5;
+  /// atan2(y, x) of finite values, within kAngleBound, the sign of a zero y kept as atan2 keeps it: atan(t) =
+  /// t P(t^2) on t = min / max of |x| and |y| in [0, 1] (a least-squares fit, odd degree 13), then the octant.
+  static double approximate_atan2(double y, double x) {
+    const double ax = std::abs(x), ay = std::abs(y), hi = std::max(ax, ay);
+    if (hi == 0) return std::atan2(y, x);
+    const double t = std::min(ax, ay) / hi, t2 = t * t;
+    double a = 0.006811792826753593;
+    for (double c : {-0.033604219447745526, 0.07962367158820081, -0.13233342098019385, 0.19807815585953142,
+                     -0.3331736806138994, 0.9999961115548089})
+      a = a * t2 + c;
+    a *= t;
+    if (ay > ax) a = std::numbers::pi / 2 - a;
+    if (x < 0) a = std::numbers::pi - a;
+    return std::signbit(y) ? -a : a;
+  }
+
   /// Whether a joint target respects every limit.
   bool within_limits(const JointTarget& t) const {
     return within(t.pan_rad, s_.pan_min_rad, s_.pan_max_rad) && within(t.tilt_rad, s_.tilt_min_rad, s_.tilt_max_rad) &&
@@ -116,6 +162,14 @@ class AntennaKinematics {
   static constexpr double limit_tolerance = 1e-12;  // IK of FK at a limit must stay reachable
   static bool within(double v, double lo, double hi) {
     return std::isfinite(v) && v >= lo - limit_tolerance && v <= hi + limit_tolerance;
+  }
+  /// within(v, lo, hi) for every v within `bound` of `approx`: 1 if it holds for all of them, -1 if for none, 0
+  /// if that cannot be told.
+  static int surely_within(double approx, double lo, double hi, double bound = kAngleBound) {
+    const double a = lo - limit_tolerance, b = hi + limit_tolerance;  // within()'s thresholds, to the bit
+    if (approx - bound >= a && approx + bound <= b) return 1;
+    if (approx + bound < a || approx - bound > b) return -1;
+    return 0;
   }
   Settings s_;
 };
