@@ -114,14 +114,14 @@ class HapticPlanner {
       lo = lo.cwiseMax(Point3<S>::Constant(-reach_m)), hi = hi.cwiseMin(Point3<S>::Constant(reach_m));
       if ((lo.array() <= hi.array()).all()) spacing.bound(lo, hi);
     }
-    // Each candidate's shifted target and inverse kinematics are its own, computed in chunks that the greedy
-    // pass takes in order as they are done: `exec`'s other workers compute them ahead of it, claiming chunks from
-    // a counter, and the pass claims one itself whenever the chunk it needs is not done. It waits only for a
-    // chunk another task has claimed, which that task finishes without waiting: a policy that runs its tasks one
-    // after the other cannot deadlock, and one thread computes them all in order. Which thread computes a chunk
-    // changes nothing in it.
-    std::vector<Point3<S>> shifted(below);
-    std::vector<IkResult> solved(below);
+    // Each candidate's reach (its shifted target's, AntennaKinematics::reach) is its own, computed in chunks that the
+    // greedy pass takes in order as they are done: `exec`'s other workers compute them ahead of it, claiming chunks
+    // from a counter, and the pass claims one itself whenever the chunk it needs is not done. It waits only for a chunk
+    // another task has claimed, which that task finishes without waiting: a policy that runs its tasks one after the
+    // other cannot deadlock, and one thread computes them all in order. Which thread computes a chunk changes nothing
+    // in it. The few candidates the pass keeps have their shifted target and joints computed there: the same function
+    // of the same point, so the same values, where finding every candidate's joints ahead took four times as long.
+    std::vector<Reach> reaches(below);
     // Each reachable candidate's spacing cell, found ahead too, when the cells are dense (else by the pass).
     const bool dense = spacing.dense();
     std::vector<std::uint32_t> cell(dense ? below : 0);  // < kDenseCells
@@ -132,9 +132,9 @@ class HapticPlanner {
     const auto solve = [&](std::size_t c) {
       const std::size_t end = std::min(below, (c + 1) * kCandidatesPerChunk);
       for (std::size_t k = c * kCandidatesPerChunk; k < end; ++k) {
-        shifted[k] = shift_toward(points[ranked[k]], scores.centroid_A, settings_.shift_m);
-        solved[k] = kinematics_.inverse(shifted[k]);
-        if (dense && solved[k].ok()) cell[k] = static_cast<std::uint32_t>(spacing.dense_cell(points[ranked[k]]));
+        reaches[k] = kinematics_.reach(shift_toward(points[ranked[k]], scores.centroid_A, settings_.shift_m));
+        if (dense && reaches[k] == Reach::Ok)
+          cell[k] = static_cast<std::uint32_t>(spacing.dense_cell(points[ranked[k]]));
       }
       done[c].store(true, std::memory_order_release);
     };
@@ -149,8 +149,8 @@ class HapticPlanner {
       // Views held in the pass's own registers: the vectors are shared with the other tasks, and a view of them
       // need not be read again after every push_back.
       const std::span<const std::uint32_t> rank(ranked), input(input_index);
-      const std::span<const Point3<S>> at(points), target(shifted);
-      const std::span<const IkResult> ik_of(solved);
+      const std::span<const Point3<S>> at(points);
+      const std::span<const Reach> reach_of(reaches);
       const std::span<const S> total(scores.total);
       std::uint32_t at_centroid = kNoIndex;
       for (std::size_t k = 0; k < below; ++k) {
@@ -164,9 +164,8 @@ class HapticPlanner {
         auto cut = [&](CutReason reason, Reach reach, std::uint32_t conflict) {
           out.cut.push_back({input[j], p, total[j], reason, reach, conflict});
         };
-        const IkResult& ik = ik_of[k];
-        if (!ik.ok()) {
-          cut(CutReason::Unreachable, ik.reach, kNoIndex);
+        if (reach_of[k] != Reach::Ok) {
+          cut(CutReason::Unreachable, reach_of[k], kNoIndex);
           continue;
         }
         const std::uint32_t c = dense ? spacing.conflict_in(cell[k], p) : spacing.conflict(p);
@@ -174,7 +173,8 @@ class HapticPlanner {
           cut(CutReason::TooClose, Reach::Ok, accepted[c].index);
           continue;
         }
-        const bool lands_on_centroid = target[k] == scores.centroid_A;
+        const Point3<S> target = shift_toward(p, scores.centroid_A, settings_.shift_m);
+        const bool lands_on_centroid = target == scores.centroid_A;
         if (lands_on_centroid && at_centroid != kNoIndex) {
           cut(CutReason::SameTarget, Reach::Ok, at_centroid);
           continue;
@@ -184,8 +184,9 @@ class HapticPlanner {
           spacing.insert_in(cell[k], p);
         else
           spacing.insert(p);
+        const IkResult ik = kinematics_.inverse(target);  // reachable: reach() said so, and it is inverse()'s
         accepted.push_back(
-            {input[j], p, target[k], ik.target, total[j], scores.height[j], scores.centroid[j], scores.density[j]});
+            {input[j], p, target, ik.target, total[j], scores.height[j], scores.centroid[j], scores.density[j]});
       }
     };
     // Task 0 is the greedy pass, the others compute ahead. With one worker, or one chunk, every chunk is
