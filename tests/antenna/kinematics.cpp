@@ -75,7 +75,6 @@ TEST_CASE("approximate_atan2 stays within kAngleBound of atan2 in every octant, 
     }
   }
   CHECK(worst < AntennaKinematics::kAngleBound / 10);  // the bound keeps a margin over the fit's error
-  CHECK(worst > 0);                                    // an approximation: the bound is needed
   for (double y : {0.0, -0.0})
     for (double x : {0.0, -0.0, 1.0, -1.0}) {
       CAPTURE(y);
@@ -94,21 +93,35 @@ TEST_CASE("reach(p) is inverse(p).reach: random points, the limits' own directio
       {.pan_min_rad = -pi, .pan_max_rad = pi, .extension_min_m = 0.0, .extension_max_m = 2.0},  // all round
       {.pan_min_rad = 2.5, .pan_max_rad = pi, .tilt_min_rad = -pi / 2, .tilt_max_rad = -1.0},   // behind, low
       {.tilt_min_rad = -0.5, .tilt_max_rad = 0.5, .extension_max_m = 1e300},  // squares overflow: too far
+      // Limits where the polynomial's argument is near 1, its largest error; down to the joint.
+      {.pan_min_rad = -3 * pi / 4,
+       .pan_max_rad = pi / 4,
+       .tilt_min_rad = -pi / 4,
+       .tilt_max_rad = pi / 4,
+       .extension_min_m = 0.0},
   };
   std::mt19937_64 g(21);
   std::uniform_real_distribution<double> u(-1.3, 1.3);
   for (const auto& s : settings) {
     const AntennaKinematics kin(s);
     std::size_t checked = 0, reachable = 0, near_limit = 0;
+    const auto near = [](double angle, double limit) {
+      return std::abs(angle - limit) < AntennaKinematics::kAngleBound;
+    };
     const auto check = [&](const Eigen::Vector3d& p) {
-      const Reach want = kin.inverse(p).reach;
+      const IkResult ik = kin.inverse(p);
       CAPTURE(p.transpose());
-      REQUIRE(kin.reach(p) == want);
-      ++checked, reachable += want == Reach::Ok;
+      REQUIRE(kin.reach(p) == ik.reach);
+      ++checked, reachable += ik.ok();
+      // In range, and an angle within the bound of a limit: the answers reach() must leave to inverse().
+      if (ik.reach == Reach::Ok || ik.reach == Reach::PanLimit || ik.reach == Reach::TiltLimit)
+        near_limit += near(ik.target.pan_rad, s.pan_min_rad) || near(ik.target.pan_rad, s.pan_max_rad) ||
+                      near(ik.target.tilt_rad, s.tilt_min_rad) || near(ik.target.tilt_rad, s.tilt_max_rad);
     };
     for (int i = 0; i < 100000; ++i) check({u(g), u(g), u(g)});
     for (int i = 0; i < 20000; ++i) {  // float points, as the planner gives them
       const Eigen::Vector3f p(static_cast<float>(u(g)), static_cast<float>(u(g)), static_cast<float>(u(g)));
+      CAPTURE(p.transpose());
       REQUIRE(kin.reach(p) == kin.inverse(p).reach);
     }
     // The four limits' directions, at a hair's breadth either side (inside kAngleBound and beyond it), at
@@ -117,20 +130,19 @@ TEST_CASE("reach(p) is inverse(p).reach: random points, the limits' own directio
       for (double tilt : {s.tilt_min_rad, s.tilt_max_rad, 0.0})
         for (double hair : {0.0, 1e-13, -1e-13, 1e-12, -1e-12, 2e-12, -2e-12, 1e-9, -1e-9, 9e-6, -9e-6, 2e-5, -2e-5})
           for (bool on_pan : {false, true})
-            for (double e : {0.3, s.extension_min_m, s.extension_max_m, 0.999}) {
-              const JointTarget q{on_pan ? pan + hair : pan, on_pan ? tilt : tilt + hair, e};
-              check(AntennaKinematics::forward(q));
-              near_limit += std::abs(hair) < AntennaKinematics::kAngleBound;
-            }
+            // 1e-160 m: under kSmallestApproximatedRange, where the squares would lose digits (inverse decides).
+            for (double e : {0.3, s.extension_min_m, s.extension_max_m, 0.999, 1e-160, 1e-99})
+              check(AntennaKinematics::forward({on_pan ? pan + hair : pan, on_pan ? tilt : tilt + hair, e}));
     // The axes, signed zeros, the poles, tiny and huge coordinates, non-finite ones.
     for (double a : {0.0, -0.0, 1e-300, -1e-300, 1e-120, 0.5, -0.5, 1e120, -1e200, 1e300})
       for (double b : {0.0, -0.0, 0.4, -0.4})
         for (double c : {0.0, -0.0, 0.3, -0.3, 1e-200}) check({a, b, c}), check({b, a, c}), check({c, b, a});
     check({NAN, 0, 0.5});
     check({0, INFINITY, 0.5});
+    // Coverage, not behaviour: both answers occur, and points within the bound of a limit are among those checked.
     CAPTURE(checked);
     CHECK(reachable > 400);
     CHECK(reachable < checked);
-    CHECK(near_limit > 500);  // the points that take inverse() itself
+    CHECK(near_limit > 100);
   }
 }

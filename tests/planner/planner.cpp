@@ -4,8 +4,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 #include <set>
 #include <tuple>
+#include <vector>
 
 #include "feeler/planner.hpp"
 #include "fixtures.hpp"
@@ -276,4 +278,51 @@ TEST_CASE_TEMPLATE("two finite points 1e20 m apart: scores stay finite and the o
   // score_points itself refuses such points rather than return NaN scores.
   CHECK_THROWS_WITH_AS(score_points(Cloud<S>{{0, 0, 1}, {S(1e20), 0, 1}}, PlannerSettings<S>{}),
                        doctest::Contains("1e6 m"), InvalidArgument);
+}
+
+TEST_CASE("narrow joint limits: each candidate's reach and each target's joints are inverse() of its shifted point") {
+  // Points spread across the limits in every direction, so that candidates fall on both sides of each; no
+  // spacing and no floor, so that every reachable candidate is a target (or lands on the centroid).
+  const AntennaKinematics kin({.pan_min_rad = -0.3, .pan_max_rad = 0.35, .tilt_min_rad = -0.25, .tilt_max_rad = 0.2});
+  PlannerSettings<float> s;
+  s.score_floor = 0;
+  s.spacing_m = 0;
+  std::mt19937_64 g(29);
+  Cloud<float> object;
+  for (int i = 0; i < 3000; ++i)
+    object.push_back(AntennaKinematics::forward(
+                         {test::uniform(g, -0.45, 0.5), test::uniform(g, -0.4, 0.35), test::uniform(g, 0.3, 1.1)})
+                         .cast<float>());
+  const HapticPlanner<float> planner(s, kin);
+  for (const Threads exec : {Threads{1}, Threads{2}}) {
+    CAPTURE(exec.count);
+    const Plan<float> plan = planner.plan(object, level_ground_A(s), 0.0f, exec);
+    std::vector<const ProbeTarget<float>*> target_of(object.size(), nullptr);
+    std::vector<const CutCandidate<float>*> cut_of(object.size(), nullptr);
+    for (const auto& t : plan.targets) target_of[t.index] = &t;
+    for (const auto& c : plan.cut) cut_of[c.index] = &c;
+    std::set<Reach> reasons;
+    for (std::uint32_t i = 0; i < object.size(); ++i) {
+      CAPTURE(i);
+      const Point3<float> shifted = shift_toward(object[i], plan.centroid_A, s.shift_m);
+      const IkResult want = kin.inverse(shifted);
+      reasons.insert(want.reach);
+      if (!want.ok()) {
+        REQUIRE(cut_of[i] != nullptr);
+        CHECK(cut_of[i]->reason == CutReason::Unreachable);
+        CHECK(cut_of[i]->reach == want.reach);
+      } else if (target_of[i] != nullptr) {
+        CHECK(target_of[i]->position_A == shifted);
+        CHECK(target_of[i]->joints.pan_rad == want.target.pan_rad);  // bit for bit
+        CHECK(target_of[i]->joints.tilt_rad == want.target.tilt_rad);
+        CHECK(target_of[i]->joints.extension_m == want.target.extension_m);
+      } else {
+        REQUIRE(cut_of[i] != nullptr);
+        CHECK(cut_of[i]->reason == CutReason::SameTarget);
+      }
+    }
+    // Both sides of the pan and tilt limits and beyond the extension occur.
+    CHECK(reasons == std::set<Reach>{Reach::Ok, Reach::TooFar, Reach::PanLimit, Reach::TiltLimit});
+    CHECK(plan.targets.size() > 100);
+  }
 }

@@ -108,10 +108,10 @@ class AntennaKinematics {
     return r;
   }
 
-  /// inverse(p).reach, the same answer for every p, without the joints: for testing many points (the planner's
-  /// candidates), at about a quarter of the cost. The angles are compared with the limits through an arctangent
-  /// polynomial (approximate_atan2) that is within kAngleBound of atan2; only an angle that close to a limit takes
-  /// inverse() itself.
+  /// inverse(p).reach, the same answer for every p (where no multiply-add is fused: both then round alike), without
+  /// the joints: for testing many points (the planner's candidates), at about a quarter of the cost. The angles are
+  /// compared with the limits through an arctangent polynomial (approximate_atan2) that is within kAngleBound of
+  /// atan2; only an angle that close to a limit takes inverse() itself.
   template <class Derived>
   Reach reach(const Eigen::MatrixBase<Derived>& p_in) const {
     const Eigen::Vector3d p = p_in.template cast<double>();
@@ -120,24 +120,28 @@ class AntennaKinematics {
     constexpr double eps = limit_tolerance;
     if (range < s_.extension_min_m - eps) return Reach::TooClose;
     if (range > s_.extension_max_m + eps) return Reach::TooFar;
-    if (!(range >= 1e-100)) return inverse(p).reach;  // the squares below could lose digits to underflow
-    const int pan = p.x() == 0 && p.z() == 0          // inverse()'s horizontal == 0: pan 0
-                        ? surely_within(0.0, s_.pan_min_rad, s_.pan_max_rad, 0.0)
-                        : surely_within(approximate_atan2(p.x(), p.z()), s_.pan_min_rad, s_.pan_max_rad);
-    if (pan == 0) return inverse(p).reach;
-    if (pan < 0) return Reach::PanLimit;
+    if (!(range >= kSmallestApproximatedRange)) return inverse(p).reach;
+    const Within pan = p.x() == 0 && p.z() == 0  // inverse()'s horizontal == 0: pan 0
+                           ? surely_within(0.0, s_.pan_min_rad, s_.pan_max_rad, 0.0)
+                           : surely_within(approximate_atan2(p.x(), p.z()), s_.pan_min_rad, s_.pan_max_rad);
+    if (pan == Within::Unsure) return inverse(p).reach;
+    if (pan == Within::No) return Reach::PanLimit;
     // Within a few roundings of inverse()'s hypot. No square overflows: their sum with y's is range^2, finite here.
     const double horizontal = std::sqrt(p.x() * p.x() + p.z() * p.z());
-    const int tilt = surely_within(approximate_atan2(-p.y(), horizontal), s_.tilt_min_rad, s_.tilt_max_rad);
-    if (tilt == 0) return inverse(p).reach;
-    return tilt > 0 ? Reach::Ok : Reach::TiltLimit;
+    const Within tilt = surely_within(approximate_atan2(-p.y(), horizontal), s_.tilt_min_rad, s_.tilt_max_rad);
+    if (tilt == Within::Unsure) return inverse(p).reach;
+    return tilt == Within::Yes ? Reach::Ok : Reach::TiltLimit;
   }
+  /// Below this range reach() leaves the angles to inverse(): the squares of its components could lose digits to
+  /// underflow (at about 1e-154).
+  static constexpr double kSmallestApproximatedRange = 1e-100;
 
   /// How far approximate_atan2 may be from std::atan2: 40 times the polynomial's error, 2.5e-7 over a dense
   /// sampling of [0, 1], which also covers the roundings of its evaluation (about 1e-15).
   static constexpr double kAngleBound = 1e-5;
   /// atan2(y, x) of finite values, within kAngleBound, the sign of a zero y kept as atan2 keeps it: atan(t) =
-  /// t P(t^2) on t = min / max of |x| and |y| in [0, 1] (a least-squares fit, odd degree 13), then the octant.
+  /// t P(t^2) on t = min / max of |x| and |y| in [0, 1], then the octant. P: degree 6, fitted by least squares on
+  /// 4,000 Chebyshev nodes of [0, 1], reweighted by the error (Lawson) towards the smallest largest error.
   static double approximate_atan2(double y, double x) {
     const double ax = std::abs(x), ay = std::abs(y), hi = std::max(ax, ay);
     if (hi == 0) return std::atan2(y, x);
@@ -163,13 +167,13 @@ class AntennaKinematics {
   static bool within(double v, double lo, double hi) {
     return std::isfinite(v) && v >= lo - limit_tolerance && v <= hi + limit_tolerance;
   }
-  /// within(v, lo, hi) for every v within `bound` of `approx`: 1 if it holds for all of them, -1 if for none, 0
-  /// if that cannot be told.
-  static int surely_within(double approx, double lo, double hi, double bound = kAngleBound) {
+  /// Whether within(v, lo, hi) holds for every v within `bound` of `approx` (Yes), for none (No), or cannot be told.
+  enum class Within { Yes, No, Unsure };
+  static Within surely_within(double approx, double lo, double hi, double bound = kAngleBound) {
     const double a = lo - limit_tolerance, b = hi + limit_tolerance;  // within()'s thresholds, to the bit
-    if (approx - bound >= a && approx + bound <= b) return 1;
-    if (approx + bound < a || approx - bound > b) return -1;
-    return 0;
+    if (approx - bound >= a && approx + bound <= b) return Within::Yes;
+    if (approx + bound < a || approx - bound > b) return Within::No;
+    return Within::Unsure;
   }
   Settings s_;
 };

@@ -50,7 +50,7 @@ class HapticPlanner {
   const Settings& settings() const { return settings_; }
   const AntennaKinematics& kinematics() const { return kinematics_; }
 
-  /// Candidates per chunk of the inverse kinematics ahead of the greedy pass (core/execution.hpp).
+  /// Candidates per chunk of the reach tests ahead of the greedy pass (core/execution.hpp).
   static constexpr std::size_t kCandidatesPerChunk = 512;
 
   /// Plan for an object given in the antenna frame A, with the memory's recall confidence c in
@@ -63,7 +63,7 @@ class HapticPlanner {
   const { return plan(object_A, level_ground_A(settings_), confidence); }
 
   /// The same with the heights taken above `ground_A`, the ground plane in A (the agent's, per frame). `exec`
-  /// runs the scoring's neighbour counts and the candidates' inverse kinematics (core/execution.hpp): the plan
+  /// runs the scoring's neighbour counts and the candidates' reach tests (core/execution.hpp): the plan
   /// is the same for every policy.
   template <PointCloud C, ExecutionPolicy E = Sequential>
   requires std::same_as<scalar_t<C>, S> Plan<S> plan(const C& object_A, const GroundPlane<S>& ground_A, S confidence,
@@ -184,7 +184,13 @@ class HapticPlanner {
           spacing.insert_in(cell[k], p);
         else
           spacing.insert(p);
-        const IkResult ik = kinematics_.inverse(target);  // reachable: reach() said so, and it is inverse()'s
+        // reach() said reachable and is inverse()'s answer; checked all the same, since where multiply-adds are
+        // fused the two inlined copies of shift_toward may round differently, and a target must be within limits.
+        const IkResult ik = kinematics_.inverse(target);
+        if (!ik.ok()) {
+          cut(CutReason::Unreachable, ik.reach, kNoIndex);
+          continue;
+        }
         accepted.push_back(
             {input[j], p, target, ik.target, total[j], scores.height[j], scores.centroid[j], scores.density[j]});
       }
