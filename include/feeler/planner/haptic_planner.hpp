@@ -173,7 +173,15 @@ class HapticPlanner {
           cut(CutReason::TooClose, Reach::Ok, accepted[c].index);
           continue;
         }
+        // reach() said reachable and is inverse()'s answer; checked all the same, before the spacing takes the target
+        // (its ids are `accepted`'s): where multiply-adds are fused, the two inlined copies of shift_toward may round
+        // differently, and a target must be within the limits.
         const Point3<S> target = shift_toward(p, scores.centroid_A, settings_.shift_m);
+        const IkResult ik = kinematics_.inverse(target);
+        if (!ik.ok()) {
+          cut(CutReason::Unreachable, ik.reach, kNoIndex);
+          continue;
+        }
         const bool lands_on_centroid = target == scores.centroid_A;
         if (lands_on_centroid && at_centroid != kNoIndex) {
           cut(CutReason::SameTarget, Reach::Ok, at_centroid);
@@ -184,13 +192,6 @@ class HapticPlanner {
           spacing.insert_in(cell[k], p);
         else
           spacing.insert(p);
-        // reach() said reachable and is inverse()'s answer; checked all the same, since where multiply-adds are
-        // fused the two inlined copies of shift_toward may round differently, and a target must be within limits.
-        const IkResult ik = kinematics_.inverse(target);
-        if (!ik.ok()) {
-          cut(CutReason::Unreachable, ik.reach, kNoIndex);
-          continue;
-        }
         accepted.push_back(
             {input[j], p, target, ik.target, total[j], scores.height[j], scores.centroid[j], scores.density[j]});
       }
