@@ -124,7 +124,7 @@ TEST_CASE("reach(p) is inverse(p).reach: random points, the limits' own directio
       CAPTURE(p.transpose());
       REQUIRE(kin.reach(p) == kin.inverse(p).reach);
     }
-    // The four limits' directions, at a hair's breadth either side (inside kAngleBound and beyond it), at
+    // The limits' directions (and 0), at a hair's breadth either side (inside kAngleBound and beyond it), at
     // ranges inside and at the extension's limits.
     for (double pan : {s.pan_min_rad, s.pan_max_rad, 0.0})
       for (double tilt : {s.tilt_min_rad, s.tilt_max_rad, 0.0})
