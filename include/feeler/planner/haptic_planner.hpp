@@ -119,8 +119,9 @@ class HapticPlanner {
     // from a counter, and the pass claims one itself whenever the chunk it needs is not done. It waits only for a chunk
     // another task has claimed, which that task finishes without waiting: a policy that runs its tasks one after the
     // other cannot deadlock, and one thread computes them all in order. Which thread computes a chunk changes nothing
-    // in it. The few candidates the pass keeps have their shifted target and joints computed there: the same function
-    // of the same point, so the same values, where finding every candidate's joints ahead took four times as long.
+    // in it. The candidates that pass the spacing, a few, have their shifted target and joints computed by the pass:
+    // the same function of the same point, so the same values, where every candidate's joints ahead took four times
+    // as long.
     std::vector<Reach> reaches(below);
     // Each reachable candidate's spacing cell, found ahead too, when the cells are dense (else by the pass).
     const bool dense = spacing.dense();
