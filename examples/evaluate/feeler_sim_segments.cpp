@@ -1,9 +1,10 @@
 // feeler_sim_segments: writes a labelled segment set from the simulator in feeler_evaluate's input format,
 // to try the tool (and to test it): Kinect views as .pcd, spinning-LiDAR views as .xyz, one group per object.
 // With --like-real, LiDAR segments cut and placed as the real development segments are, from three simulated
-// sites that mirror that set's (sim_sites.hpp), with an environment column: the simulator as its proxy.
+// sites that mirror that set's (sim_sites.hpp), with an environment column: the simulator as its proxy. With
+// --neighbours too, some objects have a neighbour of their label behind or beside them, in the same scan.
 //
-//   feeler_sim_segments --out DIR [--instances N] [--seed S] [--like-real]
+//   feeler_sim_segments --out DIR [--instances N] [--seed S] [--like-real [--neighbours]]
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -42,7 +43,7 @@ void write_xyz(const std::string& path, const feeler::Cloud<float>& points) {
 }
 // The three simulated sites, each kind's count of segments (times `instances`): a view at a range drawn in
 // its label's interval, cut like the real set; a view whose cut keeps too little is drawn again (at most 20).
-std::size_t write_like_real(const std::string& out, std::uint64_t instances, std::uint64_t seed) {
+std::size_t write_like_real(const std::string& out, std::uint64_t instances, std::uint64_t seed, bool neighbours) {
   std::ofstream csv(out + "/segments.csv");
   csv << "path,label,group,environment\n";
   std::size_t written = 0;
@@ -56,7 +57,9 @@ std::size_t write_like_real(const std::string& out, std::uint64_t instances, std
         const std::uint64_t instance = seed * 100003 + i;
         feeler::Cloud<float> cut;
         for (std::uint64_t attempt = 0; attempt < 20 && cut.empty(); ++attempt) {
-          const auto v = feeler::sim::lidar_view(kind, instance, attempt, site.lidar, vs);
+          const auto around =
+              neighbours ? neighbours_for(site, kind, instance, attempt) : std::vector<feeler::sim::LidarNeighbour>{};
+          const auto v = feeler::sim::lidar_view(kind, instance, attempt, site.lidar, vs, around);
           cut = cut_like_real(v.segment, instance * 31 + attempt);
         }
         if (cut.empty()) continue;
@@ -79,10 +82,13 @@ std::size_t write_like_real(const std::string& out, std::uint64_t instances, std
 
 }  // namespace
 
+constexpr const char* kUsage =
+    "usage: feeler_sim_segments --out DIR [--instances N (1-1000)] [--seed S] [--like-real [--neighbours]]\n";
+
 int main(int argc, char** argv) {
   std::string out;
   std::uint64_t instances = 4, seed = 1;
-  bool like_real = false;
+  bool like_real = false, neighbours = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--out" && i + 1 < argc)
@@ -93,16 +99,16 @@ int main(int argc, char** argv) {
       seed = std::strtoull(argv[++i], nullptr, 10);
     else if (a == "--like-real")
       like_real = true;
+    else if (a == "--neighbours")
+      neighbours = true;
     else
-      return std::fprintf(stderr, "usage: feeler_sim_segments --out DIR [--instances N] [--seed S] [--like-real]\n"), 2;
+      return std::fprintf(stderr, "%s", kUsage), 2;
   }
-  if (out.empty() || instances == 0 || instances > 1000)
-    return std::fprintf(stderr,
-                        "usage: feeler_sim_segments --out DIR [--instances N (1-1000)] [--seed S] [--like-real]\n"),
-           2;
+  if (out.empty() || instances == 0 || instances > 1000 || (neighbours && !like_real))
+    return std::fprintf(stderr, "%s", kUsage), 2;
   std::filesystem::create_directories(out);
   if (like_real) {
-    const std::size_t n = write_like_real(out, instances, seed);
+    const std::size_t n = write_like_real(out, instances, seed, neighbours);
     std::printf("wrote %zu segments like the real development set and %s/segments.csv\n", n, out.c_str());
     return 0;
   }
