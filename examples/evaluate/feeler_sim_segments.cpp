@@ -1,10 +1,9 @@
 // feeler_sim_segments: writes a labelled segment set from the simulator in feeler_evaluate's input format,
 // to try the tool (and to test it): Kinect views as .pcd, spinning-LiDAR views as .xyz, one group per object.
 // With --like-real, LiDAR segments cut and placed as the real development segments are, from three simulated
-// sites that mirror that set's (sim_sites.hpp), with an environment column: the simulator as its proxy. With
-// --neighbours too, some objects have a neighbour of their label behind or beside them, in the same scan.
+// sites that mirror that set's (sim_sites.hpp), with an environment column: the simulator as its proxy.
 //
-//   feeler_sim_segments --out DIR [--instances N] [--seed S] [--like-real [--neighbours]]
+//   feeler_sim_segments --out DIR [--instances N] [--seed S] [--like-real]
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -43,7 +42,7 @@ void write_xyz(const std::string& path, const feeler::Cloud<float>& points) {
 }
 // The three simulated sites, each kind's count of segments (times `instances`): a view at a range drawn in
 // its label's interval, cut like the real set; a view whose cut keeps too little is drawn again (at most 20).
-std::size_t write_like_real(const std::string& out, std::uint64_t instances, std::uint64_t seed, bool neighbours) {
+std::size_t write_like_real(const std::string& out, std::uint64_t instances, std::uint64_t seed) {
   std::ofstream csv(out + "/segments.csv");
   csv << "path,label,group,environment\n";
   std::size_t written = 0;
@@ -57,9 +56,7 @@ std::size_t write_like_real(const std::string& out, std::uint64_t instances, std
         const std::uint64_t instance = seed * 100003 + i;
         feeler::Cloud<float> cut;
         for (std::uint64_t attempt = 0; attempt < 20 && cut.empty(); ++attempt) {
-          const auto around =
-              neighbours ? neighbours_for(site, kind, instance, attempt) : std::vector<feeler::sim::LidarNeighbour>{};
-          const auto v = feeler::sim::lidar_view(kind, instance, attempt, site.lidar, vs, around);
+          const auto v = feeler::sim::lidar_view(kind, instance, attempt, site.lidar, vs);
           cut = cut_like_real(v.segment, instance * 31 + attempt);
         }
         if (cut.empty()) continue;
@@ -82,13 +79,10 @@ std::size_t write_like_real(const std::string& out, std::uint64_t instances, std
 
 }  // namespace
 
-constexpr const char* kUsage =
-    "usage: feeler_sim_segments --out DIR [--instances N (1-1000)] [--seed S] [--like-real [--neighbours]]\n";
-
 int main(int argc, char** argv) {
   std::string out;
   std::uint64_t instances = 4, seed = 1;
-  bool like_real = false, neighbours = false;
+  bool like_real = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--out" && i + 1 < argc)
@@ -99,16 +93,16 @@ int main(int argc, char** argv) {
       seed = std::strtoull(argv[++i], nullptr, 10);
     else if (a == "--like-real")
       like_real = true;
-    else if (a == "--neighbours")
-      neighbours = true;
     else
-      return std::fprintf(stderr, "%s", kUsage), 2;
+      return std::fprintf(stderr, "usage: feeler_sim_segments --out DIR [--instances N] [--seed S] [--like-real]\n"), 2;
   }
-  if (out.empty() || instances == 0 || instances > 1000 || (neighbours && !like_real))
-    return std::fprintf(stderr, "%s", kUsage), 2;
+  if (out.empty() || instances == 0 || instances > 1000)
+    return std::fprintf(stderr,
+                        "usage: feeler_sim_segments --out DIR [--instances N (1-1000)] [--seed S] [--like-real]\n"),
+           2;
   std::filesystem::create_directories(out);
   if (like_real) {
-    const std::size_t n = write_like_real(out, instances, seed, neighbours);
+    const std::size_t n = write_like_real(out, instances, seed);
     std::printf("wrote %zu segments like the real development set and %s/segments.csv\n", n, out.c_str());
     return 0;
   }

@@ -85,40 +85,7 @@ struct SimSite {
   double traversable_range_m[2], obstacle_range_m[2];  ///< the real site's 10th to 90th percentile
   std::vector<std::pair<feeler::sim::ObjectKind, int>> kinds;
   double extra_yaw_deg = 60;  ///< objects along a road or a path are seen obliquely (LidarViewSettings)
-  /// With --neighbours, the share of each label's segments whose object has a neighbour of the same label behind
-  /// or beside it (the real cut keeps the object's label group only), fitted to the real site's median depth
-  /// extent per label (docs/descriptors.md "The simulator as a proxy").
-  double obstacle_neighbour_share = 0, traversable_neighbour_share = 0;
 };
-
-/// The neighbour of one view, if its label's share draws one: a kind of the same label from the site's mix
-/// (weighted by its count), its nearest point 0.1-0.9 m beyond the object's, 0.5 m either side of it.
-inline std::vector<feeler::sim::LidarNeighbour> neighbours_for(const SimSite& site, feeler::sim::ObjectKind kind,
-                                                               std::uint64_t instance, std::uint64_t attempt) {
-  const bool traversable = feeler::sim::is_traversable(kind);
-  feeler::SplitMix64 rng(instance * 0x9E3779B97F4A7C15ull + attempt * 0xD1B54A32D192ED03ull + 17);
-  if (rng.uniform(0.0, 1.0) >= (traversable ? site.traversable_neighbour_share : site.obstacle_neighbour_share))
-    return {};
-  int total = 0;
-  for (const auto& [k, count] : site.kinds) total += feeler::sim::is_traversable(k) == traversable ? count : 0;
-  if (total <= 0) return {};  // the site has no kind of this label to draw from
-  auto pick = static_cast<int>(rng.below(static_cast<std::uint64_t>(total)));
-  feeler::sim::ObjectKind other = kind;
-  for (const auto& [k, count] : site.kinds) {
-    if (feeler::sim::is_traversable(k) != traversable) continue;
-    if (pick < count) {
-      other = k;
-      break;
-    }
-    pick -= count;
-  }
-  constexpr double kRadPerDeg = 3.14159265358979323846 / 180;
-  return {{.kind = other,
-           .seed = rng.below(1ull << 62),
-           .behind_m = rng.uniform(0.1, 0.9),
-           .across_m = rng.uniform(-0.5, 0.5),
-           .yaw_rad = rng.uniform(-site.extra_yaw_deg, site.extra_yaw_deg) * kRadPerDeg}};
-}
 
 /// The development set's three sites (its index.csv: sensor, ranges, classes and counts of the core tier),
 /// with the simulator's nearest kinds: its vegetation (roadside hedges and bushes larger than the 1 m box) are
@@ -132,16 +99,12 @@ inline std::vector<SimSite> sim_sites() {
        L::hdl64e_kitti(),
        {10.7, 16.1},
        {8.7, 22.8},
-       {{K::Hedge, 30}, {K::CarBody, 6}, {K::Fence, 3}, {K::Wall, 9}, {K::Trunk, 6}},
-       60,
-       0.75},
+       {{K::Hedge, 30}, {K::CarBody, 6}, {K::Fence, 3}, {K::Wall, 9}, {K::Trunk, 6}}},
       {"sim-livox",
        L::livox_mid40_robot(),
        {22.5, 24.7},
        {7.5, 20.8},
-       {{K::Hedge, 10}, {K::Fence, 27}, {K::Trunk, 13}, {K::Wall, 4}, {K::CarBody, 2}, {K::Pole, 2}},
-       60,
-       1.0},  // the most there is: the obstacles' depth still falls short (0.61 against 0.79 m)
+       {{K::Hedge, 10}, {K::Fence, 27}, {K::Trunk, 13}, {K::Wall, 4}, {K::CarBody, 2}, {K::Pole, 2}}},
       {"sim-nuscenes", L::hdl32e_nuscenes(), {5.7, 9.1}, {5.3, 14.4}, {{K::Hedge, 9}, {K::Wall, 60}, {K::CarBody, 22}}},
   };
 }

@@ -72,34 +72,3 @@ TEST_CASE("segment statistics of a wall: no noise, no stragglers, no gaps; its e
   CHECK(s.depth_m == doctest::Approx(0.0).scale(1));
   CHECK(s.near_ground == doctest::Approx(1.0 / 21).epsilon(1e-6));  // of the 21 rows, the one at 0 is below 5 cm
 }
-
-TEST_CASE("a like-real site's neighbours: drawn at the label's share, of the same label, from the site's kinds") {
-  using feeler::sim::ObjectKind;
-  feeler_examples::SimSite site{"test",
-                                feeler::sim::LidarSettings::vlp16(),
-                                {5, 9},
-                                {5, 9},
-                                {{ObjectKind::Hedge, 3}, {ObjectKind::Wall, 1}, {ObjectKind::Pole, 1}}};
-  site.obstacle_neighbour_share = 1.0;  // every obstacle has one; vegetation none (share 0)
-  std::set<ObjectKind> drawn;
-  for (std::uint64_t i = 0; i < 200; ++i) {
-    CHECK(feeler_examples::neighbours_for(site, ObjectKind::Hedge, i, 0).empty());
-    const auto n = feeler_examples::neighbours_for(site, ObjectKind::Wall, i, 0);
-    REQUIRE(n.size() == 1);
-    CHECK_FALSE(feeler::sim::is_traversable(n[0].kind));
-    drawn.insert(n[0].kind);
-    CHECK(n[0].behind_m >= 0.1);
-    CHECK(n[0].behind_m <= 0.9);
-    CHECK(std::abs(n[0].across_m) <= 0.5);
-    CHECK(std::abs(n[0].yaw_rad) <= site.extra_yaw_deg * 3.14159265358979323846 / 180);
-    const auto again = feeler_examples::neighbours_for(site, ObjectKind::Wall, i, 0);
-    CHECK((again[0].kind == n[0].kind && again[0].seed == n[0].seed && again[0].behind_m == n[0].behind_m));
-  }
-  CHECK(drawn == std::set<ObjectKind>{ObjectKind::Wall, ObjectKind::Pole});
-  site.obstacle_neighbour_share = 0.5;
-  int with = 0;
-  for (std::uint64_t i = 0; i < 2000; ++i)
-    with += !feeler_examples::neighbours_for(site, ObjectKind::Pole, i, 0).empty();
-  CHECK(with > 900);  // a binomial(2000, 0.5) falls in [900, 1100] but for odds under 1e-5
-  CHECK(with < 1100);
-}

@@ -3,10 +3,8 @@
 
 #include <cmath>
 #include <cstring>
-#include <limits>
 #include <numbers>
 #include <set>
-#include <span>
 
 #include "feeler/sim/lidar.hpp"
 #include "feeler/sim/scene.hpp"
@@ -263,36 +261,4 @@ TEST_CASE("a LiDAR view turned further: the same object seen obliquely, and refu
   CHECK(lidar_view(ObjectKind::Wall, 4, 0, LidarSettings::vlp16(), turned).segment == b.segment);
   turned.extra_yaw_deg = -1;
   CHECK_THROWS_AS(lidar_view(ObjectKind::Wall, 4, 0, LidarSettings::vlp16(), turned), feeler::InvalidArgument);
-}
-
-TEST_CASE("a LiDAR view with a neighbour: its returns join the segment, and the object stays where it was") {
-  const LidarSettings lidar = LidarSettings::vlp16();
-  const LidarView alone = lidar_view(ObjectKind::Pole, 3, 0, lidar);
-  CHECK(alone.neighbour_returns == 0);
-  const Aabb pole = alone.object.bounds();
-  const LidarNeighbour wall{.kind = ObjectKind::Wall, .seed = 5, .behind_m = 0.6, .across_m = 0.3};
-  const LidarView v = lidar_view(ObjectKind::Pole, 3, 0, lidar, {}, std::span(&wall, 1));
-  const Aabb placed = v.object.bounds();
-  CHECK(placed.min == pole.min);  // the neighbour draws nothing from the object's stream
-  CHECK(placed.max == pole.max);
-  CHECK(v.range_m == alone.range_m);
-  REQUIRE(v.neighbour_returns > 0);
-  CHECK(v.segment.size() - v.neighbour_returns >= 20);
-  // The wall's nearest point is 0.6 m beyond the pole's, far more than the pole is deep and the sensor's noise:
-  // counted by where they are, the returns beyond the pole are the neighbour's.
-  const double far_face = pole.max.z() + 0.1;
-  std::size_t beyond = 0;
-  for (const auto& p : v.segment) beyond += p.z() > far_face;
-  CHECK(beyond == v.neighbour_returns);
-  double nearest_beyond = 1e9;
-  for (const auto& p : v.segment)
-    if (p.z() > far_face) nearest_beyond = std::min(nearest_beyond, double(p.z()));
-  CHECK(nearest_beyond >= pole.min.z() + 0.6 - 0.1);
-  // The same call, the same view; the neighbour alone decides what is added.
-  CHECK(lidar_view(ObjectKind::Pole, 3, 0, lidar, {}, std::span(&wall, 1)).segment == v.segment);
-  for (double bad : {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
-    LidarNeighbour n = wall;
-    n.behind_m = bad;
-    CHECK_THROWS_AS(lidar_view(ObjectKind::Pole, 3, 0, lidar, {}, std::span(&n, 1)), feeler::InvalidArgument);
-  }
 }

@@ -7,7 +7,6 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
-#include <span>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -25,22 +24,9 @@ namespace feeler::sim {
 /// One object on flat ground seen by a spinning LiDAR.
 struct LidarView {
   SimObject object;
-  double range_m = 0;  ///< from the sensor to the object's nearest point, horizontally
-  /// The returns from the object and its neighbours, if any, in the levelled ground frame (ground y = 0, y down).
-  Cloud<float> segment;
-  std::size_t ground_returns = 0;     ///< returns from the ground in the scanned sector (not in the segment)
-  std::size_t neighbour_returns = 0;  ///< of the segment's returns, those from the neighbours
-};
-
-/// Another object standing behind or beside the viewed one, in the same scan: a labelled data set's cut around
-/// an object also holds what stands next to it (a wall behind a car, a hedge running on). Its returns join the
-/// segment; it may hide part of the object, or the object all of it.
-struct LidarNeighbour {
-  ObjectKind kind = ObjectKind::Wall;
-  std::uint64_t seed = 0;
-  double behind_m = 0.5;  ///< its nearest point this far beyond the object's nearest point, along the heading
-  double across_m = 0;    ///< its base centre this far right of the object's, across the heading
-  double yaw_rad = 0;     ///< its turn about the vertical (on top of its kind's seeded turn)
+  double range_m = 0;              ///< from the sensor to the object's nearest point, horizontally
+  Cloud<float> segment;            ///< the returns from the object, levelled ground frame (ground y = 0, y down)
+  std::size_t ground_returns = 0;  ///< returns from the ground in the scanned sector (not in the segment)
 };
 
 struct LidarViewSettings {
@@ -60,9 +46,8 @@ struct LidarViewSettings {
 /// The object instance (kind, seed) seen from approach `view` (turned about the vertical within the kind's yaw
 /// jitter, at a range drawn per view), ahead of a level sensor mounted as `lidar` says; its segment in the
 /// levelled ground frame (the sensor's camera-convention frame moved down by the mounting height). Deterministic.
-/// Without neighbours the scene is the object alone on the ground.
 inline LidarView lidar_view(ObjectKind kind, std::uint64_t seed, std::uint64_t view_seed, const LidarSettings& lidar,
-                            const LidarViewSettings& s = {}, std::span<const LidarNeighbour> neighbours = {}) {
+                            const LidarViewSettings& s = {}) {
   FEELER_CHECK(0 < s.min_range_m && s.min_range_m <= s.max_range_m && s.lateral_max_m >= 0 && s.sector_margin_deg >= 0,
                "sim::LidarViewSettings", "need 0 < min_range_m <= max_range_m and non-negative margins");
   FEELER_CHECK(std::isfinite(s.extra_yaw_deg) && s.extra_yaw_deg >= 0 && s.extra_yaw_deg <= 180,
@@ -74,14 +59,8 @@ inline LidarView lidar_view(ObjectKind kind, std::uint64_t seed, std::uint64_t v
   const double jitter = detail::yaw_jitter_rad(kind);
   double yaw = rng.uniform(-jitter, jitter);
   if (s.extra_yaw_deg > 0) yaw += rng.uniform(-s.extra_yaw_deg, s.extra_yaw_deg) * 3.14159265358979323846 / 180;
-  for (const LidarNeighbour& n : neighbours)
-    FEELER_CHECK(std::isfinite(n.behind_m) && std::isfinite(n.across_m) && std::isfinite(n.yaw_rad),
-                 "sim::LidarNeighbour", "behind_m, across_m and yaw_rad must be finite");
   const SimObject at_origin = make_object(kind, seed, {0, 0, yaw});
   const Aabb box = at_origin.bounds();
-  std::vector<double> near_faces;  // each neighbour's nearest z when its base centre is at the origin
-  for (const LidarNeighbour& n : neighbours)
-    near_faces.push_back(make_object(n.kind, n.seed, {0, 0, n.yaw_rad}).bounds().min.z());
   // The drawn range, then 12 others across the interval, nearest to it first.
   std::vector<double> ranges{range};
   for (int i = 0; i < 12; ++i) ranges.push_back(s.min_range_m + (s.max_range_m - s.min_range_m) * i / 11.0);
@@ -94,16 +73,8 @@ inline LidarView lidar_view(ObjectKind kind, std::uint64_t seed, std::uint64_t v
     World world;
     world.add(make_ground());
     world.add(view.object.bodies);
-    const std::size_t object_bodies = 1 + view.object.bodies.size();  // the ground is body 0
-    // A sector around the object and its neighbours keeps the scan cheap.
-    Aabb b = view.object.bounds();
-    for (std::size_t k = 0; k < neighbours.size(); ++k) {
-      const LidarNeighbour& n = neighbours[k];
-      const SimObject other =
-          make_object(n.kind, n.seed, {lateral + n.across_m, range + n.behind_m - near_faces[k], n.yaw_rad});
-      world.add(other.bodies);
-      b.extend(other.bounds());
-    }
+    // A sector around the object keeps the scan cheap.
+    const Aabb b = view.object.bounds();
     constexpr double deg = 180.0 / 3.14159265358979323846;
     double a0 = 1e9, a1 = -1e9;
     for (double x : {b.min.x(), b.max.x()})
@@ -117,20 +88,17 @@ inline LidarView lidar_view(ObjectKind kind, std::uint64_t seed, std::uint64_t v
     const LidarScan scan =
         SpinningLidar(ls).scan(world, lidar_pose(lidar.mounting_height_m), (seed * 0x9E37 + view_seed) * 64 + attempt);
     view.segment.clear();
-    view.ground_returns = view.neighbour_returns = 0;
+    view.ground_returns = 0;
     for (std::size_t i = 0; i < scan.points.size(); ++i) {
       if (scan.body[i] == 0) {
         ++view.ground_returns;
         continue;
       }
-      view.neighbour_returns += scan.body[i] >= object_bodies;
       view.segment.push_back(scan.points[i] - Point3<float>(0, static_cast<float>(lidar.mounting_height_m), 0));
     }
     view.range_m = range;
-    // The object's own returns decide, as a data set keeps the segments of objects it saw well enough.
-    const std::size_t own = view.segment.size() - view.neighbour_returns;
-    if (own >= s.min_points) return view;
-    if (attempt == 0 || own > best.segment.size() - best.neighbour_returns) best = view;
+    if (view.segment.size() >= s.min_points) return view;
+    if (attempt == 0 || view.segment.size() > best.segment.size()) best = view;
   }
   return best;
 }
