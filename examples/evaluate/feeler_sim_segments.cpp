@@ -50,9 +50,7 @@ std::size_t write_like_real(const std::string& out, std::uint64_t instances, std
     for (const auto& [kind, count] : site.kinds)
       for (std::uint64_t i = 0; i < static_cast<std::uint64_t>(count) * instances; ++i) {
         const bool traversable = feeler::sim::is_traversable(kind);
-        const double* range = traversable ? site.traversable_range_m : site.obstacle_range_m;
-        const feeler::sim::LidarViewSettings vs{
-            .min_range_m = range[0], .max_range_m = range[1], .extra_yaw_deg = site.extra_yaw_deg};
+        const feeler::sim::LidarViewSettings vs = view_settings(site, kind);
         const std::uint64_t instance = seed * 100003 + i;
         feeler::Cloud<float> cut;
         for (std::uint64_t attempt = 0; attempt < 20 && cut.empty(); ++attempt) {

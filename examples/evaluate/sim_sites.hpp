@@ -1,8 +1,8 @@
 // Simulated LiDAR segments cut as the real development segments are cut (../shared/data/real-lidar's
 // make_segments.py: a 1 m wide, 1 m deep, 0.7 m tall box along the sensor's ray, written as if the object stood
 // 0.3-1.0 m ahead), from three simulated sites that mirror that set's three: its sensors as fitted presets, its
-// ranges per label and its mix of kinds. feeler_sim_segments --like-real writes them; docs/descriptors.md "The
-// simulator as a proxy" compares them with the real ones.
+// ranges per label, its mix of kinds and how far from face on it sees its walls and fences. feeler_sim_segments
+// --like-real writes them; docs/descriptors.md "The simulator as a proxy" compares them with the real ones.
 #pragma once
 
 #include <algorithm>
@@ -85,7 +85,22 @@ struct SimSite {
   double traversable_range_m[2], obstacle_range_m[2];  ///< the real site's 10th to 90th percentile
   std::vector<std::pair<feeler::sim::ObjectKind, int>> kinds;
   double extra_yaw_deg = 60;  ///< objects along a road or a path are seen obliquely (LidarViewSettings)
+  /// Walls and fences run along the way, so the sensor sees them far from face on: their further turn's size is
+  /// drawn in [this, extra_yaw_deg] (LidarViewSettings::min_extra_yaw_deg). Fitted to the real site's median
+  /// obstacle width and depth (docs/descriptors.md "The simulator as a proxy").
+  double structure_min_yaw_deg = 0;
 };
+
+/// The view settings of `kind` at `site`: its label's ranges and the site's turns.
+inline feeler::sim::LidarViewSettings view_settings(const SimSite& site, feeler::sim::ObjectKind kind) {
+  using K = feeler::sim::ObjectKind;
+  const double* range = feeler::sim::is_traversable(kind) ? site.traversable_range_m : site.obstacle_range_m;
+  const bool structure = kind == K::Wall || kind == K::Fence;
+  return {.min_range_m = range[0],
+          .max_range_m = range[1],
+          .extra_yaw_deg = site.extra_yaw_deg,
+          .min_extra_yaw_deg = structure ? site.structure_min_yaw_deg : 0};
+}
 
 /// The development set's three sites (its index.csv: sensor, ranges, classes and counts of the core tier),
 /// with the simulator's nearest kinds: its vegetation (roadside hedges and bushes larger than the 1 m box) are
@@ -99,12 +114,16 @@ inline std::vector<SimSite> sim_sites() {
        L::hdl64e_kitti(),
        {10.7, 16.1},
        {8.7, 22.8},
-       {{K::Hedge, 30}, {K::CarBody, 6}, {K::Fence, 3}, {K::Wall, 9}, {K::Trunk, 6}}},
+       {{K::Hedge, 30}, {K::CarBody, 6}, {K::Fence, 3}, {K::Wall, 9}, {K::Trunk, 6}},
+       60,
+       40},
       {"sim-livox",
        L::livox_mid40_robot(),
        {22.5, 24.7},
        {7.5, 20.8},
-       {{K::Hedge, 10}, {K::Fence, 27}, {K::Trunk, 13}, {K::Wall, 4}, {K::CarBody, 2}, {K::Pole, 2}}},
+       {{K::Hedge, 10}, {K::Fence, 27}, {K::Trunk, 13}, {K::Wall, 4}, {K::CarBody, 2}, {K::Pole, 2}},
+       60,
+       50},
       {"sim-nuscenes", L::hdl32e_nuscenes(), {5.7, 9.1}, {5.3, 14.4}, {{K::Hedge, 9}, {K::Wall, 60}, {K::CarBody, 22}}},
   };
 }

@@ -1,10 +1,13 @@
 // The simulated spinning LiDAR and the degraded views, against geometry computed by hand.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <numbers>
 #include <set>
+#include <utility>
 
 #include "feeler/sim/lidar.hpp"
 #include "feeler/sim/scene.hpp"
@@ -261,4 +264,46 @@ TEST_CASE("a LiDAR view turned further: the same object seen obliquely, and refu
   CHECK(lidar_view(ObjectKind::Wall, 4, 0, LidarSettings::vlp16(), turned).segment == b.segment);
   turned.extra_yaw_deg = -1;
   CHECK_THROWS_AS(lidar_view(ObjectKind::Wall, 4, 0, LidarSettings::vlp16(), turned), feeler::InvalidArgument);
+}
+
+TEST_CASE(
+    "a LiDAR view turned at least so far: a wall along the ray is deep and narrow, one face on wide and shallow") {
+  // The kind's two seeded turns move a wall at most 2 x 0.3 rad (34 degrees) off the asked-for direction: face on
+  // it stays wider than deep, turned a full 90 degrees deeper than wide.
+  LidarViewSettings along;
+  along.extra_yaw_deg = along.min_extra_yaw_deg = 90;
+  const auto extent = [](const feeler::Cloud<float>& c) {
+    float x0 = 1e9f, x1 = -1e9f, z0 = 1e9f, z1 = -1e9f;
+    for (const auto& p : c)
+      x0 = std::min(x0, p.x()), x1 = std::max(x1, p.x()), z0 = std::min(z0, p.z()), z1 = std::max(z1, p.z());
+    return std::pair{x1 - x0, z1 - z0};
+  };
+  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+    CAPTURE(seed);
+    const auto [fx, fz] = extent(lidar_view(ObjectKind::Wall, seed, 0, LidarSettings::vlp16()).segment);
+    const auto [tx, tz] = extent(lidar_view(ObjectKind::Wall, seed, 0, LidarSettings::vlp16(), along).segment);
+    CHECK(fx > fz);
+    CHECK(tz > tx);
+  }
+  // Either way: turned 60 degrees (26 to 94 after the kind's turns), a wall's far end lies to one side of its near
+  // end or to the other, as the draw says.
+  LidarViewSettings sixty;
+  sixty.extra_yaw_deg = sixty.min_extra_yaw_deg = 60;
+  int left = 0;
+  for (std::uint64_t seed = 1; seed <= 16; ++seed) {
+    float near_x = 0, near_z = 1e9f, far_x = 0, far_z = -1e9f;
+    for (const auto& p : lidar_view(ObjectKind::Wall, seed, 0, LidarSettings::vlp16(), sixty).segment) {
+      if (p.z() < near_z) near_z = p.z(), near_x = p.x();
+      if (p.z() > far_z) far_z = p.z(), far_x = p.x();
+    }
+    left += far_x < near_x;
+  }
+  CHECK(left > 0);
+  CHECK(left < 16);
+  along.min_extra_yaw_deg = 91;  // more than extra_yaw_deg
+  CHECK_THROWS_AS(lidar_view(ObjectKind::Wall, 4, 0, LidarSettings::vlp16(), along), feeler::InvalidArgument);
+  along.min_extra_yaw_deg = -1;
+  CHECK_THROWS_AS(lidar_view(ObjectKind::Wall, 4, 0, LidarSettings::vlp16(), along), feeler::InvalidArgument);
+  along.min_extra_yaw_deg = std::numeric_limits<double>::quiet_NaN();
+  CHECK_THROWS_AS(lidar_view(ObjectKind::Wall, 4, 0, LidarSettings::vlp16(), along), feeler::InvalidArgument);
 }

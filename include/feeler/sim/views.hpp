@@ -41,6 +41,9 @@ struct LidarViewSettings {
   /// A further turn about the vertical, drawn per view in [-this, this] degrees on top of the kind's own jitter:
   /// road and park LiDAR sees walls, fences and hedges along the way obliquely, not face on. 0: none drawn.
   double extra_yaw_deg = 0;
+  /// The further turn's size is at least this: drawn in [min_extra_yaw_deg, extra_yaw_deg], either way. A wall or
+  /// a fence along a path, seen from the path, is far from face on. 0: drawn in [-extra_yaw_deg, extra_yaw_deg].
+  double min_extra_yaw_deg = 0;
 };
 
 /// The object instance (kind, seed) seen from approach `view` (turned about the vertical within the kind's yaw
@@ -52,13 +55,21 @@ inline LidarView lidar_view(ObjectKind kind, std::uint64_t seed, std::uint64_t v
                "sim::LidarViewSettings", "need 0 < min_range_m <= max_range_m and non-negative margins");
   FEELER_CHECK(std::isfinite(s.extra_yaw_deg) && s.extra_yaw_deg >= 0 && s.extra_yaw_deg <= 180,
                "sim::LidarViewSettings", "extra_yaw_deg must be in [0, 180]");
+  FEELER_CHECK(s.min_extra_yaw_deg >= 0 && s.min_extra_yaw_deg <= s.extra_yaw_deg, "sim::LidarViewSettings",
+               "min_extra_yaw_deg must be in [0, extra_yaw_deg]");
   detail::Rng rng =
       detail::Rng::derived(seed ^ (view_seed * 0xA24BAED4963EE407ull), 2000 + static_cast<std::uint64_t>(kind));
   double range = rng.uniform(s.min_range_m, s.max_range_m);
   const double lateral = rng.uniform(-s.lateral_max_m, s.lateral_max_m);
   const double jitter = detail::yaw_jitter_rad(kind);
   double yaw = rng.uniform(-jitter, jitter);
-  if (s.extra_yaw_deg > 0) yaw += rng.uniform(-s.extra_yaw_deg, s.extra_yaw_deg) * 3.14159265358979323846 / 180;
+  constexpr double kRadPerDeg = 3.14159265358979323846 / 180;
+  if (s.min_extra_yaw_deg > 0) {  // a size, then a side: two draws, so only when asked for (the others keep theirs)
+    const double turn = rng.uniform(s.min_extra_yaw_deg, s.extra_yaw_deg);
+    yaw += (rng.uniform(0, 1) < 0.5 ? -turn : turn) * kRadPerDeg;
+  } else if (s.extra_yaw_deg > 0) {
+    yaw += rng.uniform(-s.extra_yaw_deg, s.extra_yaw_deg) * kRadPerDeg;
+  }
   const SimObject at_origin = make_object(kind, seed, {0, 0, yaw});
   const Aabb box = at_origin.bounds();
   // The drawn range, then 12 others across the interval, nearest to it first.
