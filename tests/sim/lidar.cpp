@@ -285,14 +285,19 @@ TEST_CASE(
     CHECK(fx > fz);
     CHECK(tz > tx);
   }
-  // Either way: turned 60 degrees (26 to 94 after the kind's turns), a wall's far end lies to one side of its near
-  // end or to the other, as the draw says.
+  // Turned 60 degrees either way (26 to 94 from face on after the kind's turns): every wall runs away from the
+  // sensor (without the minimum some would stand face on), and its far end lies to one side of its near end or
+  // to the other.
   LidarViewSettings sixty;
   sixty.extra_yaw_deg = sixty.min_extra_yaw_deg = 60;
   int left = 0;
   for (std::uint64_t seed = 1; seed <= 16; ++seed) {
+    CAPTURE(seed);
+    const LidarView v = lidar_view(ObjectKind::Wall, seed, 0, LidarSettings::vlp16(), sixty);
+    const auto [x, z] = extent(v.segment);
+    CHECK(z > 0.3f * x);  // tan(25.6 degrees) = 0.48, less the visible part's ends
     float near_x = 0, near_z = 1e9f, far_x = 0, far_z = -1e9f;
-    for (const auto& p : lidar_view(ObjectKind::Wall, seed, 0, LidarSettings::vlp16(), sixty).segment) {
+    for (const auto& p : v.segment) {
       if (p.z() < near_z) near_z = p.z(), near_x = p.x();
       if (p.z() > far_z) far_z = p.z(), far_x = p.x();
     }

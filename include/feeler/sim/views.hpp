@@ -63,12 +63,12 @@ inline LidarView lidar_view(ObjectKind kind, std::uint64_t seed, std::uint64_t v
   const double lateral = rng.uniform(-s.lateral_max_m, s.lateral_max_m);
   const double jitter = detail::yaw_jitter_rad(kind);
   double yaw = rng.uniform(-jitter, jitter);
-  constexpr double kRadPerDeg = 3.14159265358979323846 / 180;
-  if (s.min_extra_yaw_deg > 0) {  // a size, then a side: two draws, so only when asked for (the others keep theirs)
+  // A size, then a side: two draws, so only with a minimum; views without one keep their draw and its rounding.
+  if (s.min_extra_yaw_deg > 0) {
     const double turn = rng.uniform(s.min_extra_yaw_deg, s.extra_yaw_deg);
-    yaw += (rng.uniform(0, 1) < 0.5 ? -turn : turn) * kRadPerDeg;
+    yaw += (rng.chance(0.5) ? -turn : turn) * 3.14159265358979323846 / 180;
   } else if (s.extra_yaw_deg > 0) {
-    yaw += rng.uniform(-s.extra_yaw_deg, s.extra_yaw_deg) * kRadPerDeg;
+    yaw += rng.uniform(-s.extra_yaw_deg, s.extra_yaw_deg) * 3.14159265358979323846 / 180;
   }
   const SimObject at_origin = make_object(kind, seed, {0, 0, yaw});
   const Aabb box = at_origin.bounds();
