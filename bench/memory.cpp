@@ -1,15 +1,21 @@
 // Recall cost of the memory (paper II.D) against its size, for each index and metric, k = 1, 3, 5, next to a
-// plain streaming read of the same descriptors (the bound a brute-force recall should approach).
+// plain streaming read of the same descriptors (the bound a brute-force recall should approach); and what a
+// restart costs: opening a journal of that many records.
 #include <benchmark/benchmark.h>
 #include <feeler/core/random.hpp>
 
+#include <unistd.h>
 #include <algorithm>
 #include <chrono>
 #include <cstdint>
 #include <ctime>
 #include <feeler/memory.hpp>
+#include <feeler/persistence/persistent_memory.hpp>
+#include <filesystem>
 #include <map>
 #include <memory>
+#include <optional>
+#include <string>
 #include <vector>
 
 namespace {
@@ -147,8 +153,88 @@ void sizes_tree(benchmark::internal::Benchmark* b) {
   for (std::int64_t n : {10000, 100000}) b->Args({n, 5, 1});
 }
 
+// The store's records as one peer's Add events (the fleet's replica, a merge).
+std::vector<JournalEvent> peer_adds(const RecordStore& st) {
+  std::vector<JournalEvent> events;
+  for (std::size_t i = 0; i < st.slots(); ++i)
+    events.push_back({.kind = JournalEvent::Kind::Add,
+                      .id = st.id(i),
+                      .label = st.label(i),
+                      .origin = "peer",
+                      .origin_id = st.id(i),
+                      .time = {1'000'000'000'000 + static_cast<std::int64_t>(i), 0, "peer"},
+                      .descriptor = std::span<const float>(st.descriptor(i), kDim)});
+  return events;
+}
+
+// A journal of n records (the store's, appended in one write), in the temporary folder while the program runs.
+struct JournalFile {
+  std::filesystem::path folder;
+  std::string path;
+  JournalFile(const RecordStore& st, const PersistentMemory<>::Settings& s)
+      : folder(std::filesystem::temp_directory_path() /
+               ("feeler_bench_journal_" + std::to_string(::getpid()) + "_" + std::to_string(st.slots()))) {
+    std::filesystem::create_directories(folder);
+    path = (folder / "memory.journal").string();
+    PersistentMemory<> pm = PersistentMemory<>::open(path, s);
+    pm.append(peer_adds(st));
+  }
+  JournalFile(const JournalFile&) = delete;
+  ~JournalFile() {
+    std::error_code ignored;
+    std::filesystem::remove_all(folder, ignored);
+  }
+};
+
+// A robot's restart: PersistentMemory::open reads, checks and replays every frame, then fits the memory once.
+void BM_JournalOpen(benchmark::State& state) {
+  const RecordStore& st = store_of(static_cast<std::size_t>(state.range(0)), false);
+  PersistentMemory<>::Settings s;
+  s.memory.layout = layout();
+  static std::map<std::size_t, std::unique_ptr<JournalFile>> files;
+  auto& file = files[st.slots()];
+  if (!file) file = std::make_unique<JournalFile>(st, s);
+  for (auto _ : state) {
+    PersistentMemory<> pm = PersistentMemory<>::open(file->path, s);
+    benchmark::DoNotOptimize(pm.size());
+  }
+  state.counters["s_per_record"] = benchmark::Counter(
+      static_cast<double>(st.slots()), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * std::filesystem::file_size(file->path)));
+}
+
+// A peer's n records appended to an empty journal in one call: checked, written, applied (the file is new
+// each time, made outside the timing).
+void BM_JournalAppend(benchmark::State& state) {
+  const RecordStore& st = store_of(static_cast<std::size_t>(state.range(0)), false);
+  PersistentMemory<>::Settings s;
+  s.memory.layout = layout();
+  s.journal.fsync = FsyncPolicy::Never;  // the cost of the library, not of the disk
+  const std::vector<JournalEvent> events = peer_adds(st);
+  const std::filesystem::path folder =
+      std::filesystem::temp_directory_path() / ("feeler_bench_append_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(folder);
+  const std::string path = (folder / "memory.journal").string();
+  for (auto _ : state) {
+    state.PauseTiming();
+    std::filesystem::remove(path);
+    std::optional<PersistentMemory<>> pm(PersistentMemory<>::open(path, s));
+    state.ResumeTiming();
+    pm->append(events);
+    state.PauseTiming();
+    pm.reset();
+    state.ResumeTiming();
+  }
+  std::error_code ignored;
+  std::filesystem::remove_all(folder, ignored);
+  state.counters["s_per_record"] = benchmark::Counter(
+      static_cast<double>(st.slots()), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+
 }  // namespace
 
+BENCHMARK(BM_JournalAppend)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond)->MinTime(0.2);
+BENCHMARK(BM_JournalOpen)->Arg(1000)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond)->MinTime(0.2);
 BENCHMARK(BM_StreamRead)->Arg(100)->Arg(1000)->Arg(10000)->Arg(100000)->Arg(1000000)->MinTime(0.05);
 BENCHMARK(BM_Recall<WeightedL1, BruteForceIndex>)->Apply(sizes_brute)->UseManualTime()->MinTime(0.05);
 BENCHMARK(BM_Recall<ScaledL1, BruteForceIndex>)->Apply(sizes_brute)->UseManualTime()->MinTime(0.05);
