@@ -257,3 +257,50 @@ TEST_CASE("append journals events made elsewhere, checked as the reader checks t
   m.add_journal(path);
   CHECK(m.records().at({"peer", 7}).label == Label::Traversable);
 }
+
+TEST_CASE("append of many events fits the memory once: the same memory as each appended alone, and as reread") {
+  // fit_sample 16: events appended one by one update the fit and the spread incrementally once the memory holds
+  // 16 records; the 300 appended at once fit once, at the end. Both, and the journal reopened, must agree.
+  PM::Settings s = evidence_settings("r");
+  s.memory.fit_sample = 16;
+  s.memory.spread_sample = 8;
+  std::vector<std::vector<float>> values;
+  std::vector<JournalEvent> events;
+  for (RecordId id = 1; id <= 300; ++id) values.push_back(test::descriptor_for(id, kEvidenceDim));
+  for (RecordId id = 1; id <= 300; ++id)
+    events.push_back({.kind = JournalEvent::Kind::Add,
+                      .id = id,
+                      .label = id % 3 ? Label::Traversable : Label::NotTraversable,
+                      .origin = "peer",
+                      .origin_id = id,
+                      .time = {1'000'000'000'000 + static_cast<std::int64_t>(id), 0, "peer"},
+                      .descriptor = values[id - 1]});
+  for (RecordId id = 2; id <= 300; id += 7)  // corrections among them: a relabel of an earlier record
+    events.push_back({.kind = JournalEvent::Kind::Relabel,
+                      .id = id,
+                      .label = Label::NotTraversable,
+                      .source = Source::Stuck,
+                      .origin = "peer",
+                      .origin_id = id,
+                      .time = {2'000'000'000'000 + static_cast<std::int64_t>(id), 0, "peer"}});
+  test::TempDir dir;
+  PM at_once = PM::open(dir.file("at_once.journal"), s);
+  at_once.append(events);
+  PM alone = PM::open(dir.file("alone.journal"), s);
+  for (const JournalEvent& e : events) alone.append(std::span(&e, 1));
+  const PM reread = PM::open_read_only(dir.file("at_once.journal"), s);
+  for (const PM* other : {static_cast<const PM*>(&alone), &reread}) {
+    REQUIRE(other->size() == at_once.size());
+    CHECK(other->memory().spread() == at_once.memory().spread());
+    const auto a = at_once.memory().metric().scales(), b = other->memory().metric().scales();
+    CHECK(std::vector<float>(a.begin(), a.end()) == std::vector<float>(b.begin(), b.end()));
+    for (RecordId q = 1000; q < 1040; ++q) {
+      const std::vector<float> d = test::descriptor_for(q, kEvidenceDim);
+      const Recall x = at_once.memory().recall(d), y = other->memory().recall(d);
+      CHECK(x.label == y.label);
+      CHECK(x.confidence == y.confidence);
+      CHECK(x.novelty == y.novelty);
+    }
+  }
+  CHECK(at_once.memory().spread() > 0);  // fitted: the comparisons above are of a real fit
+}

@@ -385,16 +385,25 @@ class PersistentMemory {
     ++evidence_count_;
   }
 
-  // Applies checked, journalled events to the memory, the ledger, the history and the evidence.
+  // Applies checked, journalled events to the memory, the ledger, the history and the evidence. Many events fit
+  // the memory once at the end, as a replay does: an add refits with probability about fit_sample / size, so
+  // one fit costs less once there are more events than size / fit_sample (a peer's thousand records are not a
+  // thousand fits; one probe's record is not a fit of the whole memory). Either way, the same memory.
   void apply(std::span<const JournalEvent> events) {
     MemoryReplay<MemoryType> r = replayer();
-    for (const JournalEvent& e : events) {
-      if (e.kind == JournalEvent::Kind::Evidence)
-        keep_evidence(e);
-      else
-        r.apply(e);
-      history_.apply(e);
-    }
+    const auto each = [&] {
+      for (const JournalEvent& e : events) {
+        if (e.kind == JournalEvent::Kind::Evidence)
+          keep_evidence(e);
+        else
+          r.apply(e);
+        history_.apply(e);
+      }
+    };
+    if (events.size() * memory_.settings().fit_sample >= memory_.size() + events.size())
+      memory_.batch(each);
+    else
+      each();
   }
 
   // ---- write discipline: validate, append (and sync), then apply -------------------------------------------

@@ -7,11 +7,13 @@
 #include <cstddef>
 #include <cstdint>
 #include <exception>
+#include <map>
 #include <new>
 #include <optional>
 #include <set>
 #include <span>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -152,7 +154,9 @@ class HistoryCheck {
       bool alive;
     };
     std::vector<Added> added;
-    std::vector<RecordId> removed;
+    std::map<RecordId, std::size_t> added_at;                    // id -> its place in `added`
+    std::set<std::pair<std::string_view, RecordId>> identities;  // (origin, origin_id) of `added`
+    std::set<RecordId> removed;                                  // earlier records these events remove
     std::set<EventTime> evidence;
     for (std::size_t i = 0; i < events.size(); ++i) {
       const JournalEvent& e = events[i];
@@ -169,10 +173,9 @@ class HistoryCheck {
           return {i, "record " + std::to_string(e.id) + " added after record " + std::to_string(*last) +
                          " (ids must increase)"};
         const bool again = (known != origins_.end() && identities_.count({o, e.origin_id})) ||
-                           std::any_of(added.begin(), added.end(), [&](const Added& a) {
-                             return a.origin == e.origin && a.origin_id == e.origin_id;
-                           });
+                           !identities.insert({e.origin, e.origin_id}).second;
         if (again) return {i, "record (" + e.origin + ", " + std::to_string(e.origin_id) + ") is added a second time"};
+        added_at[e.id] = added.size();
         added.push_back({e.id, e.origin, e.origin_id, true});
         continue;
       }
@@ -180,14 +183,13 @@ class HistoryCheck {
       std::string origin;
       RecordId origin_id = 0;
       bool alive = false;
-      const auto a = std::find_if(added.begin(), added.end(), [&](const Added& x) { return x.id == e.id; });
-      if (a != added.end()) {
+      if (const auto at = added_at.find(e.id); at != added_at.end()) {
+        Added* const a = &added[at->second];
         alive = a->alive, origin = a->origin, origin_id = a->origin_id;
         if (e.kind == K::Remove) a->alive = false;
-      } else if (const Entry* r = const_cast<HistoryCheck*>(this)->find(e.id);
-                 r && r->alive && std::find(removed.begin(), removed.end(), e.id) == removed.end()) {
+      } else if (const Entry* r = const_cast<HistoryCheck*>(this)->find(e.id); r && r->alive && !removed.count(e.id)) {
         alive = true, origin = origins_[r->origin], origin_id = r->origin_id;
-        if (e.kind == K::Remove) removed.push_back(e.id);
+        if (e.kind == K::Remove) removed.insert(e.id);
       }
       if (!alive)
         return {i, std::string(what) + " of record " + std::to_string(e.id) +
