@@ -258,9 +258,9 @@ TEST_CASE("append journals events made elsewhere, checked as the reader checks t
   CHECK(m.records().at({"peer", 7}).label == Label::Traversable);
 }
 
-TEST_CASE("append of many events fits the memory once: the same memory as each appended alone, and as reread") {
+TEST_CASE("append of many events: the same memory as each appended alone, and as the journal reads back") {
   // fit_sample 16: events appended one by one update the fit and the spread incrementally once the memory holds
-  // 16 records; the 300 appended at once fit once, at the end. Both, and the journal reopened, must agree.
+  // 16 records; the 300 appended at once are fitted once, at the end. Both, and the journal reopened, agree.
   PM::Settings s = evidence_settings("r");
   s.memory.fit_sample = 16;
   s.memory.spread_sample = 8;

@@ -63,7 +63,7 @@ TEST_CASE("crc32 check value") {
   CHECK(crc32(reinterpret_cast<const unsigned char*>(s.data()), s.size()) == 0xCBF43926u);
 }
 
-TEST_CASE("crc32 equals the bit-at-a-time CRC at every length, offset and split") {
+TEST_CASE("crc32 equals the bit-at-a-time CRC at lengths 0-80 from every alignment, split anywhere") {
   // Eight bytes a step, then the rest one at a time: every length 0-80 from every offset 0-7 (any alignment),
   // and a sum continued at every split of the bytes equals the sum in one go.
   test::SplitMix rng{20261225};
@@ -79,7 +79,7 @@ TEST_CASE("crc32 equals the bit-at-a-time CRC at every length, offset and split"
       for (std::size_t split = 0; split <= n; split += 3)
         REQUIRE(crc32(p + split, n - split, crc32(p, split)) == whole);
     }
-  std::vector<unsigned char> ones(4096, 0xFF);  // every table entry's high byte in play
+  std::vector<unsigned char> ones(4096, 0xFF);
   CHECK(crc32(ones.data(), ones.size()) == test::crc32_of(ones.data(), ones.size()));
 }
 

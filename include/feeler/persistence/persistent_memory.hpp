@@ -385,10 +385,11 @@ class PersistentMemory {
     ++evidence_count_;
   }
 
-  // Applies checked, journalled events to the memory, the ledger, the history and the evidence. Many events fit
-  // the memory once at the end, as a replay does: an add refits with probability about fit_sample / size, so
-  // one fit costs less once there are more events than size / fit_sample (a peer's thousand records are not a
-  // thousand fits; one probe's record is not a fit of the whole memory). Either way, the same memory.
+  // Applies checked, journalled events to the memory, the ledger, the history and the evidence. Adds and removals
+  // change what the memory is fitted to, and each may refit it (an add with probability about fit_sample / size
+  // once the memory holds more): when there are more of them than size / fit_sample, one fit at the end, as a
+  // replay does, costs less (a peer's thousand records are not a thousand fits). One of them, or relabels and
+  // evidence, keep the incremental update. Either way, the same memory.
   void apply(std::span<const JournalEvent> events) {
     MemoryReplay<MemoryType> r = replayer();
     const auto each = [&] {
@@ -400,7 +401,11 @@ class PersistentMemory {
         history_.apply(e);
       }
     };
-    if (events.size() * memory_.settings().fit_sample >= memory_.size() + events.size())
+    const auto changes =
+        static_cast<std::size_t>(std::count_if(events.begin(), events.end(), [](const JournalEvent& e) {
+          return e.kind == JournalEvent::Kind::Add || e.kind == JournalEvent::Kind::Remove;
+        }));
+    if (changes > 1 && changes >= (memory_.size() + changes) / memory_.settings().fit_sample)
       memory_.batch(each);
     else
       each();
