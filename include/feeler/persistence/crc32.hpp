@@ -8,6 +8,8 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "feeler/persistence/detail/bytes.hpp"
+
 namespace feeler {
 
 namespace detail {
@@ -29,9 +31,6 @@ inline const Crc32Tables& crc32_tables() {
   return tables;
 }
 
-inline std::uint32_t crc32_le_u32(const unsigned char* p) {  // the bytes in the CRC's order, on any host
-  return std::uint32_t{p[0]} | std::uint32_t{p[1]} << 8 | std::uint32_t{p[2]} << 16 | std::uint32_t{p[3]} << 24;
-}
 }  // namespace detail
 
 /// crc32("123456789") == 0xCBF43926; `crc` continues an earlier sum.
@@ -39,7 +38,8 @@ inline std::uint32_t crc32(const unsigned char* data, std::size_t n, std::uint32
   const auto& t = detail::crc32_tables();
   crc = ~crc;
   for (; n >= 8; data += 8, n -= 8) {
-    const std::uint32_t lo = crc ^ detail::crc32_le_u32(data), hi = detail::crc32_le_u32(data + 4);
+    // Little-endian words (the bytes in the CRC's order, on any host).
+    const std::uint32_t lo = crc ^ detail::get_u32(data), hi = detail::get_u32(data + 4);
     crc = t[7][lo & 0xFFu] ^ t[6][(lo >> 8) & 0xFFu] ^ t[5][(lo >> 16) & 0xFFu] ^ t[4][lo >> 24] ^ t[3][hi & 0xFFu] ^
           t[2][(hi >> 8) & 0xFFu] ^ t[1][(hi >> 16) & 0xFFu] ^ t[0][hi >> 24];
   }
