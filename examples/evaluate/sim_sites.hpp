@@ -95,7 +95,7 @@ struct SimSite {
 inline feeler::sim::LidarViewSettings view_settings(const SimSite& site, feeler::sim::ObjectKind kind) {
   using K = feeler::sim::ObjectKind;
   const double* range = feeler::sim::is_traversable(kind) ? site.traversable_range_m : site.obstacle_range_m;
-  const bool structure = kind == K::Wall || kind == K::Fence;
+  const bool structure = kind == K::Wall || kind == K::Fence || kind == K::MeshFence;
   return {.min_range_m = range[0],
           .max_range_m = range[1],
           .extra_yaw_deg = site.extra_yaw_deg,
@@ -104,8 +104,9 @@ inline feeler::sim::LidarViewSettings view_settings(const SimSite& site, feeler:
 
 /// The development set's three sites (its index.csv: sensor, ranges, classes and counts of the core tier),
 /// with the simulator's nearest kinds: its vegetation (roadside hedges and bushes larger than the 1 m box) are
-/// hedges (the simulator's shrubs are 0.3-0.5 m and give 20 returns at these ranges), its "other structure" and
-/// "man-made" walls, its trucks car bodies.
+/// hedges (the simulator's shrubs are 0.3-0.5 m and give 20 returns at these ranges), its fences mesh fences
+/// (whose returns are as rough as the real fences', 0.04 m against 0.04-0.06; rigid rails give 0.02), its "other
+/// structure" and "man-made" walls, its trucks car bodies.
 inline std::vector<SimSite> sim_sites() {
   using K = feeler::sim::ObjectKind;
   using L = feeler::sim::LidarSettings;
@@ -114,14 +115,14 @@ inline std::vector<SimSite> sim_sites() {
        L::hdl64e_kitti(),
        {10.7, 16.1},
        {8.7, 22.8},
-       {{K::Hedge, 30}, {K::CarBody, 6}, {K::Fence, 3}, {K::Wall, 9}, {K::Trunk, 6}},
+       {{K::Hedge, 30}, {K::CarBody, 6}, {K::MeshFence, 3}, {K::Wall, 9}, {K::Trunk, 6}},
        /*extra_yaw_deg=*/60,
        /*structure_min_yaw_deg=*/40},
       {"sim-livox",
        L::livox_mid40_robot(),
        {22.5, 24.7},
        {7.5, 20.8},
-       {{K::Hedge, 10}, {K::Fence, 27}, {K::Trunk, 13}, {K::Wall, 4}, {K::CarBody, 2}, {K::Pole, 2}},
+       {{K::Hedge, 10}, {K::MeshFence, 27}, {K::Trunk, 13}, {K::Wall, 4}, {K::CarBody, 2}, {K::Pole, 2}},
        /*extra_yaw_deg=*/60,
        /*structure_min_yaw_deg=*/50},
       {"sim-nuscenes", L::hdl32e_nuscenes(), {5.7, 9.1}, {5.3, 14.4}, {{K::Hedge, 9}, {K::Wall, 60}, {K::CarBody, 22}}},

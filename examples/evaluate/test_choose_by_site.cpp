@@ -76,14 +76,15 @@ TEST_CASE("segment statistics of a wall: no noise, no stragglers, no gaps; its e
 TEST_CASE("a like-real site's view settings: its label's ranges, and walls and fences turned at least so far") {
   using feeler::sim::ObjectKind;
   const feeler_examples::SimSite site{"test", feeler::sim::LidarSettings::vlp16(), {5, 9}, {3, 14}, {}, 60, 45};
-  for (ObjectKind k :
-       {ObjectKind::Wall, ObjectKind::Fence, ObjectKind::Hedge, ObjectKind::Trunk, ObjectKind::CarBody}) {
+  for (ObjectKind k : {ObjectKind::Wall, ObjectKind::Fence, ObjectKind::MeshFence, ObjectKind::Hedge, ObjectKind::Trunk,
+                       ObjectKind::CarBody}) {
     CAPTURE(std::string(feeler::sim::to_string(k)));
     const auto vs = feeler_examples::view_settings(site, k);
     const bool traversable = feeler::sim::is_traversable(k);
     CHECK(vs.min_range_m == (traversable ? 5 : 3));
     CHECK(vs.max_range_m == (traversable ? 9 : 14));
     CHECK(vs.extra_yaw_deg == 60);
-    CHECK(vs.min_extra_yaw_deg == (k == ObjectKind::Wall || k == ObjectKind::Fence ? 45 : 0));
+    const bool structure = k == ObjectKind::Wall || k == ObjectKind::Fence || k == ObjectKind::MeshFence;
+    CHECK(vs.min_extra_yaw_deg == (structure ? 45 : 0));
   }
 }

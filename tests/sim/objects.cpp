@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <set>
+#include <variant>
+#include <vector>
 
 #include "feeler/sim/antenna.hpp"
 #include "feeler/sim/depth_camera.hpp"
@@ -103,6 +105,50 @@ TEST_CASE("every kind renders a non-empty object within the antenna's reach") {
       if (height > 0.03 && (p.cast<double>() - joint).norm() <= reach) ++object_points;
     }
     CHECK(object_points > 2000);
+  }
+}
+
+TEST_CASE("a mesh fence: beams pass between its wires as often as the wires' width and pitch say") {
+  for (std::uint64_t seed : {1u, 2u, 3u, 4u, 5u}) {
+    CAPTURE(seed);
+    const SimObject fence = make_object(ObjectKind::MeshFence, seed);
+    // The wires are its thin rigid cylinders (the weeds' stems bend): their radius, the vertical ones' x, the
+    // horizontal ones' axis.
+    double r = 0;
+    std::vector<double> xs;
+    Eigen::Vector3d along = Eigen::Vector3d::UnitX();
+    for (const auto& b : fence.bodies)
+      if (const auto* c = std::get_if<Cylinder>(&b.shape); c && c->radius_m < 0.005 && b.material == Material::Rigid) {
+        r = c->radius_m;
+        if (std::abs(c->axis.y()) > 0.99)
+          xs.push_back(c->center.x());
+        else
+          along = c->axis;
+      }
+    REQUIRE(xs.size() > 20);
+    std::sort(xs.begin(), xs.end());
+    // Seen straight along z, the vertical wires stand `across` apart (the mesh's pitch p times the cosine of the
+    // yaw jitter's turn) and the horizontal ones p apart, each 2r wide: a beam passes with probability
+    // (1 - 2r / across) (1 - 2r / p). Rays over whole periods of a window clear of the posts (x >= 0.1 m), the top
+    // rail (above 1 m) and the weeds (below 0.7 m).
+    const double across = (xs.back() - xs.front()) / static_cast<double>(xs.size() - 1);
+    const double p = across / std::abs(along.x());
+    const double x_len = std::floor(0.8 / across) * across, h_len = std::floor(0.25 / p) * p;
+    // A low-discrepancy (R2) sequence over the window: a grid's rows would fall in step with the wires.
+    constexpr int rays = 50000;
+    const double g = 1.32471795724474602596, a1 = 1 / g, a2 = 1 / (g * g);
+    int hits = 0;
+    for (int i = 0; i < rays; ++i) {
+      const double x = 0.1 + x_len * std::fmod(0.5 + a1 * i, 1.0), h = 0.7 + h_len * std::fmod(0.5 + a2 * i, 1.0);
+      for (const auto& b : fence.bodies)
+        if (intersect(Ray{{x, -h, -5}, {0, 0, 1}}, b.shape)) {
+          ++hits;
+          break;
+        }
+    }
+    const double expected = 1 - (1 - 2 * r / across) * (1 - 2 * r / p);
+    CHECK(static_cast<double>(hits) / rays == doctest::Approx(expected).epsilon(0.01));
+    CHECK(expected < 0.2);  // most beams pass through, yet the rigid mesh stops the robot (the scenes' test)
   }
 }
 

@@ -132,7 +132,7 @@ py::array_t<float> lidar_rows(const sim::LidarScan& scan) {
 void bind_sim(py::module_& parent) {
   py::module_ m = parent.def_submodule("sim", "The simulator of the paper's experiments (III)");
 
-  py::enum_<sim::ObjectKind> kinds(m, "ObjectKind", "The paper's objects (Figs. 6, 8, 11) and six kinds beyond");
+  py::enum_<sim::ObjectKind> kinds(m, "ObjectKind", "The paper's objects (Figs. 6, 8, 11) and the kinds beyond them");
   for (sim::ObjectKind k : sim::kAllObjectKinds) {
     // Enum names as in C++: the to_string text would not be an identifier.
     static const char* names[] = {"Wall",
@@ -156,7 +156,8 @@ void bind_sim(py::module_& parent) {
                                   "Hedge",
                                   "GrassPatch",
                                   "FoliageEdge",
-                                  "FoliageOverTrunk"};
+                                  "FoliageOverTrunk",
+                                  "MeshFence"};
     static_assert(std::size(names) == sim::kAllObjectKinds.size());
     kinds.value(names[static_cast<std::size_t>(k)], k);
   }

@@ -36,6 +36,9 @@ enum class ObjectKind : unsigned char {
   // trunk stands clear of the path: the robot brushes through) or with the trunk just behind it.
   FoliageEdge,       ///< low foliage at a tree's edge, the trunk out of the way (bendable)
   FoliageOverTrunk,  ///< the same foliage with the rigid trunk 0.2-0.35 m behind its front
+  // The like-real LiDAR sites' fences (examples/evaluate/sim_sites.hpp); not in kExtraKinds, so the descriptor's
+  // development data stay as they were.
+  MeshFence,  ///< posts, a top rail and a wire mesh, weeds grown through its foot (rigid)
 };
 
 inline constexpr std::array<ObjectKind, 9> kDataSet1 = {
@@ -49,7 +52,7 @@ inline constexpr std::array<ObjectKind, 3> kChangeDetection = {ObjectKind::Shrub
 inline constexpr std::array<ObjectKind, 6> kExtraKinds = {ObjectKind::Fence, ObjectKind::CarBody,
                                                           ObjectKind::Pole,  ObjectKind::Trunk,
                                                           ObjectKind::Hedge, ObjectKind::GrassPatch};
-inline constexpr std::array<ObjectKind, 22> kAllObjectKinds = {ObjectKind::Wall,
+inline constexpr std::array<ObjectKind, 23> kAllObjectKinds = {ObjectKind::Wall,
                                                                ObjectKind::Rock,
                                                                ObjectKind::BigPlant,
                                                                ObjectKind::Shrub,
@@ -70,7 +73,8 @@ inline constexpr std::array<ObjectKind, 22> kAllObjectKinds = {ObjectKind::Wall,
                                                                ObjectKind::Hedge,
                                                                ObjectKind::GrassPatch,
                                                                ObjectKind::FoliageEdge,
-                                                               ObjectKind::FoliageOverTrunk};
+                                                               ObjectKind::FoliageOverTrunk,
+                                                               ObjectKind::MeshFence};
 
 inline const char* to_string(ObjectKind k) {
   switch (k) {
@@ -118,6 +122,8 @@ inline const char* to_string(ObjectKind k) {
       return "tree edge foliage";
     case ObjectKind::FoliageOverTrunk:
       return "tree edge over a trunk";
+    case ObjectKind::MeshFence:
+      return "mesh fence";
   }
   return "unknown";
 }

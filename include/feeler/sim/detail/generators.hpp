@@ -198,6 +198,32 @@ inline void make_fence(Builder& b) {
   }
 }
 
+/// A wire-mesh fence (welded or chain link, as squares): posts, a top rail, wires a few millimetres thick, and
+/// weeds grown up through its foot. Most beams pass between the wires to whatever wire or weed lies further
+/// on, so the returns are rough, as the real fences' beside roads and tracks are (docs/descriptors.md "The
+/// simulator as a proxy").
+inline void make_mesh_fence(Builder& b) {
+  const double width = b.u(2.5, 4.0), height = b.u(1.0, 1.6), post_r = b.u(0.03, 0.05);
+  const int posts = static_cast<int>(std::ceil(width / b.u(2.0, 3.0))) + 1;
+  for (int i = 0; i < posts; ++i)
+    b.cylinder(at(-width / 2 + width * i / (posts - 1), 0, 0), upward(0, 0), height, post_r, Material::Rigid);
+  b.cylinder(at(-width / 2, height, 0), Eigen::Vector3d::UnitX(), width, 0.02, Material::Rigid);
+  const double pitch = b.u(0.06, 0.10), wire_r = b.u(0.0015, 0.003), plane = post_r + 0.005;
+  for (double x = -width / 2 + pitch / 2; x < width / 2; x += pitch)
+    b.cylinder(at(x, 0, plane), upward(0, 0), height, wire_r, Material::Rigid);
+  for (double h = pitch; h < height; h += pitch)
+    b.cylinder(at(-width / 2, h, plane), Eigen::Vector3d::UnitX(), width, wire_r, Material::Rigid);
+  const int weeds = b.rng.integer(20, 35);
+  for (int i = 0; i < weeds; ++i) {
+    const Eigen::Vector3d base = b.on_ground(-width / 2, width / 2, plane - 0.2, plane + 0.2);
+    const double radius = b.u(0.002, 0.004), length = b.u(0.2, 0.6);
+    const Eigen::Vector3d dir = b.tilted(0, 0.4);
+    const Eigen::Vector3d top = b.stem(base, dir, length, radius);
+    const double leaf = b.u(0.05, 0.1);
+    b.leaves_along(base, top, 1, leaf, 0.03);
+  }
+}
+
 inline void make_car_body(Builder& b) {
   const double length = b.u(3.8, 4.6), width = b.u(1.7, 1.9), body_h = b.u(0.6, 0.8), clearance = b.u(0.18, 0.28);
   // Side-on to the robot: the car's length along x.
@@ -343,6 +369,8 @@ inline void generate(ObjectKind kind, Builder& b) {
       return make_tree_edge(b, false);
     case ObjectKind::FoliageOverTrunk:
       return make_tree_edge(b, true);
+    case ObjectKind::MeshFence:
+      return make_mesh_fence(b);
   }
 }
 
@@ -353,6 +381,7 @@ inline double yaw_jitter_rad(ObjectKind kind) {
     case ObjectKind::Wall:
     case ObjectKind::HorizontalLogs:
     case ObjectKind::Fence:
+    case ObjectKind::MeshFence:
     case ObjectKind::CarBody:
     case ObjectKind::Hedge:
     case ObjectKind::FoliageEdge:
