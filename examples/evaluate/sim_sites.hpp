@@ -103,10 +103,11 @@ inline feeler::sim::LidarViewSettings view_settings(const SimSite& site, feeler:
 }
 
 /// The development set's three sites (its index.csv: sensor, ranges, classes and counts of the core tier),
-/// with the simulator's nearest kinds: its vegetation (roadside hedges and bushes larger than the 1 m box) are
-/// hedges (the simulator's shrubs are 0.3-0.5 m and give 20 returns at these ranges), its fences mesh fences
-/// (whose returns are as rough as the real fences', 0.04 m against 0.04-0.06; rigid rails give 0.02), its "other
-/// structure" and "man-made" walls, its trucks car bodies.
+/// with the simulator's nearest kinds, by the statistics of docs/descriptors.md "The simulator as a proxy":
+/// its vegetation (roadside hedges and bushes larger than the 1 m box) are hedges (the simulator's shrubs are
+/// 0.3-0.5 m and give 20 returns at these ranges), clipped hedges at nuScenes (whose vegetation is smoother:
+/// 0.06 m of roughness against the hedge's 0.11), its fences mesh fences (as rough as the real fences, 0.04 m
+/// against 0.04-0.06; rigid rails give 0.02), its "other structure" and "man-made" walls, its trucks car bodies.
 inline std::vector<SimSite> sim_sites() {
   using K = feeler::sim::ObjectKind;
   using L = feeler::sim::LidarSettings;
@@ -125,7 +126,11 @@ inline std::vector<SimSite> sim_sites() {
        {{K::Hedge, 10}, {K::MeshFence, 27}, {K::Trunk, 13}, {K::Wall, 4}, {K::CarBody, 2}, {K::Pole, 2}},
        /*extra_yaw_deg=*/60,
        /*structure_min_yaw_deg=*/50},
-      {"sim-nuscenes", L::hdl32e_nuscenes(), {5.7, 9.1}, {5.3, 14.4}, {{K::Hedge, 9}, {K::Wall, 60}, {K::CarBody, 22}}},
+      {"sim-nuscenes",
+       L::hdl32e_nuscenes(),
+       {5.7, 9.1},
+       {5.3, 14.4},
+       {{K::ClippedHedge, 9}, {K::Wall, 60}, {K::CarBody, 22}}},
   };
 }
 

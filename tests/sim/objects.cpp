@@ -152,6 +152,33 @@ TEST_CASE("a mesh fence: beams pass between its wires as often as the wires' wid
   }
 }
 
+TEST_CASE("a clipped hedge stops beams nearer its face than a hedge does") {
+  // Beams straight ahead, a column of them every 5 cm across the middle metre, 0.1-0.7 m up. A column's face is
+  // its nearest hit (the yaw jitter turns the face about the vertical, so columns stand at different depths).
+  // The share of beams that meet a leaf or a twig within 10 cm of their column's face, over eight instances.
+  const auto near_face = [](ObjectKind kind) {
+    int rays = 0, near = 0;
+    for (std::uint64_t seed = 0; seed < 8; ++seed) {
+      const SimObject object = make_object(kind, seed);
+      for (double x = -0.5; x <= 0.5; x += 0.05) {
+        std::vector<double> t;
+        for (double h = 0.1; h <= 0.7; h += 0.05) {
+          double first = 1e300;
+          for (const auto& b : object.bodies)
+            if (const auto hit = intersect(Ray{{x, -h, -5}, {0, 0, 1}}, b.shape)) first = std::min(first, *hit);
+          t.push_back(first);
+        }
+        const double face = *std::min_element(t.begin(), t.end());
+        rays += static_cast<int>(t.size());
+        near += static_cast<int>(std::count_if(t.begin(), t.end(), [&](double d) { return d <= face + 0.1; }));
+      }
+    }
+    return static_cast<double>(near) / rays;
+  };
+  const double hedge = near_face(ObjectKind::Hedge), clipped = near_face(ObjectKind::ClippedHedge);
+  CHECK(clipped > 1.5 * hedge);
+}
+
 TEST_CASE("scene settings are validated") {
   SceneSettings s;
   s.front_min_m = 1.0;

@@ -157,7 +157,8 @@ void bind_sim(py::module_& parent) {
                                   "GrassPatch",
                                   "FoliageEdge",
                                   "FoliageOverTrunk",
-                                  "MeshFence"};
+                                  "MeshFence",
+                                  "ClippedHedge"};
     static_assert(std::size(names) == sim::kAllObjectKinds.size());
     kinds.value(names[static_cast<std::size_t>(k)], k);
   }

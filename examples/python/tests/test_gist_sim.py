@@ -63,7 +63,7 @@ def test_scenes_are_seeded_and_probes_label_them(rendered):
     np.testing.assert_array_equal(a.T_world_camera, b.T_world_camera)
     assert a.object.bounds[0].tolist() == b.object.bounds[0].tolist()
     assert not sim.is_traversable(sim.ObjectKind.Rock) and sim.is_traversable(sim.ObjectKind.Shrub)
-    assert len(sim.ALL_OBJECT_KINDS) == 23 and sim.ObjectKind.Rock in sim.DATA_SET_1
+    assert len(sim.ALL_OBJECT_KINDS) == 24 and sim.ObjectKind.Rock in sim.DATA_SET_1
     planner = sim.haptic_planner()
     for g, scene, frame in rendered:
         reach = feeler.ReachAboveGround(feeler.Sphere((0.05, 0.1, 0.0), 1.0), feeler.GroundPlane.level(0.3), 0.02)

@@ -36,9 +36,10 @@ enum class ObjectKind : unsigned char {
   // trunk stands clear of the path: the robot brushes through) or with the trunk just behind it.
   FoliageEdge,       ///< low foliage at a tree's edge, the trunk out of the way (bendable)
   FoliageOverTrunk,  ///< the same foliage with the rigid trunk 0.2-0.35 m behind its front
-  // The like-real LiDAR sites' fences (examples/evaluate/sim_sites.hpp); not in kExtraKinds, so the descriptor's
-  // development data stay as they were.
-  MeshFence,  ///< posts, a top rail and a wire mesh, weeds grown through its foot (rigid)
+  // Kinds of the like-real LiDAR sites (examples/evaluate/sim_sites.hpp); not in kExtraKinds, so the
+  // descriptor's development data stay as they were.
+  MeshFence,     ///< posts, a top rail and a wire mesh, weeds grown through its foot (rigid)
+  ClippedHedge,  ///< a hedge clipped to a dense face: larger leaves packed at its front (bendable)
 };
 
 inline constexpr std::array<ObjectKind, 9> kDataSet1 = {
@@ -52,7 +53,7 @@ inline constexpr std::array<ObjectKind, 3> kChangeDetection = {ObjectKind::Shrub
 inline constexpr std::array<ObjectKind, 6> kExtraKinds = {ObjectKind::Fence, ObjectKind::CarBody,
                                                           ObjectKind::Pole,  ObjectKind::Trunk,
                                                           ObjectKind::Hedge, ObjectKind::GrassPatch};
-inline constexpr std::array<ObjectKind, 23> kAllObjectKinds = {ObjectKind::Wall,
+inline constexpr std::array<ObjectKind, 24> kAllObjectKinds = {ObjectKind::Wall,
                                                                ObjectKind::Rock,
                                                                ObjectKind::BigPlant,
                                                                ObjectKind::Shrub,
@@ -74,7 +75,8 @@ inline constexpr std::array<ObjectKind, 23> kAllObjectKinds = {ObjectKind::Wall,
                                                                ObjectKind::GrassPatch,
                                                                ObjectKind::FoliageEdge,
                                                                ObjectKind::FoliageOverTrunk,
-                                                               ObjectKind::MeshFence};
+                                                               ObjectKind::MeshFence,
+                                                               ObjectKind::ClippedHedge};
 
 inline const char* to_string(ObjectKind k) {
   switch (k) {
@@ -124,6 +126,8 @@ inline const char* to_string(ObjectKind k) {
       return "tree edge over a trunk";
     case ObjectKind::MeshFence:
       return "mesh fence";
+    case ObjectKind::ClippedHedge:
+      return "clipped hedge";
   }
   return "unknown";
 }
@@ -140,6 +144,7 @@ inline constexpr bool is_traversable(ObjectKind k) {
     case ObjectKind::ShrubPatch:
     case ObjectKind::Twigs:
     case ObjectKind::Hedge:
+    case ObjectKind::ClippedHedge:
     case ObjectKind::GrassPatch:
     case ObjectKind::FoliageEdge:
       return true;

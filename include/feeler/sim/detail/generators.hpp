@@ -279,6 +279,25 @@ inline void make_hedge(Builder& b) {
   }
 }
 
+/// A hedge clipped to a dense face: as make_hedge, but shallower, with larger leaves packed toward its front
+/// (over half of them within a tenth of its depth), so beams stop near the face rather than deep inside.
+inline void make_clipped_hedge(Builder& b) {
+  const double width = b.u(1.5, 3.0), height = b.u(0.8, 1.4), depth = b.u(0.4, 0.7);
+  const int twigs = b.rng.integer(12, 20);
+  for (int i = 0; i < twigs; ++i) {
+    const double radius = b.u(0.006, 0.012), length = height * b.u(0.7, 1.0);
+    const Eigen::Vector3d dir = b.tilted(0, 0.4);
+    b.stem(b.on_ground(-width / 2, width / 2, 0.1, depth), dir, length, radius);
+  }
+  const int leaves = b.rng.integer(160, 180);
+  for (int i = 0; i < leaves; ++i) {
+    const double front = std::pow(b.u(0, 1), 4.0);
+    const double leaf_w = b.u(0.10, 0.18), leaf_l = b.u(0.15, 0.25), h = b.u(0.05, height),
+                 x = b.u(-width / 2, width / 2);
+    b.leaf(at(x, h, front * depth), leaf_l, leaf_w, 0.006);
+  }
+}
+
 /// Low foliage at a tree's edge: drooping twigs from the ground and leaves, denser at the front than a shrub and
 /// looser than a hedge. With `trunk`, the tree's rigid trunk stands 0.2-0.35 m behind the foliage's front, in the
 /// robot's path, and its lowest limb reaches into the foliage; seen from the front it is mostly hidden.
@@ -371,6 +390,8 @@ inline void generate(ObjectKind kind, Builder& b) {
       return make_tree_edge(b, true);
     case ObjectKind::MeshFence:
       return make_mesh_fence(b);
+    case ObjectKind::ClippedHedge:
+      return make_clipped_hedge(b);
   }
 }
 
@@ -384,6 +405,7 @@ inline double yaw_jitter_rad(ObjectKind kind) {
     case ObjectKind::MeshFence:
     case ObjectKind::CarBody:
     case ObjectKind::Hedge:
+    case ObjectKind::ClippedHedge:
     case ObjectKind::FoliageEdge:
     case ObjectKind::FoliageOverTrunk:
       return 0.3;
