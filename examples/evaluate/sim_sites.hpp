@@ -89,15 +89,20 @@ struct SimSite {
   /// drawn in [this, extra_yaw_deg] (LidarViewSettings::min_extra_yaw_deg). Fitted to the real site's median
   /// obstacle width and depth (docs/descriptors.md "The simulator as a proxy").
   double structure_min_yaw_deg = 0;
+  /// The real site's median range per label (LidarViewSettings::median_range_m); 0: uniform between the
+  /// percentiles.
+  double traversable_median_m = 0, obstacle_median_m = 0;
 };
 
 /// The view settings of `kind` at `site`: its label's ranges and the site's turns.
 inline feeler::sim::LidarViewSettings view_settings(const SimSite& site, feeler::sim::ObjectKind kind) {
   using K = feeler::sim::ObjectKind;
-  const double* range = feeler::sim::is_traversable(kind) ? site.traversable_range_m : site.obstacle_range_m;
+  const bool traversable = feeler::sim::is_traversable(kind);
+  const double* range = traversable ? site.traversable_range_m : site.obstacle_range_m;
   const bool structure = kind == K::Wall || kind == K::Fence || kind == K::MeshFence;
   return {.min_range_m = range[0],
           .max_range_m = range[1],
+          .median_range_m = traversable ? site.traversable_median_m : site.obstacle_median_m,
           .extra_yaw_deg = site.extra_yaw_deg,
           .min_extra_yaw_deg = structure ? site.structure_min_yaw_deg : 0};
 }
@@ -118,19 +123,27 @@ inline std::vector<SimSite> sim_sites() {
        {8.7, 22.8},
        {{K::Hedge, 30}, {K::CarBody, 6}, {K::MeshFence, 3}, {K::Wall, 9}, {K::Trunk, 6}},
        /*extra_yaw_deg=*/60,
-       /*structure_min_yaw_deg=*/40},
+       /*structure_min_yaw_deg=*/40,
+       /*traversable_median_m=*/13.9,
+       /*obstacle_median_m=*/19.8},
       {"sim-livox",
        L::livox_mid40_robot(),
        {22.5, 24.7},
        {7.5, 20.8},
        {{K::Hedge, 10}, {K::MeshFence, 27}, {K::Trunk, 13}, {K::Wall, 4}, {K::CarBody, 2}, {K::Pole, 2}},
        /*extra_yaw_deg=*/60,
-       /*structure_min_yaw_deg=*/50},
+       /*structure_min_yaw_deg=*/50,
+       /*traversable_median_m=*/24.2,
+       /*obstacle_median_m=*/12.8},
       {"sim-nuscenes",
        L::hdl32e_nuscenes(),
        {5.7, 9.1},
        {5.3, 14.4},
-       {{K::ClippedHedge, 9}, {K::Wall, 60}, {K::CarBody, 22}}},
+       {{K::ClippedHedge, 9}, {K::Wall, 60}, {K::CarBody, 22}},
+       /*extra_yaw_deg=*/60,
+       /*structure_min_yaw_deg=*/0,
+       /*traversable_median_m=*/7.8,
+       /*obstacle_median_m=*/10.0},
   };
 }
 

@@ -73,9 +73,10 @@ TEST_CASE("segment statistics of a wall: no noise, no stragglers, no gaps; its e
   CHECK(s.near_ground == doctest::Approx(1.0 / 21).epsilon(1e-6));  // of the 21 rows, the one at 0 is below 5 cm
 }
 
-TEST_CASE("a like-real site's view settings: its label's ranges, and walls and fences turned at least so far") {
+TEST_CASE(
+    "a like-real site's view settings: its label's ranges and median, and walls and fences turned at least so far") {
   using feeler::sim::ObjectKind;
-  const feeler_examples::SimSite site{"test", feeler::sim::LidarSettings::vlp16(), {5, 9}, {3, 14}, {}, 60, 45};
+  const feeler_examples::SimSite site{"test", feeler::sim::LidarSettings::vlp16(), {5, 9}, {3, 14}, {}, 60, 45, 7, 10};
   for (ObjectKind k : {ObjectKind::Wall, ObjectKind::Fence, ObjectKind::MeshFence, ObjectKind::Hedge, ObjectKind::Trunk,
                        ObjectKind::CarBody}) {
     CAPTURE(std::string(feeler::sim::to_string(k)));
@@ -83,6 +84,7 @@ TEST_CASE("a like-real site's view settings: its label's ranges, and walls and f
     const bool traversable = feeler::sim::is_traversable(k);
     CHECK(vs.min_range_m == (traversable ? 5 : 3));
     CHECK(vs.max_range_m == (traversable ? 9 : 14));
+    CHECK(vs.median_range_m == (traversable ? 7 : 10));
     CHECK(vs.extra_yaw_deg == 60);
     const bool structure = k == ObjectKind::Wall || k == ObjectKind::Fence || k == ObjectKind::MeshFence;
     CHECK(vs.min_extra_yaw_deg == (structure ? 45 : 0));

@@ -312,3 +312,31 @@ TEST_CASE(
   along.min_extra_yaw_deg = std::numeric_limits<double>::quiet_NaN();
   CHECK_THROWS_AS(lidar_view(ObjectKind::Wall, 4, 0, LidarSettings::vlp16(), along), feeler::InvalidArgument);
 }
+
+TEST_CASE("a LiDAR view's range with a median: half of the views on each side of it, and refused medians") {
+  // A wall returns enough points at every range here, so each view keeps its drawn range.
+  LidarViewSettings skewed;
+  skewed.min_range_m = 2;
+  skewed.max_range_m = 22;
+  skewed.median_range_m = 20;
+  skewed.min_points = 1;
+  LidarViewSettings even = skewed;
+  even.median_range_m = 0;
+  int below_skewed = 0, below_even = 0;
+  for (std::uint64_t view = 0; view < 100; ++view) {
+    const double r = lidar_view(ObjectKind::Wall, 3, view, LidarSettings::vlp16(), skewed).range_m;
+    CHECK(r >= 2);
+    CHECK(r <= 22);
+    below_skewed += r < 20;
+    below_even += lidar_view(ObjectKind::Wall, 3, view, LidarSettings::vlp16(), even).range_m < 20;
+  }
+  CHECK(below_skewed >= 38);  // half of 100 (binomial: 2.4 standard deviations either way)
+  CHECK(below_skewed <= 62);
+  CHECK(below_even >= 80);    // uniform: 18 of the 20 metres lie below 20
+  skewed.median_range_m = 1;  // below min_range_m
+  CHECK_THROWS_AS(lidar_view(ObjectKind::Wall, 3, 0, LidarSettings::vlp16(), skewed), feeler::InvalidArgument);
+  skewed.median_range_m = 23;  // above max_range_m
+  CHECK_THROWS_AS(lidar_view(ObjectKind::Wall, 3, 0, LidarSettings::vlp16(), skewed), feeler::InvalidArgument);
+  skewed.median_range_m = std::numeric_limits<double>::quiet_NaN();
+  CHECK_THROWS_AS(lidar_view(ObjectKind::Wall, 3, 0, LidarSettings::vlp16(), skewed), feeler::InvalidArgument);
+}

@@ -32,6 +32,9 @@ struct LidarView {
 struct LidarViewSettings {
   double min_range_m = 2;  ///< drawn per seed in [min_range_m, max_range_m]
   double max_range_m = 25;
+  /// The drawn range's median: half of the views in [min_range_m, this], half in [this, max_range_m], each half
+  /// uniform (a data set's objects are seldom spread evenly over its range). 0: uniform over the whole interval.
+  double median_range_m = 0;
   /// Fewer returns than this: the object is scanned again at other ranges in [min_range_m, max_range_m], nearest
   /// to the drawn one first (a low object near the sensor passes under every ring), as a labelled data set keeps
   /// only segments with enough points; the view with the most returns is kept if none has enough.
@@ -57,9 +60,19 @@ inline LidarView lidar_view(ObjectKind kind, std::uint64_t seed, std::uint64_t v
                "sim::LidarViewSettings", "extra_yaw_deg must be in [0, 180]");
   FEELER_CHECK(s.min_extra_yaw_deg >= 0 && s.min_extra_yaw_deg <= s.extra_yaw_deg, "sim::LidarViewSettings",
                "min_extra_yaw_deg must be in [0, extra_yaw_deg]");
+  FEELER_CHECK(s.median_range_m == 0 || (s.median_range_m >= s.min_range_m && s.median_range_m <= s.max_range_m),
+               "sim::LidarViewSettings", "median_range_m must be 0 or in [min_range_m, max_range_m]");
   detail::Rng rng =
       detail::Rng::derived(seed ^ (view_seed * 0xA24BAED4963EE407ull), 2000 + static_cast<std::uint64_t>(kind));
-  double range = rng.uniform(s.min_range_m, s.max_range_m);
+  // One draw either way, so a median moves the range alone; views without one keep their draw and its rounding.
+  double range = 0;
+  if (s.median_range_m > 0) {
+    const double u = rng.uniform();
+    range = u < 0.5 ? s.min_range_m + (s.median_range_m - s.min_range_m) * (2 * u)
+                    : s.median_range_m + (s.max_range_m - s.median_range_m) * (2 * u - 1);
+  } else {
+    range = rng.uniform(s.min_range_m, s.max_range_m);
+  }
   const double lateral = rng.uniform(-s.lateral_max_m, s.lateral_max_m);
   const double jitter = detail::yaw_jitter_rad(kind);
   double yaw = rng.uniform(-jitter, jitter);
