@@ -94,7 +94,7 @@ struct SimSite {
   double traversable_median_m = 0, obstacle_median_m = 0;
 };
 
-/// The view settings of `kind` at `site`: its label's ranges and the site's turns.
+/// The view settings of `kind` at `site`: its label's ranges and median, and the site's turns.
 inline feeler::sim::LidarViewSettings view_settings(const SimSite& site, feeler::sim::ObjectKind kind) {
   using K = feeler::sim::ObjectKind;
   const bool traversable = feeler::sim::is_traversable(kind);
@@ -102,17 +102,18 @@ inline feeler::sim::LidarViewSettings view_settings(const SimSite& site, feeler:
   const bool structure = kind == K::Wall || kind == K::Fence || kind == K::MeshFence;
   return {.min_range_m = range[0],
           .max_range_m = range[1],
-          .median_range_m = traversable ? site.traversable_median_m : site.obstacle_median_m,
           .extra_yaw_deg = site.extra_yaw_deg,
-          .min_extra_yaw_deg = structure ? site.structure_min_yaw_deg : 0};
+          .min_extra_yaw_deg = structure ? site.structure_min_yaw_deg : 0,
+          .median_range_m = traversable ? site.traversable_median_m : site.obstacle_median_m};
 }
 
 /// The development set's three sites (its index.csv: sensor, ranges, classes and counts of the core tier),
 /// with the simulator's nearest kinds, by the statistics of docs/descriptors.md "The simulator as a proxy":
 /// its vegetation (roadside hedges and bushes larger than the 1 m box) are hedges (the simulator's shrubs are
 /// 0.3-0.5 m and give 20 returns at these ranges), clipped hedges at nuScenes (whose vegetation is smoother:
-/// 0.06 m of roughness against the hedge's 0.11), its fences mesh fences (as rough as the real fences, 0.04 m
-/// against 0.04-0.06; rigid rails give 0.02), its "other structure" and "man-made" walls, its trucks car bodies.
+/// 0.06 m of roughness against the hedge's 0.11), its fences mesh fences (rougher than rigid rails, as the real
+/// fences are: 0.03-0.04 m against the real 0.04-0.06 and the rails' 0.02), its "other structure" and "man-made"
+/// walls, its trucks car bodies.
 inline std::vector<SimSite> sim_sites() {
   using K = feeler::sim::ObjectKind;
   using L = feeler::sim::LidarSettings;

@@ -313,30 +313,44 @@ TEST_CASE(
   CHECK_THROWS_AS(lidar_view(ObjectKind::Wall, 4, 0, LidarSettings::vlp16(), along), feeler::InvalidArgument);
 }
 
-TEST_CASE("a LiDAR view's range with a median: half of the views on each side of it, and refused medians") {
-  // A wall returns enough points at every range here, so each view keeps its drawn range.
+TEST_CASE("a LiDAR view's range with a median: half of the views on each side of it, each half even") {
+  // A wall 5-22 m away returns enough points for min_points = 1, so each view keeps its drawn range.
   LidarViewSettings skewed;
-  skewed.min_range_m = 2;
+  skewed.min_range_m = 5;
   skewed.max_range_m = 22;
   skewed.median_range_m = 20;
   skewed.min_points = 1;
   LidarViewSettings even = skewed;
   even.median_range_m = 0;
   int below_skewed = 0, below_even = 0;
+  double sum_below = 0, sum_above = 0;
   for (std::uint64_t view = 0; view < 100; ++view) {
-    const double r = lidar_view(ObjectKind::Wall, 3, view, LidarSettings::vlp16(), skewed).range_m;
-    CHECK(r >= 2);
-    CHECK(r <= 22);
-    below_skewed += r < 20;
-    below_even += lidar_view(ObjectKind::Wall, 3, view, LidarSettings::vlp16(), even).range_m < 20;
+    const LidarView a = lidar_view(ObjectKind::Wall, 3, view, LidarSettings::vlp16(), skewed);
+    const LidarView b = lidar_view(ObjectKind::Wall, 3, view, LidarSettings::vlp16(), even);
+    CHECK(a.range_m >= 5);
+    CHECK(a.range_m <= 22);
+    (a.range_m < 20 ? sum_below : sum_above) += a.range_m;
+    below_skewed += a.range_m < 20;
+    below_even += b.range_m < 20;
+    // One draw either way: the offset and the turn drawn after the range are the same.
+    CHECK(a.object.bounds().min.x() == b.object.bounds().min.x());
+    CHECK(a.object.bounds().max.x() == b.object.bounds().max.x());
   }
   CHECK(below_skewed >= 38);  // half of 100 (binomial: 2.4 standard deviations either way)
   CHECK(below_skewed <= 62);
-  CHECK(below_even >= 80);    // uniform: 18 of the 20 metres lie below 20
-  skewed.median_range_m = 1;  // below min_range_m
+  CHECK(below_even >= 76);                                                // even: 15 of the 17 metres lie below 20
+  CHECK(sum_below / below_skewed == doctest::Approx(12.5).epsilon(0.1));  // each half even: its middle
+  CHECK(sum_above / (100 - below_skewed) == doctest::Approx(21).epsilon(0.02));
+  skewed.median_range_m = 5;  // the ends are medians too
+  CHECK_NOTHROW(lidar_view(ObjectKind::Wall, 3, 0, LidarSettings::vlp16(), skewed));
+  skewed.median_range_m = 22;
+  CHECK_NOTHROW(lidar_view(ObjectKind::Wall, 3, 0, LidarSettings::vlp16(), skewed));
+  skewed.median_range_m = 4;  // below min_range_m
   CHECK_THROWS_AS(lidar_view(ObjectKind::Wall, 3, 0, LidarSettings::vlp16(), skewed), feeler::InvalidArgument);
   skewed.median_range_m = 23;  // above max_range_m
   CHECK_THROWS_AS(lidar_view(ObjectKind::Wall, 3, 0, LidarSettings::vlp16(), skewed), feeler::InvalidArgument);
   skewed.median_range_m = std::numeric_limits<double>::quiet_NaN();
   CHECK_THROWS_AS(lidar_view(ObjectKind::Wall, 3, 0, LidarSettings::vlp16(), skewed), feeler::InvalidArgument);
+  even.max_range_m = std::numeric_limits<double>::infinity();
+  CHECK_THROWS_AS(lidar_view(ObjectKind::Wall, 3, 0, LidarSettings::vlp16(), even), feeler::InvalidArgument);
 }

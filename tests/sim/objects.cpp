@@ -133,6 +133,10 @@ TEST_CASE("a mesh fence: beams pass between its wires as often as the wires' wid
     // rail (above 1 m) and the weeds (below 0.7 m).
     const double across = (xs.back() - xs.front()) / static_cast<double>(xs.size() - 1);
     const double p = across / std::abs(along.x());
+    CHECK(p >= 0.06 - 1e-9);  // the generator's pitch and wire radius
+    CHECK(p <= 0.10 + 1e-9);
+    CHECK(r >= 0.0015);
+    CHECK(r <= 0.003);
     const double x_len = std::floor(0.8 / across) * across, h_len = std::floor(0.25 / p) * p;
     // A low-discrepancy (R2) sequence over the window: a grid's rows would fall in step with the wires.
     constexpr int rays = 50000;
@@ -147,36 +151,44 @@ TEST_CASE("a mesh fence: beams pass between its wires as often as the wires' wid
         }
     }
     const double expected = 1 - (1 - 2 * r / across) * (1 - 2 * r / p);
-    CHECK(static_cast<double>(hits) / rays == doctest::Approx(expected).epsilon(0.01));
+    CHECK(static_cast<double>(hits) / rays == doctest::Approx(expected).epsilon(0.01).scale(0));  // 1 percent
     CHECK(expected < 0.2);  // most beams pass through, yet the rigid mesh stops the robot (the scenes' test)
   }
 }
 
-TEST_CASE("a clipped hedge stops beams nearer its face than a hedge does") {
-  // Beams straight ahead, a column of them every 5 cm across the middle metre, 0.1-0.7 m up. A column's face is
-  // its nearest hit (the yaw jitter turns the face about the vertical, so columns stand at different depths).
-  // The share of beams that meet a leaf or a twig within 10 cm of their column's face, over eight instances.
-  const auto near_face = [](ObjectKind kind) {
-    int rays = 0, near = 0;
+TEST_CASE("a clipped hedge stops more beams than a hedge does, and nearer its face") {
+  // Beams straight ahead, a column of 13 every 5 cm across the middle metre, 0.1-0.7 m up, over eight instances.
+  // A column's face is its nearest hit (the yaw jitter turns the face about the vertical, so columns stand at
+  // different depths); each hit lies some depth behind it.
+  struct Stops {
+    double share = 0, median_depth = 0;
+  };
+  const auto stops = [](ObjectKind kind) {
+    int beams = 0;
+    std::vector<double> depth;
     for (std::uint64_t seed = 0; seed < 8; ++seed) {
       const SimObject object = make_object(kind, seed);
-      for (double x = -0.5; x <= 0.5; x += 0.05) {
+      for (int column = 0; column <= 20; ++column) {
         std::vector<double> t;
-        for (double h = 0.1; h <= 0.7; h += 0.05) {
+        for (int row = 0; row <= 12; ++row, ++beams) {
           double first = 1e300;
           for (const auto& b : object.bodies)
-            if (const auto hit = intersect(Ray{{x, -h, -5}, {0, 0, 1}}, b.shape)) first = std::min(first, *hit);
-          t.push_back(first);
+            if (const auto hit = intersect(Ray{{-0.5 + 0.05 * column, -0.1 - 0.05 * row, -5}, {0, 0, 1}}, b.shape))
+              first = std::min(first, *hit);
+          if (first < 1e300) t.push_back(first);
         }
+        if (t.empty()) continue;
         const double face = *std::min_element(t.begin(), t.end());
-        rays += static_cast<int>(t.size());
-        near += static_cast<int>(std::count_if(t.begin(), t.end(), [&](double d) { return d <= face + 0.1; }));
+        for (double d : t) depth.push_back(d - face);
       }
     }
-    return static_cast<double>(near) / rays;
+    std::nth_element(depth.begin(), depth.begin() + depth.size() / 2, depth.end());
+    return Stops{static_cast<double>(depth.size()) / beams, depth[depth.size() / 2]};
   };
-  const double hedge = near_face(ObjectKind::Hedge), clipped = near_face(ObjectKind::ClippedHedge);
-  CHECK(clipped > 1.5 * hedge);
+  const Stops hedge = stops(ObjectKind::Hedge), clipped = stops(ObjectKind::ClippedHedge);
+  // Measured: the hedge stops 32% of the beams, a median 0.127 m behind the face; the clipped hedge 59%, 0.081 m.
+  CHECK(clipped.share > 1.5 * hedge.share);
+  CHECK(clipped.median_depth < 0.8 * hedge.median_depth);
 }
 
 TEST_CASE("scene settings are validated") {

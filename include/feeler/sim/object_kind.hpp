@@ -37,7 +37,8 @@ enum class ObjectKind : unsigned char {
   FoliageEdge,       ///< low foliage at a tree's edge, the trunk out of the way (bendable)
   FoliageOverTrunk,  ///< the same foliage with the rigid trunk 0.2-0.35 m behind its front
   // Kinds of the like-real LiDAR sites (examples/evaluate/sim_sites.hpp); not in kExtraKinds, so the
-  // descriptor's development data stay as they were.
+  // descriptor's development data stay as they were. The mesh fence is for LiDAR views: its wires are thinner
+  // than the antenna sweep's 1 cm steps and the robot's probe grid, so a probe may slip through the mesh.
   MeshFence,     ///< posts, a top rail and a wire mesh, weeds grown through its foot (rigid)
   ClippedHedge,  ///< a hedge clipped to a dense face: larger leaves packed at its front (bendable)
 };

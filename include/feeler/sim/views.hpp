@@ -32,9 +32,6 @@ struct LidarView {
 struct LidarViewSettings {
   double min_range_m = 2;  ///< drawn per seed in [min_range_m, max_range_m]
   double max_range_m = 25;
-  /// The drawn range's median: half of the views in [min_range_m, this], half in [this, max_range_m], each half
-  /// uniform (a data set's objects are seldom spread evenly over its range). 0: uniform over the whole interval.
-  double median_range_m = 0;
   /// Fewer returns than this: the object is scanned again at other ranges in [min_range_m, max_range_m], nearest
   /// to the drawn one first (a low object near the sensor passes under every ring), as a labelled data set keeps
   /// only segments with enough points; the view with the most returns is kept if none has enough.
@@ -47,6 +44,9 @@ struct LidarViewSettings {
   /// The further turn's size is at least this: drawn in [min_extra_yaw_deg, extra_yaw_deg], either way. A wall or
   /// a fence along a path, seen from the path, is far from face on. 0: drawn in [-extra_yaw_deg, extra_yaw_deg].
   double min_extra_yaw_deg = 0;
+  /// The drawn range's median: half of the views in [min_range_m, this], half in [this, max_range_m], each half
+  /// uniform (a data set's objects are seldom spread evenly over its range). 0: uniform over the whole interval.
+  double median_range_m = 0;
 };
 
 /// The object instance (kind, seed) seen from approach `view` (turned about the vertical within the kind's yaw
@@ -54,8 +54,9 @@ struct LidarViewSettings {
 /// levelled ground frame (the sensor's camera-convention frame moved down by the mounting height). Deterministic.
 inline LidarView lidar_view(ObjectKind kind, std::uint64_t seed, std::uint64_t view_seed, const LidarSettings& lidar,
                             const LidarViewSettings& s = {}) {
-  FEELER_CHECK(0 < s.min_range_m && s.min_range_m <= s.max_range_m && s.lateral_max_m >= 0 && s.sector_margin_deg >= 0,
-               "sim::LidarViewSettings", "need 0 < min_range_m <= max_range_m and non-negative margins");
+  FEELER_CHECK(0 < s.min_range_m && s.min_range_m <= s.max_range_m && std::isfinite(s.max_range_m) &&
+                   s.lateral_max_m >= 0 && s.sector_margin_deg >= 0,
+               "sim::LidarViewSettings", "need 0 < min_range_m <= max_range_m, finite, and non-negative margins");
   FEELER_CHECK(std::isfinite(s.extra_yaw_deg) && s.extra_yaw_deg >= 0 && s.extra_yaw_deg <= 180,
                "sim::LidarViewSettings", "extra_yaw_deg must be in [0, 180]");
   FEELER_CHECK(s.min_extra_yaw_deg >= 0 && s.min_extra_yaw_deg <= s.extra_yaw_deg, "sim::LidarViewSettings",

@@ -287,7 +287,8 @@ inline void make_clipped_hedge(Builder& b) {
   for (int i = 0; i < twigs; ++i) {
     const double radius = b.u(0.006, 0.012), length = height * b.u(0.7, 1.0);
     const Eigen::Vector3d dir = b.tilted(0, 0.4);
-    b.stem(b.on_ground(-width / 2, width / 2, 0.1, depth), dir, length, radius);
+    const Eigen::Vector3d base = b.on_ground(-width / 2, width / 2, 0.1, depth);
+    b.stem(base, dir, length, radius);
   }
   const int leaves = b.rng.integer(160, 180);
   for (int i = 0; i < leaves; ++i) {
