@@ -171,7 +171,7 @@ TEST_CASE("bad places are refused") {
   CHECK_THROWS_AS(validate(p), InvalidArgument);
 }
 
-TEST_CASE("a tree's edge, a mesh fence and a clipped hedge are the same objects whichever compiler built them") {
+TEST_CASE("a tree's edge, the hedges and a mesh fence are the same objects whichever compiler built them") {
   // A digest of the bodies' bounds for seeds 0-3, recorded with g++ 12. The tree edge's draws were once function
   // arguments, whose order is unspecified: clang 14 built other twigs and another trunk (-301.9 and -233.3).
   const auto digest = [](ObjectKind kind) {
@@ -187,4 +187,5 @@ TEST_CASE("a tree's edge, a mesh fence and a clipped hedge are the same objects 
   CHECK(digest(ObjectKind::FoliageOverTrunk) == doctest::Approx(-238.118836767).epsilon(1e-9));
   CHECK(digest(ObjectKind::MeshFence) == doctest::Approx(-367.426630275).epsilon(1e-9));
   CHECK(digest(ObjectKind::ClippedHedge) == doctest::Approx(-984.132827254).epsilon(1e-9));
+  CHECK(digest(ObjectKind::Hedge) == doctest::Approx(32.0989211447).epsilon(1e-9));
 }

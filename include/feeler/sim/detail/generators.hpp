@@ -261,28 +261,17 @@ inline void make_trunk(Builder& b) {
   }
 }
 
-inline void make_hedge(Builder& b) {
-  // Leaves fill the front of the hedge's volume more densely than its inside; thin twigs hold them.
-  const double width = b.u(1.5, 3.0), height = b.u(0.8, 1.4), depth = b.u(0.5, 0.9);
-  const int twigs = b.rng.integer(12, 20);
-  for (int i = 0; i < twigs; ++i) {
-    const double radius = b.u(0.006, 0.012), length = height * b.u(0.7, 1.0);
-    const Eigen::Vector3d dir = b.tilted(0, 0.4);
-    b.stem(b.on_ground(-width / 2, width / 2, 0.1, depth), dir, length, radius);
-  }
-  const int leaves = b.rng.integer(160, 180);
-  for (int i = 0; i < leaves; ++i) {
-    const double front = std::pow(b.u(0, 1), 2.0);  // most leaves near the front face
-    const double leaf_w = b.u(0.06, 0.12), leaf_l = b.u(0.1, 0.18), h = b.u(0.05, height),
-                 x = b.u(-width / 2, width / 2);
-    b.leaf(at(x, h, front * depth), leaf_l, leaf_w, 0.006);
-  }
-}
+/// A hedge's size, depth and leaves; `front(u)` of a uniform u in [0, 1) places each leaf at that share of the
+/// depth behind the front face.
+struct HedgeShape {
+  double depth_min_m, depth_max_m;
+  double leaf_width_min_m, leaf_width_max_m, leaf_length_min_m, leaf_length_max_m;
+};
 
-/// A hedge clipped to a dense face: as make_hedge, but shallower, with larger leaves packed toward its front
-/// (over half of them within a tenth of its depth), so beams stop near the face rather than deep inside.
-inline void make_clipped_hedge(Builder& b) {
-  const double width = b.u(1.5, 3.0), height = b.u(0.8, 1.4), depth = b.u(0.4, 0.7);
+template <class Front>
+void make_hedge_shaped(Builder& b, const HedgeShape& s, Front front_of) {
+  // Leaves fill the front of the hedge's volume more densely than its inside; thin twigs hold them.
+  const double width = b.u(1.5, 3.0), height = b.u(0.8, 1.4), depth = b.u(s.depth_min_m, s.depth_max_m);
   const int twigs = b.rng.integer(12, 20);
   for (int i = 0; i < twigs; ++i) {
     const double radius = b.u(0.006, 0.012), length = height * b.u(0.7, 1.0);
@@ -292,11 +281,22 @@ inline void make_clipped_hedge(Builder& b) {
   }
   const int leaves = b.rng.integer(160, 180);
   for (int i = 0; i < leaves; ++i) {
-    const double front = std::pow(b.u(0, 1), 4.0);
-    const double leaf_w = b.u(0.10, 0.18), leaf_l = b.u(0.15, 0.25), h = b.u(0.05, height),
+    const double front = front_of(b.u(0, 1));
+    const double leaf_w = b.u(s.leaf_width_min_m, s.leaf_width_max_m),
+                 leaf_l = b.u(s.leaf_length_min_m, s.leaf_length_max_m), h = b.u(0.05, height),
                  x = b.u(-width / 2, width / 2);
     b.leaf(at(x, h, front * depth), leaf_l, leaf_w, 0.006);
   }
+}
+
+inline void make_hedge(Builder& b) {
+  make_hedge_shaped(b, {0.5, 0.9, 0.06, 0.12, 0.1, 0.18}, [](double u) { return std::pow(u, 2.0); });
+}
+
+/// A hedge clipped to a dense face: as make_hedge, but shallower, with larger leaves packed toward its front
+/// (over half of them within a tenth of its depth), so beams stop near the face rather than deep inside.
+inline void make_clipped_hedge(Builder& b) {
+  make_hedge_shaped(b, {0.4, 0.7, 0.10, 0.18, 0.15, 0.25}, [](double u) { return std::pow(u, 4.0); });
 }
 
 /// Low foliage at a tree's edge: drooping twigs from the ground and leaves, denser at the front than a shrub and
