@@ -152,7 +152,7 @@ TEST_CASE("a mesh fence: beams pass between its wires as often as the wires' wid
     }
     const double expected = 1 - (1 - 2 * r / across) * (1 - 2 * r / p);
     CHECK(static_cast<double>(hits) / rays == doctest::Approx(expected).epsilon(0.01).scale(0));  // 1 percent
-    CHECK(expected < 0.2);  // most beams pass through, yet the rigid mesh stops the robot (the scenes' test)
+    CHECK(expected < 0.2);  // most thin rays pass through, yet the rigid mesh stops the robot (the scenes' test)
   }
 }
 

@@ -199,9 +199,9 @@ inline void make_fence(Builder& b) {
 }
 
 /// A wire-mesh fence (welded or chain link, as squares): posts, a top rail, wires a few millimetres thick, and
-/// weeds grown up through its foot. Most beams pass between the wires to whatever wire or weed lies further
-/// on, so the returns are rough, as the real fences' beside roads and tracks are (docs/descriptors.md "The
-/// simulator as a proxy").
+/// weeds grown up through its foot. Most thin rays pass between the wires; a beam returns from the nearest wire
+/// or weed its footprint meets, far behind the mesh's front when it is turned, so the returns are rough, as the
+/// real fences' beside roads and tracks are (docs/descriptors.md "The simulator as a proxy").
 inline void make_mesh_fence(Builder& b) {
   const double width = b.u(2.5, 4.0), height = b.u(1.0, 1.6), post_r = b.u(0.03, 0.05);
   const int posts = static_cast<int>(std::ceil(width / b.u(2.0, 3.0))) + 1;
