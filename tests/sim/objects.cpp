@@ -16,6 +16,8 @@ using namespace feeler::sim;
 
 namespace {
 
+constexpr auto every_body = [](const Body&) { return true; };
+
 bool same_bodies(const SimObject& a, const SimObject& b) {
   if (a.bodies.size() != b.bodies.size()) return false;
   for (std::size_t i = 0; i < a.bodies.size(); ++i) {
@@ -112,6 +114,8 @@ TEST_CASE("a mesh fence: beams pass between its wires as often as the wires' wid
   for (std::uint64_t seed : {1u, 2u, 3u, 4u, 5u}) {
     CAPTURE(seed);
     const SimObject fence = make_object(ObjectKind::MeshFence, seed);
+    World world;
+    world.add(fence.bodies);
     // The wires are its thin rigid cylinders (the weeds' stems bend): their radius, the vertical ones' x, the
     // horizontal ones' axis.
     double r = 0;
@@ -144,11 +148,7 @@ TEST_CASE("a mesh fence: beams pass between its wires as often as the wires' wid
     int hits = 0;
     for (int i = 0; i < rays; ++i) {
       const double x = 0.1 + x_len * std::fmod(0.5 + a1 * i, 1.0), h = 0.7 + h_len * std::fmod(0.5 + a2 * i, 1.0);
-      for (const auto& b : fence.bodies)
-        if (intersect(Ray{{x, -h, -5}, {0, 0, 1}}, b.shape)) {
-          ++hits;
-          break;
-        }
+      hits += world.first_hit(Ray{{x, -h, -5}, {0, 0, 1}}, 0, 1e300, every_body).has_value();
     }
     const double expected = 1 - (1 - 2 * r / across) * (1 - 2 * r / p);
     CHECK(static_cast<double>(hits) / rays == doctest::Approx(expected).epsilon(0.01).scale(0));  // 1 percent
@@ -167,16 +167,14 @@ TEST_CASE("a clipped hedge stops more beams than a hedge does, and nearer its fa
     int beams = 0;
     std::vector<double> depth;
     for (std::uint64_t seed = 0; seed < 8; ++seed) {
-      const SimObject object = make_object(kind, seed);
+      World world;
+      world.add(make_object(kind, seed).bodies);
       for (int column = 0; column <= 20; ++column) {
         std::vector<double> t;
-        for (int row = 0; row <= 12; ++row, ++beams) {
-          double first = 1e300;
-          for (const auto& b : object.bodies)
-            if (const auto hit = intersect(Ray{{-0.5 + 0.05 * column, -0.1 - 0.05 * row, -5}, {0, 0, 1}}, b.shape))
-              first = std::min(first, *hit);
-          if (first < 1e300) t.push_back(first);
-        }
+        for (int row = 0; row <= 12; ++row, ++beams)
+          if (const auto hit =
+                  world.first_hit(Ray{{-0.5 + 0.05 * column, -0.1 - 0.05 * row, -5}, {0, 0, 1}}, 0, 1e300, every_body))
+            t.push_back(hit->t);
         if (t.empty()) continue;
         const double face = *std::min_element(t.begin(), t.end());
         for (double d : t) depth.push_back(d - face);

@@ -262,7 +262,8 @@ inline void make_trunk(Builder& b) {
 }
 
 /// A hedge's size, depth and leaves; `front(u)` of a uniform u in [0, 1) places each leaf at that share of the
-/// depth behind the front face.
+/// depth behind the front face (a callable with its exponent written out, so the hedge's std::pow(u, 2.0) keeps
+/// the rounding it always had).
 struct HedgeShape {
   double depth_min_m, depth_max_m;
   double leaf_width_min_m, leaf_width_max_m, leaf_length_min_m, leaf_length_max_m;
