@@ -2,7 +2,8 @@
 // the scan computes, for an object-sized cloud, sparse points (cells a radius wide), points on the cells' edges
 // and at the radius, a point in a cell's corner a hair either side of the radius, radii whose square is not a
 // normal float and a wide sparse cloud whose box of cells is too large (the hashed fallback), double, queries
-// far away or not finite, and an empty cloud.
+// far away or not finite, and an empty cloud. The same points by visit_within, and nearest_within's nearest
+// against the scan's.
 #include <doctest/doctest.h>
 
 #include <algorithm>
@@ -10,6 +11,7 @@
 #include <feeler/cloud/disc_grid.hpp>
 #include <feeler/core/random.hpp>
 #include <limits>
+#include <optional>
 #include <utility>
 #include <vector>
 
@@ -35,6 +37,30 @@ void disc_query(const DiscGrid<S>& grid, const Cloud<S>& pts, S r, const Point3<
   std::sort(by_position.begin(), by_position.end());
   REQUIRE(by_position.size() == want.size());
   for (std::size_t i = 0; i < want.size(); ++i) REQUIRE(by_position[i] == want[i].first);
+  // visit_within: the same points, those in runs each within the radius and reported once.
+  std::vector<std::uint32_t> visited;
+  grid.visit_within(
+      q, [&](std::size_t k, S) { visited.push_back(grid.index(k)); },
+      [&](std::size_t from, std::size_t to) {
+        REQUIRE(from < to);
+        for (std::size_t k = from; k < to; ++k) visited.push_back(grid.index(k));
+      });
+  std::sort(visited.begin(), visited.end());
+  REQUIRE(visited == by_position);
+  // nearest_within: the scan's least (d2, index), skipping nothing, the nearest itself, or the first point.
+  std::vector<std::uint32_t> skips{std::numeric_limits<std::uint32_t>::max(), 0};
+  if (!want.empty())
+    skips.push_back(std::min_element(want.begin(), want.end(), [](auto a, auto b) {
+                      return std::pair(a.second, a.first) < std::pair(b.second, b.first);
+                    })->first);
+  for (std::uint32_t skip : skips) {
+    std::optional<std::pair<std::uint32_t, S>> expected;
+    for (const auto& [j, d2] : want)
+      if (j != skip && (!expected || std::pair(d2, j) < std::pair(expected->second, expected->first)))
+        expected = std::pair(j, d2);
+    CAPTURE(skip);
+    REQUIRE(grid.nearest_within(q, skip) == expected);
+  }
 }
 
 template <class S>
@@ -69,6 +95,22 @@ TEST_CASE("DiscGrid finds exactly the points within the radius in x and y") {
     for (float r : {0.05f, 0.15f, 0.4f}) {
       REQUIRE(DiscGrid<float>(object, r).cells_per_radius() == 3);
       disc_check(object, r, g, 1.2f);
+    }
+  }
+  SUBCASE("three copies of each point: a tie for the nearest goes to the lowest index") {
+    Cloud<float> thrice;
+    for (int i = 0; i < 1000; ++i) {
+      const float y = g.uniformf(), x = g.uniformf();
+      thrice.push_back({x, y, 0});
+    }
+    for (int i = 0; i < 1000; ++i) thrice.push_back(thrice[static_cast<std::size_t>(999 - i)]);  // 1999 - i
+    for (int i = 0; i < 1000; ++i) thrice.push_back(thrice[static_cast<std::size_t>(i)]);        // 2000 + i
+    const DiscGrid<float> grid(thrice, 0.1f);
+    REQUIRE(grid.cells_per_radius() == 3);
+    for (std::uint32_t i = 0; i < 1000; i += 7) {
+      disc_query(grid, thrice, 0.1f, thrice[i]);
+      CHECK(grid.nearest_within(thrice[i], i) == std::pair(1999 - i, 0.0f));
+      CHECK(grid.nearest_within(thrice[i], 2000 + i) == std::pair(i, 0.0f));
     }
   }
   SUBCASE("sparse points: cells a radius wide") {
@@ -154,6 +196,15 @@ TEST_CASE("DiscGrid finds exactly the points within the radius in x and y") {
     for (int i = 0; i < 2000; ++i) object.push_back({g.uniform(), g.uniform(), g.uniform()});
     REQUIRE(DiscGrid<double>(object, 0.1).cells_per_radius() == 3);
     disc_check(object, 0.1, g, 1.2);
+    // Three copies of each point, the nearest's tie kept by the lowest index (double's own path).
+    Cloud<double> thrice(object.begin(), object.begin() + 500);
+    for (int copy = 0; copy < 2; ++copy) thrice.insert(thrice.end(), object.begin(), object.begin() + 500);
+    const DiscGrid<double> grid(thrice, 0.1);
+    for (std::uint32_t i = 0; i < 500; i += 3) {
+      disc_query(grid, thrice, 0.1, thrice[i]);
+      CHECK(grid.nearest_within(thrice[i], i) == std::pair(500 + i, 0.0));
+      CHECK(grid.nearest_within(thrice[i], 500 + i) == std::pair(i, 0.0));
+    }
   }
   SUBCASE("far from the origin") {
     Cloud<float> far;

@@ -7,12 +7,14 @@
 #pragma once
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <limits>
 #include <numbers>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "feeler/cloud/radius_grid.hpp"
@@ -87,19 +89,23 @@ class DiscGrid {
   /// keeps its own values in that order reads them one run after another.
   template <class F>
   void for_each_position_within(const Point3<S>& q, F&& f) const {
+    visit_within(q, f, [&](std::size_t from, std::size_t to) {
+      for (std::size_t k = from; k < to; ++k) f(k, distance2(q, k));
+    });
+  }
+
+  /// The same points as for_each_position_within, in two kinds: on_point(k, d2) for each point within the radius
+  /// in a cell on the disc's edge, and on_run(from, to) for each run of positions [from, to), never empty, in cells
+  /// wholly inside the disc, every point of it within (their distances are not computed). A caller that keeps
+  /// running sums of its values in the grid's order adds a run in one step. The hashed fallback reports points.
+  template <class OnPoint, class OnRun>
+  void visit_within(const Point3<S>& q, OnPoint&& on_point, OnRun&& on_run) const {
     if (fallback_) {
       return fallback_->for_each_within(Point3<S>(q.x(), q.y(), S(0)),
-                                        [&](std::uint32_t j, S d2) { f(static_cast<std::size_t>(j), d2); });
+                                        [&](std::uint32_t j, S d2) { on_point(static_cast<std::size_t>(j), d2); });
     }
     if (!std::isfinite(q.x()) || !std::isfinite(q.y())) return;
     const S qx = q.x(), qy = q.y();
-    const auto distance2 = [&](std::size_t k) {
-      const S dx = qx - xy_[2 * k], dy = qy - xy_[2 * k + 1];
-      return dx * dx + dy * dy;
-    };
-    const auto visit_all = [&](std::size_t from, std::size_t to) {
-      for (std::size_t k = from; k < to; ++k) f(k, distance2(k));
-    };
     // The cells on the disc's edge: about half their points are in, in no order a branch could predict, so the
     // test only fills a list (without a branch) that the calls then follow.
     const auto visit_tested = [&](std::size_t from, std::size_t to) {
@@ -110,11 +116,11 @@ class DiscGrid {
         const std::size_t e = std::min(to, b + kBlock);
         std::size_t m = 0;
         for (std::size_t k = b; k < e; ++k) {
-          const S d2 = distance2(k);
+          const S d2 = distance2(q, k);
           in[m] = static_cast<std::uint32_t>(k - b), d2s[m] = d2;
           m += d2 < r2_;
         }
-        for (std::size_t t = 0; t < m; ++t) f(b + in[t], d2s[t]);
+        for (std::size_t t = 0; t < m; ++t) on_point(b + in[t], d2s[t]);
       }
     };
     // In cell units. A float d2 and r2_ are within a few float roundings (about 5e-7) of the exact squares, since
@@ -144,9 +150,46 @@ class DiscGrid {
       const std::size_t base = static_cast<std::size_t>(row * width_);
       const auto at = [&](std::int64_t c) { return begin_[base + static_cast<std::size_t>(c)]; };
       visit_tested(at(lo), at(in_lo));
-      visit_all(at(in_lo), at(in_hi + 1));
+      if (in_lo <= in_hi && at(in_lo) < at(in_hi + 1)) on_run(at(in_lo), at(in_hi + 1));
       visit_tested(at(in_hi + 1), at(hi + 1));
     }
+  }
+
+  /// The index of the nearest point within the radius other than `skip`, the lowest index on a tie, and its squared
+  /// distance (for_each_within's); none when no other point is within. Reads the 3 x 3 cells around q first, and
+  /// the whole disc only when a point outside them could be as near.
+  std::optional<std::pair<std::uint32_t, S>> nearest_within(const Point3<S>& q, std::uint32_t skip) const {
+    Nearest best;
+    if (!fallback_ && std::isfinite(q.x()) && std::isfinite(q.y())) {
+      const double fx = (static_cast<double>(q.x()) - x0_) / cell_, fy = (static_cast<double>(q.y()) - y0_) / cell_;
+      const std::int64_t cx = floor_within(fx, -1, static_cast<double>(width_)),
+                         cy = floor_within(fy, -1, static_cast<double>(height_));
+      // The distance from q to the nearest cell outside the block that holds points (none beyond the grid's edge).
+      double gap = std::numeric_limits<double>::infinity();
+      if (cx - 1 > 0) gap = std::min(gap, fx - static_cast<double>(cx - 1));
+      if (cx + 2 < width_) gap = std::min(gap, static_cast<double>(cx + 2) - fx);
+      if (cy - 1 > 0) gap = std::min(gap, fy - static_cast<double>(cy - 1));
+      if (cy + 2 < height_) gap = std::min(gap, static_cast<double>(cy + 2) - fy);
+      const std::int64_t lo = std::max<std::int64_t>(cx - 1, 0), hi = std::min(cx + 1, width_ - 1);
+      for (std::int64_t row = std::max<std::int64_t>(cy - 1, 0); lo <= hi && row <= std::min(cy + 1, height_ - 1);
+           ++row) {
+        const std::size_t base = static_cast<std::size_t>(row * width_);
+        const std::size_t to = begin_[base + static_cast<std::size_t>(hi) + 1];
+        for (std::size_t k = begin_[base + static_cast<std::size_t>(lo)]; k < to; ++k)
+          best.consider(order_[k], distance2(q, k), skip);
+      }
+      // A float d2 is within a few roundings of the exact square (see visit_within): a point outside the block is
+      // at least `gap` cells away, so a nearest found a hair inside that is the disc's nearest, ties included.
+      const double reach = gap * cell_ * (1 - 1e-5);
+      const bool complete = gap >= per_radius_ * (1 + 1e-5);  // the block holds the whole disc
+      const bool settled = complete || (best.found() && static_cast<double>(best.d2()) < reach * reach);
+      if (settled)
+        return best.found() && best.d2() < r2_ ? std::optional{std::pair{best.index(), best.d2()}} : std::nullopt;
+      best = {};
+    }
+    for_each_within(q, [&](std::uint32_t j, S d2) { best.consider(j, d2, skip); });
+    if (!best.found()) return std::nullopt;
+    return std::pair{best.index(), best.d2()};
   }
 
   /// The index into the indexed cloud of the point at position k in the grid's order.
@@ -165,6 +208,44 @@ class DiscGrid {
   }
   std::int64_t row_of(S y) const {
     return std::min(height_ - 1, static_cast<std::int64_t>((static_cast<double>(y) - y0_) / cell_));
+  }
+
+  // The least (d2, index), without a branch a point's order could mislead: in float, one 64-bit key of the
+  // distance's bits (non-negative floats order as their bits) over the index.
+  class Nearest {
+   public:
+    void consider(std::uint32_t j, S d2, std::uint32_t skip) {
+      if constexpr (sizeof(S) == 4) {
+        const std::uint64_t key = (std::uint64_t{std::bit_cast<std::uint32_t>(d2)} << 32) | j;
+        key_ = std::min(key_, j == skip ? kNone : key);
+      } else if (j != skip && (!found() || d2 < d2_ || (d2 == d2_ && j < index_))) {
+        d2_ = d2, index_ = j, key_ = 0;
+      }
+    }
+    bool found() const { return key_ != kNone; }
+    std::uint32_t index() const {
+      if constexpr (sizeof(S) == 4)
+        return static_cast<std::uint32_t>(key_);
+      else
+        return index_;
+    }
+    S d2() const {
+      if constexpr (sizeof(S) == 4)
+        return std::bit_cast<float>(static_cast<std::uint32_t>(key_ >> 32));
+      else
+        return d2_;
+    }
+
+   private:
+    static constexpr std::uint64_t kNone = std::numeric_limits<std::uint64_t>::max();
+    std::uint64_t key_ = kNone;  // float: the key; double: kNone until found
+    S d2_ = 0;
+    std::uint32_t index_ = 0;
+  };
+
+  S distance2(const Point3<S>& q, std::size_t k) const {
+    const S dx = q.x() - xy_[2 * k], dy = q.y() - xy_[2 * k + 1];
+    return dx * dx + dy * dy;
   }
 
   S r2_;
