@@ -2,7 +2,9 @@
 // augmented system, per-point roughness and steps against a brute-force scan, and analytic planes.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <feeler/cloud/disc_grid.hpp>
 #include <feeler/core/random.hpp>
 #include <feeler/descriptor/front_view.hpp>
 #include <limits>
@@ -128,8 +130,15 @@ TEST_CASE("an exact plane: its slopes, no residual; one scan line: no steep plan
 TEST_CASE("per-point roughness and steps match a brute-force scan") {
   SplitMix64 g(13);
   const std::vector<ViewPoint> pts = scattered(g, 300);
-  for (double r : {0.1, 0.2}) {
+  // The grid's cells at 3 cm are a radius wide (a few points a disc: one pass), at 10 and 20 cm a third of it.
+  const auto cells_per_radius = [](const std::vector<ViewPoint>& v, double r) {
+    Cloud<float> flat;
+    for (const ViewPoint& p : v) flat.emplace_back(float(p.across - v[0].across), float(p.height - v[0].height), 0.0f);
+    return DiscGrid<float>(flat, float(r)).cells_per_radius();
+  };
+  for (double r : {0.03, 0.1, 0.2}) {
     CAPTURE(r);
+    REQUIRE(cells_per_radius(pts, r) == (r < 0.05 ? 1 : 3));
     const FrontView fv = front_view(pts, r, 0.02), ref = brute_force(pts, r, 0.02);
     REQUIRE(fv.roughness.size() == ref.roughness.size());
     REQUIRE(fv.step.size() == ref.step.size());
@@ -137,6 +146,32 @@ TEST_CASE("per-point roughness and steps match a brute-force scan") {
       CHECK(fv.roughness[i] == doctest::Approx(ref.roughness[i]).epsilon(1e-6).scale(1e-9));
     for (std::size_t i = 0; i < ref.step.size(); ++i) CHECK(fv.step[i] == doctest::Approx(ref.step[i]).epsilon(1e-12));
   }
+  // Dense, about 130 points a disc: most of a neighbourhood comes as whole grid cells, summed in one step.
+  const std::vector<ViewPoint> dense = scattered(g, 3000);
+  REQUIRE(cells_per_radius(dense, 0.1) == 3);
+  const FrontView fv = front_view(dense, 0.1, 0.02), ref = brute_force(dense, 0.1, 0.02);
+  REQUIRE(fv.roughness.size() == ref.roughness.size());
+  REQUIRE(fv.step == ref.step);  // the same nearest point: the same bits
+  double worst = 0;
+  for (std::size_t i = 0; i < ref.roughness.size(); ++i)
+    worst = std::max(worst, std::abs(fv.roughness[i] - ref.roughness[i]));
+  MESSAGE("dense front view: roughness within " << worst << " m of the direct fit");
+  CHECK(worst < 1e-12);
+  // A smooth oblique front 1.5 m wide, no noise: the roughness of a plane, where the running sums' roundings
+  // (they grow with the front's extent) show most.
+  std::vector<ViewPoint> plane;
+  for (int i = 0; i < 3000; ++i) {
+    const double across = g.uniform(-0.75, 0.75), height = g.uniform(0, 1);
+    plane.push_back({across, height, 20 + 0.3 * across + 0.5 * height});
+  }
+  REQUIRE(cells_per_radius(plane, 0.1) == 3);
+  const FrontView smooth = front_view(plane, 0.1, 0.0), exact = brute_force(plane, 0.1, 0.0);
+  REQUIRE(smooth.roughness.size() == exact.roughness.size());
+  double worst_plane = 0;
+  for (std::size_t i = 0; i < exact.roughness.size(); ++i)
+    worst_plane = std::max(worst_plane, std::abs(smooth.roughness[i] - exact.roughness[i]));
+  MESSAGE("smooth front: roughness within " << worst_plane << " m of the direct fit");
+  CHECK(worst_plane < 1e-6);
   // Alone: no roughness, no step; two points: a step but no roughness (a plane needs three).
   CHECK(front_view({{0, 0, 1}}, 0.2, 0.02).step.empty());
   const FrontView two = front_view({{0, 0, 1}, {0.05, 0, 1.3}}, 0.2, 0.02);

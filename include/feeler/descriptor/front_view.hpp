@@ -46,6 +46,15 @@ class DepthPlaneSums {
     s_ud_vd_ += uv * Double2(d);
     s_uv_dd_ += Double2([&](auto i) { return i == 0 ? u : d; }) * Double2([&](auto i) { return i == 0 ? v : d; });
   }
+  /// Adds the points that `to` holds and `from` does not: two sums with this reference, running over one list,
+  /// so a stretch of the list takes one step.
+  void add_between(const DepthPlaneSums& from, const DepthPlaneSums& to) {
+    s_uv_ += to.s_uv_ - from.s_uv_;
+    s_dn_ += to.s_dn_ - from.s_dn_;
+    s_uu_vv_ += to.s_uu_vv_ - from.s_uu_vv_;
+    s_ud_vd_ += to.s_ud_vd_ - from.s_ud_vd_;
+    s_uv_dd_ += to.s_uv_dd_ - from.s_uv_dd_;
+  }
   std::size_t count() const { return static_cast<std::size_t>(s_dn_[1]); }
 
   struct Fit {
@@ -91,6 +100,11 @@ class DepthPlaneSums {
 /// its step (|depth difference| to the nearest other point within `radius_m` across and in height, the lowest
 /// index on a tie). Distances across and in height are compared in float, relative to the first point (the
 /// neighbour search's). Points without enough neighbours have no roughness, points alone have no step.
+/// On a dense front the plane's sums are relative to the first point, and a neighbourhood's points in grid cells
+/// wholly inside its disc (about 130 of 220 on the benchmark's shrub) come as the difference of two running sums.
+/// A roughness is then a direct fit's up to roundings that grow with the front's extent, not bit for bit: 6e-15
+/// m on a rough front a metre wide, 9e-8 m on a noise-free plane 1.5 m wide (1e-9 m adding point by point),
+/// against a sensor's millimetres (tested).
 struct FrontView {
   std::vector<double> roughness;
   std::vector<double> step;
@@ -116,21 +130,43 @@ FrontView front_view(const std::vector<ViewPoint>& points, double radius_m, doub
   for (std::size_t k = 0; k < points.size(); ++k) in_grid_order[k] = points[grid.index(k)];
   constexpr double kNone = std::numeric_limits<double>::quiet_NaN();  // neither value is ever NaN
   std::vector<double> roughness(points.size()), step(points.size());
-  exec.for_each_chunk(points.size(), 64, [&](std::size_t b, std::size_t e, std::size_t) {
-    for (std::size_t i = b; i < e; ++i) {
-      DepthPlaneSums sums(points[i]);
-      float best = std::numeric_limits<float>::infinity();
-      std::uint32_t nearest = std::numeric_limits<std::uint32_t>::max();
-      grid.for_each_position_within(flat[i], [&](std::size_t k, float d2) {
-        sums.add(in_grid_order[k]);
-        const std::uint32_t j = grid.index(k);
-        if (j != i && (d2 < best || (d2 == best && j < nearest))) best = d2, nearest = j;
-      });
-      roughness[i] = sums.count() >= min_points ? sums.fit(min_spread_m).rms_residual : kNone;
-      step[i] = nearest != std::numeric_limits<std::uint32_t>::max() ? std::abs(points[nearest].depth - points[i].depth)
-                                                                     : kNone;
-    }
-  });
+  const auto step_to = [&](std::size_t i, std::uint32_t nearest) {
+    return std::abs(points[nearest].depth - points[i].depth);
+  };
+  if (grid.cells_per_radius() == 3) {
+    // Dense: about half a neighbourhood lies in cells wholly inside its disc, which add as the difference of two
+    // running sums in the grid's order (running[k] holds the first k), and the nearest is among the 3 x 3 cells
+    // around the point (DiscGrid::nearest_within).
+    std::vector<DepthPlaneSums> running(points.size() + 1, DepthPlaneSums(points[0]));
+    for (std::size_t k = 0; k < points.size(); ++k) (running[k + 1] = running[k]).add(in_grid_order[k]);
+    exec.for_each_chunk(points.size(), 64, [&](std::size_t b, std::size_t e, std::size_t) {
+      for (std::size_t i = b; i < e; ++i) {
+        DepthPlaneSums sums(points[0]);
+        grid.visit_within(
+            flat[i], [&](std::size_t k, float) { sums.add(in_grid_order[k]); },
+            [&](std::size_t from, std::size_t to) { sums.add_between(running[from], running[to]); });
+        roughness[i] = sums.count() >= min_points ? sums.fit(min_spread_m).rms_residual : kNone;
+        const auto nearest = grid.nearest_within(flat[i], static_cast<std::uint32_t>(i));
+        step[i] = nearest ? step_to(i, nearest->first) : kNone;
+      }
+    });
+  } else {
+    // Sparse (most LiDAR segments): a few points a disc, summed and searched for the nearest in one pass.
+    exec.for_each_chunk(points.size(), 64, [&](std::size_t b, std::size_t e, std::size_t) {
+      for (std::size_t i = b; i < e; ++i) {
+        DepthPlaneSums sums(points[i]);
+        float best = std::numeric_limits<float>::infinity();
+        std::uint32_t nearest = std::numeric_limits<std::uint32_t>::max();
+        grid.for_each_position_within(flat[i], [&](std::size_t k, float d2) {
+          sums.add(in_grid_order[k]);
+          const std::uint32_t j = grid.index(k);
+          if (j != i && (d2 < best || (d2 == best && j < nearest))) best = d2, nearest = j;
+        });
+        roughness[i] = sums.count() >= min_points ? sums.fit(min_spread_m).rms_residual : kNone;
+        step[i] = nearest != std::numeric_limits<std::uint32_t>::max() ? step_to(i, nearest) : kNone;
+      }
+    });
+  }
   out.roughness.reserve(points.size());
   out.step.reserve(points.size());
   for (std::size_t i = 0; i < points.size(); ++i) {
