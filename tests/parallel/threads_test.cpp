@@ -34,20 +34,30 @@ using namespace feeler;
 
 namespace {
 
-/// Threads{count}, or a ThreadPool when `pool` is set, recording the threads that ran chunks, so a test knows its
-/// loop was really shared.
+/// Threads{count}, a ThreadPool (through), or two workers whose chunks run one after the other in the caller's
+/// thread (one_after_the_other), recording the threads that ran chunks, so a test knows its loop was really shared.
+/// One policy type for all of them: each function under test is compiled once for them (and once for Sequential).
 struct Recording {
   struct Seen {
     std::mutex mutex;
     std::set<std::thread::id> threads;
     std::size_t chunks = 0;
   };
+  /// One after the other, in order or last chunk first. The frame pass's workers claim its chunks as they go and
+  /// one of them adds the object's sums in frame order; with no second thread, neither may wait for the other.
+  /// Every chunk goes to worker 1, which the concept allows (a worker runs its chunks one after the other): the
+  /// pass must tell its tasks by the chunk, not by the worker.
+  enum class InTurn { No, InOrder, LastFirst };
   Threads threads;
   std::shared_ptr<Seen> seen = std::make_shared<Seen>();
   const ThreadPool* pool = nullptr;
+  InTurn in_turn = InTurn::No;
 
   static Recording through(const ThreadPool& p) { return {Threads{1}, std::make_shared<Seen>(), &p}; }
-  std::size_t workers() const { return pool ? pool->workers() : threads.workers(); }
+  static Recording one_after_the_other(bool last_first = false) {
+    return {Threads{1}, std::make_shared<Seen>(), nullptr, last_first ? InTurn::LastFirst : InTurn::InOrder};
+  }
+  std::size_t workers() const { return in_turn != InTurn::No ? 2 : pool ? pool->workers() : threads.workers(); }
   template <class F>
   void for_each_chunk(std::size_t n, std::size_t chunk, F&& f) const {
     auto recorded = [&](std::size_t b, std::size_t e, std::size_t w) {
@@ -58,10 +68,18 @@ struct Recording {
       }
       f(b, e, w);
     };
-    if (pool)
+    if (in_turn != InTurn::No) {
+      FEELER_CHECK(chunk > 0, "Recording", "chunk must be > 0");
+      const std::size_t chunks = n / chunk + (n % chunk != 0);
+      for (std::size_t i = 0; i < chunks; ++i) {
+        const std::size_t k = in_turn == InTurn::LastFirst ? chunks - 1 - i : i;
+        recorded(k * chunk, std::min(n, (k + 1) * chunk), std::size_t{1});
+      }
+    } else if (pool) {
       pool->for_each_chunk(n, chunk, recorded);
-    else
+    } else {
       threads.for_each_chunk(n, chunk, recorded);
+    }
   }
   std::size_t threads_seen() const {
     const std::lock_guard lock(seen->mutex);
@@ -401,23 +419,6 @@ void check_same_frame_pass(const Cloud<float>& frame, const ReachAboveGround<flo
 }  // namespace
 
 namespace {
-/// Two workers, whose chunks run one after the other in the caller's thread: in order, or last chunk first. The
-/// frame pass's workers claim its chunks as they go and one of them adds the object's sums in frame order; with
-/// no second thread, neither may wait for the other. Every chunk goes to worker 1, which the concept allows (a
-/// worker runs its chunks one after the other): the pass must tell its tasks by the chunk, not by the worker.
-struct OneAfterTheOther {
-  bool last_first = false;
-  static constexpr std::size_t workers() { return 2; }
-  template <class F>
-  void for_each_chunk(std::size_t n, std::size_t chunk, F&& f) const {
-    const std::size_t chunks = n / chunk + (n % chunk != 0);
-    for (std::size_t i = 0; i < chunks; ++i) {
-      const std::size_t k = last_first ? chunks - 1 - i : i;
-      f(k * chunk, std::min(n, (k + 1) * chunk), std::size_t{1});
-    }
-  }
-};
-
 /// The reach of `check_same_frame_pass`, which throws on a point beyond x = `throw_beyond_m` (a region a user
 /// wrote, failing mid-frame).
 struct ThrowingReach {
@@ -471,12 +472,12 @@ TEST_CASE("descriptor: the same when a policy runs its workers one after the oth
       CAPTURE(k);
       const LocalGeometry::Result one = descriptor.compute(objects[k]);
       REQUIRE(one.queries.size() == settings.radii_m.size());
-      const LocalGeometry::Result serial = descriptor.compute(objects[k], OneAfterTheOther{});
+      const LocalGeometry::Result serial = descriptor.compute(objects[k], Recording::one_after_the_other());
       CHECK(same_bits(serial.values, one.values));
       CHECK(serial.queries == one.queries);
       CHECK(serial.sparse == one.sparse);
       for (int twice = 0; twice < 2; ++twice) {  // the second call reuses the workers' grids and the buffers
-        const LocalGeometry::Result pooled = descriptor.compute(objects[k], pool);
+        const LocalGeometry::Result pooled = descriptor.compute(objects[k], Recording::through(pool));
         CHECK(same_bits(pooled.values, one.values));
         CHECK(pooled.queries == one.queries);
         CHECK(pooled.sparse == one.sparse);
@@ -515,13 +516,13 @@ TEST_CASE("frame pass: the same when a policy runs its workers one after the oth
   for (bool last_first : {false, true}) {
     CAPTURE(last_first);
     FrameVoxelsResult<float> many;
-    voxels.measure_into(frame, region, many, OneAfterTheOther{last_first});
+    voxels.measure_into(frame, region, many, Recording::one_after_the_other(last_first));
     check(many);
   }
   const ThreadPool pool(2);
   for (int twice = 0; twice < 2; ++twice) {
     FrameVoxelsResult<float> many;
-    voxels.measure_into(frame, region, many, pool);
+    voxels.measure_into(frame, region, many, Recording::through(pool));
     check(many);
   }
 }
@@ -534,9 +535,9 @@ TEST_CASE("planner: the same plan when a policy runs its workers one after the o
   for_each_planner_fixture([&](const auto& plan, const Plan<float>& one) {
     for (bool last_first : {false, true}) {
       CAPTURE(last_first);
-      check_same_plan(plan(OneAfterTheOther{last_first}), one);
+      check_same_plan(plan(Recording::one_after_the_other(last_first)), one);
     }
-    for (int twice = 0; twice < 2; ++twice) check_same_plan(plan(pool), one);
+    for (int twice = 0; twice < 2; ++twice) check_same_plan(plan(Recording::through(pool)), one);
   });
 }
 
@@ -560,8 +561,8 @@ TEST_CASE("frame pass: a region that throws mid-frame stops the pass, and the ne
   {  // in order, one task after the other: the first task sums two chunks, then fails in the third's gist
     FrameVoxels<float> voxels;
     FrameVoxelsResult<float> out;
-    CHECK_THROWS_AS(voxels.measure_into(failing, throwing, out, OneAfterTheOther{}), std::runtime_error);
-    voxels.measure_into(frame, throwing, out, OneAfterTheOther{});
+    CHECK_THROWS_AS(voxels.measure_into(failing, throwing, out, Recording::one_after_the_other()), std::runtime_error);
+    voxels.measure_into(frame, throwing, out, Recording::one_after_the_other());
     check(out);
     voxels.measure_into(frame, throwing, out);  // and on one thread, after the failed pass
     check(out);
@@ -570,8 +571,8 @@ TEST_CASE("frame pass: a region that throws mid-frame stops the pass, and the ne
     CAPTURE(threads);
     FrameVoxels<float> voxels;
     FrameVoxelsResult<float> out;
-    CHECK_THROWS_AS(voxels.measure_into(failing, throwing, out, Threads{threads}), std::runtime_error);
-    voxels.measure_into(frame, throwing, out, Threads{threads});
+    CHECK_THROWS_AS(voxels.measure_into(failing, throwing, out, Recording{Threads{threads}}), std::runtime_error);
+    voxels.measure_into(frame, throwing, out, Recording{Threads{threads}});
     check(out);
   }
   {  // one thread: the gist stops part-way through the frame
