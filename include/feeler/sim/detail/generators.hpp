@@ -261,14 +261,15 @@ inline void make_trunk(Builder& b) {
   }
 }
 
-/// A hedge's size, depth and leaves; `front(u)` of a uniform u in [0, 1) places each leaf at that share of the
-/// depth behind the front face (a callable with its exponent written out, so the hedge's std::pow(u, 2.0) keeps
-/// the rounding it always had).
+/// The ranges a hedge's depth and leaves are drawn from, metres.
 struct HedgeShape {
   double depth_min_m, depth_max_m;
   double leaf_width_min_m, leaf_width_max_m, leaf_length_min_m, leaf_length_max_m;
 };
 
+/// A hedge of shape `s`. `front_of(u)`, of a uniform u in [0, 1), places each leaf at that share of the depth
+/// behind the front face: a callable with its exponent written out, so the hedge's std::pow(u, 2.0) keeps the
+/// rounding it always had.
 template <class Front>
 void make_hedge_shaped(Builder& b, const HedgeShape& s, Front front_of) {
   // Leaves fill the front of the hedge's volume more densely than its inside; thin twigs hold them.
